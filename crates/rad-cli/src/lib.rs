@@ -1,6 +1,8 @@
 //! What every binary of the workspace shares: Radiance-style error reporting
 //! (`progname: fatal - message`, exit status 1) and a cursor over Radiance-style
-//! command lines (`-vp x y z`, `-ab 2`, `+s`, `-vta`), which clap cannot express.
+//! command lines (`-vp x y z`, `-ab 2`, `+s`, `-vta`), which clap cannot express; and
+//! [`cfmt`], C printf's number conversions as glibc prints them, which every tool's
+//! output repeats.
 //!
 //! ```
 //! let mut args = rad_cli::Args::new(["-ab", "2", "scene.oct"].map(String::from).to_vec());
@@ -10,6 +12,8 @@
 
 use std::fmt;
 use std::process::ExitCode;
+
+pub mod cfmt;
 
 /// The name the binary was invoked with, without its directory, as Radiance prints it.
 pub fn progname() -> String {
