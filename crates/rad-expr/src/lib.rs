@@ -60,17 +60,17 @@
 //! [`search_path`].
 
 mod builtins;
+mod cnum;
 mod error;
 mod eval;
-mod format;
 mod noise;
 mod parse;
 mod program;
 pub mod rcalc;
 pub use builtins::{rand, Builtin};
+pub use cnum::atof;
 pub use error::{ErrorKind, ExprError};
 pub use eval::{Evaluator, Warnings};
-pub use format::{atof, write_number, Conversion};
 pub use program::{find_file, search_path, ExprId, FuncId, Program, Slot, VarId, CONTEXT_MARK};
 
 /// The per-ray externals rtrace defines for function files (func.c initfunc), in its

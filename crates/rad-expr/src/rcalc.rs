@@ -4,10 +4,11 @@
 
 use std::io::{self, BufRead, Read, Write};
 
+use crate::cnum::atof;
 use crate::error::ExprError;
 use crate::eval::{Evaluator, Warnings};
-use crate::format::{atof, write_number, Conversion};
 use crate::program::{ExprId, Program, Slot};
+use rad_cli::cfmt::Spec;
 
 /// rcalc's INBSIZ: longer text lines are read as several records, as fgets does.
 const INBSIZ: usize = 16384;
@@ -540,7 +541,7 @@ impl Rcalc {
                     line.push(sep);
                     colpos += 1;
                 }
-                write_number(line, v, Conversion::g(9));
+                Spec::g(9).write(line, v);
             });
             // after an error rcalc exits with the fields printed so far, without the newline
             if colpos > 0 && r.is_ok() {
@@ -631,33 +632,19 @@ impl Rcalc {
                     let n = *width;
                     let dv = ev.eval_expr(*expr)?;
                     let av = dv.abs();
-                    let mut conv = if n <= 9 {
-                        Conversion {
-                            left: false,
-                            width: 0,
-                            precision: None,
-                            kind: 'g',
-                        }
-                    } else {
-                        Conversion {
-                            left: false,
-                            width: 0,
-                            precision: Some(n - 5),
-                            kind: 'e',
-                        }
-                    };
+                    // rcalc putrec(): %g in up to 9 columns, %.{n-5}e in more, %.0f for
+                    // a value within 1e-14 of a nonzero integer.
+                    let mut conv = if n <= 9 { Spec::g(6) } else { Spec::e(n - 5) };
                     if av < 2147483648.0 {
                         let iv = (av + 0.5) as i64;
                         if iv != 0 && (av - iv as f64).abs() <= av * 1e-14 {
-                            conv.kind = 'f';
-                            conv.precision = Some(0);
+                            conv = Spec::f(0);
                         }
                     }
                     if !(adlast && adnext) {
-                        conv.width = n;
-                        conv.left = adlast;
+                        conv = conv.width(n).left(adlast);
                     }
-                    write_number(line, dv, conv);
+                    conv.write(line, dv);
                     adlast = true;
                 }
                 Field::NumIn { .. } => {}
