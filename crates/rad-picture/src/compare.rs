@@ -10,6 +10,8 @@ use crate::headerio::big_endian_value;
 use crate::picture::Picture;
 use crate::resolution::Resolution;
 use crate::scanline::{decode_scanline_with, Planes};
+// radcompare prints its numbers with C's `%.Ng`.
+use rad_cli::cfmt::fmt_g as g;
 
 /// How much radcompare says (-s, -w, default, -v).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -62,11 +64,6 @@ pub struct Comparer {
     /// What radcompare prints on standard output, in order.
     pub messages: String,
     progname: String,
-}
-
-/// C `%.Ng`.
-fn g(v: f64, p: usize) -> String {
-    crate::cfmt::fmt_g(v, p)
 }
 
 impl Comparer {
@@ -503,7 +500,7 @@ impl HeaderInfo {
             .to_string();
         self.vars.set(key, |old| match old {
             // radcompare multiplies exposures, printing the product with %.6e.
-            Some(o) if key == "EXPOSURE" => crate::cfmt::fmt_e(
+            Some(o) if key == "EXPOSURE" => rad_cli::cfmt::fmt_e(
                 crate::header::atof_prefix(o) * crate::header::atof_prefix(&val),
                 6,
             ),

@@ -23,7 +23,9 @@
 //! println!("{} cd/m2", luminance(centre) / pic.header.exposure);
 //! ```
 
-pub mod cfmt;
+/// C printf number formats, shared by the workspace (kept here for crates that print
+/// through `rad_picture::cfmt`).
+pub use rad_cli::cfmt;
 pub mod color;
 pub mod compare;
 pub mod error;

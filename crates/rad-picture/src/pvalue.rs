@@ -5,13 +5,13 @@
 // Loops over colour channels and pixels index several arrays at once, as pvalue.c does.
 #![allow(clippy::needless_range_loop)]
 
-use crate::cfmt::{fmt_e, push_e};
 use crate::color::{bright, float_to_rgbe, rgbe_to_float, STD_PRIMARIES};
 use crate::headerio::{
     args_line, big_endian_value, format_line, read_header, stdout_offset, HeaderEnd,
 };
 use crate::resolution::{Resolution, PIXSTANDARD, XDECR, YDECR, YMAJOR};
 use crate::scanline::{decode_scanline_with, encode_scanline, Planes};
+use rad_cli::cfmt::{fmt_e, Spec};
 use std::io::{self, Read, Write};
 
 /// A pvalue failure, worded `file: what` for `pvalue: fatal - ...`.
@@ -368,7 +368,7 @@ fn put_value(o: &Options, prim: Prim, col: [f32; 3], is_xyz: bool, buf: &mut Vec
                 if k > 0 {
                     buf.push(b' ');
                 }
-                push_e(buf, v, 3, 15);
+                Spec::e(3).width(15).write(buf, v);
             }
             buf.push(b'\n');
         }

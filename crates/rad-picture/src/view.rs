@@ -2,9 +2,9 @@
 //! options and VIEW= lines, `setview`, the image-to-ray mapping (`viewray`), the
 //! world-to-image mapping (`viewloc`), printing as `fprintview`, and per-pixel solid angles.
 
-use crate::cfmt::fmt_g;
 use crate::error::ViewError;
 use glam::DVec3;
+use rad_cli::cfmt::Spec;
 use std::f64::consts::PI;
 
 /// Radiance's FTINY for double-precision builds.
@@ -680,8 +680,8 @@ impl View {
     /// The options as Radiance 6's `fprintview` writes them (leading space; -vp and
     /// -vd with `%.7g`, the rest with `%.5g`).
     pub fn to_options(&self) -> String {
-        let g = |v: f64| fmt_g(v, 7);
-        let g5 = |v: f64| fmt_g(v, 5);
+        let g = |v: f64| Spec::g(7).show(v);
+        let g5 = |v: f64| Spec::g(5).show(v);
         let vd = DVec3::new(
             self.vd.x * self.vdist,
             self.vd.y * self.vdist,
