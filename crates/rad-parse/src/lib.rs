@@ -34,7 +34,6 @@
 //! Error texts are `file:line[:column]: ...` rather than Radiance's `(file): ...`.
 
 pub mod bbox;
-pub mod cfmt;
 pub mod error;
 pub mod load;
 pub mod otype;

@@ -10,12 +10,12 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::cfmt::write_g;
 use crate::error::{Location, ParseError};
 use crate::load::{run_command_in, MAX_COMMAND_DEPTH};
 use crate::otype::ObjType;
 use crate::scan::{is_c_space, Item, PrimitiveRef, Reader};
 use crate::transform::Transform;
+use rad_cli::cfmt::Spec;
 
 /// An xform failure: the message after `xform: fatal - `.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -72,25 +72,12 @@ pub fn put_word(s: &str, out: &mut String) {
 
 /// `%18.12g`, the format of xform's transformed reals.
 fn g18(v: f64, out: &mut String) {
-    pad_g(v, 12, 18, out);
-}
-
-/// `%{width}.{precision}g`, right-aligned, formatted in place.
-fn pad_g(v: f64, precision: usize, width: usize, out: &mut String) {
-    let start = out.len();
-    write_g(out, v, precision);
-    let len = out.len() - start;
-    if len < width {
-        out.insert_str(
-            start,
-            &"                                "[..(width - len).min(32)],
-        );
-    }
+    Spec::g(12).width(18).write(out, v);
 }
 
 /// `%12.6g`, used for mist and dielectric/interface values.
 fn g12(v: f64, out: &mut String) {
-    pad_g(v, 6, 12, out);
+    Spec::g(6).width(12).write(out, v);
 }
 
 /// C `atoi`: leading white space, optional sign, digits; 0 if none.

@@ -3,8 +3,8 @@
 use std::io::Write;
 use std::process::ExitCode;
 
+use rad_cli::cfmt::Spec;
 use rad_parse::bbox::{BoundingBox, BoxContext};
-use rad_parse::cfmt::format_g_width;
 use rad_parse::load::{read_inputs, ReadOptions};
 
 fn main() -> ExitCode {
@@ -47,8 +47,13 @@ fn main() -> ExitCode {
             out.push_str("     xmin      xmax      ymin      ymax      zmin      zmax\n");
         }
         let vals = [bb.min.x, bb.max.x, bb.min.y, bb.max.y, bb.min.z, bb.max.z];
-        let cols: Vec<String> = vals.iter().map(|&v| format_g_width(v, 9)).collect();
-        out.push_str(&cols.join(" "));
+        // getbbox prints each bound with %9g.
+        for (k, &v) in vals.iter().enumerate() {
+            if k > 0 {
+                out.push(' ');
+            }
+            Spec::g(6).width(9).write(&mut out, v);
+        }
         out.push('\n');
         std::io::stdout()
             .write_all(out.as_bytes())
