@@ -5,10 +5,10 @@
 
 use std::f64::consts::PI;
 
-use crate::cfmt::fixed;
 use crate::cnum::{atof, atoi};
 use crate::sky::{Brightness, SkyParams, SkyType, SunPosition};
 use crate::solar::Site;
+use rad_cli::cfmt::write_f;
 
 /// What a gensky run printed and how it ended.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -108,9 +108,9 @@ fn print_word(w: &[u8], out: &mut Vec<u8>) {
 fn defaults_text() -> String {
     let p = SkyParams::default();
     let mut s = String::from("+s\t\t\t\t# Sunny sky with sun\n-g ");
-    fixed(&mut s, p.ground_reflectance, 6);
+    write_f(&mut s, p.ground_reflectance, 6);
     s.push_str("\t\t\t# Ground plane reflectance\n-t ");
-    fixed(&mut s, p.turbidity, 6);
+    write_f(&mut s, p.turbidity, 6);
     s.push_str("\t\t\t# Atmospheric turbidity\n");
     let site = Site::default();
     for (opt, v, what) in [
@@ -120,7 +120,7 @@ fn defaults_text() -> String {
     ] {
         s.push_str(opt);
         s.push(' ');
-        fixed(&mut s, v * (180.0 / PI), 6);
+        write_f(&mut s, v * (180.0 / PI), 6);
         s.push_str("\t\t\t# ");
         s.push_str(what);
         s.push_str(" (degrees)\n");

@@ -29,7 +29,6 @@
 //! assert!(text.contains("void brightfunc skyfunc\n2 skybr skybright.cal\n"));
 //! ```
 
-pub mod cfmt;
 pub mod cli;
 pub mod cnum;
 pub mod sky;

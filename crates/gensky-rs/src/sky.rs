@@ -6,10 +6,10 @@ use std::f64::consts::PI;
 
 use glam::DVec3;
 
-use crate::cfmt::{exponential, fixed};
 use crate::cnum::atof;
 use crate::skybright::SkyFunction;
 use crate::solar::{self, Site};
+use rad_cli::cfmt::{write_e, write_f};
 
 /// Luminous efficacy gensky assumes for skylight (lm/W): Radiance's D65 value.
 pub const SKY_EFFICACY: f64 = 203.0;
@@ -164,7 +164,7 @@ impl SkyParams {
             if (site.meridian - site.longitude).abs() > 45.0 * PI / 180.0 {
                 let mut w = String::new();
                 // Reference order: times 12/pi (the C source has *12/PI).
-                fixed(&mut w, (site.longitude - site.meridian) * (12.0 / PI), 1);
+                write_f(&mut w, (site.longitude - site.meridian) * (12.0 / PI), 1);
                 w.push_str(" hours btwn. standard meridian and longitude");
                 warnings.push(w);
             }
@@ -450,13 +450,13 @@ pub struct SunSource {
 
 fn printed_e3(x: f64) -> f64 {
     let mut s = String::new();
-    exponential(&mut s, x, 3);
+    write_e(&mut s, x, 3);
     atof(s.as_bytes())
 }
 
 fn printed_f6(x: f64) -> f64 {
     let mut s = String::new();
-    fixed(&mut s, x, 6);
+    write_f(&mut s, x, 6);
     atof(s.as_bytes())
 }
 
@@ -511,18 +511,18 @@ impl Sky {
         let mut s = String::with_capacity(512);
         if let Some(st) = self.solar_time {
             s.push_str("# Local solar time: ");
-            fixed(&mut s, st, 2);
+            write_f(&mut s, st, 2);
             s.push_str("\n# Solar altitude and azimuth: ");
-            fixed(&mut s, 180.0 / PI * self.altitude, 1);
+            write_f(&mut s, 180.0 / PI * self.altitude, 1);
             s.push(' ');
-            fixed(&mut s, 180.0 / PI * self.azimuth, 1);
+            write_f(&mut s, 180.0 / PI * self.azimuth, 1);
             s.push('\n');
         }
         if self.altitude_limited {
             s.push_str("# warning - sun too close to zenith, reducing altitude to 87 degrees\n");
         }
         s.push_str("# Ground ambient level: ");
-        fixed(&mut s, self.ground_ambient, 1);
+        write_f(&mut s, self.ground_ambient, 1);
         s.push('\n');
         let d = self.sun_direction.to_array();
         let push_direction = |s: &mut String| {
@@ -530,14 +530,14 @@ impl Sky {
                 if i > 0 {
                     s.push(' ');
                 }
-                fixed(s, *c, 6);
+                write_f(s, *c, 6);
             }
         };
         if let Some(radiance) = self.sun {
             s.push_str("\nvoid light solar\n0\n0\n3");
             for _ in 0..3 {
                 s.push(' ');
-                exponential(&mut s, radiance, 3);
+                write_e(&mut s, radiance, 3);
             }
             s.push_str("\n\nsolar source sun\n0\n0\n4 ");
             push_direction(&mut s);
@@ -552,11 +552,11 @@ impl Sky {
         s.push_str(&self.sky_type.code().to_string());
         for v in [self.zenith_brightness, self.ground_brightness] {
             s.push(' ');
-            exponential(&mut s, v, 3);
+            write_e(&mut s, v, 3);
         }
         if !self.sky_type.is_overcast() {
             s.push(' ');
-            exponential(&mut s, self.normalization, 3);
+            write_e(&mut s, self.normalization, 3);
             s.push(' ');
             push_direction(&mut s);
         }
