@@ -238,10 +238,41 @@ struct StoredValue {
 
 const NIL: u32 = u32::MAX;
 
+/// An octree node. `lo`/`hi` bound the reach of every value in the node and below it:
+/// a lookup outside them can take nothing from this subtree, so sumambient's traversal
+/// skips it (the same values, in the same order, are summed as without the bound).
 #[derive(Clone, Copy, Debug)]
 struct TreeNode {
     kid: u32,
     head: u32,
+    lo: [f64; 3],
+    hi: [f64; 3],
+}
+
+impl TreeNode {
+    const EMPTY: TreeNode = TreeNode {
+        kid: 0,
+        head: NIL,
+        lo: [f64::INFINITY; 3],
+        hi: [f64::NEG_INFINITY; 3],
+    };
+
+    #[inline]
+    fn reaches(&self, p: DVec3) -> bool {
+        p.x >= self.lo[0]
+            && p.x <= self.hi[0]
+            && p.y >= self.lo[1]
+            && p.y <= self.hi[1]
+            && p.z >= self.lo[2]
+            && p.z <= self.hi[2]
+    }
+
+    fn extend(&mut self, pos: DVec3, reach: f64) {
+        for i in 0..3 {
+            self.lo[i] = self.lo[i].min(pos[i] - reach);
+            self.hi[i] = self.hi[i].max(pos[i] + reach);
+        }
+    }
 }
 
 /// An octree of ambient values over the scene cube (Radiance's AMBTREE), values in
@@ -255,7 +286,7 @@ struct AmbientTree {
 impl AmbientTree {
     fn new() -> Self {
         AmbientTree {
-            nodes: vec![TreeNode { kid: 0, head: NIL }],
+            nodes: vec![TreeNode::EMPTY],
             vals: Vec::new(),
         }
     }
@@ -270,12 +301,17 @@ impl AmbientTree {
         let mut at = 0usize;
         let mut ck0 = geo.cube_org;
         let mut s = geo.cube_size;
+        // sumambient accepts a value only where (d/r0)^2 + (u/r0)^2 + (v/r1)^2 is under
+        // the accuracy squared, so within accuracy * max(r0, r1) of its position; the
+        // margin covers the encoded directions' departure from an orthonormal frame.
+        let reach = geo.accuracy * av.rad[0].abs().max(av.rad[1].abs()) * 1.01 + 1e-9;
+        let reach = if reach.is_nan() { f64::INFINITY } else { reach };
+        self.nodes[0].extend(av.pos, reach);
         // Radiance avinsert: descend while the cell is larger than the value's reach.
         while s * 0.5 > av.rad[1] * geo.accuracy {
             if self.nodes[at].kid == 0 {
                 let k = self.nodes.len() as u32;
-                self.nodes
-                    .extend(std::iter::repeat_n(TreeNode { kid: 0, head: NIL }, 8));
+                self.nodes.extend(std::iter::repeat_n(TreeNode::EMPTY, 8));
                 self.nodes[at].kid = k;
             }
             s *= 0.5;
@@ -287,6 +323,7 @@ impl AmbientTree {
                 }
             }
             at = self.nodes[at].kid as usize + branch;
+            self.nodes[at].extend(av.pos, reach);
         }
         let idx = self.vals.len() as u32;
         self.vals.push(StoredValue {
@@ -363,6 +400,9 @@ pub struct AmbientLocal {
     logsum: LogSum,
     made: Vec<AmbientValue>,
     scratch: Vec<Vec<HemiSample>>,
+    /// ambHessian's row buffers, reused.
+    hess_rows: Vec<[f64; 3]>,
+    grad_rows: Vec<[f64; 2]>,
 }
 
 impl AmbientLocal {
@@ -372,6 +412,8 @@ impl AmbientLocal {
             logsum: LogSum::default(),
             made: Vec::new(),
             scratch: Vec::new(),
+            hess_rows: Vec::new(),
+            grad_rows: Vec::new(),
         }
     }
 
@@ -697,10 +739,16 @@ impl Ambient {
         let minangle = 10.0 * PI / 180.0;
         let mut maxangle = minangle + ambacc;
         let mut wsum = 0.0;
-        let nd = tree.nodes[node];
+        let nd = &tree.nodes[node];
+        if !nd.reaches(r.point) {
+            return 0.0;
+        }
         if nd.kid != 0 {
             let s2 = s * 0.5;
             for i in 0..8 {
+                if !tree.nodes[nd.kid as usize + i].reaches(r.point) {
+                    continue;
+                }
                 let mut ck0 = c0;
                 let mut inside = true;
                 for j in 0..3 {
@@ -896,11 +944,31 @@ impl Ambient {
             want_corral = false;
             (b, 1.0)
         };
+        let (ux, uy) = (hemi.ux, hemi.uy);
         for s in sa.iter_mut() {
             s.y = bright(&s.v) * d + k;
+            let rel = s.p - r.point;
+            s.l = DVec3::new(rel.dot(ux), rel.dot(uy), rel.dot(r.normal));
+            s.rl2 = 1.0 / s.l.dot(s.l);
+            s.rl = s.rl2.sqrt();
         }
         let mut uv = [hemi.ux, hemi.uy];
-        let (ra, pg) = amb_hessian(sa, ns, r, &mut uv, want_cache, want_pg, self.geo.maxarad);
+        let local = tracer.ambient_local();
+        let mut hessrow = std::mem::take(&mut local.hess_rows);
+        let mut gradrow = std::mem::take(&mut local.grad_rows);
+        let (ra, pg) = amb_hessian(
+            sa,
+            ns,
+            &mut uv,
+            want_cache,
+            want_pg,
+            self.geo.maxarad,
+            &mut hessrow,
+            &mut gradrow,
+        );
+        let local = tracer.ambient_local();
+        local.hess_rows = hessrow;
+        local.grad_rows = gradrow;
         res.uv = uv;
         if want_dg {
             res.dg = Some(amb_dir_grad(sa, ns, r, &uv));
@@ -1253,6 +1321,11 @@ pub struct HemiSample {
     /// Reciprocal distance (0: not sampled).
     d: f64,
     p: DVec3,
+    /// `p` relative to the hemisphere's origin in its (u, v, normal) frame, with the
+    /// reciprocals of its squared length and of its length.
+    l: DVec3,
+    rl2: f64,
+    rl: f64,
 }
 
 struct Hemi {
@@ -1340,7 +1413,8 @@ fn amb_diffs(sa: &[HemiSample], ns: usize, acoef: &Rgb) -> Vec<f32> {
     earr
 }
 
-/// Vectors and coefficients of one edge for the Hessian/gradient (Radiance FFTRI).
+/// Vectors and coefficients of one edge for the Hessian/gradient (Radiance FFTRI), in
+/// the tangent frame (u, v, n) of the hemisphere, where the normal is (0, 0, 1).
 struct FfTri {
     r_i: DVec3,
     r_i1: DVec3,
@@ -1349,24 +1423,52 @@ struct FfTri {
     ri2_ej2: DVec3,
     i1: f64,
     i2: f64,
+    rdot_r: f64,
+    rdot_r1: f64,
+    dot_e: f64,
+    rdot_e: f64,
+    dot_er: f64,
+    rdot_cp: f64,
 }
 
-fn comp_fftri(sa: &[HemiSample], org: DVec3, n0: usize, n1: usize) -> FfTri {
-    let r_i = sa[n0].p - org;
-    let r_i1 = sa[n1].p - org;
-    let e_i = sa[n1].p - sa[n0].p;
+/// The angle between two vectors from the sine and cosine of it: arcsine by its series
+/// for the small angles of neighbouring hemisphere samples (error under 3e-12 relative
+/// for a sine below 0.25), atan2 otherwise. Radiance takes acos of the cosine.
+#[inline]
+fn vector_angle(sin_t: f64, cos_t: f64) -> f64 {
+    if cos_t > 0.0 && sin_t < 0.25 {
+        let x2 = sin_t * sin_t;
+        let p = 143.0 / 10240.0;
+        let p = p * x2 + 231.0 / 13312.0;
+        let p = p * x2 + 63.0 / 2816.0;
+        let p = p * x2 + 35.0 / 1152.0;
+        let p = p * x2 + 5.0 / 112.0;
+        let p = p * x2 + 3.0 / 40.0;
+        let p = p * x2 + 1.0 / 6.0;
+        sin_t * (1.0 + p * x2)
+    } else {
+        sin_t.atan2(cos_t)
+    }
+}
+
+fn comp_fftri(sa: &[HemiSample], n0: usize, n1: usize) -> FfTri {
+    let (s0, s1) = (&sa[n0], &sa[n1]);
+    let r_i = s0.l;
+    let r_i1 = s1.l;
+    let e_i = r_i1 - r_i;
     let rcp = r_i.cross(r_i1);
-    let rdot_cp = 1.0 / rcp.dot(rcp);
+    let cp2 = rcp.dot(rcp);
+    let rcp_len = 1.0 / cp2.sqrt();
+    let rdot_cp = rcp_len * rcp_len;
     let dot_e = e_i.dot(e_i);
     let dot_er = e_i.dot(r_i);
-    let rdot_r = 1.0 / r_i.dot(r_i);
-    let rdot_r1 = 1.0 / r_i1.dot(r_i1);
-    let i1 = (r_i.dot(r_i1) * (rdot_r * rdot_r1).sqrt())
-        .clamp(-1.0, 1.0)
-        .acos()
-        * rdot_cp.sqrt();
+    let rdot_r = s0.rl2;
+    let rdot_r1 = s1.rl2;
+    let norm = s0.rl * s1.rl;
+    let i1 = vector_angle(cp2 * rcp_len * norm, r_i.dot(r_i1) * norm) * rcp_len;
     let i2 = (e_i.dot(r_i1) * rdot_r1 - dot_er * rdot_r + dot_e * i1) * 0.5 * rdot_cp;
-    let j2 = (0.5 * (rdot_r - rdot_r1) - dot_er * i2) / dot_e;
+    let rdot_e = 1.0 / dot_e;
+    let j2 = (0.5 * (rdot_r - rdot_r1) - dot_er * i2) * rdot_e;
     FfTri {
         r_i,
         r_i1,
@@ -1375,75 +1477,78 @@ fn comp_fftri(sa: &[HemiSample], org: DVec3, n0: usize, n1: usize) -> FfTri {
         ri2_ej2: r_i * i2 + e_i * j2,
         i1,
         i2,
+        rdot_r,
+        rdot_r1,
+        dot_e,
+        rdot_e,
+        dot_er,
+        rdot_cp,
     }
 }
 
-type Mat3 = [[f64; 3]; 3];
-
-fn compose_matrix(va: DVec3, vb: DVec3) -> Mat3 {
-    let mut m = [[0.0; 3]; 3];
-    m[0][0] = 2.0 * va[0] * vb[0];
-    m[1][1] = 2.0 * va[1] * vb[1];
-    m[2][2] = 2.0 * va[2] * vb[2];
-    m[0][1] = va[0] * vb[1] + va[1] * vb[0];
-    m[1][0] = m[0][1];
-    m[0][2] = va[0] * vb[2] + va[2] * vb[0];
-    m[2][0] = m[0][2];
-    m[1][2] = va[1] * vb[2] + va[2] * vb[1];
-    m[2][1] = m[1][2];
-    m
-}
-
-fn comp_hessian(f: &FfTri, nrm: DVec3) -> Mat3 {
-    let d1 = 1.0 / f.r_i.dot(f.r_i);
-    let d2 = 1.0 / f.r_i1.dot(f.r_i1);
-    let d3 = 1.0 / f.e_i.dot(f.e_i);
-    let d4 = f.e_i.dot(f.r_i);
-    let i3 =
-        (f.e_i.dot(f.r_i1) * d2 * d2 - d4 * d1 * d1 + 3.0 / d3 * f.i2) / (4.0 * f.rcp.dot(f.rcp));
+/// The tangent-plane part (uu, uv, vv) of Radiance's comp_hessian 3x3 matrix: only its
+/// projection on the hemisphere's u and v axes reaches the radii (ambHessian's
+/// eigenvectors), and in the (u, v, n) frame that projection is the upper-left block.
+/// Radiance's compose_matrix(a, b) is a b^T + b a^T.
+fn comp_hessian(f: &FfTri) -> [f64; 3] {
+    let d1 = f.rdot_r;
+    let d2 = f.rdot_r1;
+    let d3 = f.rdot_e;
+    let d4 = f.dot_er;
+    let i3 = (f.e_i.dot(f.r_i1) * d2 * d2 - d4 * d1 * d1 + 3.0 * f.dot_e * f.i2) * 0.25 * f.rdot_cp;
     let j3 = 0.25 * d3 * (d1 * d1 - d2 * d2) - d4 * d3 * i3;
-    let k3 = d3 * (f.i2 - i3 / d1 - 2.0 * d4 * j3);
-    let ncp = nrm.cross(f.e_i);
-    let m1 = compose_matrix(ncp, f.ri2_ej2);
-    let m2 = compose_matrix(f.r_i, f.r_i);
-    let m3 = compose_matrix(f.e_i, f.e_i);
-    let m4 = compose_matrix(f.r_i, f.e_i);
-    let dn = nrm.dot(f.rcp);
+    let k3 = d3 * (f.i2 - i3 * f.r_i.dot(f.r_i) - 2.0 * d4 * j3);
+    // n x e_i with n = (0, 0, 1).
+    let (nx, ny) = (-f.e_i.y, f.e_i.x);
+    let (q, r, e) = (f.ri2_ej2, f.r_i, f.e_i);
+    let dn = f.rcp.z;
     let dd2 = -dn * f.i2;
     let dd1 = 2.0 * dn;
-    let mut h = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            let mut v = m1[i][j] + dd1 * (i3 * m2[i][j] + k3 * m3[i][j] + 2.0 * j3 * m4[i][j]);
-            if i == j {
-                v += dd2;
-            }
-            h[i][j] = v * (-1.0 / PI);
+    let c = -1.0 / PI;
+    let m = |a: [f64; 2], b: [f64; 2]| {
+        [
+            2.0 * a[0] * b[0],
+            a[0] * b[1] + a[1] * b[0],
+            2.0 * a[1] * b[1],
+        ]
+    };
+    let m1 = m([nx, ny], [q.x, q.y]);
+    let m2 = m([r.x, r.y], [r.x, r.y]);
+    let m3 = m([e.x, e.y], [e.x, e.y]);
+    let m4 = m([r.x, r.y], [e.x, e.y]);
+    let mut h = [0.0; 3];
+    for k in 0..3 {
+        let mut v = m1[k] + dd1 * (i3 * m2[k] + k3 * m3[k] + 2.0 * j3 * m4[k]);
+        if k != 1 {
+            v += dd2;
         }
+        h[k] = v * c;
     }
     h
 }
 
-fn neg_mat(h: &mut Mat3) {
-    for row in h.iter_mut() {
-        for v in row.iter_mut() {
-            *v = -*v;
-        }
+/// The tangent-plane components (u, v) of Radiance's comp_gradient.
+fn comp_gradient(f: &FfTri) -> [f64; 2] {
+    let f1 = 2.0 * f.rcp.z;
+    let c = 0.5 / PI;
+    [
+        (-f.e_i.y * f.i1 + f.ri2_ej2.x * f1) * c,
+        (f.e_i.x * f.i1 + f.ri2_ej2.y * f1) * c,
+    ]
+}
+
+#[inline]
+fn acc3(h: &mut [f64; 3], a: &[f64; 3], b: &[f64; 3], c: &[f64; 3], v: f64) {
+    for k in 0..3 {
+        h[k] += v * (a[k] + b[k] + c[k]);
     }
 }
 
-fn add2hessian(hess: &mut Mat3, a: &Mat3, b: &Mat3, c: &Mat3, v: f64) {
-    for i in 0..3 {
-        for j in 0..3 {
-            hess[i][j] += v * (a[i][j] + b[i][j] + c[i][j]);
-        }
+#[inline]
+fn neg3(h: &mut [f64; 3]) {
+    for v in h.iter_mut() {
+        *v = -*v;
     }
-}
-
-fn comp_gradient(f: &FfTri, nrm: DVec3) -> DVec3 {
-    let f1 = 2.0 * nrm.dot(f.rcp);
-    let ncp = nrm.cross(f.e_i);
-    (ncp * f.i1 + f.ri2_ej2 * f1) * (0.5 / PI)
 }
 
 /// Y of the farthest of three samples (Radiance back_ambval).
@@ -1461,110 +1566,101 @@ fn back_ambval(sa: &[HemiSample], n1: usize, n2: usize, n3: usize) -> f64 {
 }
 
 /// Radiance ambHessian: anisotropic radii and the translational gradient from the
-/// triangulated hemisphere samples (Schwarzhaupt, Jensen & Jarosz 2012).
+/// triangulated hemisphere samples (Schwarzhaupt, Jensen & Jarosz 2012). The samples'
+/// `l` must hold their positions in the (uv[0], uv[1], normal) frame.
+#[allow(clippy::too_many_arguments)]
 fn amb_hessian(
     sa: &[HemiSample],
     ns: usize,
-    r: &AmbientHit,
     uv: &mut [DVec3; 2],
     want_ra: bool,
     want_pg: bool,
     maxarad: f64,
+    hessrow: &mut Vec<[f64; 3]>,
+    gradrow: &mut Vec<[f64; 2]>,
 ) -> ([f64; 2], Option<[f64; 2]>) {
-    let org = r.point;
-    let nrm = r.normal;
     let ai = |i: usize, j: usize| i * ns + j;
-    let mut hessrow: Vec<Mat3> = if want_ra {
-        vec![[[0.0; 3]; 3]; ns - 1]
-    } else {
-        Vec::new()
-    };
-    let mut gradrow: Vec<DVec3> = if want_pg {
-        vec![DVec3::ZERO; ns - 1]
-    } else {
-        Vec::new()
-    };
-    let mut hessian = [[0.0; 3]; 3];
-    let mut gradient = DVec3::ZERO;
+    hessrow.clear();
+    gradrow.clear();
+    if want_ra {
+        hessrow.resize(ns - 1, [0.0; 3]);
+    }
+    if want_pg {
+        gradrow.resize(ns - 1, [0.0; 2]);
+    }
+    let mut hessian = [0.0; 3];
+    let mut gradient = [0.0; 2];
     for j in 0..ns - 1 {
-        let f = comp_fftri(sa, org, ai(0, j), ai(0, j + 1));
+        let f = comp_fftri(sa, ai(0, j), ai(0, j + 1));
         if want_ra {
-            hessrow[j] = comp_hessian(&f, nrm);
+            hessrow[j] = comp_hessian(&f);
         }
         if want_pg {
-            gradrow[j] = comp_gradient(&f, nrm);
+            gradrow[j] = comp_gradient(&f);
         }
     }
     for i in 0..ns - 1 {
-        let f = comp_fftri(sa, org, ai(i, 0), ai(i + 1, 0));
-        let mut hesscol = if want_ra {
-            comp_hessian(&f, nrm)
-        } else {
-            [[0.0; 3]; 3]
-        };
-        let mut gradcol = if want_pg {
-            comp_gradient(&f, nrm)
-        } else {
-            DVec3::ZERO
-        };
+        let f = comp_fftri(sa, ai(i, 0), ai(i + 1, 0));
+        let mut hesscol = if want_ra { comp_hessian(&f) } else { [0.0; 3] };
+        let mut gradcol = if want_pg { comp_gradient(&f) } else { [0.0; 2] };
         for j in 0..ns - 1 {
             let backg = back_ambval(sa, ai(i, j), ai(i, j + 1), ai(i + 1, j));
-            let f = comp_fftri(sa, org, ai(i, j + 1), ai(i + 1, j));
-            let mut hessdia = [[0.0; 3]; 3];
-            let mut graddia = DVec3::ZERO;
+            let f = comp_fftri(sa, ai(i, j + 1), ai(i + 1, j));
+            let mut hessdia = [0.0; 3];
+            let mut graddia = [0.0; 2];
             if want_ra {
-                hessdia = comp_hessian(&f, nrm);
-                neg_mat(&mut hesscol);
-                add2hessian(&mut hessian, &hessrow[j], &hessdia, &hesscol, backg);
+                hessdia = comp_hessian(&f);
+                neg3(&mut hesscol);
+                acc3(&mut hessian, &hessrow[j], &hessdia, &hesscol, backg);
             }
             if want_pg {
-                graddia = comp_gradient(&f, nrm);
-                gradcol = -gradcol;
-                gradient += (gradrow[j] + graddia + gradcol) * backg;
+                graddia = comp_gradient(&f);
+                for k in 0..2 {
+                    gradcol[k] = -gradcol[k];
+                    gradient[k] += (gradrow[j][k] + graddia[k] + gradcol[k]) * backg;
+                }
             }
-            let f = comp_fftri(sa, org, ai(i + 1, j + 1), ai(i + 1, j));
+            let f = comp_fftri(sa, ai(i + 1, j + 1), ai(i + 1, j));
             if want_ra {
-                hessrow[j] = comp_hessian(&f, nrm);
+                hessrow[j] = comp_hessian(&f);
             }
             if want_pg {
-                gradrow[j] = comp_gradient(&f, nrm);
+                gradrow[j] = comp_gradient(&f);
             }
             let backg = back_ambval(sa, ai(i + 1, j + 1), ai(i + 1, j), ai(i, j + 1));
-            let f = comp_fftri(sa, org, ai(i, j + 1), ai(i + 1, j + 1));
+            let f = comp_fftri(sa, ai(i, j + 1), ai(i + 1, j + 1));
             if want_ra {
-                hesscol = comp_hessian(&f, nrm);
-                neg_mat(&mut hessdia);
-                add2hessian(&mut hessian, &hessrow[j], &hessdia, &hesscol, backg);
+                hesscol = comp_hessian(&f);
+                neg3(&mut hessdia);
+                acc3(&mut hessian, &hessrow[j], &hessdia, &hesscol, backg);
                 if i < ns - 2 {
-                    neg_mat(&mut hessrow[j]);
+                    neg3(&mut hessrow[j]);
                 }
             }
             if want_pg {
-                gradcol = comp_gradient(&f, nrm);
-                graddia = -graddia;
-                gradient += (gradrow[j] + graddia + gradcol) * backg;
-                if i < ns - 2 {
-                    gradrow[j] = -gradrow[j];
+                gradcol = comp_gradient(&f);
+                for k in 0..2 {
+                    graddia[k] = -graddia[k];
+                    gradient[k] += (gradrow[j][k] + graddia[k] + gradcol[k]) * backg;
+                    if i < ns - 2 {
+                        gradrow[j][k] = -gradrow[j][k];
+                    }
                 }
             }
         }
     }
     let mut ra = [0.0; 2];
     if want_ra {
-        ra = eigenvectors(uv, &hessian, maxarad);
+        ra = eigenvectors(uv, hessian, maxarad);
     }
-    let pg = want_pg.then(|| [gradient.dot(uv[0]), gradient.dot(uv[1])]);
-    (ra, pg)
+    (ra, want_pg.then_some(gradient))
 }
 
-fn eigenvectors(uv: &mut [DVec3; 2], hessian: &Mat3, maxarad: f64) -> [f64; 2] {
-    let row = |i: usize| DVec3::new(hessian[i][0], hessian[i][1], hessian[i][2]);
-    let a = DVec3::new(row(0).dot(uv[0]), row(1).dot(uv[0]), row(2).dot(uv[0]));
-    let b = DVec3::new(row(0).dot(uv[1]), row(1).dot(uv[1]), row(2).dot(uv[1]));
-    let h00 = uv[0].dot(a);
-    let h01 = uv[0].dot(b);
-    let h10 = uv[1].dot(a);
-    let h11 = uv[1].dot(b);
+/// Radii from the eigenvalues of the tangent-plane Hessian `h` = (uu, uv, vv), turning
+/// `uv` to its principal axes (Radiance eigenvectors).
+fn eigenvectors(uv: &mut [DVec3; 2], h: [f64; 3], maxarad: f64) -> [f64; 2] {
+    let (h00, h01, h11) = (h[0], h[1], h[2]);
+    let h10 = h01;
     let (n, mut ev) = quadratic_roots(1.0, -h00 - h11, h00 * h11 - h01 * h10);
     if n == 1 {
         ev[1] = ev[0];

@@ -27,7 +27,7 @@ use crate::scene::Scene;
 use crate::scene_input;
 use crate::srcdraw::SourceDraw;
 use rad_picture::view::normaspect;
-use rad_picture::{float_to_rgbe, View, ViewType};
+use rad_picture::{View, ViewType};
 use rayon::prelude::*;
 use std::fmt;
 use std::io::Write;
@@ -501,6 +501,28 @@ impl<'a> Frame<'a> {
         rows_top: i64,
         mut emit: impl FnMut(&[Rgbf], &[f32]) -> Result<(), RpictError>,
     ) -> Result<(), RpictError> {
+        let w = self.hres as usize;
+        self.render_strips(
+            rows_top,
+            |c, z| (c, z),
+            |(c, z)| {
+                for (row, zrow) in c.chunks(w).zip(z.chunks(w)) {
+                    emit(row, zrow)?;
+                }
+                Ok(())
+            },
+        )
+    }
+
+    /// Render the rows from `rows_top` down in strips on all cores; `finish` turns each
+    /// strip's rows (top first) and distances into `U` on the rendering thread (e.g. the
+    /// encoded scanlines), and `emit` receives the strips in order, top first.
+    pub fn render_strips<U: Send>(
+        &self,
+        rows_top: i64,
+        finish: impl Fn(Vec<Rgbf>, Vec<f32>) -> U + Sync,
+        mut emit: impl FnMut(U) -> Result<(), RpictError>,
+    ) -> Result<(), RpictError> {
         if rows_top < 0 {
             return Ok(());
         }
@@ -533,14 +555,12 @@ impl<'a> Frame<'a> {
         // and progress reported; with it, the groups are the passes.
         let group = if caching { 8 } else { 32 };
         for chunk in strips.chunks(group) {
-            let results = self.run_pass_collect(chunk, |(t, b)| self.render_rows(*t, *b))?;
-            for (c, z) in results {
-                for (row, zrow) in c
-                    .chunks(self.hres as usize)
-                    .zip(z.chunks(self.hres as usize))
-                {
-                    emit(row, zrow)?;
-                }
+            let results = self.run_pass_collect(chunk, |(t, b)| {
+                let (c, z) = self.render_rows(*t, *b);
+                finish(c, z)
+            })?;
+            for u in results {
+                emit(u)?;
             }
         }
         Ok(())
@@ -823,8 +843,32 @@ const PRIMARIES_LINE: &str = "PRIMARIES= 0.6400 0.3300 0.2900 0.6000 0.1500 0.06
 /// Encode one row of pixels as RGBE scanline bytes (fwritescan).
 fn encode_row(row: &[Rgbf], colrs: &mut Vec<[u8; 4]>, out: &mut Vec<u8>) {
     colrs.clear();
-    colrs.extend(row.iter().map(|c| float_to_rgbe(*c)));
+    colrs.extend(row.iter().map(|c| rgbe(*c)));
     rad_picture::scanline::encode_scanline(colrs, out);
+}
+
+/// Radiance's setcolr() (as rad_picture::float_to_rgbe) without its division: with
+/// frexp(d) = (m, e), setcolr scales by m * 256 / d, which is exactly 2^(8 - e), and
+/// scaling an f32 by a power of two is exact, so this gives the same bytes.
+#[inline]
+fn rgbe(c: Rgbf) -> [u8; 4] {
+    let [r, g, b] = c;
+    let mut d = if r > g { r } else { g };
+    if b > d {
+        d = b;
+    }
+    // float_to_rgbe makes NaN black too.
+    if d as f64 <= 1e-32 || d.is_nan() {
+        return [0, 0, 0, 0];
+    }
+    if d.is_infinite() {
+        return [255, 255, 255, 255];
+    }
+    // d > 1e-32 is a normal f32: frexp's exponent is the biased exponent less 126.
+    let e = ((d.to_bits() >> 23) & 0xff) as i32 - 126;
+    let scale = f32::from_bits(((127 + 8 - e) as u32) << 23);
+    let comp = |v: f32| if v > 0.0 { (v * scale) as i32 as u8 } else { 0 };
+    [comp(r), comp(g), comp(b), (e + 128) as u8]
 }
 
 /// Scanlines that survive in a picture left by a killed rpict (rpict salvage()):
@@ -1213,19 +1257,30 @@ fn render_frame(
         report(0, 100.0 * done_rows as f64 / vres as f64, start);
     }
     let mut last_report = Instant::now();
-    let mut colrs = Vec::with_capacity(hres as usize);
     let mut rows_done = done_rows;
     let frame_ref = &frame;
-    frame_ref.render(vres - 1 - done_rows, |row, zrow| {
-        bytes.clear();
-        encode_row(row, &mut colrs, &mut bytes);
+    let w = hres as usize;
+    let use_z = zout.is_some();
+    // Scanlines are encoded on the rendering threads; this thread only writes them.
+    let encode = |c: Vec<Rgbf>, z: Vec<f32>| {
+        let mut bytes = Vec::with_capacity(c.len() * 4 + 64);
+        let mut colrs = Vec::with_capacity(w);
+        for row in c.chunks(w) {
+            encode_row(row, &mut colrs, &mut bytes);
+        }
+        let zbytes: Vec<u8> = if use_z {
+            z.iter().flat_map(|v| v.to_ne_bytes()).collect()
+        } else {
+            Vec::new()
+        };
+        (bytes, zbytes, c.len() / w.max(1))
+    };
+    frame_ref.render_strips(vres - 1 - done_rows, encode, |(bytes, zbytes, nrows)| {
         out.write_all(&bytes).map_err(werr)?;
         if let Some(z) = zout.as_mut() {
-            for v in zrow {
-                z.write_all(&v.to_ne_bytes()).map_err(werr)?;
-            }
+            z.write_all(&zbytes).map_err(werr)?;
         }
-        rows_done += 1;
+        rows_done += nrows as i64;
         if o.ralrm > 0 && last_report.elapsed().as_secs() >= o.ralrm {
             out.flush().map_err(werr)?;
             report(
@@ -1275,4 +1330,46 @@ pub fn render_picture(
         Ok(())
     })?;
     Ok(pic)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// rgbe() must give rad_picture::float_to_rgbe's bytes (Radiance setcolr) exactly:
+    /// random colours over the whole f32 exponent range, plus the edge cases.
+    #[test]
+    fn rgbe_matches_setcolr_bytes() {
+        let mut rng = SampleRng::new(7);
+        let check = |c: Rgbf| {
+            assert_eq!(rgbe(c), rad_picture::float_to_rgbe(c), "colour {c:?}");
+        };
+        for v in [
+            0.0,
+            -1.0,
+            1e-32,
+            1.0001e-32,
+            1e-38,
+            0.5,
+            1.0,
+            255.999,
+            256.0,
+            f32::MAX,
+            f32::INFINITY,
+            f32::NAN,
+        ] {
+            check([v, 0.0, 0.0]);
+            check([0.5, v, 0.25]);
+            check([v, v, v]);
+        }
+        for _ in 0..200_000 {
+            let e = (rng.next() * 200.0 - 110.0) as i32;
+            let mut c = [0f32; 3];
+            for x in c.iter_mut() {
+                let m = rng.next() * 2.0 - 0.2;
+                *x = (m * 2f64.powi(e)) as f32;
+            }
+            check(c);
+        }
+    }
 }
