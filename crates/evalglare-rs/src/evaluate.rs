@@ -2,12 +2,12 @@
 //! peak extraction, zones), the statistics and the glare indices, printed in evalglare 3.06's
 //! output format, in its order of operations.
 
-use crate::cfmt::{f6, fixed};
 use crate::frame::{luminance, Frame, CIE_BF, CIE_GF, CIE_RF, WHTEFFICACY};
 use crate::geometry::{cos_threshold, dot, EvalView, ViewKind};
 use crate::metrics::{self, counted_sources, posindex_at, Counted};
 use crate::options::{ImageCorrection, Options};
 use crate::stats::Samples;
+use rad_cli::cfmt::fmt_f;
 use rayon::prelude::*;
 use std::fmt::{self, Write as _};
 
@@ -340,7 +340,7 @@ pub fn evaluate(
     } else if search_pix < 3.0 {
         eprintln!(
             "warning: search radius less than 3 pixels! -> {} ",
-            f6(search_pix)
+            fmt_f(search_pix, 6)
         );
     }
     if let Some((xt, yt, _)) = opts.task {
@@ -518,7 +518,7 @@ pub fn evaluate(
             let _ = writeln!(
                 out,
                 " corner pixels are to  {} % black! ",
-                f6(zero_corner / n_corner * 100.0)
+                fmt_f(zero_corner / n_corner * 100.0, 6)
             );
             out.push_str(
                 "error! The image has black corners AND header contains a perspective view type definition !!!\n",
@@ -561,11 +561,11 @@ pub fn evaluate(
                 let _ = writeln!(
                     out,
                     "change luminance values!! lum_ideal,setvalue,E_vl_ext,E_v,E_v_contr {}  {} {} {} {}",
-                    f6(lum_ideal),
-                    f6(setvalue),
-                    f6(ev_target),
-                    f6(e_v),
-                    f6(e_v_contr)
+                    fmt_f(lum_ideal, 6),
+                    fmt_f(setvalue, 6),
+                    fmt_f(ev_target, 6),
+                    fmt_f(e_v, 6),
+                    fmt_f(e_v_contr, 6)
                 );
             } else if let Some(ImageCorrection::DiskLum { lum, .. }) = &opts.img_corr {
                 setvalue = *lum;
@@ -622,7 +622,7 @@ pub fn evaluate(
             files.push((file.clone(), out_pic(&f)));
         }
         if opts.calc_vill {
-            let _ = writeln!(out, "{}", f6(e_v));
+            let _ = writeln!(out, "{}", fmt_f(e_v, 6));
             return Ok(Report {
                 stdout: out,
                 files,
@@ -843,14 +843,14 @@ pub fn evaluate(
         let _ = writeln!(
             out,
             "band:band_omega,band_av_lum,band_median_lum,band_std_lum,band_perc_75,band_perc_95,band_lum_min,band_lum_max: {} {} {} {} {} {} {} {}",
-            f6(omega_band),
-            f6(lum_band_av),
-            f6(med),
-            f6(std),
-            f6(p75),
-            f6(p95),
-            f6(s.min()),
-            f6(s.max())
+            fmt_f(omega_band, 6),
+            fmt_f(lum_band_av, 6),
+            fmt_f(med, 6),
+            fmt_f(std, 6),
+            fmt_f(p75, 6),
+            fmt_f(p95, 6),
+            fmt_f(s.min(), 6),
+            fmt_f(s.max(), 6)
         );
     }
 
@@ -924,18 +924,18 @@ pub fn evaluate(
                 out,
                 "masking:no_pixels,omega,av_lum,median_lum,std_lum,perc_75,perc_95,lum_min,lum_max,pgsv_con,pgsv_sat,pgsv,Ev_mask: {} {} {} {} {} {} {} {} {} {} {} {} {}",
                 n_mask,
-                f6(omega_mask),
-                f6(lum_mask_av),
-                f6(med),
-                f6(std),
-                f6(p75),
-                f6(p95),
-                f6(s.min()),
-                f6(s.max()),
-                f6(pgsv_con as f64),
-                f6(pgsv_sat as f64),
-                f6(pgsv as f64),
-                f6(e_v_mask)
+                fmt_f(omega_mask, 6),
+                fmt_f(lum_mask_av, 6),
+                fmt_f(med, 6),
+                fmt_f(std, 6),
+                fmt_f(p75, 6),
+                fmt_f(p95, 6),
+                fmt_f(s.min(), 6),
+                fmt_f(s.max(), 6),
+                fmt_f(pgsv_con as f64, 6),
+                fmt_f(pgsv_sat as f64, 6),
+                fmt_f(pgsv as f64, 6),
+                fmt_f(e_v_mask, 6)
             );
         }
     }
@@ -1013,7 +1013,7 @@ pub fn evaluate(
             let _ = writeln!(
                 out,
                 "zoning:z1_omega,z1_av_lum,z1_median_lum,z1_std_lum,z1_perc_75,z1_perc_95,z1_lum_min,z1_lum_max,Ez1,i_z1: {} {}",
-                v1.iter().map(|v| f6(*v)).collect::<Vec<_>>().join(" "),
+                v1.iter().map(|v| fmt_f(*v, 6)).collect::<Vec<_>>().join(" "),
                 z1.n
             );
             if let Some(v2) = v2 {
@@ -1021,7 +1021,7 @@ pub fn evaluate(
                 let _ = writeln!(
                     out,
                     "zoning:z2_omega,z2_av_lum,z2_median_lum,z2_std_lum,z2_perc_75,z2_perc_95,z2_lum_min,z2_lum_max,Ez2,i_z2:  {} {}",
-                    v2.iter().map(|v| f6(*v)).collect::<Vec<_>>().join(" "),
+                    v2.iter().map(|v| fmt_f(*v, 6)).collect::<Vec<_>>().join(" "),
                     z1.n
                 );
             }
@@ -1045,15 +1045,18 @@ pub fn evaluate(
                     out,
                     "{} {} {} {} {} {} {} {} {} {} ",
                     n,
-                    f6(s.npix),
-                    f6(s.av_posx),
-                    f6(s.av_posy),
-                    f6(s.av_lum),
-                    fixed(s.av_omega, 10),
-                    f6(metrics::source_posindex(&f, s, opts.posindex_type) as f64),
-                    f6(c[0]),
-                    f6(c[1]),
-                    f6(c[2])
+                    fmt_f(s.npix, 6),
+                    fmt_f(s.av_posx, 6),
+                    fmt_f(s.av_posy, 6),
+                    fmt_f(s.av_lum, 6),
+                    fmt_f(s.av_omega, 10),
+                    fmt_f(
+                        metrics::source_posindex(&f, s, opts.posindex_type) as f64,
+                        6
+                    ),
+                    fmt_f(c[0], 6),
+                    fmt_f(c[1], 6),
+                    fmt_f(c[2], 6)
                 );
             }
         }
@@ -1067,9 +1070,9 @@ pub fn evaluate(
                         "{} {} {} {} {} ",
                         g,
                         number[g],
-                        f6(f.dir[i][0]),
-                        f6(f.dir[i][1]),
-                        f6(f.dir[i][2])
+                        fmt_f(f.dir[i][0], 6),
+                        fmt_f(f.dir[i][1], 6),
+                        fmt_f(f.dir[i][2], 6)
                     );
                 }
             }
@@ -1091,20 +1094,20 @@ pub fn evaluate(
         if no_glaresources == 0 {
             let mut line = format!(
                 "0 {} {} {} {} {} {}",
-                f6(0.0),
-                f6(0.0),
-                f6(0.0),
-                f6(0.0),
-                fixed(0.0, 10),
-                f6(0.0)
+                fmt_f(0.0, 6),
+                fmt_f(0.0, 6),
+                fmt_f(0.0, 6),
+                fmt_f(0.0, 6),
+                fmt_f(0.0, 10),
+                fmt_f(0.0, 6)
             );
             for v in [lum_backg, lum_task as f64, e_v, e_v_dir, abs_max] {
                 line.push(' ');
-                line.push_str(&f6(v));
+                line.push_str(&fmt_f(v, 6));
             }
             for _ in 0..11 {
                 line.push(' ');
-                line.push_str(&f6(0.0));
+                line.push_str(&fmt_f(0.0, 6));
             }
             let _ = writeln!(out, "{line}");
         } else {
@@ -1139,27 +1142,27 @@ pub fn evaluate(
                     out,
                     "{} {} {} {} {} {} {} {} {} {} {} {} {} {} {} {} {} {} {} {} {} {} ",
                     n,
-                    f6(s.npix),
-                    f6(s.av_posx),
-                    f6(ny as f64 - s.av_posy),
-                    f6(s.av_lum),
-                    fixed(s.av_omega, 10),
-                    f6(pos),
-                    f6(lum_backg),
-                    f6(lum_task as f64),
-                    f6(e_v),
-                    f6(e_v_dir),
-                    f6(abs_max),
-                    f6(sigma * 180.0 / 3.1415927),
-                    f6(f.dir[c][0]),
-                    f6(f.dir[c][1]),
-                    f6(f.dir[c][2]),
-                    f6(s.eglare),
-                    f6(lveil_cie),
-                    f6(teta),
+                    fmt_f(s.npix, 6),
+                    fmt_f(s.av_posx, 6),
+                    fmt_f(ny as f64 - s.av_posy, 6),
+                    fmt_f(s.av_lum, 6),
+                    fmt_f(s.av_omega, 10),
+                    fmt_f(pos, 6),
+                    fmt_f(lum_backg, 6),
+                    fmt_f(lum_task as f64, 6),
+                    fmt_f(e_v, 6),
+                    fmt_f(e_v_dir, 6),
+                    fmt_f(abs_max, 6),
+                    fmt_f(sigma * 180.0 / 3.1415927, 6),
+                    fmt_f(f.dir[c][0], 6),
+                    fmt_f(f.dir[c][1], 6),
+                    fmt_f(f.dir[c][2], 6),
+                    fmt_f(s.eglare, 6),
+                    fmt_f(lveil_cie, 6),
+                    fmt_f(teta, 6),
                     zone,
-                    f6(r_contrast),
-                    f6(r_dgp)
+                    fmt_f(r_contrast, 6),
+                    fmt_f(r_dgp, 6)
                 );
             }
         }
@@ -1255,7 +1258,7 @@ pub fn evaluate(
                 let _ = writeln!(
                     out,
                     "dgp,av_lum,E_v,lum_backg,E_v_dir,dgi,ugr,vcp,cgi,lum_sources,omega_sources,Lveil,Lveil_cie,dgr,ugp,ugr_exp,dgi_mod,av_lum_pos,av_lum_pos2,med_lum,med_lum_pos,med_lum_pos2,ugp2: {}",
-                    vals.iter().map(|v| f6(*v)).collect::<Vec<_>>().join(" ")
+                    vals.iter().map(|v| fmt_f(*v, 6)).collect::<Vec<_>>().join(" ")
                 );
             } else if opts.detail2 {
                 let vals = [
@@ -1272,7 +1275,10 @@ pub fn evaluate(
                 let _ = writeln!(
                     out,
                     "dgp,dgi,ugr,vcp,cgi,dgp_ext,Ev_calc,abs_max,Lveil: {} ",
-                    vals.iter().map(|v| f6(*v)).collect::<Vec<_>>().join(" ")
+                    vals.iter()
+                        .map(|v| fmt_f(*v, 6))
+                        .collect::<Vec<_>>()
+                        .join(" ")
                 );
             } else {
                 if opts.ext_vill.is_some() {
@@ -1290,7 +1296,10 @@ pub fn evaluate(
                 let _ = writeln!(
                     out,
                     "dgp,dgi,ugr,vcp,cgi,Lveil: {}  ",
-                    vals.iter().map(|v| f6(*v)).collect::<Vec<_>>().join(" ")
+                    vals.iter()
+                        .map(|v| fmt_f(*v, 6))
+                        .collect::<Vec<_>>()
+                        .join(" ")
                 );
             }
         } else {
@@ -1299,9 +1308,9 @@ pub fn evaluate(
             if calcfast == 2 {
                 let lb = (e_vl_ext - opts.dir_ill) / PI_EG;
                 let u = metrics::ugr(&post, lb);
-                let _ = writeln!(out, "{} {} ", f6(dgp), f6(u as f64));
+                let _ = writeln!(out, "{} {} ", fmt_f(dgp, 6), fmt_f(u as f64, 6));
             } else {
-                let _ = writeln!(out, "{}", f6(dgp));
+                let _ = writeln!(out, "{}", fmt_f(dgp, 6));
             }
         }
     }

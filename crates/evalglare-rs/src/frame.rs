@@ -5,6 +5,7 @@
 //! and scan order of pictool, because evalglare numbers and merges sources in that order.
 
 use crate::geometry::{dot, EvalView, Grid, ViewKind, V3};
+use rad_cli::cfmt::fmt_f;
 use rayon::prelude::*;
 
 // Radiance's luminance coefficients and efficacy, defined once in rad-picture (color.h's
@@ -154,10 +155,10 @@ impl Frame {
                 "error in add_pixel_to_gs {} {} {} {} {} {}",
                 x,
                 y,
-                crate::cfmt::f6(old_posy),
-                crate::cfmt::f6(old_omega),
-                crate::cfmt::f6(act_omega),
-                crate::cfmt::f6(new_omega)
+                fmt_f(old_posy, 6),
+                fmt_f(old_omega, 6),
+                fmt_f(act_omega, 6),
+                fmt_f(new_omega, 6)
             );
         }
         s.av_omega = new_omega;

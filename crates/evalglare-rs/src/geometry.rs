@@ -8,6 +8,8 @@
 //! `normalize` with the first-order shortcut near unit length, its cross product, its
 //! fisheye formulas) instead of calling a generic view library.
 
+use rad_cli::cfmt::{fmt_f, fmt_g};
+
 /// A 3-vector of doubles, Radiance's `FVECT`.
 pub type V3 = [f64; 3];
 
@@ -314,21 +316,21 @@ impl EvalView {
         format!(
             " -vt{} -vp {} {} {} -vd {} {} {} -vu {} {} {} -vh {} -vv {} -vo {} -va {} -vs {} -vl {}",
             self.kind.letter(),
-            crate::cfmt::g(self.vp[0], 7),
-            crate::cfmt::g(self.vp[1], 7),
-            crate::cfmt::g(self.vp[2], 7),
-            crate::cfmt::g(self.vdir[0] * self.vdist, 7),
-            crate::cfmt::g(self.vdir[1] * self.vdist, 7),
-            crate::cfmt::g(self.vdir[2] * self.vdist, 7),
-            crate::cfmt::g(self.vup[0], 5),
-            crate::cfmt::g(self.vup[1], 5),
-            crate::cfmt::g(self.vup[2], 5),
-            crate::cfmt::g(self.horiz, 5),
-            crate::cfmt::g(self.vert, 5),
-            crate::cfmt::g(self.vfore, 5),
-            crate::cfmt::g(self.vaft, 5),
-            crate::cfmt::g(self.hoff, 5),
-            crate::cfmt::g(self.voff, 5),
+            fmt_g(self.vp[0], 7),
+            fmt_g(self.vp[1], 7),
+            fmt_g(self.vp[2], 7),
+            fmt_g(self.vdir[0] * self.vdist, 7),
+            fmt_g(self.vdir[1] * self.vdist, 7),
+            fmt_g(self.vdir[2] * self.vdist, 7),
+            fmt_g(self.vup[0], 5),
+            fmt_g(self.vup[1], 5),
+            fmt_g(self.vup[2], 5),
+            fmt_g(self.horiz, 5),
+            fmt_g(self.vert, 5),
+            fmt_g(self.vfore, 5),
+            fmt_g(self.vaft, 5),
+            fmt_g(self.hoff, 5),
+            fmt_g(self.voff, 5),
         )
     }
 }
@@ -411,7 +413,7 @@ impl Grid<'_> {
         if (ang > 2.0 * PI) || ang < 0.0 {
             eprintln!(
                 "Normal error in pict_get_sangle {} {} {}",
-                crate::cfmt::f6(ang),
+                fmt_f(ang, 6),
                 x,
                 y
             );

@@ -37,7 +37,6 @@
     clippy::needless_range_loop
 )]
 
-pub mod cfmt;
 pub mod evaluate;
 pub mod frame;
 pub mod geometry;

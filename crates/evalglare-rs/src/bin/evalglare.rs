@@ -3,6 +3,7 @@
 use evalglare_rs::io::{read_input, write_picture};
 use evalglare_rs::options::{parse, Command, RELEASENAME};
 use evalglare_rs::{evaluate, reflected};
+use rad_cli::cfmt::fmt_f;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -122,12 +123,12 @@ fn reflected_line(
         "reflected_glare:threshold,pixels,omega,E_c,E_c_view,omega_subtended,d_r,E_r,hazard: {} {} {} {} {} {} {} {} {}\n",
         r.threshold,
         r.pixels,
-        evalglare_rs::cfmt::fixed(r.solid_angle, 10),
-        evalglare_rs::cfmt::f6(r.corneal_irradiance),
-        evalglare_rs::cfmt::f6(r.corneal_irradiance_view),
-        evalglare_rs::cfmt::f6(r.subtended_angle),
-        evalglare_rs::cfmt::fixed(r.retinal_diameter, 8),
-        evalglare_rs::cfmt::f6(r.retinal_irradiance),
+        fmt_f(r.solid_angle, 10),
+        fmt_f(r.corneal_irradiance, 6),
+        fmt_f(r.corneal_irradiance_view, 6),
+        fmt_f(r.subtended_angle, 6),
+        fmt_f(r.retinal_diameter, 8),
+        fmt_f(r.retinal_irradiance, 6),
         r.hazard.to_string().replace(' ', "_")
     ))
 }
