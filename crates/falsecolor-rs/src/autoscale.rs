@@ -8,8 +8,10 @@
 
 use crate::colr::Source;
 use crate::colr::{bright, colr_color, setcolr};
-use crate::numfmt::{atof, fmt_g};
+use crate::numfmt::atof;
+// histo, total and rcalc print with C's %g.
 use crate::palette::cal_if;
+use rad_cli::cfmt::fmt_g;
 
 /// phisto's reduction: `pfilt -1 -x 128 -y 128 -p 1`, box filtered.
 const PHISTO_SIZE: usize = 128;

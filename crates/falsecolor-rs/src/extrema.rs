@@ -5,8 +5,9 @@
 use crate::colr::Source;
 use crate::colr::{normbright, setcolr, Colr, ColrImage};
 use crate::font::{psign, Font, SignStyle, SignTooLarge};
-use crate::numfmt::{atof, atoi, fmt_e, perl_str, truncate_decimals};
+use crate::numfmt::{atof, atoi, truncate_decimals};
 use crate::options::Options;
+use rad_cli::cfmt::{fmt_e, perl_number};
 use rayon::prelude::*;
 
 /// One extremum as pextrem prints it: position (y counted from the bottom) and the
@@ -89,7 +90,10 @@ pub fn pextrem(pic: &Source) -> (Extremum, Extremum) {
 /// the legend's digits.
 pub fn extremum_text(e: &Extremum, mult: f64, digits: usize) -> String {
     let [r, g, b] = [atof(&e.rgb[0]), atof(&e.rgb[1]), atof(&e.rgb[2])];
-    truncate_decimals(&perl_str((r * 0.27 + g * 0.67 + b * 0.06) * mult), digits)
+    truncate_decimals(
+        &perl_number((r * 0.27 + g * 0.67 + b * 0.06) * mult),
+        digits,
+    )
 }
 
 /// The two value labels and where pcompos puts them (lower-left corners).
@@ -111,7 +115,7 @@ pub fn extrema_labels(
         .map(|e| {
             let text = extremum_text(e, opts.mult.value, opts.digits);
             let img = psign(font, &[text.as_bytes()], &style)?;
-            Ok((img, atoi(&perl_str(e.x as f64 + legwidth)), e.y as i64))
+            Ok((img, atoi(&perl_number(e.x as f64 + legwidth)), e.y as i64))
         })
         .collect()
 }

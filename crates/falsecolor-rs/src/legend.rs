@@ -6,10 +6,11 @@ use crate::colr::{setcolr, Colr, ColrImage, BLACK};
 use crate::compose::{canvas_size, compose, Layer};
 use crate::font::{psign, Font, SignStyle};
 use crate::mapping::{MapParams, Neighbourhood};
-use crate::numfmt::{atof, atoi, perl_str, truncate_decimals};
+use crate::numfmt::{atof, atoi, truncate_decimals};
 use crate::options::Options;
 use crate::palette::{self, clip, Channel, Palette};
 use crate::{FalsecolorError, Mapper};
+use rad_cli::cfmt::perl_number;
 
 /// The numbers the legend is drawn from.
 pub(crate) struct LegendScale<'a> {
@@ -36,7 +37,7 @@ pub(crate) fn legend(
     let stheight = if sheight <= theight { sheight } else { theight };
     let vlegheight = sheight * ndivs * (1.0 + 1.5 / ndivs);
     let style = SignStyle {
-        height: atoi(&perl_str(stheight)),
+        height: atoi(&perl_number(stheight)),
         spacing: -0.15,
         fg: [1.0; 3],
         bg: [0.0; 3],
@@ -54,7 +55,7 @@ pub(crate) fn legend(
             Some(d) => scale * 10f64.powf((imap - 1.0) * d),
             None => scale * imap,
         };
-        let text = format!("{}\n", truncate_decimals(&perl_str(value), opts.digits));
+        let text = format!("{}\n", truncate_decimals(&perl_number(value), opts.digits));
         labels.push(psign(font, &text_lines(text.as_bytes()), &style)?);
         ypos.push(sheight * (nloop - i - 1.0) + sheight * 0.5);
         i += 1.0;
@@ -62,7 +63,7 @@ pub(crate) fn legend(
     let layers: Vec<Layer<'_>> = labels
         .iter()
         .zip(&ypos)
-        .map(|(img, y)| Layer::centred_vertically(img, 0, atoi(&perl_str(*y))))
+        .map(|(img, y)| Layer::centred_vertically(img, 0, atoi(&perl_number(*y))))
         .collect();
     let extents: Vec<_> = layers
         .iter()
@@ -75,7 +76,7 @@ pub(crate) fn legend(
     // The colour scale: pcomb -x legwidth -y vlegheight with
     // v=(y+.5-sheight)/(yres/(1+1.5/ndivs)) and its neighbours.
     let xres = (atof(&opts.legend_width.text) + 0.5) as i64;
-    let yres_var = atof(&perl_str(vlegheight));
+    let yres_var = atof(&perl_number(vlegheight));
     let yres = (yres_var + 0.5) as i64;
     let (xres, yres) = (xres.max(0) as usize, yres.max(0) as usize);
     check_size(xres, yres, "the legend's colour scale", MAX_LEGEND_PIXELS)?;

@@ -53,8 +53,9 @@ use font::Font;
 pub use legend::text_lines;
 use legend::{check_size, legend, palettes_picture, LegendScale};
 use mapping::{store, MapParams, Neighbourhood, PaletteFunctions};
-use numfmt::{atof, atoi, perl_str};
+use numfmt::{atof, atoi};
 use options::{Options, Scale};
+use rad_cli::cfmt::perl_number;
 use rad_picture::Picture;
 use rayon::prelude::*;
 use std::fmt;
@@ -265,7 +266,7 @@ pub fn render(
         Scale::Fixed(n) => (n.value, n.value),
         Scale::Auto => {
             let s = autoscale::auto_scale(pic, opts.mult.value);
-            (atof(&perl_str(s)), s)
+            (atof(&perl_number(s)), s)
         }
     };
     let params = MapParams::new(
@@ -281,7 +282,7 @@ pub fn render(
     ];
     let scale_text = match &opts.scale {
         Scale::Fixed(n) => n.text.clone(),
-        Scale::Auto => perl_str(scale_num),
+        Scale::Auto => perl_number(scale_num),
     };
     let (w, h) = (pic.width as f64, pic.height as f64);
     let nfiles = if inputs.background.is_some() {
@@ -333,7 +334,7 @@ pub fn render(
     };
     let legx = atoi(&legwidth.text).max(0);
     let legend_layers = [
-        Layer::at(&scol, 0, atoi(&perl_str(sh0))),
+        Layer::at(&scol, 0, atoi(&perl_number(sh0))),
         Layer {
             below: Some(0.1),
             ..Layer::at(&slabinv, 2, -1)

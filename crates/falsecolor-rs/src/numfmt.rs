@@ -1,53 +1,6 @@
-//! Numbers as the falsecolor script passes them between its stages as text: Perl's
-//! default stringification (`%.15g`), its legend digit truncation, C's `atoi`/`atof`
-//! (how pcompos and pcomb read them back) and C's `%.2e` (pextrem's output).
-
-/// C's `%.{prec}g`, which Perl uses (with 15) to turn a number into a string.
-pub fn fmt_g(v: f64, prec: usize) -> String {
-    if v.is_nan() {
-        return "NaN".into();
-    }
-    if v.is_infinite() {
-        return if v > 0.0 { "Inf".into() } else { "-Inf".into() };
-    }
-    if v == 0.0 {
-        return if v.is_sign_negative() {
-            "-0".into()
-        } else {
-            "0".into()
-        };
-    }
-    let p = prec.max(1);
-    // Exact decimal rounding to p significant digits, as glibc's printf.
-    let sci = format!("{:.*e}", p - 1, v);
-    let (mant, exp) = sci.split_once('e').unwrap_or((&sci, "0"));
-    let exp: i32 = exp.parse().unwrap_or(0);
-    if exp < -4 || exp >= p as i32 {
-        let mant = strip_zeros(mant);
-        format!(
-            "{}e{}{:02}",
-            mant,
-            if exp < 0 { '-' } else { '+' },
-            exp.abs()
-        )
-    } else {
-        let decimals = (p as i32 - 1 - exp).max(0) as usize;
-        strip_zeros(&format!("{:.*}", decimals, v)).to_string()
-    }
-}
-
-fn strip_zeros(s: &str) -> &str {
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        s
-    }
-}
-
-/// Perl's stringification of a number (`"$value"`).
-pub fn perl_str(v: f64) -> String {
-    fmt_g(v, 15)
-}
+//! Numbers as the falsecolor script passes them between its stages as text: its legend
+//! digit truncation and C's `atoi`/`atof` (how pcompos and pcomb read them back). The
+//! printing (Perl's stringification, pextrem's `%.2e`) is `rad_cli::cfmt`.
 
 /// The script's `s/(\.[0-9]{d})[0-9]*/$1/`: keep `digits` decimals after the first
 /// point that has at least that many, drop the digits after them (no rounding). With
@@ -121,35 +74,9 @@ pub fn atof(s: &str) -> f64 {
     t[..end].parse().unwrap_or(0.0)
 }
 
-/// C's `%.{prec}e` (two-digit exponent at least), as pextrem prints its values.
-pub fn fmt_e(v: f64, prec: usize) -> String {
-    let s = format!("{:.*e}", prec, v);
-    match s.split_once('e') {
-        Some((m, e)) => {
-            let e: i32 = e.parse().unwrap_or(0);
-            format!("{}e{}{:02}", m, if e < 0 { '-' } else { '+' }, e.abs())
-        }
-        None => s,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn perl_prints_fifteen_significant_digits() {
-        // Values printed by `perl -e 'print 1000*10**((7/8-1)*4)'` and friends.
-        assert_eq!(
-            perl_str(1000.0 * 10f64.powf((7.0 / 8.0 - 1.0) * 4.0)),
-            "316.227766016838"
-        );
-        assert_eq!(perl_str(875.0), "875");
-        assert_eq!(perl_str(237.5), "237.5");
-        assert_eq!(perl_str(1e20), "1e+20");
-        assert_eq!(perl_str(0.0001), "0.0001");
-        assert_eq!(perl_str(0.00001234), "1.234e-05");
-    }
 
     #[test]
     fn legend_numbers_are_truncated_not_rounded() {
@@ -167,7 +94,5 @@ mod tests {
         assert_eq!(atoi("x"), 0);
         assert_eq!(atof(" 2.5e-3xyz"), 2.5e-3);
         assert_eq!(atof("1e"), 1.0);
-        assert_eq!(fmt_e(0.0307006835, 2), "3.07e-02");
-        assert_eq!(fmt_e(1.2929, 2), "1.29e+00");
     }
 }

@@ -25,7 +25,7 @@ pub struct Number {
 impl Number {
     fn new(v: f64) -> Number {
         Number {
-            text: crate::numfmt::perl_str(v),
+            text: rad_cli::cfmt::perl_number(v),
             value: v,
         }
     }
