@@ -115,6 +115,9 @@ pub fn build(
     if let Some(m) = crate::patterns::build(p, funcs, lookup) {
         return m;
     }
+    if let Some(m) = crate::brdf::build(p, funcs) {
+        return m;
+    }
     let alt = |name: &str| -> Result<i32, String> {
         if name == "void" {
             return Ok(OVOID);
@@ -278,10 +281,8 @@ pub fn build(
             };
             Box::new(Antimatter { mods, first })
         }
-        "plasfunc" | "metfunc" | "transfunc" | "BRTDfunc" | "plasdata" | "metdata"
-        | "transdata" | "brightdata" | "colordata" | "colorpict" | "texdata" | "mixdata"
-        | "mixpict" | "brighttext" | "colortext" | "mixtext" | "mist" | "prism1" | "prism2"
-        | "BSDF" | "aBSDF" => {
+        "mixdata" | "mixpict" | "brighttext" | "colortext" | "mixtext" | "mist" | "prism1"
+        | "prism2" | "BSDF" | "aBSDF" => {
             return Err(format!(
                 "modifier type \"{}\" is not supported yet by this rtrace",
                 p.kind

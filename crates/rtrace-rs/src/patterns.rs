@@ -6,15 +6,17 @@
 //! sky rays are a large share of an ambient render; [`set_native_sky`] or the environment
 //! variable `RTRACE_RS_NO_NATIVE_SKY=1` turns that off (for comparisons).
 
+use crate::datafile::DataArray;
 use crate::material::Modifier;
 use crate::ray::{Color, Ray};
 use crate::renderer::Tracer;
 use crate::scene_input::Primitive;
 use gensky_rs::SkyFunction;
-use glam::{DMat3, DVec3};
-use rad_expr::{Evaluator, ExprId, Program, Slot, RAY_CONTEXT_VARIABLES};
-use std::collections::HashSet;
+use glam::DVec3;
+use rad_expr::{Evaluator, ExprId, FuncId, Program, Slot, RAY_CONTEXT_VARIABLES};
+use std::collections::{HashMap, HashSet};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// Whether scenes built from now on evaluate `skybr skybright.cal` natively.
 static NATIVE_SKY: AtomicBool = AtomicBool::new(true);
@@ -32,11 +34,19 @@ fn native_sky_enabled() -> bool {
         && std::env::var_os("RTRACE_RS_NO_NATIVE_SKY").is_none_or(|v| v != "1")
 }
 
-/// The scene's compiled function files and expressions.
+/// The variables m_brdf.c's setbrdfunc() adds for the *func and *data materials (set in
+/// the global context, as rtrace does).
+const BRDF_VARIABLES: [&str; 7] = ["NxP", "NyP", "NzP", "RdotP", "CrP", "CgP", "CbP"];
+
+/// The scene's compiled function files and expressions, and the data files and pictures
+/// the *data and *pict modifiers read (each loaded once, Radiance getdata()/getpict()).
 pub struct FuncEnv {
     pub prog: Program,
     slots: Vec<Slot>,
+    brdf_slots: Vec<Slot>,
     loaded: HashSet<String>,
+    data: HashMap<String, Arc<DataArray>>,
+    pictures: HashMap<String, Arc<[DataArray; 3]>>,
 }
 
 impl FuncEnv {
@@ -45,6 +55,10 @@ impl FuncEnv {
         let mut prog = Program::new();
         prog.add_ray_library();
         let slots = RAY_CONTEXT_VARIABLES
+            .iter()
+            .map(|n| prog.define_external(n))
+            .collect();
+        let brdf_slots = BRDF_VARIABLES
             .iter()
             .map(|n| prog.define_external(n))
             .collect();
@@ -57,13 +71,47 @@ impl FuncEnv {
             for i in 1..=10 {
                 s += &format!(" A{i} = arg({i});");
             }
+            s += " noop(v) : v; bound(a,x,b) : if(a-x, a, if(x-b, b, x)); clip(v) : bound(0,v,1);";
+            s += " noneg(v) : if(v, v, 0); red(r,g,b) : if(r,r,0); green(r,g,b) : if(g,g,0);";
+            s += " blue(r,g,b) : if(b,b,0);";
+            s += " grey(r,g,b) : noneg(.265074126*r + .670114631*g + .064811243*b);";
             let _ = prog.load_str(&s, "rayinit (built in)");
         }
         FuncEnv {
             prog,
             slots,
+            brdf_slots,
             loaded: HashSet::new(),
+            data: HashMap::new(),
+            pictures: HashMap::new(),
         }
+    }
+
+    /// The context name of a function file argument (`.` is none; Radiance getfunc()).
+    fn context_of(file: &str) -> String {
+        if file == "." {
+            String::new()
+        } else {
+            match file.strip_suffix(".cal") {
+                Some(s) if !s.is_empty() => s.to_string(),
+                _ => file.to_string(),
+            }
+        }
+    }
+
+    /// Load a modifier's function file once (`.` is none).
+    fn load(&mut self, file: &str) -> Result<(), String> {
+        if file != "." && !self.loaded.contains(file) {
+            if rad_expr::find_file(file).is_none() {
+                return Err(format!("cannot find function file \"{file}\""));
+            }
+            self.prog.set_context(&Self::context_of(file));
+            let r = self.prog.load_file(file).map_err(|e| e.to_string());
+            self.prog.set_context("");
+            r?;
+            self.loaded.insert(file.to_string());
+        }
+        Ok(())
     }
 
     /// Set up the context for a modifier's function file (`.` is none) and compile its
@@ -74,20 +122,9 @@ impl FuncEnv {
         exprs: &[&str],
         origin: &str,
     ) -> Result<(Vec<ExprId>, String), String> {
-        let ctx = if file == "." {
-            String::new()
-        } else {
-            file.strip_suffix(".cal").unwrap_or(file).to_string()
-        };
+        self.load(file)?;
+        let ctx = Self::context_of(file);
         self.prog.set_context(&ctx);
-        if file != "." && !self.loaded.contains(file) {
-            if rad_expr::find_file(file).is_none() {
-                self.prog.set_context("");
-                return Err(format!("cannot find function file \"{file}\""));
-            }
-            self.prog.load_file(file).map_err(|e| e.to_string())?;
-            self.loaded.insert(file.to_string());
-        }
         let mut ids = Vec::new();
         for e in exprs {
             match self.prog.compile_expr(e, origin) {
@@ -101,6 +138,96 @@ impl FuncEnv {
         self.prog.set_context("");
         Ok((ids, ctx))
     }
+
+    /// The functions `names` resolve to in the context of `file` (Radiance funvalue() looks
+    /// them up by name when called; an undefined one is an error here, before rendering).
+    fn functions(&mut self, file: &str, names: &[&str]) -> Result<Vec<FuncId>, String> {
+        self.prog.set_context(&Self::context_of(file));
+        let r = names
+            .iter()
+            .map(|n| {
+                self.prog
+                    .func_id(n)
+                    .ok_or_else(|| format!("undefined function \"{n}\""))
+            })
+            .collect();
+        self.prog.set_context("");
+        r
+    }
+
+    /// The number of parameters function `name` is defined with in the function file (or
+    /// rayinit.cal), Radiance's fundefined(); 1 when no definition is found (a library
+    /// function). p_cdata/p_pdata pass one channel to functions of fewer than 3 parameters.
+    fn parameter_count(file: &str, name: &str) -> usize {
+        let mut n = None;
+        for f in ["rayinit.cal", file] {
+            if f == "." {
+                continue;
+            }
+            let Some(path) = rad_expr::find_file(f) else {
+                continue;
+            };
+            let Ok(text) = std::fs::read_to_string(path) else {
+                continue;
+            };
+            if let Some(c) = last_definition_arity(&text, name) {
+                n = Some(c);
+            }
+        }
+        n.unwrap_or(1)
+    }
+
+    /// A data file, read once (Radiance getdata()).
+    pub fn data_array(&mut self, name: &str) -> Result<Arc<DataArray>, String> {
+        if let Some(d) = self.data.get(name) {
+            return Ok(d.clone());
+        }
+        let d = Arc::new(DataArray::load(name)?);
+        self.data.insert(name.to_string(), d.clone());
+        Ok(d)
+    }
+
+    /// A picture as three data arrays (red, green, blue), read once (Radiance getpict()).
+    pub fn picture(&mut self, name: &str) -> Result<Arc<[DataArray; 3]>, String> {
+        if let Some(d) = self.pictures.get(name) {
+            return Ok(d.clone());
+        }
+        let d = Arc::new(DataArray::load_picture(name)?);
+        self.pictures.insert(name.to_string(), d.clone());
+        Ok(d)
+    }
+}
+
+/// The number of parameters of the last definition `name(a, b, ..) =` or `:` in `text`.
+fn last_definition_arity(text: &str, name: &str) -> Option<usize> {
+    let b = text.as_bytes();
+    let is_id = |c: u8| c.is_ascii_alphanumeric() || c == b'_' || c == b'.';
+    let mut found = None;
+    let mut start = 0;
+    while let Some(off) = text[start..].find(name) {
+        let i = start + off;
+        start = i + name.len();
+        if i > 0 && is_id(b[i - 1]) {
+            continue;
+        }
+        let rest = text[start..].trim_start();
+        let Some(args) = rest.strip_prefix('(') else {
+            continue;
+        };
+        let Some(close) = args.find(')') else {
+            continue;
+        };
+        let after = args[close + 1..].trim_start();
+        if after.starts_with('=') || after.starts_with(':') {
+            let inner = &args[..close];
+            found = Some(if inner.trim().is_empty() {
+                0
+            } else {
+                inner.split(',').count()
+            });
+        }
+    }
+    found
 }
 
 impl Default for FuncEnv {
@@ -109,120 +236,141 @@ impl Default for FuncEnv {
     }
 }
 
-/// Per-thread evaluation state.
+/// Per-thread evaluation state: the evaluator patterns and materials use, and a spare one
+/// for material functions evaluated inside the direct calculation (m_brdf.c's dirbrdf),
+/// while the first may be busy with the source rays' own patterns.
 pub struct ExprState<'p> {
     ev: Option<Evaluator<'p>>,
-    slots: &'p [Slot],
+    spare: Option<Evaluator<'p>>,
+    env: Option<&'p FuncEnv>,
 }
 
 impl<'p> ExprState<'p> {
     pub fn new(env: Option<&'p FuncEnv>) -> ExprState<'p> {
-        match env {
-            Some(e) => ExprState {
-                ev: Some(Evaluator::new(&e.prog)),
-                slots: &e.slots,
-            },
-            None => ExprState {
-                ev: None,
-                slots: &[],
-            },
+        ExprState {
+            ev: env.map(|e| Evaluator::new(&e.prog)),
+            spare: env.map(|e| Evaluator::new(&e.prog)),
+            env,
+        }
+    }
+
+    /// The spare evaluator (a new one if it is in use); give it back with
+    /// [`ExprState::put_spare`].
+    pub(crate) fn take_spare(&mut self) -> Option<Evaluator<'p>> {
+        self.spare
+            .take()
+            .or_else(|| self.env.map(|e| Evaluator::new(&e.prog)))
+    }
+
+    pub(crate) fn put_spare(&mut self, ev: Evaluator<'p>) {
+        self.spare = Some(ev);
+    }
+
+    fn slots(&self) -> (&'p [Slot], &'p [Slot]) {
+        match self.env {
+            Some(e) => (&e.slots, &e.brdf_slots),
+            None => (&[], &[]),
         }
     }
 }
 
-/// A function-space transform (the inverse of the modifier's transform arguments), in
-/// Radiance's row-vector convention: p' = s R p + t.
+/// A function-space transform (Radiance's funcxf): the inverse of the modifier's transform
+/// arguments, as a 4x4 matrix in Radiance's row-vector convention and its scale (made
+/// positive, as getfunc() does).
 #[derive(Debug, Clone, Copy)]
 pub struct FuncXf {
-    pub rot: DMat3,
+    pub mat: [[f64; 4]; 4],
     pub sca: f64,
-    pub trans: DVec3,
 }
 
 impl FuncXf {
     pub const IDENTITY: FuncXf = FuncXf {
-        rot: DMat3::IDENTITY,
+        mat: rad_parse::Transform::IDENTITY.mat,
         sca: 1.0,
-        trans: DVec3::ZERO,
     };
 
-    /// The inverse of `-t x y z`, `-rx a`, `-ry a`, `-rz a`, `-s f` applied in order.
-    pub fn inverse_of_args(args: &[String]) -> Result<FuncXf, String> {
-        // forward: p' = s R p + t, composed argument by argument
-        let mut rot = DMat3::IDENTITY;
-        let mut sca = 1.0;
-        let mut trans = DVec3::ZERO;
-        let num = |s: Option<&String>| -> Result<f64, String> {
-            s.and_then(|v| v.parse::<f64>().ok())
-                .ok_or_else(|| "bad transform argument".to_string())
-        };
-        let mut i = 0;
-        while i < args.len() {
-            let a = args[i].as_str();
-            let step = match a {
-                "-t" => {
-                    let v = DVec3::new(
-                        num(args.get(i + 1))?,
-                        num(args.get(i + 2))?,
-                        num(args.get(i + 3))?,
-                    );
-                    trans += v;
-                    4
-                }
-                "-rx" | "-ry" | "-rz" => {
-                    let ang = num(args.get(i + 1))?.to_radians();
-                    let m = match a {
-                        "-rx" => DMat3::from_rotation_x(ang),
-                        "-ry" => DMat3::from_rotation_y(ang),
-                        _ => DMat3::from_rotation_z(ang),
-                    };
-                    rot = m * rot;
-                    trans = m * trans;
-                    2
-                }
-                "-s" => {
-                    let f = num(args.get(i + 1))?;
-                    if f == 0.0 {
-                        return Err("zero scale in transform".into());
-                    }
-                    sca *= f;
-                    trans *= f;
-                    2
-                }
-                _ => return Err(format!("transform option \"{a}\" is not supported")),
-            };
-            i += step;
+    fn from_transform(t: rad_parse::Transform) -> FuncXf {
+        FuncXf {
+            mat: t.mat,
+            sca: t.scale.abs(),
         }
-        // inverse: p = (1/s) R^T (p' - t)
-        let rt = rot.transpose();
-        Ok(FuncXf {
-            rot: rt,
-            sca: 1.0 / sca,
-            trans: -(rt * trans) / sca,
-        })
+    }
+
+    /// The inverse of a full transform argument list (`-t -rx -ry -rz -s -mx -my -mz -i`,
+    /// Radiance invxf()).
+    pub fn inverse_of_args(args: &[String]) -> Result<FuncXf, String> {
+        let (t, n) = rad_parse::Transform::inverse_from_args(args);
+        if n != args.len() {
+            return Err(bad_transform(args, n));
+        }
+        Ok(Self::from_transform(t))
+    }
+
+    /// The transform itself (Radiance xf()), for texture perturbations.
+    pub fn forward_of_args(args: &[String]) -> Result<FuncXf, String> {
+        let (t, n) = rad_parse::Transform::from_args(args);
+        if n != args.len() {
+            return Err(bad_transform(args, n));
+        }
+        Ok(Self::from_transform(t))
+    }
+
+    /// Radiance multv3.
+    #[inline]
+    pub fn vector(&self, v: DVec3) -> DVec3 {
+        let m = &self.mat;
+        DVec3::new(
+            v.x * m[0][0] + v.y * m[1][0] + v.z * m[2][0],
+            v.x * m[0][1] + v.y * m[1][1] + v.z * m[2][1],
+            v.x * m[0][2] + v.y * m[1][2] + v.z * m[2][2],
+        )
+    }
+
+    /// A direction in function space (chanvalue's Dx Dy Dz: multv3, then / scale).
+    #[inline]
+    pub fn dir(&self, v: DVec3) -> DVec3 {
+        self.vector(v) / self.sca
+    }
+
+    /// A point in function space (multp3).
+    #[inline]
+    pub fn point(&self, p: DVec3) -> DVec3 {
+        self.vector(p) + DVec3::new(self.mat[3][0], self.mat[3][1], self.mat[3][2])
     }
 }
 
-/// A compiled function-file modifier's expressions and transform.
-struct Func {
-    exprs: Vec<ExprId>,
-    xf: FuncXf,
-    rargs: Vec<f64>,
+fn bad_transform(args: &[String], n: usize) -> String {
+    format!(
+        "bad transform (argument \"{}\")",
+        args.get(n).map(String::as_str).unwrap_or("")
+    )
 }
 
-impl Func {
-    /// Set the ray context (func.c setfunc/chanvalue) and evaluate expression `k`.
-    fn eval(&self, t: &mut Tracer, r: &Ray, k: usize) -> Option<f64> {
-        let slots = t.expr.slots;
-        let ev = t.expr.ev.as_mut()?;
+/// A modifier's compiled expressions and functions, transform and real arguments: its
+/// function context (Radiance MFUNC with the object's arguments).
+pub struct FuncCtx {
+    pub exprs: Vec<ExprId>,
+    pub funcs: Vec<FuncId>,
+    /// To function space (Radiance's bxp).
+    pub xf: FuncXf,
+    /// From function space (Radiance's fxp), for texture displacements.
+    pub fwd: FuncXf,
+    pub rargs: Vec<f64>,
+}
+
+impl FuncCtx {
+    /// Set the ray context of `r` (func.c setfunc/chanvalue) in `ev`.
+    pub fn set_ray(&self, ev: &mut Evaluator, slots: &[Slot], r: &Ray) {
         let xf = &self.xf;
-        let d = xf.rot * r.dir;
-        let n = xf.rot * r.ron;
+        let d = xf.dir(r.dir);
+        let n = xf.dir(r.ron);
         let p = if r.rot >= crate::geometry::FHUGE * 0.99 {
             DVec3::ZERO
         } else {
-            xf.rot * r.rop * xf.sca + xf.trans
+            xf.point(r.rop)
         };
+        let m = &xf.mat;
+        let s = xf.sca;
         let vals = [
             d.x,
             d.y,
@@ -233,49 +381,175 @@ impl Func {
             p.x,
             p.y,
             p.z,
-            r.primary_dist() * xf.sca,
+            r.primary_dist() * s,
             r.rod.clamp(-1.0, 1.0),
-            xf.sca,
-            xf.trans.x,
-            xf.trans.y,
-            xf.trans.z,
-            xf.rot.x_axis.x,
-            xf.rot.x_axis.y,
-            xf.rot.x_axis.z,
-            xf.rot.y_axis.x,
-            xf.rot.y_axis.y,
-            xf.rot.y_axis.z,
-            xf.rot.z_axis.x,
-            xf.rot.z_axis.y,
-            xf.rot.z_axis.z,
-            r.rot * xf.sca,
+            s,
+            m[3][0],
+            m[3][1],
+            m[3][2],
+            m[0][0] / s,
+            m[0][1] / s,
+            m[0][2] / s,
+            m[1][0] / s,
+            m[1][1] / s,
+            m[1][2] / s,
+            m[2][0] / s,
+            m[2][1] / s,
+            m[2][2] / s,
+            r.rot * s,
             r.uv[0],
             r.uv[1],
         ];
-        for (s, v) in slots.iter().zip(vals) {
-            ev.set(*s, v);
+        for (sl, v) in slots.iter().zip(vals) {
+            ev.set(*sl, v);
         }
         ev.set_real_args(&self.rargs);
-        ev.eval_expr(self.exprs[k]).ok()
+    }
+
+    /// Set m_brdf.c's setbrdfunc() variables: the perturbed normal, its dot product and
+    /// the material colour.
+    pub fn set_brdf_vars(
+        &self,
+        ev: &mut Evaluator,
+        slots: &[Slot],
+        pnorm: DVec3,
+        pdot: f64,
+        mcolor: Color,
+    ) {
+        let n = self.xf.dir(pnorm);
+        let vals = [
+            n.x,
+            n.y,
+            n.z,
+            pdot.clamp(-1.0, 1.0),
+            mcolor.x,
+            mcolor.y,
+            mcolor.z,
+        ];
+        for (sl, v) in slots.iter().zip(vals) {
+            ev.set(*sl, v);
+        }
+    }
+
+    /// Evaluate every expression with the ray context of `r` into `out`; false on an
+    /// evaluation error (Radiance's "compute error" warning: the modifier does nothing).
+    pub fn eval_all(&self, t: &mut Tracer, r: &Ray, out: &mut [f64]) -> bool {
+        let (slots, _) = t.expr.slots();
+        let Some(ev) = t.expr.ev.as_mut() else {
+            return false;
+        };
+        self.set_ray(ev, slots, r);
+        for (o, &e) in out.iter_mut().zip(&self.exprs) {
+            match ev.eval_expr(e) {
+                Ok(v) => *o = v,
+                Err(_) => return false,
+            }
+        }
+        true
+    }
+
+    /// Run `f` with the main evaluator set to the ray context of `r` (and, with `brdf`,
+    /// the perturbed normal, its dot product and the colour); None without function files.
+    pub fn with_context<R>(
+        &self,
+        t: &mut Tracer,
+        r: &Ray,
+        brdf: Option<(DVec3, f64, Color)>,
+        f: impl FnOnce(&mut Evaluator) -> R,
+    ) -> Option<R> {
+        let (slots, bslots) = t.expr.slots();
+        let ev = t.expr.ev.as_mut()?;
+        self.set_ray(ev, slots, r);
+        if let Some((n, d, c)) = brdf {
+            self.set_brdf_vars(ev, bslots, n, d, c);
+        }
+        Some(f(ev))
+    }
+
+    /// Like [`FuncCtx::with_context`] on the spare evaluator, which `f` may keep using
+    /// while the tracer traces rays (the direct calculation).
+    pub fn with_spare_context<'r, R>(
+        &self,
+        t: &mut Tracer<'r>,
+        r: &mut Ray,
+        brdf: Option<(DVec3, f64, Color)>,
+        f: impl FnOnce(&mut Tracer<'r>, &mut Ray, &std::cell::RefCell<Evaluator<'r>>) -> R,
+    ) -> Option<R> {
+        let (slots, bslots) = t.expr.slots();
+        let mut ev = t.expr.take_spare()?;
+        self.set_ray(&mut ev, slots, r);
+        if let Some((n, d, c)) = brdf {
+            self.set_brdf_vars(&mut ev, bslots, n, d, c);
+        }
+        let cell = std::cell::RefCell::new(ev);
+        let out = f(t, r, &cell);
+        t.expr.put_spare(cell.into_inner());
+        Some(out)
+    }
+
+    /// The displacement `disp` (function space) as a world-space normal perturbation
+    /// (t_func.c: the forward transform, divided by its scale).
+    pub fn displacement(&self, disp: DVec3) -> DVec3 {
+        self.fwd.vector(disp) / self.fwd.sca
     }
 }
 
-fn split_func_args(p: &Primitive, nexpr: usize) -> Result<(Vec<&str>, &str, &[String]), String> {
-    if p.sargs.len() < nexpr + 1 {
-        return Err("bad # arguments".into());
+/// The transform arguments of a function-file modifier: from the first argument at or
+/// after `from` (past the file and the expressions) that starts with '-' (Radiance
+/// getfunc()).
+fn transform_args(sargs: &[String], from: usize) -> &[String] {
+    let mut i = from;
+    while i < sargs.len() && !sargs[i].starts_with('-') {
+        i += 1;
     }
-    let exprs = p.sargs[..nexpr].iter().map(String::as_str).collect();
-    Ok((exprs, p.sargs[nexpr].as_str(), &p.sargs[nexpr + 1..]))
+    &sargs[i.min(sargs.len())..]
 }
 
-fn build_func(p: &Primitive, nexpr: usize, skip: usize, env: &mut FuncEnv) -> Result<Func, String> {
-    let (exprs, file, xfargs) = split_func_args(p, nexpr + skip)?;
-    let (ids, _ctx) = env.compile(file, &exprs[skip..], &format!("{} \"{}\"", p.kind, p.name))?;
-    Ok(Func {
+/// Compile a function-file modifier's context: file at string argument `file`, the
+/// expressions at string arguments `exprs`, the functions named at `funcs`.
+pub fn build_ctx(
+    p: &Primitive,
+    env: &mut FuncEnv,
+    file: usize,
+    exprs: &[usize],
+    funcs: &[usize],
+) -> Result<FuncCtx, String> {
+    let need = exprs
+        .iter()
+        .chain(funcs)
+        .copied()
+        .max()
+        .unwrap_or(0)
+        .max(file);
+    if p.sargs.len() <= need {
+        return Err(format!(
+            "too few string arguments ({} given, at least {} expected)",
+            p.sargs.len(),
+            need + 1
+        ));
+    }
+    let fname = p.sargs[file].as_str();
+    let texts: Vec<&str> = exprs.iter().map(|&i| p.sargs[i].as_str()).collect();
+    let (ids, _ctx) = env.compile(fname, &texts, &format!("{} \"{}\"", p.kind, p.name))?;
+    let names: Vec<&str> = funcs.iter().map(|&i| p.sargs[i].as_str()).collect();
+    let fids = env.functions(fname, &names)?;
+    let xargs = transform_args(
+        &p.sargs,
+        exprs.iter().copied().max().unwrap_or(0).max(file) + 1,
+    );
+    Ok(FuncCtx {
         exprs: ids,
-        xf: FuncXf::inverse_of_args(xfargs)?,
+        funcs: fids,
+        xf: FuncXf::inverse_of_args(xargs)?,
+        fwd: FuncXf::forward_of_args(xargs)?,
         rargs: p.rargs.clone(),
     })
+}
+
+/// The parameter count of the function named by string argument `i` (see
+/// [`FuncEnv::parameter_count`]).
+pub fn parameter_count(p: &Primitive, file: usize, i: usize) -> usize {
+    FuncEnv::parameter_count(&p.sargs[file], &p.sargs[i])
 }
 
 /// Whether the skybright.cal found on the search path is one whose `skybr` the native
@@ -298,22 +572,22 @@ fn skybright_is_standard() -> bool {
 }
 
 /// brightfunc: scales the pattern colour by one expression.
-struct BrightFunc(Func);
+struct BrightFunc(FuncCtx);
 /// brightfunc `skybr skybright.cal`: the same value as [`BrightFunc`] through gensky-rs.
 /// The function file is still compiled by rad-expr when the modifier is built, so a
 /// missing or broken skybright.cal fails as in Radiance.
 struct NativeSkyFunc {
     sky: SkyFunction,
-    /// The direction part of the modifier's inverse transform (Dx Dy Dz of the .cal path).
-    rot: DMat3,
+    /// The modifier's inverse transform (Dx Dy Dz of the .cal path).
+    xf: FuncXf,
 }
 /// colorfunc: multiplies the pattern colour by three expressions.
-struct ColorFunc(Func);
+struct ColorFunc(FuncCtx);
 /// texfunc: adds three expressions to the normal perturbation.
-struct TexFunc(Func);
+struct TexFunc(FuncCtx);
 /// mixfunc: mixes two modifiers by one expression.
 struct MixFunc {
-    f: Func,
+    f: FuncCtx,
     fore: i32,
     back: i32,
 }
@@ -325,7 +599,7 @@ pub fn build(
     lookup: &dyn Fn(&str) -> Option<i32>,
 ) -> Option<Result<Box<dyn Modifier>, String>> {
     let r: Result<Box<dyn Modifier>, String> = match p.kind.as_str() {
-        "brightfunc" => build_func(p, 1, 0, env).map(|f| {
+        "brightfunc" => build_ctx(p, env, 1, &[0], &[]).map(|f| {
             // skybr reads only Dx Dy Dz and A1..A7, so a transform enters only through the
             // rotation of the direction; arguments SkyFunction rejects stay with rad-expr
             let native = p
@@ -335,14 +609,15 @@ pub fn build(
                 .and_then(|s| SkyFunction::for_brightfunc(s, &p.rargs))
                 .and_then(Result::ok);
             match native {
-                Some(sky) => Box::new(NativeSkyFunc { sky, rot: f.xf.rot }) as Box<dyn Modifier>,
+                Some(sky) => Box::new(NativeSkyFunc { sky, xf: f.xf }) as Box<dyn Modifier>,
                 None => Box::new(BrightFunc(f)) as Box<dyn Modifier>,
             }
         }),
-        "colorfunc" => {
-            build_func(p, 3, 0, env).map(|f| Box::new(ColorFunc(f)) as Box<dyn Modifier>)
+        "colorfunc" => build_ctx(p, env, 3, &[0, 1, 2], &[])
+            .map(|f| Box::new(ColorFunc(f)) as Box<dyn Modifier>),
+        "texfunc" => {
+            build_ctx(p, env, 3, &[0, 1, 2], &[]).map(|f| Box::new(TexFunc(f)) as Box<dyn Modifier>)
         }
-        "texfunc" => build_func(p, 3, 0, env).map(|f| Box::new(TexFunc(f)) as Box<dyn Modifier>),
         "mixfunc" => {
             let m = |s: &str| -> Result<i32, String> {
                 if s == "void" {
@@ -355,20 +630,21 @@ pub fn build(
                 return Some(Err("bad # arguments".into()));
             }
             match (m(&p.sargs[0]), m(&p.sargs[1])) {
-                (Ok(fore), Ok(back)) => build_func(p, 1, 2, env)
+                (Ok(fore), Ok(back)) => build_ctx(p, env, 3, &[2], &[])
                     .map(|f| Box::new(MixFunc { f, fore, back }) as Box<dyn Modifier>),
                 (Err(e), _) | (_, Err(e)) => Err(e),
             }
         }
-        _ => return None,
+        _ => return crate::datapatterns::build(p, env),
     };
     Some(r)
 }
 
 impl Modifier for BrightFunc {
     fn shade(&self, t: &mut Tracer, _this: i32, r: &mut Ray) -> bool {
-        if let Some(v) = self.0.eval(t, r, 0) {
-            r.pcol *= v;
+        let mut v = [0.0];
+        if self.0.eval_all(t, r, &mut v) {
+            r.pcol *= v[0];
         }
         false
     }
@@ -379,7 +655,7 @@ impl Modifier for BrightFunc {
 
 impl Modifier for NativeSkyFunc {
     fn shade(&self, _t: &mut Tracer, _this: i32, r: &mut Ray) -> bool {
-        r.pcol *= self.sky.brightness(self.rot * r.dir);
+        r.pcol *= self.sky.brightness(self.xf.dir(r.dir));
         false
     }
     fn is_material(&self) -> bool {
@@ -389,13 +665,9 @@ impl Modifier for NativeSkyFunc {
 
 impl Modifier for ColorFunc {
     fn shade(&self, t: &mut Tracer, _this: i32, r: &mut Ray) -> bool {
-        let c = [
-            self.0.eval(t, r, 0),
-            self.0.eval(t, r, 1),
-            self.0.eval(t, r, 2),
-        ];
-        if let [Some(a), Some(b), Some(c)] = c {
-            r.pcol *= Color::new(a, b, c);
+        let mut c = [0.0; 3];
+        if self.0.eval_all(t, r, &mut c) {
+            r.pcol *= Color::from_array(c);
         }
         false
     }
@@ -406,15 +678,9 @@ impl Modifier for ColorFunc {
 
 impl Modifier for TexFunc {
     fn shade(&self, t: &mut Tracer, _this: i32, r: &mut Ray) -> bool {
-        let c = [
-            self.0.eval(t, r, 0),
-            self.0.eval(t, r, 1),
-            self.0.eval(t, r, 2),
-        ];
-        if let [Some(a), Some(b), Some(c)] = c {
-            // back to world coordinates: the forward rotation is the transpose
-            let disp = self.0.xf.rot.transpose() * DVec3::new(a, b, c);
-            r.pert += disp * self.0.xf.sca;
+        let mut c = [0.0; 3];
+        if self.0.eval_all(t, r, &mut c) {
+            r.pert += self.0.displacement(DVec3::from_array(c));
         }
         false
     }
@@ -425,10 +691,11 @@ impl Modifier for TexFunc {
 
 impl Modifier for MixFunc {
     fn shade(&self, t: &mut Tracer, _this: i32, r: &mut Ray) -> bool {
-        let Some(coef) = self.f.eval(t, r, 0) else {
+        let mut c = [0.0];
+        if !self.f.eval_all(t, r, &mut c) {
             return false;
-        };
-        t.raymixture(r, self.fore, self.back, coef)
+        }
+        t.raymixture(r, self.fore, self.back, c[0])
     }
     fn is_material(&self) -> bool {
         false

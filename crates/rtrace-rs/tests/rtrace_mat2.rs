@@ -1,0 +1,203 @@
+//! rtrace against the reference Radiance rtrace for the materials, patterns and textures
+//! of fixtures/scenes-mat2 (BRTDfunc, plasfunc, metfunc, transfunc, plasdata, metdata,
+//! transdata, brightdata, colordata, colorpict, texdata, full transforms): the goldens of
+//! scripts/golden-rtrace-mat2.sh, each with the exact reference command in its .cmd file.
+//! Bad input (missing or malformed files, wrong argument counts) must fail with a message
+//! naming the file and line, never a panic.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// RAYPATH for our rtrace: the scene directory, then fixtures/scenes for Radiance's
+/// rayinit.cal (copied there unchanged), then the repository's lib.
+fn raypath(root: &Path) -> String {
+    format!(
+        ".:fixtures/scenes-mat2:fixtures/scenes:{}",
+        root.join("lib").display()
+    )
+}
+
+fn run_rtrace(args: &[&str], input: &[u8]) -> Output {
+    let root = repo();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+        .current_dir(&root)
+        .env("RAYPATH", raypath(&root))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(input).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+/// Run our rtrace with the options and rays of golden `name`; returns (ours, reference).
+fn run_golden(name: &str) -> (String, String) {
+    let root = repo();
+    let g = root.join("fixtures/golden/rtrace-mat2");
+    let cmd = std::fs::read_to_string(g.join(format!("{name}.cmd"))).unwrap();
+    // "oconv SCENES > NAME.oct; rtrace -h- OPTS NAME.oct < RAYS"
+    let (oconv, rt) = cmd.trim().split_once("; ").unwrap();
+    let scenes: Vec<&str> = oconv
+        .trim_start_matches("oconv ")
+        .split(" > ")
+        .next()
+        .unwrap()
+        .split_whitespace()
+        .collect();
+    let (rtargs, rays) = rt.split_once(" < ").unwrap();
+    let mut words: Vec<&str> = rtargs.split_whitespace().skip(1).collect();
+    words.pop(); // the octree
+    words.extend(scenes);
+    let input = std::fs::read(root.join(rays)).unwrap();
+    let out = run_rtrace(&words, &input);
+    assert!(
+        out.status.success(),
+        "rtrace failed for {name}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let reference = std::fs::read_to_string(g.join(format!("{name}.out"))).unwrap();
+    (String::from_utf8(out.stdout).unwrap(), reference)
+}
+
+/// Compare record by record: numbers within `rel` relative or 1e-6 absolute, words equal.
+/// Returns the number of records that differ.
+fn count_mismatches(ours: &str, reference: &str, rel: f64) -> usize {
+    let a: Vec<&str> = reference.lines().collect();
+    let b: Vec<&str> = ours.lines().collect();
+    assert_eq!(a.len(), b.len(), "record count");
+    let mut bad = 0;
+    for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+        let ok = x.split('\t').zip(y.split('\t')).all(|(u, v)| {
+            match (u.parse::<f64>(), v.parse::<f64>()) {
+                (Ok(p), Ok(q)) => (p - q).abs() <= 1e-6 || (p - q).abs() <= rel * p.abs(),
+                _ => u == v,
+            }
+        });
+        if !ok {
+            bad += 1;
+            if bad <= 8 {
+                eprintln!("record {}: reference {x}\n           ours      {y}", i + 1);
+            }
+        }
+    }
+    bad
+}
+
+// Tolerance: 0.5 % or 1e-6 absolute, the requirement for deterministic settings
+// (-ab 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0; -lr 8 avoids the reference's Russian roulette).
+const DET_TOL: f64 = 0.005;
+
+#[test]
+fn func_and_data_materials_and_patterns_match_reference_radiance() {
+    let (ours, reference) = run_golden("mat2_det");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}
+
+#[test]
+fn func_and_data_materials_ray_lengths_match_reference_radiance() {
+    let (ours, reference) = run_golden("mat2_refl");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}
+
+#[test]
+fn func_and_data_materials_without_back_faces_match_reference_radiance() {
+    let (ours, reference) = run_golden("mat2_back");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}
+
+/// Run our rtrace on a scene written to a temporary directory (with extra files); returns
+/// (success, stderr).
+fn run_bad_scene(scene: &str, files: &[(&str, &str)]) -> (bool, String) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("bad.rad"), scene).unwrap();
+    for (name, text) in files {
+        std::fs::write(dir.path().join(name), text).unwrap();
+    }
+    let root = repo();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+        .current_dir(dir.path())
+        .env(
+            "RAYPATH",
+            format!(
+                ".:{}:{}",
+                root.join("fixtures/scenes").display(),
+                root.join("lib").display()
+            ),
+        )
+        .args(["-h-", "-ab", "0", "-ov", "bad.rad"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // rtrace may exit on the scene error before it reads its input: a broken pipe is fine
+    let _ = child.stdin.take().unwrap().write_all(b"0 0 -5 0 0 1\n");
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!err.contains("panicked"), "rtrace panicked: {err}");
+    (out.status.success(), err)
+}
+
+const LIGHT: &str = "void light l 0 0 3 10 10 10\nl sphere ls 0 0 4 0 0 5 .5\n";
+
+#[test]
+fn missing_function_file_is_an_error_naming_the_scene_line() {
+    let scene = format!("{LIGHT}void plasfunc pf 2 f nosuch.cal\n0\n5 .5 .5 .5 .1 2\n");
+    let (ok, err) = run_bad_scene(&scene, &[]);
+    assert!(!ok);
+    assert!(err.contains("bad.rad:3"), "{err}");
+    assert!(err.contains("nosuch.cal"), "{err}");
+}
+
+#[test]
+fn missing_data_file_is_an_error_naming_the_scene_line() {
+    let scene = format!("{LIGHT}void brightdata b 4 noop nosuch.dat . Px\n0\n0\n");
+    let (ok, err) = run_bad_scene(&scene, &[]);
+    assert!(!ok);
+    assert!(err.contains("bad.rad:3"), "{err}");
+    assert!(err.contains("nosuch.dat"), "{err}");
+}
+
+#[test]
+fn malformed_data_file_is_an_error_naming_the_data_file_line() {
+    let scene = format!("{LIGHT}void brightdata b 4 noop bad.dat . Px\n0\n0\n");
+    // the fourth line has a word that is no number
+    let (ok, err) = run_bad_scene(&scene, &[("bad.dat", "1\n0 1 3\n.2 .4\nx\n")]);
+    assert!(!ok);
+    assert!(err.contains("bad.dat:4"), "{err}");
+    // too few values: unexpected end of file
+    let (ok, err) = run_bad_scene(&scene, &[("bad.dat", "1\n0 1 3\n.2 .4\n")]);
+    assert!(!ok);
+    assert!(err.contains("bad.dat:") && err.contains("EOF"), "{err}");
+    // a dimension with one point
+    let (ok, err) = run_bad_scene(&scene, &[("bad.dat", "# one point\n1\n0 1 1\n.2\n")]);
+    assert!(!ok);
+    assert!(err.contains("bad.dat:3"), "{err}");
+}
+
+#[test]
+fn wrong_argument_counts_are_errors_naming_the_scene_line() {
+    let cases = [
+        // BRTDfunc needs 10 string and 9 real arguments
+        "void BRTDfunc b 6 0 0 0 0 0 0\n0\n9 0 0 0 0 0 0 0 0 0\n",
+        "void BRTDfunc b 10 0 0 0 0 0 0 0 0 0 .\n0\n3 .1 .1 .1\n",
+        // transfunc needs 6 real arguments
+        "void transfunc t 2 f .\n0\n4 .5 .5 .5 .1\n",
+        // colordata needs 8 string arguments
+        "void colordata c 4 noop noop noop a.dat\n0\n0\n",
+        // texfunc with a bad transform
+        "void texfunc t 5 0 0 0 . -rx\n0\n0\n",
+    ];
+    for c in cases {
+        let (ok, err) = run_bad_scene(&format!("{LIGHT}{c}"), &[]);
+        assert!(!ok, "accepted: {c}");
+        assert!(err.contains("bad.rad:3"), "{c}: {err}");
+    }
+}
