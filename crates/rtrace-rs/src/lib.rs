@@ -31,18 +31,16 @@
 
 pub mod ambient;
 pub mod annual;
-pub mod brdf;
-pub mod datafile;
-pub mod datapatterns;
 pub mod geometry;
+pub mod instance;
 pub mod material;
-pub mod mesh;
 pub mod oconv;
 pub mod options;
 pub mod patterns;
 pub mod ray;
 pub mod renderer;
 pub mod rpict;
+pub mod rtm;
 pub mod rtrace;
 pub mod scene;
 pub mod scene_input;

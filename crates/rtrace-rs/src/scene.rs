@@ -1,11 +1,11 @@
 //! The scene: objects in definition order (Radiance object numbers), their modifier
-//! chains resolved, surfaces compiled to geometry, and one obvhs CWBVH over all surfaces and
-//! mesh triangles. `Scene::intersect` is Radiance's localhit(), including rayreject()'s rule
-//! for coincident surfaces.
+//! chains resolved, surfaces compiled to geometry, and obvhs CWBVHs: one over the scene's
+//! surfaces, one per `instance` octree and one per `mesh` file, entered through the
+//! instance's transform (Radiance o_instance/o_mesh). `Scene::intersect` is Radiance's
+//! localhit(), including rayreject()'s rule for coincident surfaces.
 
-use crate::geometry::{
-    Cone, ConeKind, ConeProblem, Face, FaceWarning, Sphere, Triangle, FHUGE, FTINY,
-};
+use crate::geometry::{Cone, ConeKind, ConeProblem, Face, FaceWarning, Sphere, FHUGE, FTINY};
+use crate::instance::{padded_aabb, rad_normalize, InstanceXf, MeshGeom};
 use crate::material::{self, Modifier};
 use crate::ray::{HitObj, Ray};
 use crate::scene_input::{Location, Primitive};
@@ -16,6 +16,7 @@ use obvhs::cwbvh::CwBvh;
 use obvhs::ray::Ray as BRay;
 use std::collections::HashMap;
 use std::fmt;
+use std::sync::Arc;
 
 /// The void modifier.
 pub const OVOID: i32 = -1;
@@ -43,12 +44,15 @@ pub enum Shape {
         dir: DVec3,
         angle: f64,
     },
-    /// A mesh: its triangles were added to `Scene::tris` as `tri_start..tri_end` (the
-    /// scene then reorders all triangles in BVH order).
-    Mesh {
-        tri_start: u32,
-        tri_end: u32,
+    /// A `mesh` or `instance`: index into `Scene::instances`.
+    Instance {
+        inst: u32,
     },
+    /// Radiance's mesh pseudo object ("M-Tri") standing for the triangles of a
+    /// void-modifier mesh that carry one of the mesh's own materials. mesh.c gives it the
+    /// face type, yet the reference rtrace shades its hits as not flat (no SP_FLAT widening
+    /// of the highlight: checked by the twomat golden), so `is_flat` is false here.
+    MeshTri,
 }
 
 impl Shape {
@@ -77,27 +81,57 @@ pub struct Object {
     pub src: Option<Box<Primitive>>,
 }
 
-/// A mesh triangle in the BVH.
-#[derive(Debug, Clone, Copy)]
-pub struct MeshTri {
-    pub tri: Triangle,
-    /// The mesh object it belongs to.
-    pub obj: u32,
+/// What an instance places.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InstTarget {
+    /// `Scene::meshes` index.
+    Mesh(u32),
+    /// `Scene::groups` index (an octree's scene).
+    Octree(u32),
 }
 
-/// Code of a BVH primitive: mesh triangle index with the top bit set, else object index.
-const TRI_BIT: u32 = 1 << 31;
+/// A `mesh` or `instance` object: its transform and what it places.
+#[derive(Debug, Clone)]
+pub struct Instance {
+    pub obj: u32,
+    pub xf: InstanceXf,
+    pub target: InstTarget,
+}
+
+/// A loaded mesh file: geometry (shared, possibly from a cache) and the objects made for it.
+pub struct MeshEntry {
+    pub geom: Arc<MeshGeom>,
+    /// Object index of the mesh's first material and of its first pseudo object.
+    pub mat0: i32,
+    pub pseudo0: i32,
+}
+
+/// A set of surfaces under one BVH: the scene, or an instanced octree's scene.
+#[derive(Default)]
+pub struct Group {
+    /// BVH primitive codes in leaf order: object index, or `INST_BIT | instance index`.
+    prims: Vec<u32>,
+    bvh: CwBvh,
+    pub lo: DVec3,
+    pub hi: DVec3,
+}
+
+/// Code of a BVH primitive that is an instance.
+const INST_BIT: u32 = 1 << 31;
+
+/// How mesh files become geometry (read the .rtm and build its BVH, or a prebuilt cache).
+pub type MeshLoader<'a> = dyn Fn(&str) -> Result<Arc<MeshGeom>, String> + 'a;
 
 /// The compiled scene.
 pub struct Scene {
     pub objects: Vec<Object>,
-    pub tris: Vec<MeshTri>,
-    /// BVH primitive codes, in BVH leaf order.
-    prims: Vec<u32>,
-    bvh: CwBvh,
+    top: Group,
+    /// Instanced octree scenes.
+    pub groups: Vec<Group>,
+    pub meshes: Vec<MeshEntry>,
+    pub instances: Vec<Instance>,
     /// Light sources (marksources()).
     pub sources: Vec<SrcRec>,
-    /// Distant source objects, for sourcehit() when casting only.
     pub warnings: Vec<String>,
     /// Scene bounding box.
     pub bbox: (DVec3, DVec3),
@@ -109,16 +143,48 @@ fn prim_err(p: &Primitive, what: &str) -> SceneError {
     SceneError(format!("{}: {} \"{}\": {}", p.loc, p.kind, p.name, what))
 }
 
-impl Scene {
-    /// Build the scene from primitives in order. Unknown modifiers and modifier loops are
-    /// errors; Radiance's warnings (zero-area polygons, negative radii) are collected in
-    /// `warnings` and the object is dropped or changed as Radiance does.
-    pub fn build(prims: &[Primitive]) -> Result<Scene, SceneError> {
-        let mut objects: Vec<Object> = Vec::with_capacity(prims.len());
-        let mut last_mod: HashMap<String, i32> = HashMap::new();
-        let mut warnings = Vec::new();
-        let mut tris: Vec<MeshTri> = Vec::new();
-        let mut funcs = crate::patterns::FuncEnv::new();
+/// Find a mesh or octree file as Radiance's getpath() does (RAYPATH for relative names).
+pub fn find_scene_file(name: &str) -> Option<String> {
+    if let Some(p) = rad_expr::find_file(name) {
+        return Some(p.to_string_lossy().into_owned());
+    }
+    std::path::Path::new(name)
+        .is_file()
+        .then(|| name.to_string())
+}
+
+/// Read a .rtm file and build its BVH.
+pub fn load_mesh_file(file: &str) -> Result<Arc<MeshGeom>, String> {
+    let path = find_scene_file(file).ok_or_else(|| format!("cannot find mesh file \"{file}\""))?;
+    let m = crate::rtm::read_rtm(&path)?;
+    Ok(Arc::new(MeshGeom::from_rtm(file, m)))
+}
+
+struct Builder<'a> {
+    objects: Vec<Object>,
+    warnings: Vec<String>,
+    funcs: crate::patterns::FuncEnv,
+    instances: Vec<Instance>,
+    /// Instances whose target is still to load: (instance, file, is mesh, where).
+    pending: Vec<(u32, String, bool, Location)>,
+    meshes: Vec<MeshEntry>,
+    mesh_ids: HashMap<String, u32>,
+    groups: Vec<Group>,
+    group_ids: HashMap<String, u32>,
+    /// Octree files being loaded (instance recursion check).
+    loading: Vec<String>,
+    load_mesh: &'a MeshLoader<'a>,
+}
+
+impl Builder<'_> {
+    /// Add primitives in order with their own modifier name space; returns the surfaces
+    /// that go into the BVH of this set.
+    fn add_prims(
+        &mut self,
+        prims: &[Primitive],
+        last_mod: &mut HashMap<String, i32>,
+    ) -> Result<Vec<u32>, SceneError> {
+        let mut surfaces = Vec::new();
         for p in prims {
             let modifier = if p.modifier == "void" {
                 OVOID
@@ -135,7 +201,7 @@ impl Scene {
                     }
                 }
             };
-            let idx = objects.len() as i32;
+            let idx = self.objects.len() as i32;
             if p.kind == "alias" {
                 // `mod alias name target`: a copy of target under a new name (with `mod` as
                 // its modifier unless mod is void... Radiance: the alias takes the target's
@@ -149,20 +215,20 @@ impl Scene {
                 })?;
                 // `inherit alias` keeps the target's modifier; otherwise the alias is the
                 // target with the given modifier (Radiance readobj's alias rule)
-                if modifier == -2 || modifier == objects[t as usize].modifier {
+                if modifier == -2 || modifier == self.objects[t as usize].modifier {
                     last_mod.insert(p.name.clone(), t);
                     continue;
                 }
-                let Some(tp) = objects[t as usize].src.as_deref() else {
+                let Some(tp) = self.objects[t as usize].src.as_deref() else {
                     return Err(prim_err(p, "alias of a non-modifier"));
                 };
                 let mut np = tp.clone();
                 np.name = p.name.clone();
                 let kind = ObjKind::Modifier(
-                    material::build(&np, &|n: &str| last_mod.get(n).copied(), &mut funcs)
+                    material::build(&np, &|n: &str| last_mod.get(n).copied(), &mut self.funcs)
                         .map_err(|e| prim_err(p, &e))?,
                 );
-                objects.push(Object {
+                self.objects.push(Object {
                     name: p.name.clone(),
                     otype: np.kind.clone(),
                     modifier,
@@ -187,10 +253,11 @@ impl Scene {
                     let (f, w) = Face::new(verts);
                     match w {
                         Some(FaceWarning::ZeroArea) => {
-                            warnings.push(format!("{}: polygon \"{}\": zero area", p.loc, p.name));
+                            self.warnings
+                                .push(format!("{}: polygon \"{}\": zero area", p.loc, p.name));
                             continue;
                         }
-                        Some(FaceWarning::NonPlanar) => warnings.push(format!(
+                        Some(FaceWarning::NonPlanar) => self.warnings.push(format!(
                             "{}: polygon \"{}\": non-planar vertex",
                             p.loc, p.name
                         )),
@@ -205,7 +272,7 @@ impl Scene {
                     let mut bubble = p.kind == "bubble";
                     let mut r = p.rargs[3];
                     if r < -FTINY {
-                        warnings.push(format!(
+                        self.warnings.push(format!(
                             "{}: {} \"{}\": negative radius",
                             p.loc, p.kind, p.name
                         ));
@@ -231,7 +298,7 @@ impl Scene {
                     match Cone::new(k, &p.rargs) {
                         Ok((c, warned)) => {
                             if warned {
-                                warnings.push(format!(
+                                self.warnings.push(format!(
                                     "{}: {} \"{}\": negative radii",
                                     p.loc, p.kind, p.name
                                 ));
@@ -242,14 +309,14 @@ impl Scene {
                             return Err(prim_err(p, "bad # arguments"))
                         }
                         Err(ConeProblem::IllegalRadii) => {
-                            warnings.push(format!(
+                            self.warnings.push(format!(
                                 "{}: {} \"{}\": illegal radii",
                                 p.loc, p.kind, p.name
                             ));
                             continue;
                         }
                         Err(ConeProblem::UnknownOrientation) => {
-                            warnings.push(format!(
+                            self.warnings.push(format!(
                                 "{}: {} \"{}\": unknown orientation",
                                 p.loc, p.kind, p.name
                             ));
@@ -273,30 +340,21 @@ impl Scene {
                         angle: p.rargs[3],
                     })
                 }
-                "mesh" => {
+                "mesh" | "instance" => {
                     let file = p
                         .sargs
                         .first()
                         .ok_or_else(|| prim_err(p, "bad # arguments"))?;
-                    let mesh =
-                        crate::mesh::load_mesh(file, &p.sargs[1..]).map_err(|e| prim_err(p, &e))?;
-                    let start = tris.len() as u32;
-                    for t in mesh {
-                        tris.push(MeshTri {
-                            tri: t,
-                            obj: idx as u32,
-                        });
-                    }
-                    Some(Shape::Mesh {
-                        tri_start: start,
-                        tri_end: tris.len() as u32,
-                    })
-                }
-                "instance" => {
-                    return Err(prim_err(
-                        p,
-                        "octree instances are not supported yet (use xform instead)",
-                    ))
+                    let xf = InstanceXf::from_args(&p.sargs[1..]).map_err(|e| prim_err(p, &e))?;
+                    let inst = self.instances.len() as u32;
+                    self.instances.push(Instance {
+                        obj: idx as u32,
+                        xf,
+                        target: InstTarget::Mesh(u32::MAX),
+                    });
+                    self.pending
+                        .push((inst, file.clone(), p.kind == "mesh", p.loc.clone()));
+                    Some(Shape::Instance { inst })
                 }
                 _ => None,
             };
@@ -304,19 +362,27 @@ impl Scene {
                 return Err(prim_err(p, "real argument is not a number"));
             }
             match shape {
-                Some(s) => objects.push(Object {
-                    name: p.name.clone(),
-                    otype: p.kind.clone(),
-                    modifier,
-                    loc: p.loc.clone(),
-                    kind: ObjKind::Surface(s),
-                    material: OVOID,
-                    src: None,
-                }),
+                Some(s) => {
+                    let listed = !matches!(s, Shape::Source { .. })
+                        && (modifier != OVOID || matches!(s, Shape::Instance { .. }));
+                    if listed {
+                        surfaces.push(idx as u32);
+                    }
+                    self.objects.push(Object {
+                        name: p.name.clone(),
+                        otype: p.kind.clone(),
+                        modifier,
+                        loc: p.loc.clone(),
+                        kind: ObjKind::Surface(s),
+                        material: OVOID,
+                        src: None,
+                    })
+                }
                 None => {
                     let lookup = |n: &str| last_mod.get(n).copied();
-                    let m = material::build(p, &lookup, &mut funcs).map_err(|e| prim_err(p, &e))?;
-                    objects.push(Object {
+                    let m = material::build(p, &lookup, &mut self.funcs)
+                        .map_err(|e| prim_err(p, &e))?;
+                    self.objects.push(Object {
                         name: p.name.clone(),
                         otype: p.kind.clone(),
                         modifier,
@@ -329,12 +395,15 @@ impl Scene {
                 }
             }
         }
-        // resolve materials (findmaterial) and detect loops: modifiers only reference
-        // earlier objects, so chains end, but aliases may not; check chain length anyway
-        let n = objects.len();
-        for i in 0..n {
-            if matches!(objects[i].kind, ObjKind::Surface(_)) {
-                let mut m = objects[i].modifier;
+        Ok(surfaces)
+    }
+
+    /// findmaterial() for objects `from..`, detecting modifier loops.
+    fn resolve_materials(&mut self, from: usize) -> Result<(), SceneError> {
+        let n = self.objects.len();
+        for i in from..n {
+            if matches!(self.objects[i].kind, ObjKind::Surface(_)) {
+                let mut m = self.objects[i].modifier;
                 let mut steps = 0;
                 let mut mat = OVOID;
                 while m != OVOID {
@@ -342,10 +411,10 @@ impl Scene {
                     if steps > n + 1 {
                         return Err(SceneError(format!(
                             "{}: modifier loop for \"{}\"",
-                            objects[i].loc, objects[i].name
+                            self.objects[i].loc, self.objects[i].name
                         )));
                     }
-                    let o = &objects[m as usize];
+                    let o = &self.objects[m as usize];
                     if let ObjKind::Modifier(md) = &o.kind {
                         if md.is_material() {
                             mat = m;
@@ -354,94 +423,245 @@ impl Scene {
                     }
                     m = o.modifier;
                 }
-                objects[i].material = mat;
+                self.objects[i].material = mat;
             }
         }
-        // BVH over surfaces other than distant sources, plus mesh triangles
-        let mut codes: Vec<u32> = Vec::new();
-        let mut aabbs: Vec<Aabb> = Vec::new();
-        let mut lo = DVec3::splat(f64::INFINITY);
-        let mut hi = DVec3::splat(f64::NEG_INFINITY);
-        let mut push =
-            |a: DVec3, b: DVec3, code: u32, aabbs: &mut Vec<Aabb>, codes: &mut Vec<u32>| {
-                lo = lo.min(a);
-                hi = hi.max(b);
-                // widen by a relative margin: f32 boxes must contain the f64 surface
-                let pad =
-                    (b - a).max_element() * 1e-6 + a.abs().max(b.abs()).max_element() * 2e-7 + 1e-7;
-                let fa = (a - DVec3::splat(pad)).as_vec3a();
-                let fb = (b + DVec3::splat(pad)).as_vec3a();
-                aabbs.push(Aabb::new(
-                    fa - Vec3A::splat(f32::EPSILON) * fa.abs(),
-                    fb + Vec3A::splat(f32::EPSILON) * fb.abs(),
-                ));
-                codes.push(code);
-            };
-        for (i, o) in objects.iter().enumerate() {
-            if let ObjKind::Surface(s) = &o.kind {
-                if o.modifier == OVOID {
-                    continue;
-                }
-                let bb = match s {
-                    Shape::Face(f) => Some(f.bounds()),
-                    Shape::Sphere(sp) => Some((
-                        sp.center - DVec3::splat(sp.radius),
-                        sp.center + DVec3::splat(sp.radius),
-                    )),
-                    Shape::Cone(c) => Some(c.bounds()),
-                    Shape::Source { .. } | Shape::Mesh { .. } => None,
-                };
-                if let Some((a, b)) = bb {
-                    push(a, b, i as u32, &mut aabbs, &mut codes);
-                }
-            }
-        }
-        for (ti, t) in tris.iter().enumerate() {
-            let v1 = t.tri.v0 + t.tri.e1;
-            let v2 = t.tri.v0 + t.tri.e2;
-            let a = t.tri.v0.min(v1).min(v2);
-            let b = t.tri.v0.max(v1).max(v2);
-            push(a, b, ti as u32 | TRI_BIT, &mut aabbs, &mut codes);
-        }
-        let bvh = if aabbs.is_empty() {
-            CwBvh::default()
-        } else {
-            obvhs::cwbvh::builder::build_cwbvh(
-                &aabbs,
-                obvhs::BvhBuildParams::fast_build(),
-                &mut std::time::Duration::default(),
-            )
-        };
-        let mut prims_ordered: Vec<u32> = bvh
-            .primitive_indices
-            .iter()
-            .map(|&i| codes[i as usize])
-            .collect();
-        // store mesh triangles in BVH leaf order, so a traversal reads them sequentially
-        if !tris.is_empty() {
-            let mut reordered = Vec::with_capacity(tris.len());
-            for c in prims_ordered.iter_mut() {
-                if *c & TRI_BIT != 0 {
-                    reordered.push(tris[(*c & !TRI_BIT) as usize]);
-                    *c = (reordered.len() as u32 - 1) | TRI_BIT;
-                }
-            }
-            tris = reordered;
-        }
-        let mut scene = Scene {
-            objects,
-            tris,
-            prims: prims_ordered,
-            bvh,
-            sources: Vec::new(),
-            warnings,
-            bbox: (lo, hi),
-            funcs,
-        };
-        scene.sources = source::mark_sources(&scene)?;
-        Ok(scene)
+        Ok(())
     }
 
+    /// Load the targets of the instances queued since `from` (recursively for octrees).
+    fn load_pending(&mut self, from: usize) -> Result<(), SceneError> {
+        let queued: Vec<_> = self.pending.drain(from..).collect();
+        for (inst, file, is_mesh, loc) in queued {
+            let err = |e: String| SceneError(format!("{loc}: {e}"));
+            let target = if is_mesh {
+                InstTarget::Mesh(self.mesh(&file).map_err(|e| match e {
+                    SceneError(s) if s.starts_with(&format!("{loc}")) => SceneError(s),
+                    SceneError(s) => SceneError(s),
+                })?)
+            } else {
+                InstTarget::Octree(self.octree(&file).map_err(|e| err(e.0))?)
+            };
+            self.instances[inst as usize].target = target;
+        }
+        Ok(())
+    }
+
+    /// The mesh entry of a file, loaded (materials and pseudo objects appended) once.
+    fn mesh(&mut self, file: &str) -> Result<u32, SceneError> {
+        if let Some(&id) = self.mesh_ids.get(file) {
+            return Ok(id);
+        }
+        let geom = (self.load_mesh)(file).map_err(SceneError)?;
+        let mat0 = self.objects.len() as i32;
+        let mut names = HashMap::new();
+        let listed = self.add_prims(&geom.materials, &mut names)?;
+        if let Some(&s) = listed.first() {
+            let o = &self.objects[s as usize];
+            return Err(SceneError(format!(
+                "{file}: non-modifier in mesh ({} \"{}\")",
+                o.otype, o.name
+            )));
+        }
+        let nmats = self.objects.len() as i32 - mat0;
+        let pseudo0 = self.objects.len() as i32;
+        for k in 0..nmats {
+            self.objects.push(Object {
+                name: "M-Tri".to_string(),
+                otype: "polygon".to_string(),
+                modifier: mat0 + k,
+                loc: Location {
+                    file: Arc::from(file),
+                    line: 0,
+                },
+                kind: ObjKind::Surface(Shape::MeshTri),
+                material: OVOID,
+                src: None,
+            });
+        }
+        self.resolve_materials(mat0 as usize)?;
+        let id = self.meshes.len() as u32;
+        self.meshes.push(MeshEntry {
+            geom,
+            mat0,
+            pseudo0,
+        });
+        self.mesh_ids.insert(file.to_string(), id);
+        Ok(id)
+    }
+
+    /// The group of an octree file (ours, or the reference oconv's), loaded once.
+    fn octree(&mut self, file: &str) -> Result<u32, SceneError> {
+        if let Some(&id) = self.group_ids.get(file) {
+            return Ok(id);
+        }
+        if self.loading.iter().any(|f| f == file) || self.loading.len() > 16 {
+            return Err(SceneError(format!("{file}: instance recursion")));
+        }
+        let path = find_scene_file(file)
+            .ok_or_else(|| SceneError(format!("cannot find octree file \"{file}\"")))?;
+        let (prims, _) =
+            crate::scene_input::load_scene_arg(&path).map_err(|e| SceneError(e.to_string()))?;
+        self.loading.push(file.to_string());
+        let first = self.objects.len();
+        let npend = self.pending.len();
+        let mut names = HashMap::new();
+        let surfaces = self.add_prims(&prims, &mut names)?;
+        self.resolve_materials(first)?;
+        self.load_pending(npend)?;
+        self.loading.pop();
+        let g = build_group(
+            &self.objects,
+            &self.instances,
+            &self.meshes,
+            &self.groups,
+            &surfaces,
+        );
+        let id = self.groups.len() as u32;
+        self.groups.push(g);
+        self.group_ids.insert(file.to_string(), id);
+        Ok(id)
+    }
+}
+
+/// Bounds of a surface for the BVH (None for those not in it).
+fn surface_bounds(
+    o: &Object,
+    instances: &[Instance],
+    meshes: &[MeshEntry],
+    groups: &[Group],
+) -> Option<(DVec3, DVec3)> {
+    let ObjKind::Surface(s) = &o.kind else {
+        return None;
+    };
+    match s {
+        Shape::Face(f) => Some(f.bounds()),
+        Shape::Sphere(sp) => Some((
+            sp.center - DVec3::splat(sp.radius),
+            sp.center + DVec3::splat(sp.radius),
+        )),
+        Shape::Cone(c) => Some(c.bounds()),
+        Shape::Instance { inst } => {
+            let i = &instances[*inst as usize];
+            let (lo, hi) = match i.target {
+                InstTarget::Mesh(m) => {
+                    let g = &meshes[m as usize].geom;
+                    if g.tri_verts.is_empty() {
+                        return None;
+                    }
+                    (g.lo, g.hi)
+                }
+                InstTarget::Octree(g) => {
+                    let g = &groups[g as usize];
+                    if g.prims.is_empty() {
+                        return None;
+                    }
+                    (g.lo, g.hi)
+                }
+            };
+            Some(i.xf.bounds(lo, hi))
+        }
+        Shape::Source { .. } | Shape::MeshTri => None,
+    }
+}
+
+/// The BVH of a set of surfaces.
+fn build_group(
+    objects: &[Object],
+    instances: &[Instance],
+    meshes: &[MeshEntry],
+    groups: &[Group],
+    surfaces: &[u32],
+) -> Group {
+    let mut codes: Vec<u32> = Vec::with_capacity(surfaces.len());
+    let mut aabbs: Vec<Aabb> = Vec::with_capacity(surfaces.len());
+    let mut lo = DVec3::splat(f64::INFINITY);
+    let mut hi = DVec3::splat(f64::NEG_INFINITY);
+    for &s in surfaces {
+        let o = &objects[s as usize];
+        let Some((a, b)) = surface_bounds(o, instances, meshes, groups) else {
+            continue;
+        };
+        lo = lo.min(a);
+        hi = hi.max(b);
+        aabbs.push(padded_aabb(a, b));
+        codes.push(match &o.kind {
+            ObjKind::Surface(Shape::Instance { inst }) => INST_BIT | inst,
+            _ => s,
+        });
+    }
+    let bvh = if aabbs.is_empty() {
+        CwBvh::default()
+    } else {
+        obvhs::cwbvh::builder::build_cwbvh(
+            &aabbs,
+            obvhs::BvhBuildParams::fast_build(),
+            &mut std::time::Duration::default(),
+        )
+    };
+    let prims = bvh
+        .primitive_indices
+        .iter()
+        .map(|&i| codes[i as usize])
+        .collect();
+    Group { prims, bvh, lo, hi }
+}
+
+impl Scene {
+    /// Build the scene from primitives in order. Unknown modifiers and modifier loops are
+    /// errors; Radiance's warnings (zero-area polygons, negative radii) are collected in
+    /// `warnings` and the object is dropped or changed as Radiance does. Mesh files are
+    /// read and their BVHs built here.
+    pub fn build(prims: &[Primitive]) -> Result<Scene, SceneError> {
+        Scene::build_with(prims, &load_mesh_file)
+    }
+
+    /// [`Scene::build`] with the mesh geometry supplied by `load_mesh` (e.g. prebuilt).
+    pub fn build_with(prims: &[Primitive], load_mesh: &MeshLoader) -> Result<Scene, SceneError> {
+        let mut b = Builder {
+            objects: Vec::with_capacity(prims.len()),
+            warnings: Vec::new(),
+            funcs: crate::patterns::FuncEnv::new(),
+            instances: Vec::new(),
+            pending: Vec::new(),
+            meshes: Vec::new(),
+            mesh_ids: HashMap::new(),
+            groups: Vec::new(),
+            group_ids: HashMap::new(),
+            loading: Vec::new(),
+            load_mesh,
+        };
+        let mut names = HashMap::new();
+        let surfaces = b.add_prims(prims, &mut names)?;
+        b.resolve_materials(0)?;
+        // Radiance preload_objs(): meshes and instanced octrees load after the scene, their
+        // objects numbered after it (and never light sources: marksources() only looks at
+        // the scene's own objects)
+        let nscene = b.objects.len();
+        b.load_pending(0)?;
+        let top = build_group(&b.objects, &b.instances, &b.meshes, &b.groups, &surfaces);
+        let bbox = if top.prims.is_empty() {
+            (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY))
+        } else {
+            (top.lo, top.hi)
+        };
+        let mut scene = Scene {
+            objects: b.objects,
+            top,
+            groups: b.groups,
+            meshes: b.meshes,
+            instances: b.instances,
+            sources: Vec::new(),
+            warnings: b.warnings,
+            bbox,
+            funcs: b.funcs,
+        };
+        let loaded = scene.objects.split_off(nscene);
+        let sources = source::mark_sources(&scene);
+        scene.objects.extend(loaded);
+        scene.sources = sources?;
+        Ok(scene)
+    }
     /// The modifier of object `o` as a trait object, if it is one.
     pub fn modifier(&self, o: i32) -> Option<&dyn Modifier> {
         if o < 0 {
@@ -499,22 +719,11 @@ impl Scene {
     }
 
     /// Test one BVH primitive against the ray, updating the hit (Radiance o_face, o_sphere,
-    /// o_cone, mesh triangle). Returns true on a new best hit.
+    /// o_cone, o_mesh, o_instance). Returns true on a new best hit.
     #[inline]
     fn hit_prim(&self, code: u32, r: &mut Ray) -> bool {
-        if code & TRI_BIT != 0 {
-            let mt = &self.tris[(code & !TRI_BIT) as usize];
-            let Some((t, u, v)) = mt.tri.hit(r.org, r.dir) else {
-                return false;
-            };
-            if self.reject(mt.obj, r, t) {
-                return false;
-            }
-            let n = mt.tri.normal();
-            r.record_hit(mt.obj, t, r.org + r.dir * t, n, -r.dir.dot(n));
-            r.pert = DVec3::ZERO;
-            r.uv = [u, v];
-            return true;
+        if code & INST_BIT != 0 {
+            return self.hit_instance(code & !INST_BIT, r);
         }
         let o = &self.objects[code as usize];
         let ObjKind::Surface(s) = &o.kind else {
@@ -561,9 +770,85 @@ impl Scene {
         true
     }
 
-    /// Radiance localhit(): the closest local surface hit (or the aft plane); true if a
-    /// surface was hit. A ray with zero direction hits nothing.
-    pub fn intersect(&self, r: &mut Ray) -> bool {
+    /// Radiance o_mesh() / o_instance(): the ray in object space, the object's own BVH,
+    /// the hit back in world space; a hit must be strictly closer than the current one.
+    fn hit_instance(&self, inst: u32, r: &mut Ray) -> bool {
+        let ins = &self.instances[inst as usize];
+        let (lorg, ldir) = ins.xf.to_local(r.org, r.dir);
+        let fsca = ins.xf.fwd.scale;
+        match ins.target {
+            InstTarget::Mesh(m) => {
+                let me = &self.meshes[m as usize];
+                let g = &me.geom;
+                let best = if r.rot < FHUGE { r.rot / fsca } else { FHUGE };
+                let Some(h) = g.intersect(lorg, ldir, best) else {
+                    return false;
+                };
+                let t = h.t * fsca;
+                if t >= r.rot {
+                    return false;
+                }
+                let lrop = lorg + ldir * h.t;
+                let (nrm, vn, uv) = g.hit_attributes(h.tri as usize, lrop);
+                let (ron, _) = rad_normalize(ins.xf.vector(nrm));
+                let tm = g.tri_mat[h.tri as usize];
+                let obj = if self.objects[ins.obj as usize].modifier == OVOID && tm >= 0 {
+                    (me.pseudo0 + tm as i32) as u32
+                } else {
+                    ins.obj
+                };
+                r.record_hit(obj, t, ins.xf.point(lrop), ron, -r.dir.dot(ron));
+                r.pert = match vn {
+                    Some(n) => {
+                        let (p, len) = rad_normalize(ins.xf.vector(n));
+                        if len != 0.0 {
+                            p - ron
+                        } else {
+                            p
+                        }
+                    }
+                    None => DVec3::ZERO,
+                };
+                r.uv = uv.unwrap_or([0.0; 2]);
+                true
+            }
+            InstTarget::Octree(gi) => {
+                let mut rc = r.clone();
+                rc.org = lorg;
+                rc.dir = ldir;
+                rc.rmax = r.rmax * ins.xf.bwd.scale;
+                rc.clear();
+                if !self.local_hit(&self.groups[gi as usize], &mut rc) {
+                    return false;
+                }
+                if rc.rot * fsca >= r.rot {
+                    return false;
+                }
+                let HitObj::Obj(inner) = rc.ro else {
+                    return false;
+                };
+                let obj = if self.objects[ins.obj as usize].modifier != OVOID {
+                    ins.obj
+                } else {
+                    inner
+                };
+                let d = 1.0 / fsca;
+                r.record_hit(
+                    obj,
+                    rc.rot * fsca,
+                    ins.xf.point(rc.rop),
+                    ins.xf.vector(rc.ron) * d,
+                    rc.rod,
+                );
+                r.pert = ins.xf.vector(rc.pert) * d;
+                r.uv = rc.uv;
+                true
+            }
+        }
+    }
+
+    /// Radiance localhit() over one group: the closest surface hit (or the aft plane).
+    fn local_hit(&self, g: &Group, r: &mut Ray) -> bool {
         if r.dir.x.abs() <= 1e-7 && r.dir.y.abs() <= 1e-7 && r.dir.z.abs() <= 1e-7 {
             return false;
         }
@@ -572,11 +857,12 @@ impl Scene {
             r.rot = r.rmax;
             r.rop = r.org + r.dir * r.rot;
         }
-        if self.prims.is_empty() {
+        if g.prims.is_empty() {
             return false;
         }
         let org = r.org.as_vec3a();
-        let dir = r.dir.as_vec3a();
+        // -0 components would give obvhs an octant that disagrees with 1/dir = -inf
+        let dir = r.dir.as_vec3a() + Vec3A::ZERO;
         let tmax0 = if r.rot < FHUGE {
             (r.rot * (1.0 + 1e-6) + 1e-5) as f32
         } else {
@@ -584,26 +870,29 @@ impl Scene {
         };
         let bray = BRay::new(org, dir, 0.0, tmax0);
         let mut traverse_ray = bray;
-        let mut state = self.bvh.new_traversal(bray.direction);
+        let mut state = g.bvh.new_traversal(bray.direction);
         let mut node;
-        let mut any = false;
         obvhs::traverse!(
-            self.bvh,
+            g.bvh,
             node,
             state,
             node.intersect_ray(&traverse_ray, state.oct_inv4),
             {
-                let code = self.prims[state.primitive_id as usize];
+                let code = g.prims[state.primitive_id as usize];
                 if self.hit_prim(code, r) {
-                    any = true;
                     // keep candidates up to FTINY beyond (coincident surfaces), with
                     // margin for the f32 boxes
                     traverse_ray.tmax = (r.rot * (1.0 + 1e-6) + 1e-5) as f32;
                 }
             }
         );
-        let _ = any;
         matches!(r.ro, HitObj::Obj(_))
+    }
+
+    /// Radiance localhit(): the closest local surface hit (or the aft plane); true if a
+    /// surface was hit. A ray with zero direction hits nothing.
+    pub fn intersect(&self, r: &mut Ray) -> bool {
+        self.local_hit(&self.top, r)
     }
 
     /// Any-hit test: is there a surface closer than `tmax` along the ray (used by the

@@ -340,17 +340,12 @@ pub fn load_scene_arg(path: &str) -> Result<(Vec<Primitive>, Vec<String>), Input
                 header.push(l);
             }
         }
-        let files = octree_scene_files(&header).ok_or_else(|| {
-            InputError(format!(
-                "{path}: cannot find the scene files in this octree's header"
-            ))
-        })?;
-        if files.is_empty() {
-            return Err(InputError(format!(
-                "{path}: octree was made from standard input or is frozen; \
-                 make it with this project's oconv instead"
-            )));
-        }
+        // the scene files follow the octree's bounds in its binary part (Radiance
+        // readoct); a frozen octree (oconv -f) holds the objects themselves
+        let files = match crate::rtm::parse_octree(&data, path).map_err(InputError)? {
+            crate::rtm::OctreeScene::Files(f) => f,
+            crate::rtm::OctreeScene::Frozen(prims) => return Ok((prims, header)),
+        };
         let dir = Path::new(path).parent().map(Path::to_path_buf);
         let resolved: Vec<String> = files
             .into_iter()

@@ -1,0 +1,445 @@
+//! Objects placed with a transform (Radiance `mesh` and `instance`): the transform pair a
+//! ray goes through (ray into object space, hit back to world space, as o_mesh.c and
+//! o_instance.c do), and a mesh's geometry in its own coordinates with its own BVH: a
+//! compact f32 triangle for the traversal's hit test, confirmed in double precision with
+//! Radiance's signed-volume test (o_mesh.c mesh_hit) so results match the reference.
+
+use crate::geometry::FTINY;
+use crate::rtm::{RtmMesh, MT_N, MT_UV};
+use crate::scene_input::Primitive;
+use glam::{DVec3, UVec2, Vec3, Vec3A};
+use obvhs::aabb::Aabb;
+use obvhs::cwbvh::CwBvh;
+use obvhs::ray::Ray as BRay;
+use rad_parse::transform::{FullTransform, Transform};
+
+/// Forward (object to world) and backward transforms of an instance (Radiance FULLXF with
+/// getmeshinst()'s positive scale).
+#[derive(Debug, Clone)]
+pub struct InstanceXf {
+    pub fwd: Transform,
+    pub bwd: Transform,
+    pub identity: bool,
+}
+
+impl InstanceXf {
+    /// Radiance fullxf() on the string arguments after the file name.
+    pub fn from_args(args: &[String]) -> Result<InstanceXf, String> {
+        let mut fx = FullTransform::from_args(args).map_err(|_| "bad transform".to_string())?;
+        if fx.forward.scale < 0.0 {
+            fx.forward.scale = -fx.forward.scale;
+            fx.backward.scale = -fx.backward.scale;
+        }
+        let identity = fx.forward.is_identity();
+        Ok(InstanceXf {
+            fwd: fx.forward,
+            bwd: fx.backward,
+            identity,
+        })
+    }
+
+    /// The ray in object space (o_mesh/o_instance: origin and direction through the
+    /// backward matrix, direction divided by its scale).
+    #[inline]
+    pub fn to_local(&self, org: DVec3, dir: DVec3) -> (DVec3, DVec3) {
+        if self.identity {
+            return (org, dir);
+        }
+        (self.bwd.point(org), self.bwd.vector(dir) / self.bwd.scale)
+    }
+
+    /// Object to world (always through the matrix, as Radiance multp3() does, so even
+    /// the signs of zero components come out the same).
+    #[inline]
+    pub fn point(&self, p: DVec3) -> DVec3 {
+        self.fwd.point(p)
+    }
+
+    /// Object to world direction (Radiance multv3()).
+    #[inline]
+    pub fn vector(&self, v: DVec3) -> DVec3 {
+        self.fwd.vector(v)
+    }
+
+    /// World-space bounds of an object-space box.
+    pub fn bounds(&self, lo: DVec3, hi: DVec3) -> (DVec3, DVec3) {
+        let mut a = DVec3::splat(f64::INFINITY);
+        let mut b = DVec3::splat(f64::NEG_INFINITY);
+        for k in 0..8 {
+            let c = DVec3::new(
+                if k & 1 == 0 { lo.x } else { hi.x },
+                if k & 2 == 0 { lo.y } else { hi.y },
+                if k & 4 == 0 { lo.z } else { hi.z },
+            );
+            let p = self.point(c);
+            a = a.min(p);
+            b = b.max(p);
+        }
+        (a, b)
+    }
+}
+
+/// Radiance normalize() (fvect.c), including its first-order shortcut near unit length;
+/// returns the vector and its old length.
+#[inline]
+pub fn rad_normalize(v: DVec3) -> (DVec3, f64) {
+    let d = v.dot(v);
+    if d == 0.0 {
+        return (v, 0.0);
+    }
+    let (len, f) = if (1.0 - FTINY..=1.0 + FTINY).contains(&d) {
+        let len = 0.5 + 0.5 * d;
+        (len, 2.0 - len)
+    } else {
+        let len = d.sqrt();
+        (len, 1.0 / len)
+    };
+    (v * f, len)
+}
+
+/// A BVH box for a double-precision box, widened so the f32 box surely contains it.
+pub fn padded_aabb(a: DVec3, b: DVec3) -> Aabb {
+    let pad = (b - a).max_element() * 1e-6 + a.abs().max(b.abs()).max_element() * 2e-7 + 1e-7;
+    let fa = (a - DVec3::splat(pad)).as_vec3a();
+    let fb = (b + DVec3::splat(pad)).as_vec3a();
+    Aabb::new(
+        fa - Vec3A::splat(f32::EPSILON) * fa.abs(),
+        fb + Vec3A::splat(f32::EPSILON) * fb.abs(),
+    )
+}
+
+/// A triangle for the f32 prefilter: first vertex and two edges.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C)]
+pub struct TriF {
+    pub v0: Vec3,
+    pub e1: Vec3,
+    pub e2: Vec3,
+}
+
+/// Relative slack of the f32 prefilter's barycentric test: candidates within it go to the
+/// exact double-precision test, so the prefilter never decides a hit on its own.
+const PREFILTER_EPS: f32 = 1e-4;
+
+impl TriF {
+    /// Möller-Trumbore in f32 with slack; the distance if the ray may hit within `tmax`.
+    #[inline(always)]
+    pub fn may_hit(&self, org: Vec3, dir: Vec3, tmax: f32) -> bool {
+        let p = dir.cross(self.e2);
+        let det = self.e1.dot(p);
+        if det == 0.0 || !det.is_finite() {
+            return false;
+        }
+        let inv = 1.0 / det;
+        let s = org - self.v0;
+        let u = s.dot(p) * inv;
+        if !(-PREFILTER_EPS..=1.0 + PREFILTER_EPS).contains(&u) {
+            return false;
+        }
+        let q = s.cross(self.e1);
+        let v = dir.dot(q) * inv;
+        if v < -PREFILTER_EPS || u + v > 1.0 + 2.0 * PREFILTER_EPS {
+            return false;
+        }
+        let t = self.e2.dot(q) * inv;
+        t <= tmax
+    }
+}
+
+/// Radiance comp_baryc() + eval_baryc() (tmesh.c): barycentric weights of `p` in the
+/// triangle, projected on the plane of its two minor axes; None for a degenerate one.
+pub fn baryc_weights(p: DVec3, v: [DVec3; 3]) -> Option<[f64; 3]> {
+    let vab = v[0] - v[1];
+    let vcb = v[2] - v[1];
+    let va = vab.cross(vcb);
+    let mut ax = (va.y * va.y > va.x * va.x) as usize;
+    if va.z * va.z > va[ax] * va[ax] {
+        ax = 2;
+    }
+    let ax0 = (ax + 1) % 3;
+    let ax1 = (ax + 2) % 3;
+    let mut tm = [[0.0; 3]; 2];
+    let (mut v1, mut v2, mut v3) = (v[0], v[1], v[2]);
+    for row in &mut tm {
+        let vab = [v1[ax0] - v2[ax0], v1[ax1] - v2[ax1]];
+        let vcb = [v3[ax0] - v2[ax0], v3[ax1] - v2[ax1]];
+        let d = vcb[0] * vcb[0] + vcb[1] * vcb[1];
+        if d <= FTINY * FTINY {
+            return None;
+        }
+        let d = (vcb[0] * vab[0] + vcb[1] * vab[1]) / d;
+        let mut a = [vab[0] - vcb[0] * d, vab[1] - vcb[1] * d];
+        let d = a[0] * a[0] + a[1] * a[1];
+        if d <= FTINY * FTINY {
+            return None;
+        }
+        let d = 1.0 / d;
+        a[0] *= d;
+        a[1] *= d;
+        *row = [a[0], a[1], -(v2[ax0] * a[0] + v2[ax1] * a[1])];
+        let t = v1;
+        v1 = v2;
+        v2 = v3;
+        v3 = t;
+    }
+    let u = p[ax0];
+    let w = p[ax1];
+    let w0 = u * tm[0][0] + w * tm[0][1] + tm[0][2];
+    let w1 = u * tm[1][0] + w * tm[1][1] + tm[1][2];
+    Some([w0, w1, 1.0 - w1 - w0])
+}
+
+/// One mesh file in its own coordinates, triangles in BVH leaf order.
+#[derive(Debug, Clone, Default)]
+pub struct MeshGeom {
+    pub file: String,
+    pub verts: Vec<DVec3>,
+    pub normals: Vec<DVec3>,
+    pub uvs: Vec<[f64; 2]>,
+    pub vflags: Vec<u8>,
+    /// Vertex indices of each triangle, in BVH leaf order.
+    pub tri_verts: Vec<[u32; 3]>,
+    /// Triangle materials (index into `materials`, -1 none), in BVH leaf order.
+    pub tri_mat: Vec<i16>,
+    /// f32 prefilter triangles, in BVH leaf order.
+    pub tris32: Vec<TriF>,
+    pub bvh: CwBvh,
+    pub lo: DVec3,
+    pub hi: DVec3,
+    /// The mesh's own modifiers (from the .rtm).
+    pub materials: Vec<Primitive>,
+}
+
+/// A mesh hit in object space: triangle (BVH order) and distance.
+#[derive(Debug, Clone, Copy)]
+pub struct MeshHit {
+    pub tri: u32,
+    pub t: f64,
+}
+
+impl MeshGeom {
+    /// Build the BVH over a read .rtm mesh (obvhs CWBVH; rayon-parallel for big meshes).
+    pub fn from_rtm(file: &str, m: RtmMesh) -> MeshGeom {
+        let aabbs: Vec<Aabb> = m
+            .tris
+            .iter()
+            .map(|t| {
+                let (a, b, c) = (
+                    m.verts[t[0] as usize],
+                    m.verts[t[1] as usize],
+                    m.verts[t[2] as usize],
+                );
+                padded_aabb(a.min(b).min(c), a.max(b).max(c))
+            })
+            .collect();
+        let bvh = if aabbs.is_empty() {
+            CwBvh::default()
+        } else {
+            obvhs::cwbvh::builder::build_cwbvh(
+                &aabbs,
+                obvhs::BvhBuildParams::fast_build(),
+                &mut std::time::Duration::default(),
+            )
+        };
+        Self::from_parts(file, m, bvh)
+    }
+
+    /// Assemble from a mesh and a BVH built over its triangles' boxes (in `m.tris` order).
+    pub fn from_parts(file: &str, m: RtmMesh, mut bvh: CwBvh) -> MeshGeom {
+        let order: Vec<u32> = std::mem::take(&mut bvh.primitive_indices);
+        let tri_verts: Vec<[u32; 3]> = order.iter().map(|&i| m.tris[i as usize]).collect();
+        let tri_mat: Vec<i16> = order.iter().map(|&i| m.tri_mat[i as usize]).collect();
+        let mut g = MeshGeom {
+            file: file.to_string(),
+            verts: m.verts,
+            normals: m.normals,
+            uvs: m.uvs,
+            vflags: m.vflags,
+            tri_verts,
+            tri_mat,
+            tris32: Vec::new(),
+            bvh,
+            lo: DVec3::ZERO,
+            hi: DVec3::ZERO,
+            materials: m.materials,
+        };
+        g.finish();
+        g
+    }
+
+    /// Derived data: the f32 triangles and the bounds.
+    pub fn finish(&mut self) {
+        let mut lo = DVec3::splat(f64::INFINITY);
+        let mut hi = DVec3::splat(f64::NEG_INFINITY);
+        self.tris32 = self
+            .tri_verts
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| self.verts[i as usize]);
+                lo = lo.min(a).min(b).min(c);
+                hi = hi.max(a).max(b).max(c);
+                TriF {
+                    v0: a.as_vec3(),
+                    e1: (b - a).as_vec3(),
+                    e2: (c - a).as_vec3(),
+                }
+            })
+            .collect();
+        if self.tri_verts.is_empty() {
+            lo = DVec3::ZERO;
+            hi = DVec3::ZERO;
+        }
+        self.lo = lo;
+        self.hi = hi;
+    }
+
+    /// Radiance volume_sign(): the side of the ray an edge passes, vertices taken lowest
+    /// index first so both triangles sharing an edge agree (watertight).
+    #[inline]
+    fn volume_sign(&self, org: DVec3, dir: DVec3, a: u32, b: u32) -> i32 {
+        let (v1, v2, rev) = if a > b { (b, a, true) } else { (a, b, false) };
+        let p1 = self.verts[v1 as usize];
+        let v2d = self.verts[v2 as usize] - org;
+        let vol = (p1.x - org.x) * (v2d.y * dir.z - v2d.z * dir.y)
+            + (p1.y - org.y) * (v2d.z * dir.x - v2d.x * dir.z)
+            + (p1.z - org.z) * (v2d.x * dir.y - v2d.y * dir.x);
+        let s = if vol > 0.0 { 1 } else { -1 };
+        if rev {
+            -s
+        } else {
+            s
+        }
+    }
+
+    /// Radiance mesh_hit() for one triangle: the distance if the ray hits it beyond FTINY
+    /// and before `best`.
+    #[inline]
+    pub fn exact_hit(&self, tri: usize, org: DVec3, dir: DVec3, best: f64) -> Option<f64> {
+        let [a, b, c] = self.tri_verts[tri];
+        let s1 = self.volume_sign(org, dir, a, b);
+        let s2 = self.volume_sign(org, dir, b, c);
+        if s1 != s2 {
+            return None;
+        }
+        if s2 != self.volume_sign(org, dir, c, a) {
+            return None;
+        }
+        let (v0, v1, v2) = (
+            self.verts[a as usize],
+            self.verts[b as usize],
+            self.verts[c as usize],
+        );
+        let nrm = (v0 - v2).cross(v1 - v0);
+        let d = dir.dot(nrm);
+        if d == 0.0 {
+            return None;
+        }
+        let t = (v0 - org).dot(nrm) / d;
+        if t <= FTINY || t >= best {
+            return None;
+        }
+        Some(t)
+    }
+
+    /// The closest triangle hit in object space before `best`.
+    pub fn intersect(&self, org: DVec3, dir: DVec3, best: f64) -> Option<MeshHit> {
+        if self.tri_verts.is_empty() {
+            return None;
+        }
+        let mut best = best;
+        let o32 = org.as_vec3();
+        // -0 components would give obvhs an octant that disagrees with 1/dir = -inf
+        let d32 = dir.as_vec3() + Vec3::ZERO;
+        let slack = |t: f64| {
+            if t < 1e9 {
+                (t * (1.0 + 1e-5) + 1e-4) as f32
+            } else {
+                f32::INFINITY
+            }
+        };
+        let bray = BRay::new(org.as_vec3a(), d32.into(), 0.0, slack(best));
+        let mut traverse_ray = bray;
+        let mut state = self.bvh.new_traversal(bray.direction);
+        let mut node;
+        let mut hit: Option<MeshHit> = None;
+        obvhs::traverse!(
+            self.bvh,
+            node,
+            state,
+            node.intersect_ray(&traverse_ray, state.oct_inv4),
+            {
+                let i = state.primitive_id as usize;
+                if self.tris32[i].may_hit(o32, d32, traverse_ray.tmax) {
+                    if let Some(t) = self.exact_hit(i, org, dir, best) {
+                        best = t;
+                        hit = Some(MeshHit { tri: i as u32, t });
+                        traverse_ray.tmax = slack(t);
+                    }
+                }
+            }
+        );
+        hit
+    }
+
+    /// Shading facts of a hit at object-space point `p` (o_mesh after the hit): the
+    /// geometric normal (not normalized), and, where all three vertices have them, the
+    /// interpolated vertex normal and uv (None for missing, as Radiance zeroes pert/uv).
+    pub fn hit_attributes(&self, tri: usize, p: DVec3) -> (DVec3, Option<DVec3>, Option<[f64; 2]>) {
+        let [a, b, c] = self.tri_verts[tri];
+        let v = [a, b, c].map(|i| self.verts[i as usize]);
+        let nrm = (v[0] - v[2]).cross(v[1] - v[0]);
+        let fl = self.vflags[a as usize] & self.vflags[b as usize] & self.vflags[c as usize];
+        if fl & (MT_N | MT_UV) == 0 {
+            return (nrm, None, None);
+        }
+        let Some(wt) = baryc_weights(p, v) else {
+            return (nrm, None, None);
+        };
+        let n = (fl & MT_N != 0).then(|| {
+            wt[0] * self.normals[a as usize]
+                + wt[1] * self.normals[b as usize]
+                + wt[2] * self.normals[c as usize]
+        });
+        let uv = (fl & MT_UV != 0).then(|| {
+            let (ua, ub, uc) = (
+                self.uvs[a as usize],
+                self.uvs[b as usize],
+                self.uvs[c as usize],
+            );
+            [
+                wt[0] * ua[0] + wt[1] * ub[0] + wt[2] * uc[0],
+                wt[0] * ua[1] + wt[1] * ub[1] + wt[2] * uc[1],
+            ]
+        });
+        (nrm, n, uv)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn barycentric_weights_by_hand() {
+        // unit right triangle in the xy plane: p = (0.25, 0.5) has weights
+        // 1 - 0.25 - 0.5 = 0.25 on v0, 0.25 on v1 = (1,0), 0.5 on v2 = (0,1)
+        let v = [DVec3::ZERO, DVec3::X, DVec3::Y];
+        let w = baryc_weights(DVec3::new(0.25, 0.5, 0.0), v).unwrap();
+        for (a, b) in w.iter().zip([0.25, 0.25, 0.5]) {
+            assert!((a - b).abs() < 1e-12, "{w:?}");
+        }
+    }
+
+    #[test]
+    fn transform_round_trip() {
+        let args: Vec<String> = "-rz 30 -s 2 -t 1 2 3"
+            .split(' ')
+            .map(String::from)
+            .collect();
+        let xf = InstanceXf::from_args(&args).unwrap();
+        let p = DVec3::new(0.3, -0.7, 1.1);
+        let (lp, _) = xf.to_local(xf.point(p), DVec3::X);
+        assert!((lp - p).length() < 1e-12, "{lp}");
+        assert!((xf.fwd.scale - 2.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,199 @@
+//! Meshes (.rtm from the reference obj2mesh) and octree instances against the reference
+//! rtrace: the goldens of scripts/golden-rtrace-mesh.sh (exact commands in the .cmd files)
+//! reproduced by our rtrace on the .rad scenes and on the scene compiled by our oconv;
+//! damaged mesh files give clear errors.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Run our rtrace with `args` from the repository root, rays on stdin.
+fn rtrace(args: &[String], input: &[u8]) -> std::process::Output {
+    let root = repo();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+        .current_dir(&root)
+        .env("RAYPATH", format!(".:{}", root.join("lib").display()))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write;
+    // rtrace may exit on a bad scene before reading its rays: a broken pipe is fine here
+    let _ = child.stdin.take().unwrap().write_all(input);
+    child.wait_with_output().unwrap()
+}
+
+/// The golden's scene files, rtrace options (without the octree) and rays file.
+fn golden_cmd(name: &str) -> (Vec<String>, Vec<String>, String) {
+    let g = repo().join("fixtures/golden/rtrace-mesh");
+    let cmd = std::fs::read_to_string(g.join(format!("{name}.cmd"))).unwrap();
+    // "oconv SCENES > NAME.oct; rtrace -h- OPTS NAME.oct < RAYS"
+    let (oconv, rt) = cmd.trim().split_once("; ").unwrap();
+    let scenes = oconv
+        .trim_start_matches("oconv ")
+        .split(" > ")
+        .next()
+        .unwrap()
+        .split_whitespace()
+        .map(String::from)
+        .collect();
+    let (rtargs, rays) = rt.split_once(" < ").unwrap();
+    let mut words: Vec<String> = rtargs
+        .split_whitespace()
+        .skip(1)
+        .map(String::from)
+        .collect();
+    words.pop();
+    (scenes, words, rays.to_string())
+}
+
+/// Compare record by record: numbers within `rel` relative or 1e-6 absolute, words equal.
+fn count_mismatches(ours: &str, reference: &str, rel: f64) -> usize {
+    let a: Vec<&str> = reference.lines().collect();
+    let b: Vec<&str> = ours.lines().collect();
+    assert_eq!(a.len(), b.len(), "record count");
+    let mut bad = 0;
+    for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+        let ok = x.split('\t').zip(y.split('\t')).all(|(u, v)| {
+            match (u.parse::<f64>(), v.parse::<f64>()) {
+                (Ok(p), Ok(q)) => (p - q).abs() <= 1e-6 || (p - q).abs() <= rel * p.abs(),
+                _ => u == v,
+            }
+        });
+        if !ok {
+            bad += 1;
+            if bad <= 5 {
+                eprintln!("record {}: reference {x}\n           ours      {y}", i + 1);
+            }
+        }
+    }
+    bad
+}
+
+// Tolerance: 0.5 % or 1e-6 absolute, the requirement for deterministic settings
+// (-ab 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0; -lr 8 avoids the reference's Russian roulette).
+const DET_TOL: f64 = 0.005;
+
+/// Our rtrace on the golden's .rad scene (`via_oconv`: on the scene our oconv compiled).
+fn check_golden(name: &str, via_oconv: bool) {
+    let (scenes, mut opts, rays) = golden_cmd(name);
+    let root = repo();
+    let dir = tempfile::tempdir().unwrap();
+    if via_oconv {
+        let oct = dir.path().join(format!("{name}.oct"));
+        let out = Command::new(env!("CARGO_BIN_EXE_oconv"))
+            .current_dir(&root)
+            .env("RAYPATH", ".")
+            .args(&scenes)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        std::fs::write(&oct, &out.stdout).unwrap();
+        opts.push(oct.to_string_lossy().into_owned());
+    } else {
+        opts.extend(scenes);
+    }
+    let input = std::fs::read(root.join(&rays)).unwrap();
+    let out = rtrace(&opts, &input);
+    assert!(
+        out.status.success(),
+        "rtrace failed for {name}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let reference =
+        std::fs::read_to_string(root.join(format!("fixtures/golden/rtrace-mesh/{name}.out")))
+            .unwrap();
+    let ours = String::from_utf8(out.stdout).unwrap();
+    assert!(reference.lines().count() > 100, "golden has its records");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0, "{name}");
+}
+
+#[test]
+fn smooth_mesh_normals_and_uv_pattern_match_reference() {
+    check_golden("smooth", false);
+}
+
+#[test]
+fn flat_mesh_with_transform_matches_reference() {
+    check_golden("flat_xf", false);
+}
+
+#[test]
+fn mesh_triangle_materials_match_reference() {
+    check_golden("twomat", false);
+}
+
+#[test]
+fn octree_instances_match_reference() {
+    check_golden("instance", false);
+}
+
+#[test]
+fn meshes_through_our_oconv_match_reference() {
+    check_golden("smooth", true);
+    check_golden("twomat", true);
+    check_golden("instance", true);
+}
+
+/// rtrace on a scene whose mesh file is `rtm` bytes: (success, stderr).
+fn run_with_mesh_bytes(rtm: &[u8]) -> (bool, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let m = dir.path().join("bad.rtm");
+    std::fs::write(&m, rtm).unwrap();
+    let rad = dir.path().join("bad.rad");
+    std::fs::write(
+        &rad,
+        format!(
+            "void plastic grey 0 0 5 .5 .5 .5 0 0\ngrey mesh m 1 {} 0 0\n",
+            m.display()
+        ),
+    )
+    .unwrap();
+    let out = rtrace(
+        &["-h-".to_string(), rad.to_string_lossy().into_owned()],
+        b"0 0 1 0 0 -1\n",
+    );
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn truncated_mesh_file_is_a_fatal_error() {
+    let good = std::fs::read(repo().join("fixtures/scenes-mesh/smooth.rtm")).unwrap();
+    // every cut through the binary part (header kept) must be refused without a panic
+    let body = good.iter().position(|&c| c == 0x01).unwrap_or(40);
+    for cut in [body + 3, body + 60, good.len() / 2, good.len() - 1] {
+        let (ok, err) = run_with_mesh_bytes(&good[..cut]);
+        assert!(!ok, "cut at {cut} accepted");
+        assert!(
+            err.starts_with("rtrace: fatal - ")
+                && err.contains("bad.rtm")
+                && !err.contains("panick"),
+            "cut at {cut}: {err}"
+        );
+    }
+}
+
+#[test]
+fn wrong_magic_mesh_file_is_a_fatal_error() {
+    let (ok, err) = run_with_mesh_bytes(b"#?RADIANCE\nFORMAT=Radiance_octree\n\n\x01\x1b");
+    assert!(!ok);
+    assert!(
+        err.contains("bad.rtm") && err.contains("wrong format"),
+        "{err}"
+    );
+    let (ok, err) = run_with_mesh_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    assert!(!ok);
+    assert!(err.contains("bad.rtm") && err.contains("magic"), "{err}");
+}

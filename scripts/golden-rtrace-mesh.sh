@@ -1,0 +1,58 @@
+#!/bin/bash
+# Regenerate the rtrace-rs mesh and instance goldens from the reference Radiance:
+# obj2mesh makes the .rtm files from our .obj fixtures, oconv the instanced octrees, and
+# rtrace the outputs. Each fixtures/golden/rtrace-mesh/<name>.out has a <name>.cmd with the
+# exact reference commands. Run from anywhere; paths are relative to the repository root.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+eval "$(../shared/tools/radiance-ref)"
+export RAYPATH=.:$RADIANCE_REF_LIB
+S=fixtures/scenes-mesh
+G=fixtures/golden/rtrace-mesh
+mkdir -p "$G"
+DET="-ab 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0 -lr 8"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# data made by the reference tools (committed; see fixtures/scenes-mesh/SOURCES.md)
+"$RADIANCE_REF_BIN/obj2mesh" $S/smooth.obj $S/smooth.rtm
+"$RADIANCE_REF_BIN/obj2mesh" $S/flat.obj $S/flat.rtm
+"$RADIANCE_REF_BIN/obj2mesh" -a $S/mats.rad $S/twomat.obj $S/twomat.rtm
+"$RADIANCE_REF_BIN/oconv" $S/sub.rad > $S/sub.oct
+"$RADIANCE_REF_BIN/oconv" -f $S/sub.rad > $S/subf.oct
+
+# rays: a grid looking down on each mesh and a few slanted ones
+python3 - "$S" <<'PY'
+import sys, math
+d = sys.argv[1]
+def grid(fn, x0, x1, y0, y1, n, extra):
+    with open(f"{d}/{fn}", "w") as f:
+        for j in range(n):
+            for i in range(n):
+                x = x0 + (x1 - x0) * (i + 0.37) / n
+                y = y0 + (y1 - y0) * (j + 0.61) / n
+                f.write(f"{x:.5f} {y:.5f} 3 0 0 -1\n")
+        for k in range(extra):
+            a = 2 * math.pi * k / extra
+            dx, dy, dz = 0.4 * math.cos(a), 0.4 * math.sin(a), -1
+            l = math.sqrt(dx * dx + dy * dy + dz * dz)
+            f.write(f"{(x0+x1)/2:.5f} {(y0+y1)/2:.5f} 3 {dx/l:.6f} {dy/l:.6f} {dz/l:.6f}\n")
+grid("smooth.rays", 0, 2, 0, 2, 12, 16)
+grid("flat_xf.rays", -0.2, 4.5, -0.2, 2.2, 14, 16)
+grid("twomat.rays", 0, 2, 0, 5, 12, 16)
+grid("instance.rays", -4.5, 4.5, -1.5, 4.5, 16, 16)
+PY
+
+# golden NAME SCENE "RTRACE OPTIONS"
+golden() {
+    local name=$1 scene=$2 opts=$3
+    "$RADIANCE_REF_BIN/oconv" $scene > "$tmp/$name.oct"
+    echo "oconv $scene > $name.oct; rtrace -h- $opts $name.oct < $S/$name.rays" > "$G/$name.cmd"
+    "$RADIANCE_REF_BIN/rtrace" -h- $opts "$tmp/$name.oct" < "$S/$name.rays" > "$G/$name.out" 2> "$tmp/err"
+    sort -u "$tmp/err" >&2
+    echo "$name: $(wc -l < "$G/$name.out") records"
+}
+golden smooth $S/smooth.rad "$DET -ovnNcLpsmM"
+golden flat_xf $S/flat_xf.rad "$DET -ovnNcLpsmM"
+golden twomat $S/twomat.rad "$DET -ovnNcLpsmM"
+golden instance $S/instance.rad "$DET -ovnNcLpsmM"
