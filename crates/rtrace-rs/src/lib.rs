@@ -31,6 +31,9 @@
 
 pub mod ambient;
 pub mod annual;
+pub mod brdf;
+pub mod datafile;
+pub mod datapatterns;
 pub mod geometry;
 pub mod instance;
 pub mod material;
