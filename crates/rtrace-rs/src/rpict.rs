@@ -472,9 +472,19 @@ impl<'a> Frame<'a> {
         (out, zout)
     }
 
-    /// Render pixels on a coarse grid only to fill the ambient cache.
-    fn seed_cache_rows(&self, y_top: i64, y_bot: i64, spacing: i64) {
+    /// Render pixels on a coarse grid, columns `x0 .. x1` of rows `y_top` down to
+    /// `y_bot`, only to fill the ambient cache; returns the rays traced for each grid row
+    /// (top first), the deterministic cost measure that balances the next pass.
+    fn seed_cache(
+        &self,
+        y_top: i64,
+        y_bot: i64,
+        x0: i64,
+        x1: i64,
+        spacing: i64,
+    ) -> Vec<(i64, u64)> {
         let mut s = self.strip();
+        let mut costs = Vec::new();
         // Rows spacing/2, spacing/2 + spacing, ... from the top of the picture.
         let from_top = self.vres - 1 - y_top;
         let k = (from_top - spacing / 2).max(0).div_euclid(spacing);
@@ -484,14 +494,19 @@ impl<'a> Frame<'a> {
         }
         let mut y = self.vres - 1 - first;
         while y >= y_bot {
+            let before = s.t.nrays;
             let mut x = spacing / 2;
-            while x < self.hres {
-                s.pixvalue(x, y);
+            while x < x1 {
+                if x >= x0 {
+                    s.pixvalue(x, y);
+                }
                 x += spacing;
             }
+            costs.push((y, s.t.nrays - before));
             y -= spacing;
         }
         self.rays.fetch_add(s.t.nrays, Ordering::Relaxed);
+        costs
     }
 
     /// Render the rows of `rows` (top first) on all cores, in passes when the ambient
@@ -540,15 +555,23 @@ impl<'a> Frame<'a> {
             // strips of one pass rarely compute the same value twice.
             // (grid spacing, work units): few units while the cache is empty, since each
             // unit of a pass makes its own copy of the values it misses.
-            for (spacing, units) in [(32i64, 2usize), (16, 4), (8, 8)] {
-                let band = ((rows_top + 1) as usize).div_ceil(units).max(1) as i64;
-                let bands: Vec<(i64, i64)> = (0..units as i64)
-                    .map(|k| (rows_top - k * band, (rows_top - (k + 1) * band + 1).max(0)))
-                    .filter(|(t, b)| t >= b && *t >= 0)
+            // The first pass splits the picture into its left and right halves (the top
+            // and bottom of a view tend to differ most: sky and ground); the later
+            // ones into row bands of equal cost as the pass before measured it.
+            let half = self.hres / 2;
+            let halves = [(rows_top, 0, 0, half), (rows_top, 0, half, self.hres)];
+            let measured = self
+                .run_pass_collect(&halves, |&(t, b, x0, x1)| self.seed_cache(t, b, x0, x1, 32))?;
+            let mut costs = merge_row_costs(measured);
+            for (spacing, units) in [(16i64, 2usize), (8, 4)] {
+                let bands: Vec<(i64, i64, i64, i64)> = balanced_bands(&costs, rows_top, units)
+                    .into_iter()
+                    .flat_map(|(t, b)| [(t, b, 0, half), (t, b, half, self.hres)])
                     .collect();
-                self.run_pass(&bands, |(t, b)| {
-                    self.seed_cache_rows(*t, *b, spacing);
+                let measured = self.run_pass_collect(&bands, |&(t, b, x0, x1)| {
+                    self.seed_cache(t, b, x0, x1, spacing)
                 })?;
+                costs = merge_row_costs(measured);
             }
         }
         // Without the cache grouping changes nothing but how often rows are written out
@@ -564,10 +587,6 @@ impl<'a> Frame<'a> {
             }
         }
         Ok(())
-    }
-
-    fn run_pass<T: Sync>(&self, units: &[T], f: impl Fn(&T) + Sync) -> Result<(), RpictError> {
-        self.run_pass_collect(units, |u| f(u)).map(|_| ())
     }
 
     /// Run work units in parallel with the ambient protocol, merging their new cache
@@ -835,6 +854,54 @@ impl Strip<'_, '_> {
         }
         put(out, zout, y_bot, &bar[0], &zbar[0]);
     }
+}
+
+/// The per-row costs of a pass's work units as one list, top first (units may share
+/// rows: their costs add).
+fn merge_row_costs(units: Vec<Vec<(i64, u64)>>) -> Vec<(i64, u64)> {
+    let mut all: Vec<(i64, u64)> = units.into_iter().flatten().collect();
+    all.sort_by_key(|c| std::cmp::Reverse(c.0));
+    let mut out: Vec<(i64, u64)> = Vec::with_capacity(all.len());
+    for (y, c) in all {
+        match out.last_mut() {
+            Some(last) if last.0 == y => last.1 += c,
+            _ => out.push((y, c)),
+        }
+    }
+    out
+}
+
+/// Split rows `rows_top` down to 0 into at most `units` contiguous bands (top first) of
+/// about equal cost, from per-row costs (top first). Every row costs a little, so that
+/// bands without surfaces still get rows.
+fn balanced_bands(costs: &[(i64, u64)], rows_top: i64, units: usize) -> Vec<(i64, i64)> {
+    let weight = |c: u64| 1 + c;
+    let total: u64 = costs.iter().map(|&(_, c)| weight(c)).sum();
+    if units <= 1 || costs.len() < 2 {
+        return vec![(rows_top, 0)];
+    }
+    let mut bands = Vec::with_capacity(units);
+    let mut top = rows_top;
+    let mut acc = 0u64;
+    let mut k = 1u64;
+    for w in costs.windows(2) {
+        acc += weight(w[0].1);
+        if acc * units as u64 >= total * k && (k as usize) < units {
+            // Cut halfway between this grid row and the next one down.
+            let cut = (w[0].0 + w[1].0 + 1) / 2;
+            if cut <= top && cut > 0 {
+                bands.push((top, cut));
+                top = cut - 1;
+            }
+            while acc * units as u64 >= total * k {
+                k += 1;
+            }
+        }
+    }
+    if top >= 0 {
+        bands.push((top, 0));
+    }
+    bands
 }
 
 /// The standard primaries line rpict writes (fputprims(stdprims)).
