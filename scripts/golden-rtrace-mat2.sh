@@ -17,6 +17,7 @@ trap 'rm -rf "$tmp"' EXIT
 # the test picture for colorpict (8 x 6, a coloured checker)
 "$RADIANCE_REF_BIN/pcomb" -x 8 -y 6 -e 'ro=if(x-4,.9,.2);go=if(y-3,.8,.1)+.01*x;bo=.1+.1*y' > $S/check.hdr
 python3 $S/make_rays.py > $S/mat2.rays
+python3 $S/make_rays.py aniso > $S/aniso.rays
 
 # golden NAME "SCENE FILES" RAYS "RTRACE OPTIONS"
 golden() {
@@ -30,3 +31,5 @@ golden() {
 golden mat2_det "$S/mat2.rad" $S/mat2.rays "$DET -av 0.05 0.05 0.05 -ov"
 golden mat2_refl "$S/mat2.rad" $S/mat2.rays "$DET -av 0.05 0.05 0.05 -orxRX"
 golden mat2_back "$S/mat2.rad" $S/mat2.rays "$DET -bv- -av 0.05 0.05 0.05 -ov"
+golden aniso_det "$S/aniso.rad" $S/aniso.rays "$DET -av 0.05 0.05 0.05 -ov"
+golden aniso_refl "$S/aniso.rad" $S/aniso.rays "$DET -av 0.05 0.05 0.05 -orxRX"

@@ -8,11 +8,10 @@
 
 use crate::datafile::DataArray;
 use crate::geometry::FTINY;
-use crate::material::Modifier;
+use crate::material::{is_flat_hit, modifier_of, Modifier};
 use crate::patterns::{build_ctx, FuncCtx, FuncEnv};
-use crate::ray::{bright, rtype, Color, HitObj, Ray};
+use crate::ray::{bright, rtype, Color, Ray};
 use crate::renderer::Tracer;
-use crate::scene::ObjKind;
 use crate::scene_input::Primitive;
 use glam::DVec3;
 use rad_expr::{Evaluator, FuncId};
@@ -68,24 +67,6 @@ struct BrdfDat {
     trans: f64,
     tspec: f64,
     pnorm: DVec3,
-}
-
-fn is_flat_hit(t: &Tracer, r: &Ray) -> bool {
-    match r.ro {
-        HitObj::Obj(o) => match &t.scene().objects[o as usize].kind {
-            ObjKind::Surface(s) => s.is_flat(),
-            _ => false,
-        },
-        _ => false,
-    }
-}
-
-fn modifier_of(t: &Tracer, this: i32) -> i32 {
-    if this < 0 {
-        crate::scene::OVOID
-    } else {
-        t.scene().objects[this as usize].modifier
-    }
 }
 
 /// Build one of the m_brdf.c materials, or None if `p` is not one.
@@ -211,6 +192,26 @@ fn source_args(ctx: &FuncCtx, ldir: DVec3, omega: f64) -> [f64; 4] {
 }
 
 impl BrtdFunc {
+    /// The colour of expressions `first..first + 3` (the reflected or transmitted ray's
+    /// coefficient); None after an evaluation error (Radiance's "compute error").
+    fn colour(
+        &self,
+        t: &mut Tracer,
+        r: &Ray,
+        brdf: Option<(DVec3, f64, Color)>,
+        first: usize,
+    ) -> Option<Color> {
+        self.ctx
+            .with_context(t, r, brdf, |ev| {
+                let mut c = [0.0; 3];
+                for (o, &x) in c.iter_mut().zip(&self.ctx.exprs[first..first + 3]) {
+                    *o = ev.eval_expr(x).ok()?;
+                }
+                Some(Color::from_array(c))
+            })
+            .flatten()
+    }
+
     fn dir(&self, ev: &RefCell<Evaluator>, nd: &BrdfDat, ldir: DVec3, omega: f64) -> Color {
         let ldot = nd.pnorm.dot(ldir);
         let Some((mut cval, spec)) = nd.diffuse(ldot, omega) else {
@@ -279,18 +280,8 @@ impl Modifier for BrtdFunc {
         let hastrans = bright(nd.tdiff) > FTINY;
         let brdf = Some((nd.pnorm, pdot, nd.mcolor));
         // transmitted ray
-        let mut e = [0.0; 6];
-        let ok = self
-            .ctx
-            .with_context(t, r, brdf, |ev| {
-                self.ctx.exprs[3..6]
-                    .iter()
-                    .enumerate()
-                    .all(|(i, &x)| ev.eval_expr(x).map(|v| e[3 + i] = v).is_ok())
-            })
-            .unwrap_or(false);
-        if ok {
-            if let Ok(mut sr) = t.spawn(r, rtype::TRANS, Some(Color::new(e[3], e[4], e[5]))) {
+        if let Some(coef) = self.colour(t, r, brdf, 3) {
+            if let Ok(mut sr) = t.spawn(r, rtype::TRANS, Some(coef)) {
                 sr.dir = r.dir;
                 if hastexture && r.crtype & (rtype::SHADOW | rtype::AMBIENT) == 0 {
                     let d = r.dir - r.pert;
@@ -312,17 +303,8 @@ impl Modifier for BrtdFunc {
             return true;
         }
         // reflected ray
-        let ok = self
-            .ctx
-            .with_context(t, r, brdf, |ev| {
-                self.ctx.exprs[0..3]
-                    .iter()
-                    .enumerate()
-                    .all(|(i, &x)| ev.eval_expr(x).map(|v| e[i] = v).is_ok())
-            })
-            .unwrap_or(false);
-        if ok {
-            if let Ok(mut sr) = t.spawn(r, rtype::REFLECTED, Some(Color::new(e[0], e[1], e[2]))) {
+        if let Some(coef) = self.colour(t, r, brdf, 0) {
+            if let Ok(mut sr) = t.spawn(r, rtype::REFLECTED, Some(coef)) {
                 sr.dir = r.dir + nd.pnorm * (2.0 * pdot);
                 let l2 = sr.dir.length_squared();
                 if (l2 - 1.0).abs() > FTINY {

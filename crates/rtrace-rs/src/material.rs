@@ -65,28 +65,48 @@ fn col(a: &[f64]) -> Color {
     DVec3::new(a[0], a[1], a[2])
 }
 
-/// An orientation vector given as three expressions; constants only for now.
-fn const_vector(p: &Primitive) -> Result<DVec3, String> {
-    if p.sargs.len() < 4 {
-        return Err("bad number of string arguments".into());
+/// The orientation vector of plastic2, metal2, trans2 and ashik2: three expressions in the
+/// modifier's function context, turned by its forward transform (aniso.c getacoords()).
+/// Numbers are evaluated once.
+pub enum Orientation {
+    Fixed(DVec3),
+    Func(Box<crate::patterns::FuncCtx>),
+}
+
+impl Orientation {
+    fn build(p: &Primitive, env: &mut crate::patterns::FuncEnv) -> Result<Orientation, String> {
+        if p.sargs.len() < 4 {
+            return Err(format!(
+                "bad # arguments ({} string arguments given, at least 4 expected)",
+                p.sargs.len()
+            ));
+        }
+        let ctx = crate::patterns::build_ctx(p, env, 3, &[0, 1, 2], &[])?;
+        let nums: Vec<f64> = p.sargs[..3]
+            .iter()
+            .filter_map(|a| a.parse::<f64>().ok())
+            .collect();
+        Ok(if nums.len() == 3 {
+            Orientation::Fixed(ctx.fwd.vector(DVec3::new(nums[0], nums[1], nums[2])))
+        } else {
+            Orientation::Func(Box::new(ctx))
+        })
     }
-    let mut v = [0.0; 3];
-    for i in 0..3 {
-        v[i] = p.sargs[i].parse::<f64>().map_err(|_| {
-            format!(
-                "orientation expression \"{}\" is not a constant (function files for orientation are not supported yet)",
-                p.sargs[i]
-            )
-        })?;
-    }
-    if p.sargs.len() > 4 || (p.sargs[3] != "." && !p.sargs[3].is_empty()) {
-        // a function file may define variables the constants do not use: accept it only
-        // if it exists (Radiance would fail on a missing one)
-        if p.sargs[3] != "." && crate::material::find_cal(&p.sargs[3]).is_none() {
-            return Err(format!("cannot find function file \"{}\"", p.sargs[3]));
+
+    /// The vector at the hit of `r` (zero after an evaluation error, as getacoords() does).
+    fn at(&self, t: &mut Tracer, r: &Ray) -> DVec3 {
+        match self {
+            Orientation::Fixed(v) => *v,
+            Orientation::Func(ctx) => {
+                let mut u = [0.0; 3];
+                if ctx.eval_all(t, r, &mut u) {
+                    ctx.fwd.vector(DVec3::from_array(u))
+                } else {
+                    DVec3::ZERO
+                }
+            }
         }
     }
-    Ok(DVec3::from_array(v))
 }
 
 /// Look for a .cal file along RAYPATH (and the current directory).
@@ -163,7 +183,7 @@ pub fn build(
                     "metal2" => NormalKind::Metal,
                     _ => NormalKind::Trans,
                 },
-                orient: const_vector(p)?,
+                orient: Orientation::build(p, funcs)?,
                 color: col(&p.rargs),
                 spec: p.rargs[3],
                 ualpha: p.rargs[4],
@@ -175,7 +195,7 @@ pub fn build(
         "ashik2" => {
             nargs(p, 8)?;
             Box::new(Ashik2 {
-                orient: const_vector(p)?,
+                orient: Orientation::build(p, funcs)?,
                 dcolor: col(&p.rargs),
                 scolor: col(&p.rargs[3..]),
                 upow: p.rargs[6],
@@ -401,7 +421,7 @@ impl NormDat {
     }
 }
 
-fn is_flat_hit(t: &Tracer, r: &Ray) -> bool {
+pub(crate) fn is_flat_hit(t: &Tracer, r: &Ray) -> bool {
     match r.ro {
         HitObj::Obj(o) => match &t.scene().objects[o as usize].kind {
             ObjKind::Surface(s) => s.is_flat(),
@@ -411,7 +431,8 @@ fn is_flat_hit(t: &Tracer, r: &Ray) -> bool {
     }
 }
 
-fn modifier_of(t: &Tracer, this: i32) -> i32 {
+/// The modifier of object `this` (OVOID for none).
+pub(crate) fn modifier_of(t: &Tracer, this: i32) -> i32 {
     if this < 0 {
         OVOID
     } else {
@@ -604,16 +625,62 @@ impl NormalMat {
     }
 }
 
-/// Radiance gaussamp(): one (or -ss many) sampled specular rays for rough surfaces.
-fn gaussamp(t: &mut Tracer, r: &mut Ray, nd: &NormDat) {
-    if nd.specfl & (SP_REFL | SP_RBLT) != SP_REFL && nd.specfl & (SP_TRAN | SP_TBLT) != SP_TRAN {
-        return;
+/// Ward's Gaussian lobe as gaussamp() (isotropic) and agaussamp() (anisotropic) sample
+/// it: the perturbed normal, the tangent frame and the two roughnesses.
+struct GaussLobe {
+    pnorm: DVec3,
+    u: DVec3,
+    v: DVec3,
+    ualpha: f64,
+    valpha: f64,
+    /// gaussamp's isotropic formulas with the squared roughness `alpha2` (no renormalised
+    /// angle), instead of agaussamp's with `ualpha` and `valpha`.
+    iso: Option<f64>,
+}
+
+impl GaussLobe {
+    /// The offset of a sampled half vector from the normal, `d * (cos u + sin v)`, and `d`,
+    /// for uniform numbers `rv0` and (after -ss jitter) `rv1`.
+    fn offset(&self, rv0: f64, rv1: f64) -> (DVec3, f64) {
+        let phi = 2.0 * PI * rv0;
+        let (cosp, sinp, d) = if let Some(alpha2) = self.iso {
+            let d = if rv1 <= FTINY {
+                1.0
+            } else {
+                (alpha2 * -rv1.ln()).sqrt()
+            };
+            (phi.cos(), phi.sin(), d)
+        } else {
+            let cosp = phi.cos() * self.ualpha;
+            let sinp = phi.sin() * self.valpha;
+            let dn = 1.0 / (cosp * cosp + sinp * sinp).sqrt();
+            let (cosp, sinp) = (cosp * dn, sinp * dn);
+            let d = if rv1 <= FTINY {
+                1.0
+            } else {
+                (-rv1.ln()
+                    / (cosp * cosp / (self.ualpha * self.ualpha)
+                        + sinp * sinp / (self.valpha * self.valpha)))
+                    .sqrt()
+            };
+            (cosp, sinp, d)
+        };
+        (d * (cosp * self.u + sinp * self.v), d)
     }
+}
+
+/// Radiance gaussamp()/agaussamp(): one (or -ss many) sampled specular rays for rough
+/// surfaces, reflected with coefficient `refl` and transmitted around `prdir` with `trans`.
+fn gauss_sample(
+    t: &mut Tracer,
+    r: &mut Ray,
+    lobe: &GaussLobe,
+    refl: Option<Color>,
+    trans: Option<(Color, DVec3)>,
+) {
     let specjitter = t.opts().specjitter;
-    let u = crate::source::perpendicular(nd.pnorm);
-    let v = nd.pnorm.cross(u);
-    if nd.specfl & (SP_REFL | SP_RBLT) == SP_REFL {
-        if let Ok(mut sr) = t.spawn(r, rtype::SPECULAR, Some(nd.scolor)) {
+    if let Some(scolor) = refl {
+        if let Ok(mut sr) = t.spawn(r, rtype::SPECULAR, Some(scolor)) {
             let (nstarget, mut scol) = multi_target(t, r, &mut sr, specjitter);
             let mut nstaken = 0;
             let mut ntrials = 0;
@@ -621,13 +688,8 @@ fn gaussamp(t: &mut Tracer, r: &mut Ray, nd: &NormDat) {
                 ntrials += 1;
                 let rv0 = t.rng.next_f64();
                 let rv1 = specjitter_rv1(specjitter, t.rng.next_f64());
-                let phi = 2.0 * PI * rv0;
-                let d = if rv1 <= FTINY {
-                    1.0
-                } else {
-                    (nd.alpha2 * -rv1.ln()).sqrt()
-                };
-                let h = nd.pnorm + d * (phi.cos() * u + phi.sin() * v);
+                let (off, d) = lobe.offset(rv0, rv1);
+                let h = lobe.pnorm + off;
                 let dd = -2.0 * h.dot(r.dir) / (1.0 + d * d);
                 sr.dir = r.dir + h * dd;
                 let dn = sr.dir.dot(r.ron);
@@ -651,8 +713,7 @@ fn gaussamp(t: &mut Tracer, r: &mut Ray, nd: &NormDat) {
             }
         }
     }
-    if nd.specfl & (SP_TRAN | SP_TBLT) == SP_TRAN {
-        let coef = nd.mcolor * nd.tspec;
+    if let Some((coef, prdir)) = trans {
         if let Ok(mut sr) = t.spawn(r, rtype::SPECULAR, Some(coef)) {
             let (nstarget, _) = multi_target(t, r, &mut sr, specjitter);
             let mut nstaken = 0;
@@ -661,13 +722,7 @@ fn gaussamp(t: &mut Tracer, r: &mut Ray, nd: &NormDat) {
                 ntrials += 1;
                 let rv0 = t.rng.next_f64();
                 let rv1 = specjitter_rv1(specjitter, t.rng.next_f64());
-                let phi = 2.0 * PI * rv0;
-                let d = if rv1 <= FTINY {
-                    1.0
-                } else {
-                    (nd.alpha2 * -rv1.ln()).sqrt()
-                };
-                sr.dir = nd.prdir + d * (phi.cos() * u + phi.sin() * v);
+                sr.dir = prdir + lobe.offset(rv0, rv1).0;
                 if sr.dir.dot(r.ron) >= -FTINY {
                     continue;
                 }
@@ -681,6 +736,31 @@ fn gaussamp(t: &mut Tracer, r: &mut Ray, nd: &NormDat) {
             }
         }
     }
+}
+
+/// Radiance gaussamp(): the isotropic lobe of plastic, metal and trans.
+fn gaussamp(t: &mut Tracer, r: &mut Ray, nd: &NormDat) {
+    let refl = nd.specfl & (SP_REFL | SP_RBLT) == SP_REFL;
+    let tran = nd.specfl & (SP_TRAN | SP_TBLT) == SP_TRAN;
+    if !refl && !tran {
+        return;
+    }
+    let u = crate::source::perpendicular(nd.pnorm);
+    let lobe = GaussLobe {
+        pnorm: nd.pnorm,
+        u,
+        v: nd.pnorm.cross(u),
+        ualpha: 0.0,
+        valpha: 0.0,
+        iso: Some(nd.alpha2),
+    };
+    gauss_sample(
+        t,
+        r,
+        &lobe,
+        refl.then_some(nd.scolor),
+        tran.then_some((nd.mcolor * nd.tspec, nd.prdir)),
+    );
 }
 
 /// -ss > 1.5: number of specular samples and their weight split (gaussamp's nstarget).
@@ -718,10 +798,9 @@ impl Modifier for NormalMat {
 // plastic2, metal2, trans2 (aniso.c)
 
 /// plastic2, metal2, trans2: Ward's anisotropic Gaussian model (aniso.c).
-#[derive(Debug, Clone)]
 pub struct AnisoMat {
     pub kind: NormalKind,
-    pub orient: DVec3,
+    pub orient: Orientation,
     pub color: Color,
     pub spec: f64,
     pub ualpha: f64,
@@ -891,7 +970,7 @@ impl Modifier for AnisoMat {
             nd.specfl |= SP_FLAT;
         }
         // getacoords()
-        let vv = nd.pnorm.cross(self.orient);
+        let vv = nd.pnorm.cross(self.orient.at(t, r));
         if vv.length() == 0.0 {
             nd.u = crate::source::perpendicular(nd.pnorm);
             nd.v = nd.pnorm.cross(nd.u);
@@ -936,92 +1015,25 @@ impl Modifier for AnisoMat {
     }
 }
 
-/// Radiance agaussamp(): sampled anisotropic specular rays.
+/// Radiance agaussamp(): the anisotropic lobe of plastic2, metal2 and trans2.
 fn agaussamp(t: &mut Tracer, r: &mut Ray, nd: &AnisoDat) {
-    let specjitter = t.opts().specjitter;
-    if nd.specfl & (SP_REFL | SP_RBLT) == SP_REFL {
-        if let Ok(mut sr) = t.spawn(r, rtype::SPECULAR, Some(nd.scolor)) {
-            let (nstarget, mut scol) = multi_target(t, r, &mut sr, specjitter);
-            let mut nstaken = 0;
-            let mut ntrials = 0;
-            while nstaken < nstarget && ntrials < 10 * nstarget {
-                ntrials += 1;
-                let rv0 = t.rng.next_f64();
-                let rv1 = specjitter_rv1(specjitter, t.rng.next_f64());
-                let phi = 2.0 * PI * rv0;
-                let cosp = phi.cos() * nd.ualpha;
-                let sinp = phi.sin() * nd.valpha;
-                let dn = 1.0 / (cosp * cosp + sinp * sinp).sqrt();
-                let (cosp, sinp) = (cosp * dn, sinp * dn);
-                let d = if rv1 <= FTINY {
-                    1.0
-                } else {
-                    (-rv1.ln()
-                        / (cosp * cosp / (nd.ualpha * nd.ualpha)
-                            + sinp * sinp / (nd.valpha * nd.valpha)))
-                        .sqrt()
-                };
-                let h = nd.pnorm + d * (cosp * nd.u + sinp * nd.v);
-                let dd = -2.0 * h.dot(r.dir) / (1.0 + d * d);
-                sr.dir = r.dir + h * dd;
-                let dr = sr.dir.dot(r.ron);
-                if dr <= FTINY {
-                    continue;
-                }
-                if nstarget > 1 {
-                    if nstaken > 0 {
-                        sr.clear();
-                    }
-                    t.rayvalue(&mut sr);
-                    scol += sr.rcol * (2.0 / (1.0 + r.rod / dr));
-                } else {
-                    t.rayvalue(&mut sr);
-                    r.rcol += sr.rcol * sr.rcoef;
-                }
-                nstaken += 1;
-            }
-            if nstarget > 1 {
-                r.rcol += scol * sr.rcoef * (nstarget as f64 / ntrials.max(1) as f64);
-            }
-        }
-    }
-    if nd.specfl & (SP_TRAN | SP_TBLT) == SP_TRAN {
-        let coef = nd.mcolor * nd.tspec;
-        if let Ok(mut sr) = t.spawn(r, rtype::SPECULAR, Some(coef)) {
-            let (nstarget, _) = multi_target(t, r, &mut sr, specjitter);
-            let mut nstaken = 0;
-            let mut ntrials = 0;
-            while nstaken < nstarget && ntrials < 10 * nstarget {
-                ntrials += 1;
-                let rv0 = t.rng.next_f64();
-                let rv1 = specjitter_rv1(specjitter, t.rng.next_f64());
-                let phi = 2.0 * PI * rv0;
-                let cosp = phi.cos() * nd.ualpha;
-                let sinp = phi.sin() * nd.valpha;
-                let dn = 1.0 / (cosp * cosp + sinp * sinp).sqrt();
-                let (cosp, sinp) = (cosp * dn, sinp * dn);
-                let d = if rv1 <= FTINY {
-                    1.0
-                } else {
-                    (-rv1.ln()
-                        / (cosp * cosp / (nd.ualpha * nd.ualpha)
-                            + sinp * sinp / (nd.valpha * nd.valpha)))
-                        .sqrt()
-                };
-                sr.dir = nd.prdir + d * (cosp * nd.u + sinp * nd.v);
-                if sr.dir.dot(r.ron) >= -FTINY {
-                    continue;
-                }
-                sr.dir = sr.dir.normalize();
-                if nstaken > 0 {
-                    sr.clear();
-                }
-                t.rayvalue(&mut sr);
-                r.rcol += sr.rcol * sr.rcoef;
-                nstaken += 1;
-            }
-        }
-    }
+    let lobe = GaussLobe {
+        pnorm: nd.pnorm,
+        u: nd.u,
+        v: nd.v,
+        ualpha: nd.ualpha,
+        valpha: nd.valpha,
+        iso: None,
+    };
+    let refl = nd.specfl & (SP_REFL | SP_RBLT) == SP_REFL;
+    let tran = nd.specfl & (SP_TRAN | SP_TBLT) == SP_TRAN;
+    gauss_sample(
+        t,
+        r,
+        &lobe,
+        refl.then_some(nd.scolor),
+        tran.then_some((nd.mcolor * nd.tspec, nd.prdir)),
+    );
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1029,9 +1041,8 @@ fn agaussamp(t: &mut Tracer, r: &mut Ray, nd: &AnisoDat) {
 
 /// ashik2: the Ashikhmin-Shirley anisotropic model as in Radiance's ashikhmin.c, with its
 /// Schlick Fresnel term on the specular colour and on the diffuse part.
-#[derive(Debug, Clone)]
 pub struct Ashik2 {
-    pub orient: DVec3,
+    pub orient: Orientation,
     pub dcolor: Color,
     pub scolor: Color,
     pub upow: f64,
@@ -1092,7 +1103,8 @@ impl AshikDat {
 impl Ashik2 {
     /// The shading state at the hit (after textures and the back-side flip): the part of
     /// m_ashikhmin() before sampling, shared with the annual-study records.
-    pub fn setup(&self, r: &Ray, specthresh: f64, flat: bool) -> AshikDat {
+    /// `orient` is the orientation vector at the hit ([`Orientation`]).
+    pub fn setup(&self, r: &Ray, orient: DVec3, specthresh: f64, flat: bool) -> AshikDat {
         let (pnorm, mut pdot) = r.perturbed_normal();
         if pdot < 0.001 {
             pdot = 0.001;
@@ -1120,7 +1132,7 @@ impl Ashik2 {
         if flat {
             nd.specfl |= SPA_FLAT;
         }
-        let vv = nd.pnorm.cross(self.orient);
+        let vv = nd.pnorm.cross(orient);
         if vv.length() == 0.0 {
             nd.u = crate::source::perpendicular(nd.pnorm);
             nd.v = nd.pnorm.cross(nd.u);
@@ -1158,7 +1170,8 @@ impl Modifier for Ashik2 {
             t.raytexture(r, omod);
         }
         let flat = is_flat_hit(t, r);
-        let nd = self.setup(r, opts.specthresh, flat);
+        let orient = self.orient.at(t, r);
+        let nd = self.setup(r, orient, opts.specthresh, flat);
         if nd.specfl & (SPA_REFL | SPA_RBLT) == SPA_REFL {
             ashiksamp(t, r, &nd);
         }

@@ -201,3 +201,11 @@ fn wrong_argument_counts_are_errors_naming_the_scene_line() {
         assert!(err.contains("bad.rad:3"), "{c}: {err}");
     }
 }
+
+#[test]
+fn orientation_expressions_and_transforms_match_reference_radiance() {
+    let (ours, reference) = run_golden("aniso_det");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+    let (ours, reference) = run_golden("aniso_refl");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}
