@@ -220,6 +220,11 @@ pub struct MeshHit {
 impl MeshGeom {
     /// Build the BVH over a read .rtm mesh (obvhs CWBVH; rayon-parallel for big meshes).
     pub fn from_rtm(file: &str, m: RtmMesh) -> MeshGeom {
+        Self::from_rtm_with(file, m, obvhs::BvhBuildParams::fast_build())
+    }
+
+    /// [`MeshGeom::from_rtm`] with chosen build parameters (our oconv builds once, better).
+    pub fn from_rtm_with(file: &str, m: RtmMesh, params: obvhs::BvhBuildParams) -> MeshGeom {
         let aabbs: Vec<Aabb> = m
             .tris
             .iter()
@@ -235,11 +240,7 @@ impl MeshGeom {
         let bvh = if aabbs.is_empty() {
             CwBvh::default()
         } else {
-            obvhs::cwbvh::builder::build_cwbvh(
-                &aabbs,
-                obvhs::BvhBuildParams::fast_build(),
-                &mut std::time::Duration::default(),
-            )
+            obvhs::cwbvh::builder::build_cwbvh(&aabbs, params, &mut std::time::Duration::default())
         };
         Self::from_parts(file, m, bvh)
     }

@@ -1,5 +1,7 @@
 //! Our `oconv`: reads the same arguments and scene files as Radiance's oconv and writes a
-//! frozen scene file (header + the scene text as parsed) that our rtrace/rpict read.
+//! frozen scene file (header + the scene text as parsed) that our rtrace/rpict read, with
+//! each mesh's vertices and BVH prebuilt after it (crate::bvh_cache), so a renderer loads
+//! them as Radiance loads its octree instead of rebuilding.
 
 use crate::scene_input::{self, Primitive, FROZEN_MAGIC};
 use std::io::Write;
@@ -73,13 +75,38 @@ pub fn run(args: &[String], out: &mut impl Write) -> Result<(), String> {
         files.push("-".to_string());
     }
     prims.extend(scene_input::load_files(&files).map_err(|e| e.to_string())?);
-    // check the scene builds (undefined modifiers etc.) before writing it
-    crate::scene::Scene::build(&prims).map_err(|e| e.to_string())?;
+    // check the scene builds (undefined modifiers etc.) before writing it; meshes get a
+    // better (slower) BVH build than a renderer's on-the-fly one, since it is done once
+    let loader = |file: &str| -> Result<std::sync::Arc<crate::instance::MeshGeom>, String> {
+        let path = crate::scene::find_scene_file(file)
+            .ok_or_else(|| format!("cannot find mesh file \"{file}\""))?;
+        let m = crate::rtm::read_rtm(&path)?;
+        Ok(std::sync::Arc::new(
+            crate::instance::MeshGeom::from_rtm_with(
+                file,
+                m,
+                obvhs::BvhBuildParams::medium_build(),
+            ),
+        ))
+    };
+    let scene = crate::scene::Scene::build_with(&prims, &loader).map_err(|e| e.to_string())?;
+    let meshes: Vec<_> = scene
+        .meshes
+        .iter()
+        .map(|me| {
+            let f = me.geom.file.clone();
+            let path = crate::scene::find_scene_file(&f).unwrap_or_else(|| f.clone());
+            (f, path, me.geom.clone())
+        })
+        .collect();
     let mut text = Vec::new();
     writeln!(text, "{FROZEN_MAGIC}").map_err(|e| e.to_string())?;
     writeln!(text, "oconv {}", args.join(" ")).map_err(|e| e.to_string())?;
     writeln!(text).map_err(|e| e.to_string())?;
     write_primitives(&mut text, &prims).map_err(|e| e.to_string())?;
+    if !meshes.is_empty() {
+        crate::bvh_cache::write_section(&mut text, &meshes);
+    }
     out.write_all(&text)
         .map_err(|e| format!("write error: {e}"))?;
     Ok(())

@@ -153,8 +153,12 @@ pub fn find_scene_file(name: &str) -> Option<String> {
         .then(|| name.to_string())
 }
 
-/// Read a .rtm file and build its BVH.
+/// A mesh's geometry: prebuilt (from our oconv's scene file, or loaded earlier), else
+/// the .rtm file read and its BVH built.
 pub fn load_mesh_file(file: &str) -> Result<Arc<MeshGeom>, String> {
+    if let Some(g) = crate::bvh_cache::lookup(file) {
+        return Ok(g);
+    }
     let path = find_scene_file(file).ok_or_else(|| format!("cannot find mesh file \"{file}\""))?;
     let m = crate::rtm::read_rtm(&path)?;
     Ok(Arc::new(MeshGeom::from_rtm(file, m)))

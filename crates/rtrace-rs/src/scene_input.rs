@@ -294,8 +294,10 @@ pub fn load_scene_arg(path: &str) -> Result<(Vec<Primitive>, Vec<String>), Input
     let data = std::fs::read(path)
         .map_err(|e| InputError(format!("cannot open octree file \"{path}\": {e}")))?;
     if data.starts_with(FROZEN_MAGIC.as_bytes()) {
-        // header lines until the blank line, then scene text
-        let text = String::from_utf8_lossy(&data);
+        // header lines until the blank line, then scene text, then (after a NUL byte) the
+        // prebuilt meshes of crate::bvh_cache
+        let nul = data.iter().position(|&c| c == 0).unwrap_or(data.len());
+        let text = String::from_utf8_lossy(&data[..nul]);
         let mut header = Vec::new();
         let mut body_start = text.len();
         let mut off = 0;
@@ -312,6 +314,13 @@ pub fn load_scene_arg(path: &str) -> Result<(Vec<Primitive>, Vec<String>), Input
             header.push(l.to_string());
         }
         let prims = parse_str(&text[body_start.min(text.len())..], path)?;
+        if nul < data.len() {
+            for (name, geom) in
+                crate::bvh_cache::read_section(&data[nul + 1..], path).map_err(InputError)?
+            {
+                crate::bvh_cache::register(&name, geom);
+            }
+        }
         return Ok((prims, header));
     }
     if data.starts_with(b"#?RADIANCE") {

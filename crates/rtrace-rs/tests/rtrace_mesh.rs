@@ -197,3 +197,81 @@ fn wrong_magic_mesh_file_is_a_fatal_error() {
     assert!(!ok);
     assert!(err.contains("bad.rtm") && err.contains("magic"), "{err}");
 }
+
+/// Our oconv on a one-mesh scene in `dir` whose mesh file is a copy of `rtm`.
+fn oconv_mesh_scene(dir: &Path, rtm: &str) -> PathBuf {
+    let m = dir.join("m.rtm");
+    std::fs::copy(repo().join("fixtures/scenes-mesh").join(rtm), &m).unwrap();
+    let rad = dir.join("m.rad");
+    std::fs::write(
+        &rad,
+        format!(
+            "void plastic grey 0 0 5 .5 .5 .5 0 0\ngrey mesh m 1 {} 0 0\n",
+            m.display()
+        ),
+    )
+    .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_oconv"))
+        .arg(&rad)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let oct = dir.join("m.oct");
+    std::fs::write(&oct, &out.stdout).unwrap();
+    oct
+}
+
+#[test]
+fn truncated_mesh_cache_in_our_scene_file_is_a_fatal_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let oct = oconv_mesh_scene(dir.path(), "smooth.rtm");
+    let data = std::fs::read(&oct).unwrap();
+    let nul = data.iter().position(|&c| c == 0).unwrap();
+    for cut in [nul + 5, nul + 30, (nul + data.len()) / 2, data.len() - 1] {
+        std::fs::write(&oct, &data[..cut]).unwrap();
+        let out = rtrace(
+            &["-h-".to_string(), oct.to_string_lossy().into_owned()],
+            b"1 1 3 0 0 -1\n",
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "cut at {cut} accepted");
+        assert!(
+            err.starts_with("rtrace: fatal - ") && err.contains("mesh cache"),
+            "cut at {cut}: {err}"
+        );
+    }
+}
+
+#[test]
+fn changed_mesh_file_is_read_again_not_taken_from_a_stale_cache() {
+    let dir = tempfile::tempdir().unwrap();
+    let oct = oconv_mesh_scene(dir.path(), "flat.rtm");
+    let ray = b"1.1 0.9 3 0 0 -1\n";
+    let args = [
+        "-h-".to_string(),
+        "-oc".to_string(),
+        oct.to_string_lossy().into_owned(),
+    ];
+    let uv = |out: std::process::Output| -> Vec<f64> {
+        String::from_utf8(out.stdout)
+            .unwrap()
+            .split_whitespace()
+            .map(|w| w.parse().unwrap())
+            .collect()
+    };
+    // flat.rtm has no uv: Radiance reports (0, 0)
+    assert_eq!(uv(rtrace(&args, ray)), vec![0.0, 0.0]);
+    // replace it by smooth.rtm (same grid, with uv): the cache is stale and must not be used
+    std::fs::copy(
+        repo().join("fixtures/scenes-mesh/smooth.rtm"),
+        dir.path().join("m.rtm"),
+    )
+    .unwrap();
+    let after = uv(rtrace(&args, ray));
+    // smooth.obj's uv is (x/2, y/2) by construction: (0.55, 0.45) at (1.1, 0.9), within
+    // its 1e-5 quantization (obj2mesh stores uv in 32 bits over the uv range)
+    assert!(
+        (after[0] - 0.55).abs() < 1e-4 && (after[1] - 0.45).abs() < 1e-4,
+        "{after:?}"
+    );
+}
