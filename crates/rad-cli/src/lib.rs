@@ -2,7 +2,8 @@
 //! (`progname: fatal - message`, exit status 1) and a cursor over Radiance-style
 //! command lines (`-vp x y z`, `-ab 2`, `+s`, `-vta`), which clap cannot express; and
 //! [`cfmt`], C printf's number conversions as glibc prints them, which every tool's
-//! output repeats.
+//! output repeats; and [`cnum`], C's number reading (`atof`, `strtod`, `atoi`, `strtol`)
+//! as glibc reads them, with Radiance's `isflt`/`isint` word tests.
 //!
 //! ```
 //! let mut args = rad_cli::Args::new(["-ab", "2", "scene.oct"].map(String::from).to_vec());
@@ -14,6 +15,7 @@ use std::fmt;
 use std::process::ExitCode;
 
 pub mod cfmt;
+pub mod cnum;
 
 /// The name the binary was invoked with, without its directory, as Radiance prints it.
 pub fn progname() -> String {
