@@ -5,10 +5,10 @@
 
 use std::f64::consts::PI;
 
-use crate::cnum::{atof, atoi};
 use crate::sky::{Brightness, SkyParams, SkyType, SunPosition};
 use crate::solar::Site;
 use rad_cli::cfmt::write_f;
+use rad_cli::cnum::{atof, atoi};
 
 /// What a gensky run printed and how it ended.
 #[derive(Debug, Clone, PartialEq, Eq)]

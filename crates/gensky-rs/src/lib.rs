@@ -30,7 +30,6 @@
 //! ```
 
 pub mod cli;
-pub mod cnum;
 pub mod sky;
 pub mod skybright;
 pub mod solar;
@@ -38,8 +37,3 @@ pub mod solar;
 pub use sky::{Brightness, Sky, SkyError, SkyParams, SkyType, SunPosition, SunSource};
 pub use skybright::{SkyFunction, SkyFunctionError};
 pub use solar::Site;
-
-/// C `atof` as gensky and Radiance's scene readers apply it to a word.
-pub fn cnum_atof(word: &str) -> f64 {
-    cnum::atof(word.as_bytes())
-}

@@ -6,10 +6,10 @@ use std::f64::consts::PI;
 
 use glam::DVec3;
 
-use crate::cnum::atof;
 use crate::skybright::SkyFunction;
 use crate::solar::{self, Site};
 use rad_cli::cfmt::{write_e, write_f};
+use rad_cli::cnum::atof;
 
 /// Luminous efficacy gensky assumes for skylight (lm/W): Radiance's D65 value.
 pub const SKY_EFFICACY: f64 = 203.0;
@@ -451,13 +451,13 @@ pub struct SunSource {
 fn printed_e3(x: f64) -> f64 {
     let mut s = String::new();
     write_e(&mut s, x, 3);
-    atof(s.as_bytes())
+    atof(&s)
 }
 
 fn printed_f6(x: f64) -> f64 {
     let mut s = String::new();
     write_f(&mut s, x, 6);
-    atof(s.as_bytes())
+    atof(&s)
 }
 
 impl Sky {

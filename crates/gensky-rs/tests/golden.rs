@@ -162,7 +162,7 @@ fn library_sky_carries_the_printed_numbers_of_the_golden_cases() {
         let printed: Vec<f64> = lines[i + 2]
             .split_whitespace()
             .skip(1)
-            .map(gensky_rs::cnum_atof)
+            .map(rad_cli::cnum::atof)
             .collect();
         assert_eq!(
             sky.skyfunc_args().len(),
@@ -180,12 +180,12 @@ fn library_sky_carries_the_printed_numbers_of_the_golden_cases() {
             (None, None) => {}
             (Some(sun), Some(j)) => {
                 let radiance =
-                    gensky_rs::cnum_atof(lines[j - 2].split_whitespace().nth(1).expect("radiance"));
+                    rad_cli::cnum::atof(lines[j - 2].split_whitespace().nth(1).expect("radiance"));
                 let d: Vec<f64> = lines[j + 3]
                     .split_whitespace()
                     .skip(1)
                     .take(3)
-                    .map(gensky_rs::cnum_atof)
+                    .map(rad_cli::cnum::atof)
                     .collect();
                 assert!(same(sun.radiance, radiance), "gensky {:?}", c.args);
                 for (a, b) in sun.direction.to_array().iter().zip(&d) {
