@@ -60,7 +60,6 @@
 //! [`search_path`].
 
 mod builtins;
-mod cnum;
 mod error;
 mod eval;
 mod noise;
@@ -68,10 +67,11 @@ mod parse;
 mod program;
 pub mod rcalc;
 pub use builtins::{rand, Builtin};
-pub use cnum::atof;
 pub use error::{ErrorKind, ExprError};
 pub use eval::{Evaluator, Warnings};
 pub use program::{find_file, search_path, ExprId, FuncId, Program, Slot, VarId, CONTEXT_MARK};
+/// C's `atof` as rcalc reads its fields (the workspace's one reader, [`rad_cli::cnum`]).
+pub use rad_cli::cnum::atof;
 
 /// The per-ray externals rtrace defines for function files (func.c initfunc), in its
 /// channel order `$1..$27`.

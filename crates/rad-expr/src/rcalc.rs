@@ -4,11 +4,11 @@
 
 use std::io::{self, BufRead, Read, Write};
 
-use crate::cnum::atof;
 use crate::error::ExprError;
 use crate::eval::{Evaluator, Warnings};
 use crate::program::{ExprId, Program, Slot};
 use rad_cli::cfmt::Spec;
+use rad_cli::cnum::{atof, atoi, atol};
 
 /// rcalc's INBSIZ: longer text lines are read as several records, as fgets does.
 const INBSIZ: usize = 16384;
@@ -174,13 +174,13 @@ pub fn run_with(
         *i += 1;
         args.get(*i).cloned().ok_or_else(usage)
     };
+    // rcalc's `isdigit(argv[i][3]) ? atoi(argv[i]+3) : 1`; an int that atoi wrapped to a
+    // negative is a huge size_t in rcalc's size check, so "too many input columns".
     let count = |s: &str| -> usize {
-        let d: String = s.chars().take_while(char::is_ascii_digit).collect();
-        if d.is_empty() {
-            1
-        } else {
-            d.parse().unwrap_or(usize::MAX)
+        if !s.as_bytes().first().is_some_and(u8::is_ascii_digit) {
+            return 1;
         }
+        usize::try_from(atoi(s)).unwrap_or(usize::MAX)
     };
     // Like rcalc, options are read while arguments start with '-'; only the letters after
     // the dash that rcalc looks at matter ("-bx" is -b).
@@ -225,7 +225,7 @@ pub fn run_with(
                     let f = rc.read_format(&spec, false)?;
                     rc.inpfmt = Some(f);
                 }
-                Some(b'n') => rc.incnt = c_atol(&value(&mut i)?),
+                Some(b'n') => rc.incnt = atol(&value(&mut i)?),
                 Some(b'a') => {
                     rc.itype = Binary::Text;
                     rc.nbicols = 0;
@@ -252,7 +252,7 @@ pub fn run_with(
                     let f = rc.read_format(&spec, true)?;
                     rc.outfmt = Some(f);
                 }
-                Some(b'n') => rc.outcnt = c_atol(&value(&mut i)?),
+                Some(b'n') => rc.outcnt = atol(&value(&mut i)?),
                 Some(b'a') => rc.otype = Binary::Text,
                 Some(b'd') => rc.otype = Binary::F64 { swap: false },
                 Some(b'D') => rc.otype = Binary::F64 { swap: true },
@@ -285,25 +285,6 @@ pub fn run_with(
         ));
     }
     rc.run(files, stdin, out)
-}
-
-/// C's atol: leading blanks, sign, digits.
-fn c_atol(s: &str) -> i64 {
-    let t = s.trim_start();
-    let (neg, t) = match t.as_bytes().first() {
-        Some(b'-') => (true, &t[1..]),
-        Some(b'+') => (false, &t[1..]),
-        _ => (false, t),
-    };
-    let d: String = t.chars().take_while(char::is_ascii_digit).collect();
-    let v = d
-        .parse::<i64>()
-        .unwrap_or(if d.is_empty() { 0 } else { i64::MAX });
-    if neg {
-        -v
-    } else {
-        v
-    }
 }
 
 impl Rcalc {
