@@ -8,7 +8,8 @@ cd "$(dirname "$0")/.."
 eval "$(../shared/tools/radiance-ref)"
 S=fixtures/scenes-mat2
 G=fixtures/golden/rtrace-mat2
-export RAYPATH=.:$S:$RADIANCE_REF_LIB
+# lib/ for helvet.fnt (the reference install has no fonts)
+export RAYPATH=.:$S:$RADIANCE_REF_LIB:lib
 mkdir -p "$G"
 DET="-ab 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0 -lr 8"
 tmp=$(mktemp -d)
@@ -18,6 +19,7 @@ trap 'rm -rf "$tmp"' EXIT
 "$RADIANCE_REF_BIN/pcomb" -x 8 -y 6 -e 'ro=if(x-4,.9,.2);go=if(y-3,.8,.1)+.01*x;bo=.1+.1*y' > $S/check.hdr
 python3 $S/make_rays.py > $S/mat2.rays
 python3 $S/make_rays.py aniso > $S/aniso.rays
+python3 $S/make_rays.py text > $S/text.rays
 
 # golden NAME "SCENE FILES" RAYS "RTRACE OPTIONS"
 golden() {
@@ -33,3 +35,4 @@ golden mat2_refl "$S/mat2.rad" $S/mat2.rays "$DET -av 0.05 0.05 0.05 -orxRX"
 golden mat2_back "$S/mat2.rad" $S/mat2.rays "$DET -bv- -av 0.05 0.05 0.05 -ov"
 golden aniso_det "$S/aniso.rad" $S/aniso.rays "$DET -av 0.05 0.05 0.05 -ov"
 golden aniso_refl "$S/aniso.rad" $S/aniso.rays "$DET -av 0.05 0.05 0.05 -orxRX"
+golden text_det "$S/text.rad" $S/text.rays "$DET -av 0.05 0.05 0.05 -ov"

@@ -138,6 +138,9 @@ pub fn build(
     if let Some(m) = crate::brdf::build(p, funcs) {
         return m;
     }
+    if let Some(m) = crate::text::build(p, lookup) {
+        return m;
+    }
     let alt = |name: &str| -> Result<i32, String> {
         if name == "void" {
             return Ok(OVOID);
@@ -301,8 +304,7 @@ pub fn build(
             };
             Box::new(Antimatter { mods, first })
         }
-        "mixdata" | "mixpict" | "brighttext" | "colortext" | "mixtext" | "mist" | "prism1"
-        | "prism2" | "BSDF" | "aBSDF" => {
+        "mixdata" | "mixpict" | "mist" | "prism1" | "prism2" | "BSDF" | "aBSDF" => {
             return Err(format!(
                 "modifier type \"{}\" is not supported yet by this rtrace",
                 p.kind

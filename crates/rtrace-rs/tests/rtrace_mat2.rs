@@ -209,3 +209,9 @@ fn orientation_expressions_and_transforms_match_reference_radiance() {
     let (ours, reference) = run_golden("aniso_refl");
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
 }
+
+#[test]
+fn text_patterns_and_mixtures_match_reference_radiance() {
+    let (ours, reference) = run_golden("text_det");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}

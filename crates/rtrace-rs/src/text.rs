@@ -1,0 +1,467 @@
+//! Text patterns and mixtures (Radiance text.c with font.c): `brighttext`, `colortext` and
+//! `mixtext` draw lines of text (the string arguments or a text file) in a polygonal font
+//! such as helvet.fnt, anchored at a point and laid out along right and down motion
+//! vectors, with uniform, squeezed or proportional character spacing.
+
+use crate::material::Modifier;
+use crate::ray::{Color, Ray};
+use crate::renderer::Tracer;
+use crate::scene_input::Primitive;
+use glam::DVec3;
+use std::sync::Arc;
+
+/// One glyph: its outline (x, y pairs in 0..=255) and extent.
+#[derive(Debug, Clone, Default)]
+struct Glyph {
+    verts: Vec<[u8; 2]>,
+    left: u8,
+    right: u8,
+    top: u8,
+    bottom: u8,
+}
+
+/// A polygonal font (Radiance FONT).
+#[derive(Debug, Clone)]
+pub struct Font {
+    glyphs: Vec<Option<Glyph>>,
+    mwidth: i32,
+}
+
+impl Font {
+    /// Read font file `name` along RAYPATH (Radiance getfont()); errors name file and line.
+    pub fn load(name: &str) -> Result<Font, String> {
+        let path =
+            rad_expr::find_file(name).ok_or_else(|| format!("cannot find font file \"{name}\""))?;
+        let shown = path.display().to_string();
+        let text =
+            std::fs::read(&path).map_err(|e| format!("cannot open font file \"{shown}\": {e}"))?;
+        Self::parse(&String::from_utf8_lossy(&text), &shown)
+    }
+
+    /// Parse the text of a font file; `shown` names it in errors.
+    pub fn parse(text: &str, shown: &str) -> Result<Font, String> {
+        // white-space separated integers with '#' comments (fgetval), with line numbers
+        let mut words = text.lines().enumerate().flat_map(|(n, l)| {
+            let l = l.split('#').next().unwrap_or("");
+            l.split_whitespace().map(move |w| (w, n + 1))
+        });
+        let mut glyphs: Vec<Option<Glyph>> = vec![None; 256];
+        let (mut wsum, mut ngly) = (0i64, 0i64);
+        let int = |w: (&str, usize)| -> Result<i64, String> {
+            w.0.parse::<i64>()
+                .map_err(|_| format!("{shown}:{}: non-integer in font file (\"{}\")", w.1, w.0))
+        };
+        while let Some(w) = words.next() {
+            let gn = int(w)?;
+            if !(1..=255).contains(&gn) {
+                return Err(format!(
+                    "{shown}:{}: illegal character ({gn}) in font file",
+                    w.1
+                ));
+            }
+            if glyphs[gn as usize].is_some() {
+                return Err(format!(
+                    "{shown}:{}: duplicate character ({gn}) in font file",
+                    w.1
+                ));
+            }
+            let bad = |what: &str, line: usize| {
+                format!("{shown}:{line}: {what} character ({gn}) in font file")
+            };
+            let nw = words.next().ok_or_else(|| bad("bad # vertices for", w.1))?;
+            let nv = int(nw)?;
+            if !(0..=32000).contains(&nv) {
+                return Err(bad("bad # vertices for", nw.1));
+            }
+            let mut g = Glyph {
+                verts: Vec::with_capacity(nv as usize),
+                left: 128,
+                right: 128,
+                top: 128,
+                bottom: 128,
+            };
+            for _ in 0..nv {
+                let mut xy = [0u8; 2];
+                for c in &mut xy {
+                    let vw = words.next().ok_or_else(|| bad("bad vertex for", nw.1))?;
+                    let v = int(vw)?;
+                    if !(0..=255).contains(&v) {
+                        return Err(bad("bad vertex for", vw.1));
+                    }
+                    *c = v as u8;
+                }
+                // font.c's extent tracking: a value below the low mark is never also
+                // compared with the high mark
+                if xy[0] < g.left {
+                    g.left = xy[0];
+                } else if xy[0] > g.right {
+                    g.right = xy[0];
+                }
+                if xy[1] < g.bottom {
+                    g.bottom = xy[1];
+                } else if xy[1] > g.top {
+                    g.top = xy[1];
+                }
+                g.verts.push(xy);
+            }
+            if g.right != g.left && g.top != g.bottom {
+                ngly += 1;
+                wsum += (g.right - g.left) as i64;
+            }
+            glyphs[gn as usize] = Some(g);
+        }
+        Ok(Font {
+            glyphs,
+            mwidth: if ngly > 0 { (wsum / ngly) as i32 } else { 0 },
+        })
+    }
+
+    fn glyph(&self, c: u8) -> Option<&Glyph> {
+        self.glyphs[c as usize].as_ref()
+    }
+
+    /// Radiance uniftext(): every character 255 wide.
+    fn uniform(&self, s: &[u8], sp: &mut [i32]) -> i32 {
+        sp[0] = 0;
+        let mut len = 0;
+        for (i, &c) in s.iter().enumerate() {
+            sp[i + 1] = if self.glyph(c).is_some() { 255 } else { 0 };
+            len += sp[i + 1];
+        }
+        len
+    }
+
+    /// Radiance squeeztext(): glyph widths plus `cis` between characters.
+    fn squeeze(&self, s: &[u8], sp: &mut [i32], cis: i32) -> i32 {
+        let mut len = 0;
+        let mut k = 0; // index into s
+        let mut j = 0; // index into sp
+        let next = |k: &mut usize| -> Option<&Glyph> {
+            let g = s.get(*k).and_then(|&c| self.glyph(c));
+            *k += 1;
+            g
+        };
+        let mut gp = None;
+        while k < s.len() {
+            gp = next(&mut k);
+            if gp.is_some() {
+                break;
+            }
+            sp[j] = 0;
+            j += 1;
+        }
+        let cis = cis / 2;
+        sp[j] = cis;
+        while let Some(g) = gp {
+            if !g.verts.is_empty() {
+                sp[j] += cis - g.left as i32;
+                len += sp[j];
+                j += 1;
+                sp[j] = g.right as i32 + cis;
+            } else {
+                len += sp[j];
+                j += 1;
+                sp[j] = self.mwidth;
+            }
+            gp = None;
+            while k < s.len() {
+                gp = next(&mut k);
+                if gp.is_some() {
+                    break;
+                }
+                len += sp[j];
+                j += 1;
+                sp[j] = 0;
+            }
+        }
+        sp[j] += cis;
+        len += sp[j];
+        len
+    }
+
+    /// Radiance proptext(): squeezed, then spread so words align to `mwidth + cis` per
+    /// character, tabbing at runs of more than `nsi` spaces.
+    fn proportional(&self, s: &[u8], sp: &mut [i32], cis: i32, nsi: usize) -> i32 {
+        self.squeeze(s, sp, cis);
+        let mut width = sp[0];
+        let mut spi = 1;
+        let mut tp = 0;
+        let is_glyph = |k: usize| s.get(k).is_some_and(|&c| self.glyph(c).is_some());
+        let is_space = |k: usize| {
+            s.get(k)
+                .and_then(|&c| self.glyph(c))
+                .is_some_and(|g| g.verts.is_empty())
+        };
+        while tp < s.len() {
+            let (mut len, mut alen) = (0i32, 0i32);
+            let mut nsp = spi;
+            let mut end = tp;
+            let mut tab = tp;
+            while end < s.len() {
+                tab = end + 1;
+                alen += sp[nsp];
+                nsp += 1;
+                if is_glyph(end) {
+                    while is_space(tab) {
+                        alen += sp[nsp];
+                        nsp += 1;
+                        tab += 1;
+                    }
+                    len += (tab - end) as i32;
+                }
+                if nsi > 0 && tab - end > nsi {
+                    break;
+                }
+                end = tab;
+            }
+            len *= self.mwidth + cis;
+            width += len;
+            len -= alen;
+            while spi < nsp {
+                let a = len / (nsp - spi) as i32;
+                sp[spi] += a;
+                spi += 1;
+                len -= a;
+            }
+            tp = tab;
+        }
+        width
+    }
+}
+
+/// Radiance inglyph(): whether (x, y) in [0, 255) lies inside glyph `g`.
+fn inglyph(x: f64, y: f64, g: Option<&Glyph>) -> bool {
+    let Some(g) = g else {
+        return false;
+    };
+    let (xlb, ylb) = (x as i32, y as i32);
+    if g.left as i32 > xlb || g.right as i32 <= xlb || g.bottom as i32 > ylb || g.top as i32 <= ylb
+    {
+        return false;
+    }
+    // test points at half units so no comparison is an equality
+    let (xlb, ylb) = (xlb << 1 | 1, ylb << 1 | 1);
+    let n = g.verts.len();
+    let mut ncross = 0;
+    for k in 0..n {
+        let p0 = g.verts[(k + n - 1) % n];
+        let p1 = g.verts[k];
+        let (p0x, p0y, p1x, p1y) = (p0[0] as i32, p0[1] as i32, p1[0] as i32, p1[1] as i32);
+        if ((p0y << 1) > ylb) ^ ((p1y << 1) > ylb) {
+            let tv = ((p0x << 1) > xlb) as i32 | ((((p1x << 1) > xlb) as i32) << 1);
+            if tv == 3 {
+                ncross += 1;
+            } else if tv != 0 {
+                ncross += ((p1y > p0y)
+                    ^ ((p0y as f64 - y) * (p1x as f64 - x) > (p0x as f64 - x) * (p1y as f64 - y)))
+                    as i32;
+            }
+        }
+    }
+    ncross & 1 == 1
+}
+
+/// One laid-out line: its bytes, character spacing and width.
+struct TextLine {
+    text: Vec<u8>,
+    spc: Vec<i32>,
+    width: i32,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum TextKind {
+    Bright { fore: f64, back: f64 },
+    Color { fore: Color, back: Color },
+    Mix { fore: i32, back: i32 },
+}
+
+/// brighttext, colortext, mixtext.
+pub struct Text {
+    kind: TextKind,
+    anchor: DVec3,
+    right: DVec3,
+    down: DVec3,
+    /// The spacing argument, if given.
+    spacing: Option<f64>,
+    font: Arc<Font>,
+    lines: Vec<TextLine>,
+}
+
+/// Build a text modifier, or None if `p` is not one.
+pub fn build(
+    p: &Primitive,
+    lookup: &dyn Fn(&str) -> Option<i32>,
+) -> Option<Result<Box<dyn Modifier>, String>> {
+    let (fndx, tndx, sndx) = match p.kind.as_str() {
+        "brighttext" => (0, 1, 11),
+        "colortext" => (0, 1, 15),
+        "mixtext" => (2, 3, 9),
+        _ => return None,
+    };
+    Some((|| -> Result<Box<dyn Modifier>, String> {
+        if p.sargs.len() < tndx + 1 || p.rargs.len() < sndx {
+            return Err(format!(
+                "bad # arguments ({} string and {} real given, at least {} and {sndx} expected)",
+                p.sargs.len(),
+                p.rargs.len(),
+                tndx + 1
+            ));
+        }
+        let a = &p.rargs;
+        let v = |i: usize| DVec3::new(a[i], a[i + 1], a[i + 2]);
+        let (rv, dv) = (v(3), v(6));
+        let dxr = dv.cross(rv);
+        let mut right = dxr.cross(dv);
+        let d = right.dot(right);
+        if d <= crate::geometry::FTINY.powi(4) {
+            return Err("illegal motion vector".into());
+        }
+        right *= dv.dot(dv) / d;
+        let mut down = rv.cross(dxr);
+        down *= rv.dot(rv) / down.dot(down);
+        let texts: Vec<Vec<u8>> = if p.sargs.len() - tndx > 1 {
+            vec![p.sargs[tndx + 1..].join(" ").into_bytes()]
+        } else {
+            let name = &p.sargs[tndx];
+            let path = rad_expr::find_file(name)
+                .ok_or_else(|| format!("cannot find text file \"{name}\""))?;
+            let body = std::fs::read(&path)
+                .map_err(|e| format!("cannot open text file \"{}\": {e}", path.display()))?;
+            // fgets lines, newlines removed; no line after a final newline
+            let mut ls: Vec<Vec<u8>> = body.split(|&c| c == b'\n').map(<[u8]>::to_vec).collect();
+            if body.is_empty() || body.ends_with(b"\n") {
+                ls.pop();
+            }
+            ls
+        };
+        let font =
+            Arc::new(Font::load(&p.sargs[fndx]).map_err(|e| format!("font load error: {e}"))?);
+        let spacing = a.get(sndx).copied();
+        let isp = (spacing.unwrap_or(0.0) * 255.0) as i32;
+        let lines = texts
+            .into_iter()
+            .map(|text| {
+                let mut spc = vec![0i32; text.len() + 2];
+                let width = if isp < 0 {
+                    font.squeeze(&text, &mut spc, -isp)
+                } else if isp > 0 {
+                    font.proportional(&text, &mut spc, isp, 3)
+                } else {
+                    font.uniform(&text, &mut spc)
+                };
+                TextLine { text, spc, width }
+            })
+            .collect();
+        let modifier = |s: &str| -> Result<i32, String> {
+            if s == "void" {
+                Ok(crate::scene::OVOID)
+            } else {
+                lookup(s).ok_or_else(|| format!("undefined modifier \"{s}\""))
+            }
+        };
+        let kind = match p.kind.as_str() {
+            "brighttext" => TextKind::Bright {
+                fore: a[9],
+                back: a[10],
+            },
+            "colortext" => TextKind::Color {
+                fore: v(9),
+                back: v(12),
+            },
+            _ => TextKind::Mix {
+                fore: modifier(&p.sargs[0])?,
+                back: modifier(&p.sargs[1])?,
+            },
+        };
+        Ok(Box::new(Text {
+            kind,
+            anchor: v(0),
+            right,
+            down,
+            spacing,
+            font,
+            lines,
+        }))
+    })())
+}
+
+impl Text {
+    /// Radiance intext(): whether point `p` falls in a glyph of the text.
+    fn in_text(&self, p: DVec3) -> bool {
+        let v = p - self.anchor;
+        let mut x = v.dot(self.right);
+        x *= match self.spacing {
+            Some(s) => self.font.mwidth as f64 + 255.0 * s.abs(),
+            None => 255.0,
+        };
+        let mut h = x as i64;
+        let y = v.dot(self.down);
+        let i = y as i64;
+        if x < 0.0 || y < 0.0 {
+            return false;
+        }
+        x -= h as f64;
+        let y = ((i + 1) as f64 - y) * 255.0;
+        let Some(line) = self.lines.get(i as usize) else {
+            return false;
+        };
+        if h >= line.width as i64 {
+            return false;
+        }
+        for (k, &s) in line.spc.iter().enumerate() {
+            h -= s as i64;
+            if h < 0 {
+                break;
+            }
+            let c = line.text.get(k).copied().unwrap_or(0);
+            if h < 255 && inglyph(h as f64 + x, y, self.font.glyph(c)) {
+                return true;
+            }
+        }
+        false
+    }
+}
+
+impl Modifier for Text {
+    fn shade(&self, t: &mut Tracer, _this: i32, r: &mut Ray) -> bool {
+        let fg = self.in_text(r.rop);
+        match self.kind {
+            TextKind::Bright { fore, back } => r.pcol *= if fg { fore } else { back },
+            TextKind::Color { fore, back } => r.pcol *= if fg { fore } else { back },
+            TextKind::Mix { fore, back } => {
+                return t.rayshade(r, if fg { fore } else { back });
+            }
+        }
+        false
+    }
+    fn is_material(&self) -> bool {
+        false
+    }
+    fn is_mixture(&self) -> bool {
+        matches!(self.kind, TextKind::Mix { .. })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn square_glyph_contains_its_centre_only() {
+        let f = Font::parse("65 4 10 10 200 10 200 200 10 200\n", "t.fnt").unwrap();
+        let g = f.glyph(65);
+        // hand-checked: the square spans 10..200 in x and y
+        assert!(inglyph(100.0, 100.0, g));
+        assert!(!inglyph(5.0, 100.0, g));
+        assert!(!inglyph(100.0, 220.0, g));
+        assert_eq!(f.mwidth, 190);
+    }
+
+    #[test]
+    fn malformed_font_names_file_and_line() {
+        let e = Font::parse("65 2\n10 10\n300 1\n", "t.fnt").unwrap_err();
+        assert!(e.starts_with("t.fnt:3:"), "{e}");
+        let e = Font::parse("65 1 10 10\n65 0\n", "t.fnt").unwrap_err();
+        assert!(e.contains("duplicate"), "{e}");
+    }
+}
