@@ -8,7 +8,7 @@
 
 use crate::colr::Source;
 use crate::colr::{bright, colr_color, setcolr};
-use crate::numfmt::atof;
+use rad_cli::cnum::atof;
 // histo, total and rcalc print with C's %g.
 use crate::palette::cal_if;
 use rad_cli::cfmt::fmt_g;

@@ -5,9 +5,10 @@
 use crate::colr::Source;
 use crate::colr::{normbright, setcolr, Colr, ColrImage};
 use crate::font::{psign, Font, SignStyle, SignTooLarge};
-use crate::numfmt::{atof, atoi, truncate_decimals};
+use crate::numfmt::truncate_decimals;
 use crate::options::Options;
 use rad_cli::cfmt::{fmt_e, perl_number};
+use rad_cli::cnum::{atof, atoi};
 use rayon::prelude::*;
 
 /// One extremum as pextrem prints it: position (y counted from the bottom) and the
@@ -115,7 +116,11 @@ pub fn extrema_labels(
         .map(|e| {
             let text = extremum_text(e, opts.mult.value, opts.digits);
             let img = psign(font, &[text.as_bytes()], &style)?;
-            Ok((img, atoi(&perl_number(e.x as f64 + legwidth)), e.y as i64))
+            Ok((
+                img,
+                i64::from(atoi(&perl_number(e.x as f64 + legwidth))),
+                e.y as i64,
+            ))
         })
         .collect()
 }

@@ -6,11 +6,12 @@ use crate::colr::{setcolr, Colr, ColrImage, BLACK};
 use crate::compose::{canvas_size, compose, Layer};
 use crate::font::{psign, Font, SignStyle};
 use crate::mapping::{MapParams, Neighbourhood};
-use crate::numfmt::{atof, atoi, truncate_decimals};
+use crate::numfmt::truncate_decimals;
 use crate::options::Options;
 use crate::palette::{self, clip, Channel, Palette};
 use crate::{FalsecolorError, Mapper};
 use rad_cli::cfmt::perl_number;
+use rad_cli::cnum::{atof, atoi};
 
 /// The numbers the legend is drawn from.
 pub(crate) struct LegendScale<'a> {
@@ -37,7 +38,7 @@ pub(crate) fn legend(
     let stheight = if sheight <= theight { sheight } else { theight };
     let vlegheight = sheight * ndivs * (1.0 + 1.5 / ndivs);
     let style = SignStyle {
-        height: atoi(&perl_number(stheight)),
+        height: i64::from(atoi(&perl_number(stheight))),
         spacing: -0.15,
         fg: [1.0; 3],
         bg: [0.0; 3],
@@ -63,7 +64,7 @@ pub(crate) fn legend(
     let layers: Vec<Layer<'_>> = labels
         .iter()
         .zip(&ypos)
-        .map(|(img, y)| Layer::centred_vertically(img, 0, atoi(&perl_number(*y))))
+        .map(|(img, y)| Layer::centred_vertically(img, 0, i64::from(atoi(&perl_number(*y)))))
         .collect();
     let extents: Vec<_> = layers
         .iter()

@@ -53,9 +53,9 @@ use font::Font;
 pub use legend::text_lines;
 use legend::{check_size, legend, palettes_picture, LegendScale};
 use mapping::{store, MapParams, Neighbourhood, PaletteFunctions};
-use numfmt::{atof, atoi};
 use options::{Options, Scale};
 use rad_cli::cfmt::perl_number;
+use rad_cli::cnum::{atof, atoi};
 use rad_picture::Picture;
 use rayon::prelude::*;
 use std::fmt;
@@ -332,9 +332,9 @@ pub fn render(
     } else {
         -(legheight.value / ndivs * 1.5).floor()
     };
-    let legx = atoi(&legwidth.text).max(0);
+    let legx = i64::from(atoi(&legwidth.text)).max(0);
     let legend_layers = [
-        Layer::at(&scol, 0, atoi(&perl_number(sh0))),
+        Layer::at(&scol, 0, i64::from(atoi(&perl_number(sh0)))),
         Layer {
             below: Some(0.1),
             ..Layer::at(&slabinv, 2, -1)
