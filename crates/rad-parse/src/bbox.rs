@@ -255,7 +255,8 @@ pub fn octree_cube(bytes: &[u8], magic: i64) -> Option<(DVec3, f64)> {
         let rest = bytes.get(pos..)?;
         let end = rest.iter().position(|&c| c == 0)?;
         let s = std::str::from_utf8(&rest[..end]).ok()?;
-        *v = crate::scan::real_value(s.trim()).unwrap_or(0.0);
+        // readoct/readmesh read these with atof.
+        *v = rad_cli::cnum::atof(s);
         pos += end + 1;
     }
     Some((DVec3::new(vals[0], vals[1], vals[2]), vals[3]))

@@ -22,10 +22,7 @@
 use std::borrow::Cow;
 use std::sync::Arc;
 
-use nom::branch::alt;
-use nom::character::complete::{char, digit0, digit1, one_of};
-use nom::combinator::{all_consuming, opt, recognize};
-use nom::{IResult, Parser};
+use rad_cli::cnum;
 
 use crate::error::{Location, ParseError};
 use crate::otype::ObjType;
@@ -475,29 +472,6 @@ fn memchr_newline(b: &[u8]) -> Option<usize> {
     b.iter().position(|&c| c == b'\n')
 }
 
-/// Radiance's `isint` number syntax: optional sign, digits.
-fn c_int(i: &str) -> IResult<&str, &str> {
-    recognize((opt(one_of("+-")), digit1)).parse(i)
-}
-
-/// Radiance's `isflt` number syntax (`fskip`): optional sign, digits with an optional
-/// fraction (at least one digit in all), optional exponent with at least one digit.
-fn c_float(i: &str) -> IResult<&str, &str> {
-    recognize((
-        opt(one_of("+-")),
-        alt((
-            recognize((digit1, opt((char('.'), digit0)))),
-            recognize((char('.'), digit1)),
-        )),
-        opt((one_of("eE"), opt(one_of("+-")), digit1)),
-    ))
-    .parse(i)
-}
-
-fn trim_c_space(s: &str) -> &str {
-    s.trim_start_matches(|c: char| c.is_ascii() && is_c_space(c as u8))
-}
-
 /// A word as an integer, if Radiance's `isint` accepts it (leading white space of a
 /// quoted word is allowed, as `isint` skips it).
 pub(crate) fn int_value(word: &str) -> Option<i64> {
@@ -505,9 +479,13 @@ pub(crate) fn int_value(word: &str) -> Option<i64> {
     if !b.is_empty() && b.len() <= 18 && b.iter().all(u8::is_ascii_digit) {
         return Some(b.iter().fold(0i64, |v, &c| v * 10 + i64::from(c - b'0')));
     }
-    let s = trim_c_space(word);
-    let (_, digits) = all_consuming(c_int).parse(s).ok()?;
-    digits.parse::<i64>().ok()
+    if !cnum::isint(word) {
+        return None;
+    }
+    // Beyond i64 (where atoi would wrap) the count is refused, not read.
+    word.trim_start_matches(|c: char| c.is_ascii() && cnum::is_c_space(c as u8))
+        .parse::<i64>()
+        .ok()
 }
 
 /// A word as a real, if Radiance's `isflt` accepts it; the value as `atof` gives it.
@@ -517,9 +495,7 @@ pub(crate) fn real_value(word: &str) -> Option<f64> {
     if let Ok(v) = fast_real(word) {
         return Some(v);
     }
-    let s = trim_c_space(word);
-    let (_, num) = all_consuming(c_float).parse(s).ok()?;
-    num.parse::<f64>().ok()
+    cnum::isflt(word).then(|| cnum::atof(word))
 }
 
 /// Exact powers of ten representable in a double (10^0 .. 10^22).

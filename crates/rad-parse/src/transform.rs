@@ -5,7 +5,7 @@
 
 use glam::DVec3;
 
-use crate::scan::{int_value, is_c_space, real_value};
+use rad_cli::cnum;
 
 /// A 4x4 homogeneous matrix (row vectors, as Radiance's `MAT4`) and the scale factor it
 /// applies to lengths (negative when it mirrors, as `xf` keeps it).
@@ -42,23 +42,18 @@ fn d2r(a: f64) -> f64 {
     (PI / 180.0) * a
 }
 
-/// Radiance's `badarg` check `isfltd(s, " \t\r\n")`: a number, then the word's end or a
-/// white-space delimiter (only reachable in quoted words).
+/// The delimiters of Radiance's `badarg` number checks.
+const BADARG_DELIMS: &[u8] = b" \t\r\n";
+
+/// Radiance's `badarg` check `isfltd(s, " \t\r\n")` (a number, then the word's end or a
+/// white-space delimiter, only reachable in quoted words), then `atof`.
 fn float_arg(s: &str) -> Option<f64> {
-    let end = s
-        .trim_start_matches(|c: char| c.is_ascii() && is_c_space(c as u8))
-        .find([' ', '\t', '\r', '\n'])
-        .map(|i| i + (s.len() - s.trim_start().len()));
-    real_value(match end {
-        Some(e) => &s[..e],
-        None => s,
-    })
+    cnum::isfltd(s, BADARG_DELIMS).then(|| cnum::atof(s))
 }
 
+/// Radiance's `badarg` check `isintd(s, " \t\r\n")`, then xform's `atoi` (an `int`).
 fn int_arg(s: &str) -> Option<i64> {
-    let t = s.trim_start_matches(|c: char| c.is_ascii() && is_c_space(c as u8));
-    let end = t.find([' ', '\t', '\r', '\n']).unwrap_or(t.len());
-    int_value(&t[..end])
+    cnum::isintd(s, BADARG_DELIMS).then(|| i64::from(cnum::atoi(s)))
 }
 
 impl Default for Transform {

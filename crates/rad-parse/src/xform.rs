@@ -16,6 +16,7 @@ use crate::otype::ObjType;
 use crate::scan::{is_c_space, Item, PrimitiveRef, Reader};
 use crate::transform::Transform;
 use rad_cli::cfmt::Spec;
+use rad_cli::cnum;
 
 /// An xform failure: the message after `xform: fatal - `.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -78,25 +79,6 @@ fn g18(v: f64, out: &mut String) {
 /// `%12.6g`, used for mist and dielectric/interface values.
 fn g12(v: f64, out: &mut String) {
     Spec::g(6).width(12).write(out, v);
-}
-
-/// C `atoi`: leading white space, optional sign, digits; 0 if none.
-fn atoi(s: &str) -> i64 {
-    let t = s.trim_start_matches(|c: char| c.is_ascii() && is_c_space(c as u8));
-    let (neg, digits) = match t.as_bytes().first() {
-        Some(b'-') => (true, &t[1..]),
-        Some(b'+') => (false, &t[1..]),
-        _ => (false, t),
-    };
-    let mut v: i64 = 0;
-    for c in digits.bytes().take_while(u8::is_ascii_digit) {
-        v = v.saturating_mul(10).saturating_add(i64::from(c - b'0'));
-    }
-    if neg {
-        -v
-    } else {
-        v
-    }
 }
 
 /// Radiance's `fgetline` over a whole text: lines with `\`-escaped newlines kept joined.
@@ -377,7 +359,12 @@ impl<'w> Xform<'w> {
     /// Radiance `doarray`: `-a N` repeats the pass N times with `-i 0` ... `-i N-1`.
     fn doarray(&mut self, av: &[String], ai: usize) -> Result<(), XformError> {
         let ac = av.len();
-        let n = if ai + 1 < ac { atoi(&av[ai + 1]) } else { 0 };
+        // xform's `n = atoi(av[ai+1])`, an int.
+        let n = if ai + 1 < ac {
+            i64::from(cnum::atoi(&av[ai + 1]))
+        } else {
+            0
+        };
         if n <= 0 {
             return err(format!("{}: missing count for -a option", av[0]));
         }
@@ -864,7 +851,5 @@ mod tests {
             split_arg_line("-n \"a b\" -t 1 0 0"),
             ["-n", "a b", "-t 1 0 0"]
         );
-        assert_eq!(atoi(" 12x"), 12);
-        assert_eq!(atoi("-3"), -3);
     }
 }
