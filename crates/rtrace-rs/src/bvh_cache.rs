@@ -9,6 +9,7 @@
 //! list), which `Scene::build` consults before reading a mesh file.
 
 use crate::instance::MeshGeom;
+use crate::rtm::{MT_N, MT_UV};
 use crate::scene_input::{self, Primitive};
 use glam::{DVec3, Vec3, Vec3A};
 use obvhs::aabb::Aabb;
@@ -18,7 +19,7 @@ use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
 /// Magic and version of the binary section.
-const MAGIC: &[u8; 8] = b"RTRSMSH1";
+const MAGIC: &[u8; 8] = b"RTRSMSH2";
 
 static LOADED: Mutex<Option<HashMap<String, Arc<MeshGeom>>>> = Mutex::new(None);
 
@@ -67,14 +68,21 @@ pub fn write_section(out: &mut Vec<u8>, meshes: &[(String, String, Arc<MeshGeom>
         put_u32(out, g.tri_verts.len() as u32);
         put_u32(out, g.bvh.nodes.len() as u32);
         put_u32(out, mats.len() as u32);
-        for v in g.verts.iter().chain(&g.normals) {
+        // normals and uv only when some vertex has them (most big meshes have neither)
+        let has_n = g.vflags.iter().any(|f| f & MT_N != 0);
+        let has_uv = g.vflags.iter().any(|f| f & MT_UV != 0);
+        out.push(has_n as u8 | (has_uv as u8) << 1);
+        let normals: &[DVec3] = if has_n { &g.normals } else { &[] };
+        for v in g.verts.iter().chain(normals) {
             for c in v.to_array() {
                 out.extend_from_slice(&c.to_le_bytes());
             }
         }
-        for uv in &g.uvs {
-            for c in uv {
-                out.extend_from_slice(&c.to_le_bytes());
+        if has_uv {
+            for uv in &g.uvs {
+                for c in uv {
+                    out.extend_from_slice(&c.to_le_bytes());
+                }
             }
         }
         out.extend_from_slice(&g.vflags);
@@ -189,11 +197,18 @@ pub fn read_section(data: &[u8], file: &str) -> Result<Vec<(String, Arc<MeshGeom
         let ntris = rd.u32()?;
         let nnodes = rd.u32()?;
         let nmat = rd.u32()?;
+        let present = rd.take(1)?[0];
         let verts = dvec3s(rd.items(nverts, 24)?);
-        let normals = dvec3s(rd.items(nverts, 24)?);
-        let uvs: Vec<[f64; 2]> = {
+        let normals = if present & 1 != 0 {
+            dvec3s(rd.items(nverts, 24)?)
+        } else {
+            vec![DVec3::ZERO; verts.len()]
+        };
+        let uvs: Vec<[f64; 2]> = if present & 2 != 0 {
             let v: Vec<f64> = f64s(rd.items(nverts, 16)?).collect();
             v.chunks_exact(2).map(|c| [c[0], c[1]]).collect()
+        } else {
+            vec![[0.0; 2]; verts.len()]
         };
         let vflags = rd.items(nverts, 1)?.to_vec();
         let tri_verts: Vec<[u32; 3]> = rd

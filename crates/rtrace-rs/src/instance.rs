@@ -7,7 +7,7 @@
 use crate::geometry::FTINY;
 use crate::rtm::{RtmMesh, MT_N, MT_UV};
 use crate::scene_input::Primitive;
-use glam::{DVec3, UVec2, Vec3, Vec3A};
+use glam::{DVec3, UVec2, Vec3A};
 use obvhs::aabb::Aabb;
 use obvhs::cwbvh::CwBvh;
 use obvhs::ray::Ray as BRay;
@@ -108,13 +108,12 @@ pub fn padded_aabb(a: DVec3, b: DVec3) -> Aabb {
     )
 }
 
-/// A triangle for the f32 prefilter: first vertex and two edges.
+/// A triangle for the f32 prefilter: first vertex and two edges (SIMD-aligned vectors).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-#[repr(C)]
 pub struct TriF {
-    pub v0: Vec3,
-    pub e1: Vec3,
-    pub e2: Vec3,
+    pub v0: Vec3A,
+    pub e1: Vec3A,
+    pub e2: Vec3A,
 }
 
 /// Relative slack of the f32 prefilter's barycentric test: candidates within it go to the
@@ -122,27 +121,28 @@ pub struct TriF {
 const PREFILTER_EPS: f32 = 1e-4;
 
 impl TriF {
-    /// Möller-Trumbore in f32 with slack; the distance if the ray may hit within `tmax`.
+    /// Möller-Trumbore in f32 with slack and without the division (each test scaled by
+    /// the determinant): may the ray hit within `tmax`?
     #[inline(always)]
-    pub fn may_hit(&self, org: Vec3, dir: Vec3, tmax: f32) -> bool {
+    pub fn may_hit(&self, org: Vec3A, dir: Vec3A, tmax: f32) -> bool {
         let p = dir.cross(self.e2);
         let det = self.e1.dot(p);
-        if det == 0.0 || !det.is_finite() {
+        let d = det.abs();
+        if d == 0.0 || !d.is_finite() {
             return false;
         }
-        let inv = 1.0 / det;
+        let sg = if det < 0.0 { -1.0 } else { 1.0 };
         let s = org - self.v0;
-        let u = s.dot(p) * inv;
-        if !(-PREFILTER_EPS..=1.0 + PREFILTER_EPS).contains(&u) {
+        let u = s.dot(p) * sg;
+        if u < -PREFILTER_EPS * d || u > (1.0 + PREFILTER_EPS) * d {
             return false;
         }
         let q = s.cross(self.e1);
-        let v = dir.dot(q) * inv;
-        if v < -PREFILTER_EPS || u + v > 1.0 + 2.0 * PREFILTER_EPS {
+        let v = dir.dot(q) * sg;
+        if v < -PREFILTER_EPS * d || u + v > (1.0 + 2.0 * PREFILTER_EPS) * d {
             return false;
         }
-        let t = self.e2.dot(q) * inv;
-        t <= tmax
+        self.e2.dot(q) * sg <= tmax * d
     }
 }
 
@@ -280,9 +280,9 @@ impl MeshGeom {
                 lo = lo.min(a).min(b).min(c);
                 hi = hi.max(a).max(b).max(c);
                 TriF {
-                    v0: a.as_vec3(),
-                    e1: (b - a).as_vec3(),
-                    e2: (c - a).as_vec3(),
+                    v0: a.as_vec3a(),
+                    e1: (b - a).as_vec3a(),
+                    e2: (c - a).as_vec3a(),
                 }
             })
             .collect();
@@ -348,9 +348,9 @@ impl MeshGeom {
             return None;
         }
         let mut best = best;
-        let o32 = org.as_vec3();
+        let o32 = org.as_vec3a();
         // -0 components would give obvhs an octant that disagrees with 1/dir = -inf
-        let d32 = dir.as_vec3() + Vec3::ZERO;
+        let d32 = dir.as_vec3a() + Vec3A::ZERO;
         let slack = |t: f64| {
             if t < 1e9 {
                 (t * (1.0 + 1e-5) + 1e-4) as f32
@@ -358,7 +358,7 @@ impl MeshGeom {
                 f32::INFINITY
             }
         };
-        let bray = BRay::new(org.as_vec3a(), d32.into(), 0.0, slack(best));
+        let bray = BRay::new(o32, d32, 0.0, slack(best));
         let mut traverse_ray = bray;
         let mut state = self.bvh.new_traversal(bray.direction);
         let mut node;

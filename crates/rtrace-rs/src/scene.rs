@@ -864,6 +864,11 @@ impl Scene {
         if g.prims.is_empty() {
             return false;
         }
+        if g.prims.len() == 1 && g.prims[0] & INST_BIT != 0 {
+            // a scene that is one mesh or instance: its own BVH does all the culling
+            self.hit_prim(g.prims[0], r);
+            return matches!(r.ro, HitObj::Obj(_));
+        }
         let org = r.org.as_vec3a();
         // -0 components would give obvhs an octant that disagrees with 1/dir = -inf
         let dir = r.dir.as_vec3a() + Vec3A::ZERO;
