@@ -237,6 +237,8 @@ struct StoredValue {
 }
 
 const NIL: u32 = u32::MAX;
+pub static HCOUNT: [std::sync::atomic::AtomicU64; 2] =
+    [const { std::sync::atomic::AtomicU64::new(0) }; 2];
 
 /// An octree node. `lo`/`hi` bound the reach of every value in the node and below it:
 /// a lookup outside them can take nothing from this subtree, so sumambient's traversal
@@ -483,7 +485,9 @@ impl Ambient {
         amb.params.accuracy = accuracy;
         if let Some(name) = amb.params.file.clone().filter(|n| !n.is_empty()) {
             if accuracy <= FTINY {
-                rad_cli::warning(format!("zero ambient accuracy so \"{name}\" not opened"));
+                crate::rtrace::diagnostics::warning(format!(
+                    "zero ambient accuracy so \"{name}\" not opened"
+                ));
             } else {
                 amb.open_file(&name, header_command)?;
             }
@@ -507,7 +511,7 @@ impl Ambient {
             match f {
                 Ok(f) => {
                     if good_len != data.len() {
-                        rad_cli::warning(format!(
+                        crate::rtrace::diagnostics::warning(format!(
                             "ignoring last {} values in ambient file (corrupted)",
                             (data.len() - good_len) / AMBVALSIZ
                         ));
@@ -519,7 +523,7 @@ impl Ambient {
                         out: std::io::BufWriter::new(f),
                     });
                 }
-                Err(_) => rad_cli::warning(format!(
+                Err(_) => crate::rtrace::diagnostics::warning(format!(
                     "loaded {} values from read-only ambient file",
                     self.tree.vals.len()
                 )),
@@ -1580,6 +1584,8 @@ fn amb_hessian(
     gradrow: &mut Vec<[f64; 2]>,
 ) -> ([f64; 2], Option<[f64; 2]>) {
     let ai = |i: usize, j: usize| i * ns + j;
+    HCOUNT[0].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    HCOUNT[1].fetch_add((ns * ns) as u64, std::sync::atomic::Ordering::Relaxed);
     hessrow.clear();
     gradrow.clear();
     if want_ra {

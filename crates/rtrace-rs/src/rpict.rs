@@ -85,8 +85,10 @@ pub struct RpictOptions {
     pub zfile: Option<String>,
     /// -S: first frame number of a view sequence read from stdin (0: no sequence).
     pub seqstart: i64,
-    /// -e: error file.
+    /// -e: error file (takes over the standard error).
     pub errfile: Option<String>,
+    /// -w: warnings on.
+    pub warnings: bool,
     pub octree: Option<String>,
     /// The command line as rpict records it in the header (printargs up to the octree).
     pub command_line: String,
@@ -136,6 +138,7 @@ impl Default for RpictOptions {
             zfile: None,
             seqstart: 0,
             errfile: None,
+            warnings: true,
             octree: None,
             command_line: String::new(),
         }
@@ -288,11 +291,14 @@ pub fn parse_args(argv: &[String]) -> Result<Command, RpictError> {
                 i += 2;
             }
             Some(b'w') => {
-                // Warnings on/off: accepted (warnings always print here).
-                if rad_cli::bool_switch(a, 2, true).is_none() {
-                    return Err(badopt(a));
-                }
+                // rpict -w: warnings on/off (a bare -w toggles them).
+                o.warnings = rad_cli::bool_switch(a, 2, o.warnings).ok_or_else(|| badopt(a))?;
                 i += 1;
+            }
+            Some(b'P') if a == "-P" || a == "-PP" => {
+                return Err(err(format!(
+                    "persist mode ({a}) is not supported: run one rpict per rendering"
+                )));
             }
             Some(b'e') => {
                 exact(2)?;
@@ -374,6 +380,10 @@ pub struct Frame<'a> {
     pub seed: u64,
     /// Whether distances decide the sampling too (rpict with -z).
     pub use_z: bool,
+    /// -pm: motion blur between `last_view` (the previous view of a sequence) and this
+    /// one (Radiance rpict pixvalue).
+    pub mblur: f64,
+    pub last_view: Option<View>,
     /// Sources narrower than the sample spacing, drawn in after sampling (rpict -dv).
     srcdraw: SourceDraw,
     rays: AtomicU64,
@@ -429,6 +439,8 @@ impl<'a> Frame<'a> {
             dblur,
             seed,
             use_z: false,
+            mblur: 0.0,
+            last_view: None,
             srcdraw,
             rays: AtomicU64::new(0),
         }
@@ -632,9 +644,28 @@ impl Strip<'_, '_> {
         let mut rng = SampleRng::new(seed);
         let hpos = (x as f64 + 0.5 + f.dstrpix * (0.5 - rng.next())) / f.hres as f64;
         let vpos = (y as f64 + 0.5 + f.dstrpix * (0.5 - rng.next())) / f.vres as f64;
-        let Some((mut org, mut dir, rmax)) = f.view.ray_with_limit(hpos, vpos) else {
+        let Some((mut org, mut dir, mut rmax)) = f.view.ray_with_limit(hpos, vpos) else {
             return ([0.0; 3], 0.0);
         };
+        if f.mblur > FTINY {
+            // rpict -pm: a random point in time between the previous view's ray through
+            // the same image position and this view's.
+            if let Some((lorg, ldir, lmax)) = f
+                .last_view
+                .as_ref()
+                .and_then(|lv| lv.ray_with_limit(hpos, vpos))
+            {
+                let d = f.mblur * (0.5 - rng.next());
+                rmax = (1.0 - d) * rmax + d * lmax;
+                org = org * (1.0 - d) + lorg * d;
+                dir = dir * (1.0 - d) + ldir * d;
+                let l = dir.length();
+                if l == 0.0 {
+                    return ([0.0; 3], 0.0);
+                }
+                dir /= l;
+            }
+        }
         if f.dblur > FTINY && matches!(f.view.vtype, ViewType::Perspective | ViewType::Parallel) {
             // jitteraperture(): a random point on the aperture disk, aimed at the focus
             // at the view distance.
@@ -1045,6 +1076,11 @@ fn frame_name(pattern: &str, n: i64) -> String {
 /// Load the scene and render as rpict does; the whole program behind src/bin/rpict.rs.
 pub fn run(o: RpictOptions) -> Result<(), RpictError> {
     let start = Instant::now();
+    crate::rtrace::diagnostics::set_warnings(o.warnings);
+    if let Some(f) = &o.errfile {
+        let argv: Vec<String> = std::env::args().collect();
+        crate::rtrace::diagnostics::redirect_stderr(f, &argv).map_err(err)?;
+    }
     let mut view = o.view.clone();
     view.setup().map_err(|e| err(e.to_string()))?;
     let Some(oct) = o.octree.clone() else {
@@ -1055,7 +1091,7 @@ pub fn run(o: RpictOptions) -> Result<(), RpictError> {
     let (prims, oct_header) = scene_input::load_scene_arg(&oct).map_err(|e| err(e.0))?;
     let scene = Scene::build(&prims).map_err(|e| err(e.0))?;
     for w in &scene.warnings {
-        rad_cli::warning(w);
+        crate::rtrace::diagnostics::warning(w);
     }
     let ropts = o.render.clone();
     if scene.sources.is_empty() {
@@ -1065,7 +1101,7 @@ pub fn run(o: RpictOptions) -> Result<(), RpictError> {
                 "no light sources found, and -ab 0 -av 0 leave nothing to light the scene",
             ));
         }
-        rad_cli::warning("no light sources found");
+        crate::rtrace::diagnostics::warning("no light sources found");
     }
     let engine = if ropts.ambounce > 0 {
         Some(AmbientEngine::new(&ropts, &scene, &oct).map_err(|e| err(e.to_string()))?)
@@ -1133,13 +1169,14 @@ pub fn run(o: RpictOptions) -> Result<(), RpictError> {
                 None,
                 seed,
                 start,
+                Some(&view),
             )?;
             view = v;
             frames += 1;
             seq += 1;
         }
         if frames == 0 {
-            rad_cli::warning("no output produced");
+            crate::rtrace::diagnostics::warning("no output produced");
         }
     } else {
         render_frame(
@@ -1154,6 +1191,7 @@ pub fn run(o: RpictOptions) -> Result<(), RpictError> {
             o.recover.as_deref(),
             seed,
             start,
+            None,
         )?;
     }
     if let Some(e) = &engine {
@@ -1175,6 +1213,7 @@ fn render_frame(
     recover: Option<&str>,
     seed: u64,
     start: Instant,
+    last_view: Option<&View>,
 ) -> Result<(), RpictError> {
     let mut view = view.clone();
     let (mut hres, mut vres, mut pa) = (o.hresolu, o.vresolu, o.pixaspect);
@@ -1186,7 +1225,7 @@ fn render_frame(
             match std::fs::rename(rec, &tmp) {
                 Ok(()) => recover_path = Some(tmp),
                 Err(_) => {
-                    rad_cli::warning(format!("new output file \"{out}\""));
+                    crate::rtrace::diagnostics::warning(format!("new output file \"{out}\""));
                     recover_path = None;
                 }
             }
@@ -1206,12 +1245,14 @@ fn render_frame(
                     hres = s.xres as i64;
                     vres = s.yres as i64;
                 } else {
-                    rad_cli::warning(format!("cannot recover view parameters from \"{p}\""));
+                    crate::rtrace::diagnostics::warning(format!(
+                        "cannot recover view parameters from \"{p}\""
+                    ));
                 }
                 Some(s)
             }
             None => {
-                rad_cli::warning(format!("cannot open recover file \"{p}\""));
+                crate::rtrace::diagnostics::warning(format!("cannot open recover file \"{p}\""));
                 None
             }
         },
@@ -1232,7 +1273,7 @@ fn render_frame(
         return Err(err("empty output picture"));
     }
     if o.psample > MAXDIV {
-        rad_cli::warning(format!(
+        crate::rtrace::diagnostics::warning(format!(
             "pixel sampling reduced from {} to {}",
             o.psample, MAXDIV
         ));
@@ -1320,6 +1361,8 @@ fn render_frame(
         mix(seed, frame_no.unwrap_or(0) as u64),
     );
     frame.use_z = zfile.is_some();
+    frame.mblur = o.mblur;
+    frame.last_view = last_view.cloned();
     if o.ralrm > 0 {
         report(0, 100.0 * done_rows as f64 / vres as f64, start);
     }

@@ -2,6 +2,10 @@
 //! (-fa -ff -fd), output specification letters (-o...), header, -x/-y record counting and
 //! flushing, -I/-i irradiance, -ld distance limits, threads (-n) with output in input order.
 
+pub mod diagnostics;
+
+use crate::ambient::engine::{AmbientEngine, AmbientHook};
+use crate::ambient::mix;
 use crate::options::{c_exp, RenderOptions};
 use crate::ray::{Eval, HitObj, Ray};
 use crate::renderer::Renderer;
@@ -479,6 +483,14 @@ fn parse_isflt(w: &str) -> Option<f64> {
     w.parse::<f64>().ok()
 }
 
+/// Records per work unit of the ambient calculation (-ab > 0). The units, not the
+/// threads, decide which rays see which new cache values, so the results are the same
+/// for any -n; smaller units share values sooner (as one Radiance process does at once),
+/// larger ones cost fewer merges.
+const AMBIENT_UNIT_RAYS: usize = 256;
+/// Work units per pass: values made in a pass join the cache at its end.
+const AMBIENT_PASS_UNITS: usize = 8;
+
 /// How a chunk of records ended.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum ChunkEnd {
@@ -529,11 +541,23 @@ struct Job<'a> {
     imm: bool,
     castonly: bool,
     lim_dist: bool,
+    /// With the ambient calculation: each ray's random numbers come from this seed and
+    /// the ray's index in the input alone (AmbientEngine::begin_path), whatever thread
+    /// traces it.
+    path_seed: Option<u64>,
 }
 
 impl Job<'_> {
-    /// Parse, trace and format `nrec` records from `b` into `c`.
-    fn run(&self, b: &[u8], nrec: usize, c: &mut Chunk, t: &mut crate::renderer::Tracer) {
+    /// Parse, trace and format `nrec` records from `b` into `c`; `first` is the index of
+    /// the first record in the whole input.
+    fn run(
+        &self,
+        b: &[u8],
+        nrec: usize,
+        first: u64,
+        c: &mut Chunk,
+        t: &mut crate::renderer::Tracer,
+    ) {
         c.out.clear();
         c.used = 0;
         c.nrays = 0;
@@ -588,6 +612,10 @@ impl Job<'_> {
                 // NaN input: no hit, zero value
                 r.ro = HitObj::None;
             } else {
+                if let Some(seed) = self.path_seed {
+                    let index = first + c.used as u64 - 1;
+                    AmbientEngine::begin_path(t, mix(seed, index));
+                }
                 t.rayvalue(&mut r);
             }
             // writing to a Vec cannot fail
@@ -606,12 +634,10 @@ impl Job<'_> {
 
 pub fn main(argv: &[String]) -> Result<(), String> {
     let (ro, st, octname, nhead) = parse_args(argv)?;
+    diagnostics::set_warnings(st.warnings);
     if let Some(f) = &st.errfile {
-        // -e: Radiance appends its messages to this file; we note the request on stderr
-        let _ = std::fs::OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(f);
+        // -e: from here on every message goes to the end of that file (rtmain.c)
+        diagnostics::redirect_stderr(f, argv)?;
     }
     if st.outform == b'c' && (st.outvals.len() != 1 || !"vrx".contains(st.outvals.as_str())) {
         return Err("color format only with -ov, -or, -ox".into());
@@ -619,7 +645,7 @@ pub fn main(argv: &[String]) -> Result<(), String> {
     let (outs, castonly, ncomp) = parse_outvals(&st.outvals)?;
     if st.warnings && outs.iter().any(|o| matches!(o, Out::Contrib | Out::Coef)) {
         // rtrace's setrtoutput() warns so: V and W are only meaningful in trace mode
-        rad_cli::warning("-oVW options require trace mode");
+        crate::rtrace::diagnostics::warning("-oVW options require trace mode");
     }
     if (ro.do_irrad || st.imm_irrad) && castonly {
         return Err("-I+ and -i+ options require some value output".into());
@@ -636,24 +662,24 @@ pub fn main(argv: &[String]) -> Result<(), String> {
     let scene = Scene::build(&prims).map_err(|e| e.to_string())?;
     if st.warnings {
         for w in &scene.warnings {
-            rad_cli::warning(w);
+            crate::rtrace::diagnostics::warning(w);
         }
         if !castonly && scene.sources.is_empty() {
-            rad_cli::warning("no light sources found");
+            crate::rtrace::diagnostics::warning("no light sources found");
         }
     }
-    // -ab > 0: the same ambient calculation as rpict (each thread keeps its own cache
-    // overlay; the pass protocol that makes rpict deterministic is rpict's).
-    let ren = if ro.ambounce > 0 {
-        let engine = crate::ambient::engine::AmbientEngine::new(&ro, &scene, &octname)
-            .map_err(|e| e.to_string())?;
-        Renderer::with_ambient(
-            scene,
-            ro,
-            Box::new(crate::ambient::engine::AmbientHook(engine)),
-        )
+    // -ab > 0: the same ambient calculation as rpict, with its pass protocol (see
+    // AMBIENT_UNIT_RAYS), so that the results do not depend on -n.
+    let engine = if ro.ambounce > 0 {
+        // A new -af file's header names the scene (the .rad files, or the octree).
+        let scene_name = octname.replace('\u{1}', " ");
+        Some(AmbientEngine::new(&ro, &scene, &scene_name).map_err(|e| e.to_string())?)
     } else {
-        Renderer::new(scene, ro)
+        None
+    };
+    let ren = match &engine {
+        Some(e) => Renderer::with_ambient(scene, ro, Box::new(AmbientHook(e.clone()))),
+        None => Renderer::new(scene, ro),
     };
     let stdout = std::io::stdout();
     let mut out = BufWriter::with_capacity(1 << 16, stdout.lock());
@@ -755,9 +781,14 @@ pub fn main(argv: &[String]) -> Result<(), String> {
         imm: st.imm_irrad,
         castonly,
         lim_dist: st.lim_dist,
+        path_seed: engine.as_ref().map(|_| 0x7274_7261_6365),
     };
     let nchunks = tracers.len();
-    let mut chunks: Vec<Chunk> = (0..nchunks).map(|_| Chunk::new()).collect();
+    let mut chunks: Vec<Chunk> = (0..nchunks.max(AMBIENT_PASS_UNITS))
+        .map(|_| Chunk::new())
+        .collect();
+    // Index in the input of the first record of the current block.
+    let mut first_record = 0u64;
     let mut spans: Vec<(usize, usize, usize)> = Vec::with_capacity(nchunks);
     let mut warned_zero = false;
     let mut stopped = false;
@@ -790,41 +821,114 @@ pub fn main(argv: &[String]) -> Result<(), String> {
             let from = if a == 0 { input.pos } else { input.ends[a - 1] };
             spans.push((from, input.ends[e - 1], e - a));
         }
-        let nspan = spans.len();
         let data = &input.buf[..];
         let job_ref = &job;
-        if let (Some(pool), true) = (&pool, nspan > 1) {
-            pool.install(|| {
-                chunks[..nspan]
-                    .par_iter_mut()
-                    .zip(tracers.par_iter_mut())
-                    .zip(spans[..nspan].par_iter())
-                    .for_each(|((c, t), &(a, e, n))| job_ref.run(&data[a..e], n, c, t));
-            });
-        } else {
-            let (a, e, n) = spans[0];
-            job.run(&data[a..e], n, &mut chunks[0], &mut tracers[0]);
-        }
-        // write the chunks in input order up to the first that ended early
         let mut used = 0;
         let mut nrays = 0;
         let mut end = ChunkEnd::Full;
-        for c in &chunks[..nspan] {
-            out.write_all(&c.out).map_err(werr)?;
-            used += c.used;
-            nrays += c.nrays;
-            if let Some(l) = c.last {
-                last = l;
+        if let Some(engine) = &engine {
+            // Work units of a fixed number of records, whatever -n; each pass of units
+            // sees the cache as of its start plus its own values, and the new values
+            // join the cache (and the -af file) in input order after the pass.
+            spans.clear();
+            let mut a = 0;
+            while a < nrec {
+                let e = (a + AMBIENT_UNIT_RAYS).min(nrec);
+                let from = if a == 0 { input.pos } else { input.ends[a - 1] };
+                spans.push((from, input.ends[e - 1], e - a));
+                a = e;
             }
-            if c.bad_dir && st.warnings && !warned_zero {
-                rad_cli::warning("zero ray direction in localhit");
-                warned_zero = true;
+            let mut unit_first = first_record;
+            'passes: for pass in spans.chunks(AMBIENT_PASS_UNITS) {
+                let firsts: Vec<u64> = pass
+                    .iter()
+                    .scan(unit_first, |f, &(_, _, n)| {
+                        let here = *f;
+                        *f += n as u64;
+                        Some(here)
+                    })
+                    .collect();
+                let npass = pass.len();
+                let trace_unit = |c: &mut Chunk, &(a, e, n): &(usize, usize, usize), f: u64| {
+                    engine.begin_unit();
+                    let mut t = ren.tracer(f.wrapping_mul(7919) + 1);
+                    job_ref.run(&data[a..e], n, f, c, &mut t);
+                    engine.end_unit()
+                };
+                let locals: Vec<crate::ambient::AmbientLocal> = match &pool {
+                    Some(pool) if npass > 1 => pool.install(|| {
+                        chunks[..npass]
+                            .par_iter_mut()
+                            .with_max_len(1)
+                            .zip(pass.par_iter())
+                            .zip(firsts.par_iter())
+                            .map(|((c, sp), &f)| trace_unit(c, sp, f))
+                            .collect()
+                    }),
+                    _ => chunks[..npass]
+                        .iter_mut()
+                        .zip(pass.iter())
+                        .zip(firsts.iter())
+                        .map(|((c, sp), &f)| trace_unit(c, sp, f))
+                        .collect(),
+                };
+                let mut kept = Vec::with_capacity(npass);
+                for (c, l) in chunks[..npass].iter().zip(locals) {
+                    out.write_all(&c.out).map_err(werr)?;
+                    used += c.used;
+                    nrays += c.nrays;
+                    unit_first += c.used as u64;
+                    kept.push(l);
+                    if let Some(l) = c.last {
+                        last = l;
+                    }
+                    if c.bad_dir && st.warnings && !warned_zero {
+                        crate::rtrace::diagnostics::warning("zero ray direction in localhit");
+                        warned_zero = true;
+                    }
+                    if c.end != ChunkEnd::Full {
+                        end = c.end;
+                        break;
+                    }
+                }
+                engine.merge(kept).map_err(|e| e.to_string())?;
+                if end != ChunkEnd::Full {
+                    break 'passes;
+                }
             }
-            if c.end != ChunkEnd::Full {
-                end = c.end;
-                break;
+        } else {
+            let nspan = spans.len();
+            if let (Some(pool), true) = (&pool, nspan > 1) {
+                pool.install(|| {
+                    chunks[..nspan]
+                        .par_iter_mut()
+                        .zip(tracers.par_iter_mut())
+                        .zip(spans[..nspan].par_iter())
+                        .for_each(|((c, t), &(a, e, n))| job_ref.run(&data[a..e], n, 0, c, t));
+                });
+            } else {
+                let (a, e, n) = spans[0];
+                job.run(&data[a..e], n, 0, &mut chunks[0], &mut tracers[0]);
+            }
+            // write the chunks in input order up to the first that ended early
+            for c in &chunks[..nspan] {
+                out.write_all(&c.out).map_err(werr)?;
+                used += c.used;
+                nrays += c.nrays;
+                if let Some(l) = c.last {
+                    last = l;
+                }
+                if c.bad_dir && st.warnings && !warned_zero {
+                    crate::rtrace::diagnostics::warning("zero ray direction in localhit");
+                    warned_zero = true;
+                }
+                if c.end != ChunkEnd::Full {
+                    end = c.end;
+                    break;
+                }
             }
         }
+        first_record += used as u64;
         input.consume(used);
         if counted {
             vcount -= used as u64;
@@ -852,11 +956,14 @@ pub fn main(argv: &[String]) -> Result<(), String> {
         }
     }
     out.flush().map_err(werr)?;
+    if let Some(e) = &engine {
+        e.sync().map_err(|e| e.to_string())?;
+    }
     // binary input that ends inside a record (Radiance getvec reads part of a vector)
     let partial =
         st.inform != b'a' && !stopped && !(counted && vcount == 0) && input.buf.len() > input.pos;
     if st.warnings && (partial || (counted && vcount > 0)) {
-        rad_cli::warning("unexpected EOF on input");
+        crate::rtrace::diagnostics::warning("unexpected EOF on input");
     }
     Ok(())
 }

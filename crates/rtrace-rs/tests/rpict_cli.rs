@@ -239,3 +239,119 @@ fn view_file_may_be_a_picture() {
     let golden = std::fs::read(&g).unwrap();
     assert_eq!(view(&header_lines(&o.stdout)), view(&header_lines(&golden)));
 }
+
+#[test]
+fn persist_mode_is_refused_clearly() {
+    for p in ["-P", "-PP"] {
+        let o = rpict(&[p, "pfile", "materials.rad"], &scenes(), None);
+        assert_fatal(&o, &["persist mode", p, "not supported"]);
+    }
+}
+
+/// -e takes rpict's messages (here a fatal one) after Radiance's banner; -w- silences
+/// warnings (here "no light sources found" for a scene lit by -av only).
+#[test]
+fn error_file_and_warnings_switch() {
+    let d = scratch("errfile");
+    let ef = d.join("errors.txt");
+    let o = rpict(
+        &["-e", "errors.txt", "-x", "8", "-y", "8", "nothing.oct"],
+        &d,
+        None,
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(o.stderr.is_empty(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&ef).unwrap();
+    assert!(text.starts_with("**************\n*** PID "), "{text}");
+    assert!(
+        text.contains("rpict: fatal - ") && text.contains("nothing.oct"),
+        "{text}"
+    );
+    std::fs::write(
+        d.join("dark.rad"),
+        "void plastic a 0 0 5 .5 .5 .5 0 0\na sphere s 0 0 4 0 3 0 1\n",
+    )
+    .unwrap();
+    let args = [
+        "-vp", "0", "0", "0", "-vd", "0", "1", "0", "-x", "8", "-y", "8", "-av", "1", "1", "1",
+    ];
+    let mut loud = args.to_vec();
+    loud.push("dark.rad");
+    let o = rpict(&loud, &d, None);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("no light sources found"),
+        "{}",
+        stderr(&o)
+    );
+    let mut quiet = vec!["-w-"];
+    quiet.extend_from_slice(&args);
+    quiet.push("dark.rad");
+    let o = rpict(&quiet, &d, None);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(o.stderr.is_empty(), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// -pm with a view sequence (-S): each frame blurs between the previous view and its
+/// own (Radiance rpict pixvalue), so a frame after a camera move differs from the same
+/// view rendered alone, and without a move (same view twice) -pm changes nothing.
+#[test]
+fn motion_blur_uses_the_previous_view_of_a_sequence() {
+    let d = scratch("mblur");
+    let base = [
+        "-vp", "0", "-3", "2", "-vd", "0", "1", "-0.3", "-x", "32", "-y", "32", "-ps", "1", "-pj",
+        "0",
+    ];
+    let run_seq = |views: &str, pm: &str, pat: &str| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_rpict"));
+        c.args(base)
+            .args(["-pm", pm, "-S", "1", "-o", pat, "materials.rad"]);
+        c.current_dir(&d).stdin(std::process::Stdio::piped());
+        let mut ch = c.spawn().unwrap();
+        use std::io::Write;
+        ch.stdin
+            .take()
+            .unwrap()
+            .write_all(views.as_bytes())
+            .unwrap();
+        assert!(ch.wait().unwrap().success());
+    };
+    let moved = "VIEW= -vp 0 -3 2 -vd 0 1 -0.3\nVIEW= -vp 1 -3 2 -vd 0 1 -0.3\n";
+    run_seq(moved, "0", "sharp%d.hdr");
+    run_seq(moved, "1", "blur%d.hdr");
+    // Mean relative difference of two frames' pixel values. Blending two identical rays
+    // is exact up to rounding (Radiance blends even then), hence a tolerance, 1e-4,
+    // far below the blur's effect (several per cent where the image moves).
+    let diff = |a: &str, b: &str| {
+        let pa = rad_picture::Picture::read(&d.join(a)).unwrap();
+        let pb = rad_picture::Picture::read(&d.join(b)).unwrap();
+        let mut s = 0.0;
+        let mut n = 0.0f64;
+        for y in 0..32 {
+            for x in 0..32 {
+                let (ca, cb) = (pa.get(x, y), pb.get(x, y));
+                for k in 0..3 {
+                    let m = (ca[k].abs() + cb[k].abs()) as f64 * 0.5;
+                    if m > 1e-6 {
+                        s += (ca[k] - cb[k]).abs() as f64 / m;
+                        n += 1.0;
+                    }
+                }
+            }
+        }
+        s / n.max(1.0)
+    };
+    assert!(
+        diff("sharp1.hdr", "blur1.hdr") < 1e-4,
+        "no move before frame 1"
+    );
+    assert!(diff("sharp2.hdr", "blur2.hdr") > 0.01, "frame 2 is blurred");
+    let still = "VIEW= -vp 1 -3 2 -vd 0 1 -0.3\nVIEW= -vp 1 -3 2 -vd 0 1 -0.3\n";
+    run_seq(still, "1", "still%d.hdr");
+    assert!(
+        diff("still2.hdr", "sharp2.hdr") < 1e-4,
+        "same view twice: nothing to blur"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}

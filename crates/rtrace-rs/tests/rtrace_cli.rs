@@ -323,3 +323,56 @@ fn defaults_listing_matches_reference() {
         String::from_utf8_lossy(&golden("defaults_set.out"))
     );
 }
+
+/// -w- silences warnings (the truncated-input one above), -w+ keeps them.
+#[test]
+fn warnings_off_with_w_minus() {
+    let d = tempfile::tempdir().unwrap();
+    let s = write_scene(
+        d.path(),
+        "s.rad",
+        "void plastic a 0 0 5 1 1 1 0 0\na polygon p 0 0 12 -1 -1 0 1 -1 0 1 1 0 -1 1 0\n",
+    );
+    let mut input = Vec::new();
+    for x in [0f32, 0., 1., 0., 0., -1., 0., 0., 1., 0.] {
+        input.extend_from_slice(&x.to_le_bytes());
+    }
+    let quiet = rtrace(&["-w-", "-h-", "-ffa", "-av", "1", "1", "1", &s], &input);
+    assert!(quiet.status.success());
+    assert_eq!(String::from_utf8_lossy(&quiet.stdout).lines().count(), 1);
+    assert!(
+        quiet.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&quiet.stderr)
+    );
+    let loud = rtrace(&["-w+", "-h-", "-ffa", "-av", "1", "1", "1", &s], &input);
+    assert!(String::from_utf8_lossy(&loud.stderr).contains("unexpected EOF on input"));
+}
+
+/// -e: the messages go to the end of that file, after Radiance's banner (a line of
+/// stars, `*** PID` and the command line, an empty line), not to the standard error.
+#[test]
+fn error_file_takes_the_messages() {
+    let d = tempfile::tempdir().unwrap();
+    let ef = d.path().join("errors.txt");
+    std::fs::write(&ef, "earlier\n").unwrap();
+    let efs = ef.to_str().unwrap();
+    let out = rtrace(&["-e", efs, "-h-", "no_such_scene.rad"], b"");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&ef).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "earlier", "appended, not overwritten");
+    assert_eq!(lines[1], "**************");
+    assert!(lines[2].starts_with("*** PID "), "{text}");
+    assert!(
+        lines[2].ends_with(&format!("-e {efs} -h- no_such_scene.rad")),
+        "{text}"
+    );
+    assert_eq!(lines[3], "");
+    assert!(lines[4].starts_with("rtrace: fatal - ") && lines[4].contains("no_such_scene.rad"));
+}
