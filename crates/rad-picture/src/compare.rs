@@ -12,6 +12,7 @@ use crate::resolution::Resolution;
 use crate::scanline::{decode_scanline_with, Planes};
 // radcompare prints its numbers with C's `%.Ng`.
 use rad_cli::cfmt::fmt_g as g;
+use rad_cli::cnum;
 
 /// How much radcompare says (-s, -w, default, -v).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -242,21 +243,21 @@ impl Comparer {
                 j = sskip(s2, j);
                 // 0 = string, 1 = integer, 2 = real
                 let mut cls = 0;
-                if iskip(s1, s1s) == Some(i) {
-                    if iskip(s2, s2s) == Some(j) {
+                if cnum::iskip(&s1[s1s..]).map(|e| s1s + e) == Some(i) {
+                    if cnum::iskip(&s2[s2s..]).map(|e| s2s + e) == Some(j) {
                         cls = 1;
-                    } else if fskip(s2, s2s) == Some(j) {
+                    } else if cnum::fskip(&s2[s2s..]).map(|e| s2s + e) == Some(j) {
                         cls = 2;
                     }
-                } else if fskip(s1, s1s) == Some(i) {
-                    if fskip(s2, s2s) != Some(j) {
+                } else if cnum::fskip(&s1[s1s..]).map(|e| s1s + e) == Some(i) {
+                    if cnum::fskip(&s2[s2s..]).map(|e| s2s + e) != Some(j) {
                         return false;
                     }
                     cls = 2;
                 }
                 if cls == 2 {
-                    let a = atof_bytes(&s1[s1s..i]);
-                    let b = atof_bytes(&s2[s2s..j]);
+                    let a = cnum::atof(&s1[s1s..i]);
+                    let b = cnum::atof(&s2[s2s..j]);
                     if !self.real_check(a, b) {
                         return false;
                     }
@@ -283,58 +284,6 @@ fn sskip(s: &[u8], mut i: usize) -> usize {
         i += 1;
     }
     i
-}
-
-fn iskip(s: &[u8], mut i: usize) -> Option<usize> {
-    while i < s.len() && s[i].is_ascii_whitespace() {
-        i += 1;
-    }
-    if i < s.len() && (s[i] == b'-' || s[i] == b'+') {
-        i += 1;
-    }
-    if !(i < s.len() && s[i].is_ascii_digit()) {
-        return None;
-    }
-    while i < s.len() && s[i].is_ascii_digit() {
-        i += 1;
-    }
-    Some(i)
-}
-
-fn fskip(s: &[u8], mut i: usize) -> Option<usize> {
-    while i < s.len() && s[i].is_ascii_whitespace() {
-        i += 1;
-    }
-    if i < s.len() && (s[i] == b'-' || s[i] == b'+') {
-        i += 1;
-    }
-    let mut start = i;
-    let mut cp = i;
-    while cp < s.len() && s[cp].is_ascii_digit() {
-        cp += 1;
-    }
-    if cp < s.len() && s[cp] == b'.' {
-        cp += 1;
-        start += 1;
-        while cp < s.len() && s[cp].is_ascii_digit() {
-            cp += 1;
-        }
-    }
-    if cp == start {
-        return None;
-    }
-    if cp < s.len() && (s[cp] == b'e' || s[cp] == b'E') {
-        cp += 1;
-        if cp < s.len() && s[cp].is_ascii_whitespace() {
-            return None;
-        }
-        return iskip(s, cp);
-    }
-    Some(cp)
-}
-
-fn atof_bytes(b: &[u8]) -> f64 {
-    crate::header::atof_prefix(&String::from_utf8_lossy(b))
 }
 
 /// Radiance lookup.c's string hash permutation (a fixed permutation of 0..256).
@@ -500,10 +449,9 @@ impl HeaderInfo {
             .to_string();
         self.vars.set(key, |old| match old {
             // radcompare multiplies exposures, printing the product with %.6e.
-            Some(o) if key == "EXPOSURE" => rad_cli::cfmt::fmt_e(
-                crate::header::atof_prefix(o) * crate::header::atof_prefix(&val),
-                6,
-            ),
+            Some(o) if key == "EXPOSURE" => {
+                rad_cli::cfmt::fmt_e(cnum::atof(o) * cnum::atof(&val), 6)
+            }
             _ => val,
         });
     }
@@ -712,15 +660,15 @@ pub fn run(args: &[String]) -> RunResult {
             b'm' => {
                 a += 1;
                 let Some(v) = args.get(a) else { return usage() };
-                lim.max_lim = crate::header::atof_prefix(v);
+                lim.max_lim = cnum::atof(v);
             }
             b'r' => {
                 let which = b.get(2).copied();
                 a += 1;
                 let Some(v) = args.get(a) else { return usage() };
                 match which {
-                    Some(b'e') => lim.rel_min = crate::header::atof_prefix(v),
-                    Some(b'm') => lim.rms_lim = crate::header::atof_prefix(v),
+                    Some(b'e') => lim.rel_min = cnum::atof(v),
+                    Some(b'm') => lim.rms_lim = cnum::atof(v),
                     _ => return usage(),
                 }
             }

@@ -4,6 +4,7 @@
 
 use crate::error::PictureError;
 use crate::view::{is_view_line, View};
+use rad_cli::cnum::atof;
 
 /// Pixel encoding named by the FORMAT= line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -65,50 +66,6 @@ impl Default for Header {
             software: None,
         }
     }
-}
-
-/// C's atof: the longest numeric prefix after white space, 0 if none.
-pub(crate) fn atof_prefix(s: &str) -> f64 {
-    let t = s.trim_start();
-    let b = t.as_bytes();
-    let mut i = 0;
-    if i < b.len() && (b[i] == b'+' || b[i] == b'-') {
-        i += 1;
-    }
-    let mut digits = 0;
-    while i < b.len() && b[i].is_ascii_digit() {
-        i += 1;
-        digits += 1;
-    }
-    if i < b.len() && b[i] == b'.' {
-        i += 1;
-        while i < b.len() && b[i].is_ascii_digit() {
-            i += 1;
-            digits += 1;
-        }
-    }
-    if digits == 0 {
-        return 0.0;
-    }
-    let mantissa_end = i;
-    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
-        let mut j = i + 1;
-        if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
-            j += 1;
-        }
-        let s0 = j;
-        while j < b.len() && b[j].is_ascii_digit() {
-            j += 1;
-        }
-        if j > s0 {
-            i = j;
-        }
-    }
-    let num = &t[..i];
-    let num = num.strip_prefix('+').unwrap_or(num);
-    num.parse::<f64>()
-        .or_else(|_| t[..mantissa_end].trim_start_matches('+').parse::<f64>())
-        .unwrap_or(0.0)
 }
 
 /// The value of `FORMAT=` as Radiance 6's `formatval` takes it: the rest of the line
@@ -215,26 +172,18 @@ impl Header {
                 }
             };
         } else if let Some(rest) = line.strip_prefix("EXPOSURE=") {
-            self.exposure *= atof_prefix(rest);
+            self.exposure *= atof(rest);
         } else if let Some(rest) = line.strip_prefix("PIXASPECT=") {
-            self.pixaspect *= atof_prefix(rest);
+            self.pixaspect *= atof(rest);
         } else if let Some(rest) = line.strip_prefix("COLORCORR=") {
-            let v: Vec<f64> = rest
-                .split_ascii_whitespace()
-                .take(3)
-                .map(atof_prefix)
-                .collect();
+            let v: Vec<f64> = rest.split_ascii_whitespace().take(3).map(atof).collect();
             if v.len() == 3 {
                 for (c, x) in self.colorcorr.iter_mut().zip(v) {
                     *c *= x;
                 }
             }
         } else if let Some(rest) = line.strip_prefix("PRIMARIES=") {
-            let v: Vec<f64> = rest
-                .split_ascii_whitespace()
-                .take(8)
-                .map(atof_prefix)
-                .collect();
+            let v: Vec<f64> = rest.split_ascii_whitespace().take(8).map(atof).collect();
             if v.len() == 8 {
                 self.primaries = Some([[v[0], v[1]], [v[2], v[3]], [v[4], v[5]], [v[6], v[7]]]);
             }

@@ -12,6 +12,7 @@ use crate::headerio::{
 use crate::resolution::{Resolution, PIXSTANDARD, XDECR, YDECR, YMAJOR};
 use crate::scanline::{decode_scanline_with, encode_scanline, Planes};
 use rad_cli::cfmt::{fmt_e, Spec};
+use rad_cli::cnum::{atof, atoi, atol};
 use std::io::{self, Read, Write};
 
 /// A pvalue failure, worded `file: what` for `pvalue: fatal - ...`.
@@ -84,15 +85,6 @@ struct Options {
     out_offset: Option<u64>,
 }
 
-/// C's atof on an option value (leading number, 0 if none).
-fn atof(s: &str) -> f64 {
-    crate::header::atof_prefix(s)
-}
-
-fn atoi(s: &str) -> i64 {
-    crate::resolution::atoi(s.as_bytes())
-}
-
 fn parse_options(args: &[String]) -> Result<Options, PvalueError> {
     let mut o = Options {
         uniq: false,
@@ -143,7 +135,8 @@ fn parse_options(args: &[String]) -> Result<Options, PvalueError> {
             b'H' => o.resolution = !minus,
             b's' => {
                 i += 1;
-                o.skipbytes = atoi(value(i)?).max(0) as u64;
+                // pvalue's skipbytes = atol(...)
+                o.skipbytes = atol(value(i)?).max(0) as u64;
             }
             b'u' => o.uniq = minus,
             b'o' => o.original = minus as i32,
@@ -241,7 +234,7 @@ fn parse_options(args: &[String]) -> Result<Options, PvalueError> {
                     o.picres.orient &= !YMAJOR;
                 }
                 i += 1;
-                xr = atoi(value(i)?);
+                xr = i64::from(atoi(value(i)?));
             }
             b'y' | b'Y' => {
                 o.resolution = false;
@@ -254,7 +247,7 @@ fn parse_options(args: &[String]) -> Result<Options, PvalueError> {
                     o.picres.orient |= YMAJOR;
                 }
                 i += 1;
-                yr = atoi(value(i)?);
+                yr = i64::from(atoi(value(i)?));
             }
             _ => return unknown(),
         }
@@ -468,15 +461,15 @@ fn scan_header(o: &Options, lines: &[Vec<u8>]) -> HeaderScan {
             continue;
         }
         if let Some(v) = text.strip_prefix("NROWS=") {
-            h.nrows = atoi(v);
+            h.nrows = i64::from(atoi(v));
             continue;
         }
         if let Some(v) = text.strip_prefix("NCOLS=") {
-            h.ncols = atoi(v);
+            h.ncols = i64::from(atoi(v));
             continue;
         }
         if let Some(v) = text.strip_prefix("NCOMP=") {
-            h.ncomp = atoi(v);
+            h.ncomp = i64::from(atoi(v));
             continue;
         }
         if text.starts_with("WAVELENGTH_SPLITS=") {

@@ -1,6 +1,8 @@
 //! The resolution line of a Radiance picture (`-Y 480 +X 640`): scanline order in all
 //! eight orientations, and the mapping of file order to the standard top-row-first layout.
 
+use rad_cli::cnum::atoi;
+
 /// x decreases along the file's order (Radiance's XDECR).
 pub const XDECR: u8 = 1;
 /// y decreases along the file's order (YDECR).
@@ -75,6 +77,7 @@ impl Resolution {
         if yi > 0 && b[yi - 1] == b'-' {
             orient |= YDECR;
         }
+        // Radiance's str2resolu reads both with atoi (an int).
         let xres = atoi(&b[xi + 1..]);
         let yres = atoi(&b[yi + 1..]);
         if xres <= 0 || yres <= 0 {
@@ -173,30 +176,6 @@ impl Resolution {
             (y, x)
         };
         (a.max(0) as usize, b.max(0) as usize)
-    }
-}
-
-/// C's atoi: leading white space, optional sign, digits; 0 when there are none.
-/// Saturates instead of overflowing.
-pub(crate) fn atoi(b: &[u8]) -> i64 {
-    let mut i = 0;
-    while i < b.len() && (b[i] as char).is_ascii_whitespace() {
-        i += 1;
-    }
-    let mut neg = false;
-    if i < b.len() && (b[i] == b'-' || b[i] == b'+') {
-        neg = b[i] == b'-';
-        i += 1;
-    }
-    let mut v: i64 = 0;
-    while i < b.len() && b[i].is_ascii_digit() {
-        v = v.saturating_mul(10).saturating_add((b[i] - b'0') as i64);
-        i += 1;
-    }
-    if neg {
-        -v
-    } else {
-        v
     }
 }
 

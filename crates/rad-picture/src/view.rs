@@ -5,6 +5,7 @@
 use crate::error::ViewError;
 use glam::DVec3;
 use rad_cli::cfmt::Spec;
+use rad_cli::cnum;
 use std::f64::consts::PI;
 
 /// Radiance's FTINY for double-precision builds.
@@ -143,57 +144,6 @@ fn dot(a: DVec3, b: DVec3) -> f64 {
     a.x * b.x + a.y * b.y + a.z * b.z
 }
 
-/// Radiance's `fskip` test: is the word a number Radiance's `isflt` accepts
-/// (optional sign, digits with optional point, optional exponent), followed only by
-/// white space?
-pub fn is_radiance_float(s: &str) -> bool {
-    let b = s.as_bytes();
-    let mut i = 0;
-    while i < b.len() && b[i].is_ascii_whitespace() {
-        i += 1;
-    }
-    if i < b.len() && (b[i] == b'-' || b[i] == b'+') {
-        i += 1;
-    }
-    let start = i;
-    let mut digits = 0;
-    while i < b.len() && b[i].is_ascii_digit() {
-        i += 1;
-        digits += 1;
-    }
-    if i < b.len() && b[i] == b'.' {
-        i += 1;
-        while i < b.len() && b[i].is_ascii_digit() {
-            i += 1;
-            digits += 1;
-        }
-    }
-    if digits == 0 || i == start {
-        return false;
-    }
-    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
-        i += 1;
-        if i < b.len() && (b[i] == b'-' || b[i] == b'+') {
-            i += 1;
-        }
-        let s0 = i;
-        while i < b.len() && b[i].is_ascii_digit() {
-            i += 1;
-        }
-        if i == s0 {
-            return false;
-        }
-    }
-    b[i..].iter().all(|c| c.is_ascii_whitespace())
-}
-
-/// C's atof on a word already checked by [`is_radiance_float`].
-fn atof(s: &str) -> f64 {
-    let t = s.trim();
-    let t = t.strip_prefix('+').unwrap_or(t);
-    t.parse::<f64>().unwrap_or(0.0)
-}
-
 /// Names whose lines in a header or view file carry view options (Radiance `isview`).
 const VIEW_LINE_NAMES: [&str; 7] = [
     "VIEW=", "rpict", "rvu", "rpiece", "rxpiece", "pinterp", "rview",
@@ -243,10 +193,11 @@ impl View {
             }
             let mut v = Vec::with_capacity(n);
             for w in &args[1..=n] {
-                if !is_radiance_float(w) {
+                // Radiance's badarg: isfltd(w, " \t\r\n"), then atof.
+                if !cnum::isfltd(w, b" \t\r\n") {
                     return Err(bad(&format!("expected a number, got \"{w}\"")));
                 }
-                v.push(atof(w));
+                v.push(cnum::atof(w));
             }
             Ok(v)
         };
