@@ -4,7 +4,7 @@
 
 use crate::geometry::{EvalView, ViewKind};
 use crate::metrics::DgpCoefficients;
-use rad_cli::ArgError;
+use rad_cli::{cnum, ArgError};
 use std::fmt;
 
 /// Every setting of an evalglare run. Field names follow evalglare's variables.
@@ -266,7 +266,11 @@ pub fn view_option(v: &mut UserView, args: &[&str]) -> Option<usize> {
     if b.len() < 3 || b[0] != b'-' || b[1] != b'v' {
         return None;
     }
-    let num = |k: usize| -> Option<f64> { args.get(k).and_then(|s| s.trim().parse::<f64>().ok()) };
+    // getviewopt's badarg check isfltd(s, " \t\r\n"), then atof.
+    let num = |k: usize| -> Option<f64> {
+        let s = args.get(k)?;
+        cnum::isfltd(s, b" \t\r\n").then(|| cnum::atof(s))
+    };
     let tail_ok = b.len() == 3;
     match b[2] {
         b't' => {
