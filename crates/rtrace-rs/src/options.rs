@@ -417,30 +417,7 @@ pub fn c_e2(x: f64) -> String {
 
 /// C's `%.{prec}e` formatting: mantissa, `e`, sign, at least two exponent digits.
 pub fn c_exp(x: f64, prec: usize) -> String {
-    if !x.is_finite() {
-        return if x.is_nan() {
-            "nan".into()
-        } else if x > 0.0 {
-            "inf".into()
-        } else {
-            "-inf".into()
-        };
-    }
-    let s = format!("{:.*e}", prec, x);
-    match s.split_once('e') {
-        Some((m, e)) => {
-            let (sign, digits) = match e.strip_prefix('-') {
-                Some(d) => ('-', d),
-                None => ('+', e),
-            };
-            if digits.len() < 2 {
-                format!("{m}e{sign}0{digits}")
-            } else {
-                format!("{m}e{sign}{digits}")
-            }
-        }
-        None => s,
-    }
+    rad_cli::cfmt::fmt_e(x, prec)
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@ pub mod diagnostics;
 
 use crate::ambient::engine::{AmbientEngine, AmbientHook};
 use crate::ambient::mix;
-use crate::options::{c_exp, RenderOptions};
+use crate::options::RenderOptions;
 use crate::ray::{Eval, HitObj, Ray};
 use crate::renderer::Renderer;
 use crate::scene::{Scene, OVOID};
@@ -971,8 +971,9 @@ pub fn main(argv: &[String]) -> Result<(), String> {
 fn put_reals(line: &mut String, bin: &mut Vec<u8>, fmt: u8, v: &[f64]) {
     match fmt {
         b'a' => {
+            // printf("%e") straight into the reused line (no String per number)
             for x in v {
-                line.push_str(&c_exp(*x, 6));
+                rad_cli::cfmt::write_e(line, *x, 6);
                 line.push('\t');
             }
         }
