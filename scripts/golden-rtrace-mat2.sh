@@ -16,10 +16,11 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 # the test picture for colorpict (8 x 6, a coloured checker)
-"$RADIANCE_REF_BIN/pcomb" -x 8 -y 6 -e 'ro=if(x-4,.9,.2);go=if(y-3,.8,.1)+.01*x;bo=.1+.1*y' > $S/check.hdr
+[ -f $S/check.hdr ] || "$RADIANCE_REF_BIN/pcomb" -x 8 -y 6 -e 'ro=if(x-4,.9,.2);go=if(y-3,.8,.1)+.01*x;bo=.1+.1*y' > $S/check.hdr
 python3 $S/make_rays.py > $S/mat2.rays
 python3 $S/make_rays.py aniso > $S/aniso.rays
 python3 $S/make_rays.py text > $S/text.rays
+python3 $S/make_rays.py mist > $S/mist.rays
 
 # golden NAME "SCENE FILES" RAYS "RTRACE OPTIONS"
 golden() {
@@ -36,3 +37,5 @@ golden mat2_back "$S/mat2.rad" $S/mat2.rays "$DET -bv- -av 0.05 0.05 0.05 -ov"
 golden aniso_det "$S/aniso.rad" $S/aniso.rays "$DET -av 0.05 0.05 0.05 -ov"
 golden aniso_refl "$S/aniso.rad" $S/aniso.rays "$DET -av 0.05 0.05 0.05 -orxRX"
 golden text_det "$S/text.rad" $S/text.rays "$DET -av 0.05 0.05 0.05 -ov"
+golden mist_det "$S/mist.rad" $S/mist.rays "$DET -av 0.05 0.05 0.05 -ov"
+golden mist_refl "$S/mist.rad" $S/mist.rays "$DET -av 0.05 0.05 0.05 -me .02 .02 .03 -ma .5 .5 .5 -mg .3 -orxRX"

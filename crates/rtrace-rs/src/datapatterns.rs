@@ -1,5 +1,6 @@
-//! Patterns and textures interpolated from data files and pictures (Radiance p_data.c,
-//! t_data.c): `brightdata`, `colordata`, `colorpict` and `texdata`. The coordinates come
+//! Patterns, textures and mixtures interpolated from data files and pictures (Radiance
+//! p_data.c, t_data.c, mx_data.c): `brightdata`, `colordata`, `colorpict`, `texdata`,
+//! `mixdata` and `mixpict`. The coordinates come
 //! from expressions in the modifier's function context, the interpolated values pass
 //! through the named functions (rayinit.cal's `noop`, `red`, `clip` ...).
 
@@ -37,6 +38,15 @@ struct TexData {
     data: [DataArray; 3],
 }
 
+/// mixdata and mixpict: mix two modifiers by a function of interpolated data (one array)
+/// or of a picture's three channels.
+struct MixData {
+    ctx: FuncCtx,
+    data: Vec<DataArray>,
+    fore: i32,
+    back: i32,
+}
+
 /// The coordinates of a data lookup: the modifier's expressions in the ray context.
 fn coordinates(ctx: &FuncCtx, ev: &mut Evaluator, pt: &mut [f64]) -> bool {
     for (o, &e) in pt.iter_mut().zip(&ctx.exprs) {
@@ -59,11 +69,16 @@ fn three_data(env: &mut FuncEnv, p: &Primitive, first: usize) -> Result<[DataArr
 }
 
 /// Build a data pattern or texture, or None if `p` is not one.
-pub fn build(p: &Primitive, env: &mut FuncEnv) -> Option<Result<Box<dyn Modifier>, String>> {
+pub fn build(
+    p: &Primitive,
+    env: &mut FuncEnv,
+    lookup: &dyn Fn(&str) -> Option<i32>,
+) -> Option<Result<Box<dyn Modifier>, String>> {
     let min = match p.kind.as_str() {
         "brightdata" => 4,
         "colordata" | "texdata" => 8,
-        "colorpict" => 7,
+        "colorpict" | "mixpict" => 7,
+        "mixdata" => 6,
         _ => return None,
     };
     Some((|| -> Result<Box<dyn Modifier>, String> {
@@ -103,6 +118,30 @@ pub fn build(p: &Primitive, env: &mut FuncEnv) -> Option<Result<Box<dyn Modifier
                     data: (*pict).clone(),
                     three,
                     picture: true,
+                })
+            }
+            "mixdata" | "mixpict" => {
+                let m = |s: &str| -> Result<i32, String> {
+                    if s == "void" {
+                        Ok(crate::scene::OVOID)
+                    } else {
+                        lookup(s).ok_or_else(|| format!("undefined modifier \"{s}\""))
+                    }
+                };
+                let (fore, back) = (m(&p.sargs[0])?, m(&p.sargs[1])?);
+                let (data, exprs) = if p.kind == "mixpict" {
+                    (env.picture(&p.sargs[3])?.to_vec(), vec![5, 6])
+                } else {
+                    let d = env.data_array(&p.sargs[3])?;
+                    let nd = d.dimensions();
+                    (vec![(*d).clone()], (5..5 + nd).collect())
+                };
+                let ctx = build_ctx(p, env, 4, &exprs, &[2])?;
+                Box::new(MixData {
+                    ctx,
+                    data,
+                    fore,
+                    back,
                 })
             }
             _ => {
@@ -186,5 +225,35 @@ impl Modifier for TexData {
     }
     fn is_material(&self) -> bool {
         false
+    }
+}
+
+impl Modifier for MixData {
+    fn shade(&self, t: &mut Tracer, _this: i32, r: &mut Ray) -> bool {
+        let coef = self.ctx.with_context(t, r, None, |ev| {
+            let mut pt = [0.0; crate::datafile::MAX_DIMENSIONS];
+            if !coordinates(&self.ctx, ev, &mut pt) {
+                return None;
+            }
+            if self.data.len() == 3 {
+                // mx_pdata: the function of the pixel's three channels, (x, y) swapped
+                pt.swap(0, 1);
+                let col = [0, 1, 2].map(|i| self.data[i].value(&pt));
+                ev.call(self.ctx.funcs[0], &col).ok()
+            } else {
+                let v = self.data[0].value(&pt);
+                ev.call(self.ctx.funcs[0], &[v]).ok()
+            }
+        });
+        match coef {
+            Some(Some(c)) => t.raymixture(r, self.fore, self.back, c),
+            _ => false,
+        }
+    }
+    fn is_material(&self) -> bool {
+        false
+    }
+    fn is_mixture(&self) -> bool {
+        true
     }
 }

@@ -38,6 +38,7 @@ pub mod datapatterns;
 pub mod geometry;
 pub mod instance;
 pub mod material;
+pub mod mist;
 pub mod oconv;
 pub mod options;
 pub mod patterns;

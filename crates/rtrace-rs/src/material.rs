@@ -141,6 +141,9 @@ pub fn build(
     if let Some(m) = crate::text::build(p, lookup) {
         return m;
     }
+    if p.kind == "mist" {
+        return crate::mist::Mist::build(p).map(|m| Box::new(m) as Box<dyn Modifier>);
+    }
     let alt = |name: &str| -> Result<i32, String> {
         if name == "void" {
             return Ok(OVOID);
@@ -304,7 +307,7 @@ pub fn build(
             };
             Box::new(Antimatter { mods, first })
         }
-        "mixdata" | "mixpict" | "mist" | "prism1" | "prism2" | "BSDF" | "aBSDF" => {
+        "prism1" | "prism2" | "BSDF" | "aBSDF" => {
             return Err(format!(
                 "modifier type \"{}\" is not supported yet by this rtrace",
                 p.kind

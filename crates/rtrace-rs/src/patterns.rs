@@ -635,7 +635,7 @@ pub fn build(
                 (Err(e), _) | (_, Err(e)) => Err(e),
             }
         }
-        _ => return crate::datapatterns::build(p, env),
+        _ => return crate::datapatterns::build(p, env, lookup),
     };
     Some(r)
 }

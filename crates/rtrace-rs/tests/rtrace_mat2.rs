@@ -215,3 +215,11 @@ fn text_patterns_and_mixtures_match_reference_radiance() {
     let (ours, reference) = run_golden("text_det");
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
 }
+
+#[test]
+fn mist_and_data_mixtures_match_reference_radiance() {
+    let (ours, reference) = run_golden("mist_det");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+    let (ours, reference) = run_golden("mist_refl");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}
