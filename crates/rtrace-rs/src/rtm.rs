@@ -233,16 +233,22 @@ pub(crate) fn read_binary_scene(
         };
         let name = rd.str()?.to_string();
         let ns = rd.int(2)?;
-        if ns < 0 || ns as usize > rd.left() {
+        if ns < 0 {
             return Err(rd.err("bad string argument count"));
+        }
+        if ns as usize > rd.left() {
+            return Err(rd.err("truncated mesh file"));
         }
         let mut sargs = Vec::with_capacity(ns as usize);
         for _ in 0..ns {
             sargs.push(rd.str()?.to_string());
         }
         let nf = rd.int(2)?;
-        if nf < 0 || nf as usize * 5 > rd.left() {
+        if nf < 0 {
             return Err(rd.err("bad real argument count"));
+        }
+        if nf as usize * 5 > rd.left() {
+            return Err(rd.err("truncated mesh file"));
         }
         let mut rargs = Vec::with_capacity(nf as usize);
         for _ in 0..nf {

@@ -438,11 +438,9 @@ impl Builder<'_> {
         let queued: Vec<_> = self.pending.drain(from..).collect();
         for (inst, file, is_mesh, loc) in queued {
             let err = |e: String| SceneError(format!("{loc}: {e}"));
+            // mesh file errors name the file (Radiance readmesh: "(file): what")
             let target = if is_mesh {
-                InstTarget::Mesh(self.mesh(&file).map_err(|e| match e {
-                    SceneError(s) if s.starts_with(&format!("{loc}")) => SceneError(s),
-                    SceneError(s) => SceneError(s),
-                })?)
+                InstTarget::Mesh(self.mesh(&file)?)
             } else {
                 InstTarget::Octree(self.octree(&file).map_err(|e| err(e.0))?)
             };

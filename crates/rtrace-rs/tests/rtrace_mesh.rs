@@ -275,3 +275,33 @@ fn changed_mesh_file_is_read_again_not_taken_from_a_stale_cache() {
         "{after:?}"
     );
 }
+
+#[test]
+fn damaged_instance_octree_is_a_fatal_error() {
+    let good = std::fs::read(repo().join("fixtures/scenes-mesh/subf.oct")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let oct = dir.path().join("sub.oct");
+    let rad = dir.path().join("i.rad");
+    std::fs::write(&rad, format!("void instance i 1 {} 0 0\n", oct.display())).unwrap();
+    let body = good.windows(2).position(|w| w == b"\n\n").unwrap() + 2;
+    for (bytes, what) in [
+        (&good[..body + 10], "truncated"),
+        (&good[..good.len() - 3], "truncated"),
+        (
+            &b"#?RADIANCE\nFORMAT=Radiance_tmesh\n\n"[..],
+            "wrong format",
+        ),
+    ] {
+        std::fs::write(&oct, bytes).unwrap();
+        let out = rtrace(
+            &["-h-".to_string(), rad.to_string_lossy().into_owned()],
+            b"0 0 1 0 0 -1\n",
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success());
+        assert!(
+            err.starts_with("rtrace: fatal - ") && err.contains("sub.oct") && err.contains(what),
+            "{err}"
+        );
+    }
+}
