@@ -21,6 +21,7 @@ python3 $S/make_rays.py > $S/mat2.rays
 python3 $S/make_rays.py aniso > $S/aniso.rays
 python3 $S/make_rays.py text > $S/text.rays
 python3 $S/make_rays.py mist > $S/mist.rays
+python3 $S/make_rays.py anti > $S/anti.rays
 
 # golden NAME "SCENE FILES" RAYS "RTRACE OPTIONS"
 golden() {
@@ -39,3 +40,5 @@ golden aniso_refl "$S/aniso.rad" $S/aniso.rays "$DET -av 0.05 0.05 0.05 -orxRX"
 golden text_det "$S/text.rad" $S/text.rays "$DET -av 0.05 0.05 0.05 -ov"
 golden mist_det "$S/mist.rad" $S/mist.rays "$DET -av 0.05 0.05 0.05 -ov"
 golden mist_refl "$S/mist.rad" $S/mist.rays "$DET -av 0.05 0.05 0.05 -me .02 .02 .03 -ma .5 .5 .5 -mg .3 -orxRX"
+golden anti_det "$S/anti.rad" $S/anti.rays "$DET -av 0.05 0.05 0.05 -ovrx"
+golden anti_first_det "$S/anti_first.rad" $S/anti.rays "$DET -av 0.05 0.05 0.05 -ovrx"

@@ -1610,9 +1610,10 @@ impl Modifier for Light {
 // ---------------------------------------------------------------------------------------
 // antimatter (m_clip.c)
 
-/// antimatter: surfaces of the listed modifiers are invisible inside it (the void first
-/// argument case of m_clip.c; a non-void first material shades as that material when
-/// the ray enters from outside, approximating Radiance's ray-tree backtracking).
+/// antimatter: surfaces of the listed modifiers are invisible inside it (m_clip.c). The
+/// cut surfaces ("caps") Radiance shades with a non-void first modifier when the ray is
+/// inside a clipped object need the ray's ancestry, which the ray record does not keep:
+/// such antimatter behaves as with "void" first (tests/rtrace_mat2.rs documents the gap).
 #[derive(Debug, Clone)]
 pub struct Antimatter {
     pub mods: Vec<i32>,
