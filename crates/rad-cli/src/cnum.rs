@@ -1,18 +1,22 @@
 //! C's number reading as glibc does it in the "C" locale (`strtod`, `atof`, `strtol`,
 //! `atol`, `atoi`) and Radiance's word tests built on it (`iskip`, `fskip`, `isint`,
-//! `isflt`, `isintd`, `isfltd` of common/words.c), for every tool that must read a
-//! number the way Radiance's C code does: the longest numeric prefix counts, the rest of
-//! the word is ignored, and a word that is no number at all reads as 0 instead of being
-//! refused.
+//! `isflt`, `isintd`, `isfltd` of common/words.c, and `isflt` with `atof` in one pass),
+//! for every tool that must read a number the way Radiance's C code does: the longest
+//! numeric prefix counts, the rest of the word is ignored, and a word that is no number
+//! at all reads as 0 instead of being refused.
 //!
 //! Where each is relied on: gensky reads every argument with `atof`/`atoi` (`gensky 3 21
 //! 12:30` reads the hour 12 and then the minutes after the colon); rcalc reads its input
-//! fields with `atof` and `-in`/`-on` with `atol`; getinfo/pvalue/pcompos read header
-//! values (`EXPOSURE=`, `PIXASPECT=`, `PRIMARIES=`) and option values with `atof`, and the
-//! resolution line with `atoi`; xform reads `-a` counts with `atoi`; falsecolor's stages
-//! pass numbers between them as text read back with `atoi`/`atof`; view options and
-//! transform options are first checked with `isfltd` (Radiance's `badarg`), then read with
-//! `atof`.
+//! fields with `atof`, `-in`/`-on` with `atol` and the `-id3` column counts with `atoi`;
+//! the picture header's `EXPOSURE=`, `PIXASPECT=`, `PRIMARIES=` and `COLORCORR=` (getinfo,
+//! pvalue, falsecolor) are read with `atof` and the resolution line (`str2resolu`) with
+//! `atoi`; pvalue's options with `atof`/`atoi`/`atol`; radcompare tells integers from
+//! reals with `iskip`/`fskip` and reads them with `atof`; the scene reader's counts and
+//! reals must pass `isint`/`isflt`; xform's `-a` count is an `atoi`; octree and mesh
+//! bounds (readoct) are `atof`; falsecolor's stages pass numbers between them as text
+//! that pcompos and pcomb read back with `atoi`/`atof`; view options (rad-picture,
+//! evalglare) and transform options are checked with `isfltd`/`isintd` (Radiance's
+//! `badarg`) and then read with `atof`/`atoi`.
 //!
 //! Every function takes anything that is bytes (`&str`, `&[u8]`, `&String`), because the
 //! callers hold words of both kinds; nothing allocates.
@@ -25,6 +29,7 @@
 //! assert_eq!(cnum::atoi("12:30"), 12);
 //! assert_eq!(cnum::strtol("0x1f", 0), (31, 4));
 //! assert!(cnum::isflt("5.") && !cnum::isflt("1e") && !cnum::isflt("inf"));
+//! assert_eq!(cnum::flt_value("-.5e1"), Some(-5.0));
 //! ```
 
 /// C `isspace` in the "C" locale: space, `\t`, `\n`, `\v`, `\f`, `\r`.
@@ -88,26 +93,27 @@ pub fn atof(s: &(impl AsRef<[u8]> + ?Sized)) -> f64 {
 /// The unsigned number at `i` (after any sign): value and end index (`i` if none).
 fn unsigned_float(s: &[u8], i: usize) -> (f64, usize) {
     let rest = &s[i..];
-    if starts_with_ignore_case(rest, b"inf") {
-        let n = if starts_with_ignore_case(rest, b"infinity") {
-            8
-        } else {
-            3
-        };
-        return (f64::INFINITY, i + n);
+    match rest.first() {
+        Some(b'0')
+            if rest.len() >= 3
+                && (rest[1] | 0x20) == b'x'
+                && (rest[2].is_ascii_hexdigit()
+                    || (rest[2] == b'.' && rest.get(3).is_some_and(u8::is_ascii_hexdigit))) =>
+        {
+            hex_float(s, i + 2)
+        }
+        Some(b'0'..=b'9' | b'.') => decimal_float(s, i),
+        Some(b'i' | b'I') if starts_with_ignore_case(rest, b"inf") => {
+            let n = if starts_with_ignore_case(rest, b"infinity") {
+                8
+            } else {
+                3
+            };
+            (f64::INFINITY, i + n)
+        }
+        Some(b'n' | b'N') if starts_with_ignore_case(rest, b"nan") => nan(s, i + 3),
+        _ => (0.0, i),
     }
-    if starts_with_ignore_case(rest, b"nan") {
-        return nan(s, i + 3);
-    }
-    if rest.len() >= 3
-        && rest[0] == b'0'
-        && (rest[1] | 0x20) == b'x'
-        && (rest[2].is_ascii_hexdigit()
-            || (rest[2] == b'.' && rest.get(3).is_some_and(u8::is_ascii_hexdigit)))
-    {
-        return hex_float(s, i + 2);
-    }
-    decimal_float(s, i)
 }
 
 /// The quiet NaN glibc's strtod returns: `nan` alone, or `nan(seq)` where `seq` (letters,
@@ -147,32 +153,102 @@ fn nan(s: &[u8], after: usize) -> (f64, usize) {
 
 /// The decimal number at `i`: `digits [. digits] [e [sign] digits]`.
 fn decimal_float(s: &[u8], i: usize) -> (f64, usize) {
-    let int_digits = digits_from(s, i);
-    let mut end = i + int_digits;
-    let mut frac_digits = 0;
-    if s.get(end) == Some(&b'.') {
-        frac_digits = digits_from(s, end + 1);
-        if int_digits + frac_digits > 0 {
-            end += 1 + frac_digits;
+    match scan_decimal(s, i, false) {
+        Some(d) => (d.value(s, i), d.end),
+        None => (0.0, i),
+    }
+}
+
+/// Exact powers of ten in a double (10^0 .. 10^22).
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// A scanned decimal number: where it ends, and its digits as an integer times a power
+/// of ten when that is exact.
+struct Decimal {
+    end: usize,
+    mantissa: u64,
+    exp10: i64,
+    /// All significant digits are in `mantissa` (at most 19 of them).
+    whole: bool,
+}
+
+impl Decimal {
+    /// The correctly rounded value of `s[start..self.end]` (unsigned): by one IEEE
+    /// multiply or divide when the digits fit in 53 bits and the power of ten is exact
+    /// (Clinger's fast path, which rounds once and so correctly), else by the standard
+    /// library's parser, which rounds correctly as glibc does, saturates huge exponents
+    /// and accepts this syntax (`5.`, `.5`).
+    fn value(&self, s: &[u8], start: usize) -> f64 {
+        if self.whole && self.mantissa < (1u64 << 53) && (-22..=22).contains(&self.exp10) {
+            let m = self.mantissa as f64;
+            return if self.exp10 >= 0 {
+                m * POW10[self.exp10 as usize]
+            } else {
+                m / POW10[(-self.exp10) as usize]
+            };
+        }
+        // The text is ASCII digits, point, `e` and sign by construction.
+        std::str::from_utf8(&s[start..self.end])
+            .ok()
+            .and_then(|t| t.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    }
+}
+
+/// Scan `digits [. digits]` (at least one digit) and an exponent `e [sign] digits` from
+/// `i`. An `e` without digits ends the number before it (strtod), or, with `strict`,
+/// makes it no number at all (Radiance's `fskip`).
+fn scan_decimal(s: &[u8], mut i: usize, strict: bool) -> Option<Decimal> {
+    let mut mantissa: u64 = 0;
+    let mut significant = 0usize; // digits taken into `mantissa` after leading zeros
+    let mut digits = 0usize;
+    let mut exp10: i64 = 0;
+    let mut whole = true;
+    let mut point = false;
+    while let Some(&c) = s.get(i) {
+        if c.is_ascii_digit() {
+            if significant < 19 {
+                mantissa = mantissa * 10 + u64::from(c - b'0');
+                significant += usize::from(mantissa != 0);
+                exp10 -= i64::from(point);
+            } else {
+                whole &= c == b'0';
+                exp10 += i64::from(!point);
+            }
+            digits += 1;
+        } else if c == b'.' && !point {
+            point = true;
+        } else {
+            break;
+        }
+        i += 1;
+    }
+    if digits == 0 {
+        return None;
+    }
+    if matches!(s.get(i), Some(b'e' | b'E')) {
+        let (negative, start) = sign(s, i + 1);
+        let n = digits_from(s, start);
+        if n > 0 {
+            // Far beyond any double's range the value is 0 or infinity already.
+            let e = s[start..start + n]
+                .iter()
+                .fold(0i64, |v, &c| (v * 10 + i64::from(c - b'0')).min(1 << 20));
+            exp10 += if negative { -e } else { e };
+            i = start + n;
+        } else if strict {
+            return None;
         }
     }
-    if int_digits + frac_digits == 0 {
-        return (0.0, i);
-    }
-    if matches!(s.get(end), Some(b'e' | b'E')) {
-        let (_, e) = sign(s, end + 1);
-        let exp_digits = digits_from(s, e);
-        if exp_digits > 0 {
-            end = e + exp_digits;
-        }
-    }
-    // The standard library's parser rounds correctly, as glibc does, saturates huge
-    // exponents, and accepts this syntax (`5.`, `.5`); the text is ASCII by construction.
-    let value = std::str::from_utf8(&s[i..end])
-        .ok()
-        .and_then(|t| t.parse::<f64>().ok())
-        .unwrap_or(0.0);
-    (value, end)
+    Some(Decimal {
+        end: i,
+        mantissa,
+        exp10,
+        whole,
+    })
 }
 
 /// The hexadecimal number whose digits start at `i` (after `0x`).
@@ -367,26 +443,23 @@ pub fn iskip(s: &(impl AsRef<[u8]> + ?Sized)) -> Option<usize> {
 pub fn fskip(s: &(impl AsRef<[u8]> + ?Sized)) -> Option<usize> {
     let s = s.as_ref();
     let (_, i) = sign(s, skip_space(s, 0));
-    let int_digits = digits_from(s, i);
-    let mut end = i + int_digits;
-    let mut frac_digits = 0;
-    if s.get(end) == Some(&b'.') {
-        frac_digits = digits_from(s, end + 1);
-        end += 1 + frac_digits;
-    }
-    if int_digits + frac_digits == 0 {
+    // An exponent must have digits right after the `e` and its sign (fskip's `iskip`
+    // skips no white space there: it refuses `1e 5`).
+    scan_decimal(s, i, true).map(|d| d.end)
+}
+
+/// `isflt(s) ? atof(s) : refuse` in one pass: the value of a word that is wholly a
+/// number as Radiance's `isflt` defines it (the scene reader's reals, rtrace's input
+/// rays, view options).
+pub fn flt_value(s: &(impl AsRef<[u8]> + ?Sized)) -> Option<f64> {
+    let s = s.as_ref();
+    let (negative, i) = sign(s, skip_space(s, 0));
+    let d = scan_decimal(s, i, true)?;
+    if d.end != s.len() {
         return None;
     }
-    if matches!(s.get(end), Some(b'e' | b'E')) {
-        // Radiance refuses white space right after the `e` (iskip would skip it).
-        let (_, e) = sign(s, end + 1);
-        if s.get(end + 1).is_some_and(|&c| is_c_space(c)) {
-            return None;
-        }
-        let n = digits_from(s, e);
-        return (n > 0).then_some(e + n);
-    }
-    Some(end)
+    let v = d.value(s, i);
+    Some(if negative { -v } else { v })
 }
 
 /// Radiance's `isint`: the whole word is an integer (leading white space allowed).
@@ -541,6 +614,12 @@ mod tests {
             assert!(!isflt(w), "{w:?} is no float to Radiance");
         }
         assert_eq!(fskip("1.5e3x"), Some(5));
+        assert_eq!(flt_value(" -2.5e1"), Some(-25.0));
+        assert_eq!(flt_value("5."), Some(5.0));
+        assert_eq!(flt_value("0.1"), Some(0.1));
+        assert_eq!(flt_value("1e"), None);
+        assert_eq!(flt_value("2 "), None);
+        assert_eq!(flt_value("inf"), None);
         assert_eq!(fskip("1.5ex"), None);
         assert!(isint(" -12") && !isint("12.") && !isint("+"));
         assert_eq!(iskip("12ab"), Some(2));

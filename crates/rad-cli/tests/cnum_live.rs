@@ -283,6 +283,13 @@ fn cnum_matches_glibc_on_thousands_of_words() {
             got += &format!(" {v} {n}");
         }
         got += &format!(" {}", cnum::atoi(word));
+        // The one-pass isflt-and-atof agrees with the two passes (atof being glibc's).
+        let two_pass = cnum::isflt(word).then(|| cnum::atof(word).to_bits());
+        assert_eq!(
+            cnum::flt_value(word).map(f64::to_bits),
+            two_pass,
+            "{word:?}"
+        );
         // Tolerance zero: glibc's bits and lengths exactly.
         assert_eq!(
             &got,
