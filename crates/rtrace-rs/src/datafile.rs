@@ -274,6 +274,15 @@ impl DataArray {
         let dim = &self.dims[d];
         let ne = dim.ne;
         let p0 = pt.get(d).copied().unwrap_or(0.0);
+        if ne < 2 {
+            // a one-pixel picture side: Radiance would read outside its array; the one
+            // value is used along it
+            return if d + 1 < self.dims.len() {
+                self.interpolate(d + 1, base, pt)
+            } else {
+                self.at(base)
+            };
+        }
         let (i, x) = match &dim.points {
             None => {
                 let x = (p0 - dim.org as f64) / dim.siz as f64 * (ne - 1) as f64;
@@ -351,6 +360,30 @@ mod tests {
         let v = d.value(&[2.5, 0.5]);
         // rows (3,4) and (5,6) at 0.5: 3.5 and 5.5; halfway: 4.5
         assert!((v - 4.5).abs() < 1e-12, "{v}");
+    }
+
+    #[test]
+    fn one_pixel_picture_side_interpolates_without_panic() {
+        let d = DataArray {
+            name: "p".into(),
+            dims: vec![
+                Dim {
+                    org: 0.0,
+                    siz: 1.0,
+                    ne: 1,
+                    points: None,
+                },
+                Dim {
+                    org: 0.0,
+                    siz: 2.0,
+                    ne: 2,
+                    points: None,
+                },
+            ],
+            values: Values::Floats(vec![1.0, 3.0]),
+        };
+        // along the second dimension: halfway between 1 and 3 (hand value)
+        assert!((d.value(&[0.7, 1.0]) - 2.0).abs() < 1e-12);
     }
 
     #[test]
