@@ -57,6 +57,16 @@ fn main() {
         ns(ours) / ns(std)
     );
     let ours = best(|| {
+        for w in &reals {
+            black_box(cnum::flt_value(black_box(w)));
+        }
+    });
+    println!(
+        "reals: cnum::flt_value (isflt + atof) {:.1} ns/word, ratio to str::parse {:.2}",
+        ns(ours),
+        ns(ours) / ns(std)
+    );
+    let ours = best(|| {
         for w in &ints {
             black_box(cnum::atoi(black_box(w)));
         }

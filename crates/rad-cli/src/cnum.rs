@@ -37,6 +37,7 @@ pub fn is_c_space(b: u8) -> bool {
     matches!(b, b' ' | b'\t' | b'\n' | 0x0b | 0x0c | b'\r')
 }
 
+#[inline]
 fn skip_space(s: &[u8], mut i: usize) -> usize {
     while i < s.len() && is_c_space(s[i]) {
         i += 1;
@@ -45,6 +46,7 @@ fn skip_space(s: &[u8], mut i: usize) -> usize {
 }
 
 /// The sign at `i`, if any: (negative, index after it).
+#[inline]
 fn sign(s: &[u8], i: usize) -> (bool, usize) {
     match s.get(i) {
         Some(b'-') => (true, i + 1),
@@ -57,6 +59,7 @@ fn starts_with_ignore_case(s: &[u8], word: &[u8]) -> bool {
     s.len() >= word.len() && s[..word.len()].eq_ignore_ascii_case(word)
 }
 
+#[inline]
 fn digits_from(s: &[u8], i: usize) -> usize {
     s[i.min(s.len())..]
         .iter()
@@ -91,6 +94,7 @@ pub fn atof(s: &(impl AsRef<[u8]> + ?Sized)) -> f64 {
 }
 
 /// The unsigned number at `i` (after any sign): value and end index (`i` if none).
+#[inline]
 fn unsigned_float(s: &[u8], i: usize) -> (f64, usize) {
     let rest = &s[i..];
     match rest.first() {
@@ -152,6 +156,7 @@ fn nan(s: &[u8], after: usize) -> (f64, usize) {
 }
 
 /// The decimal number at `i`: `digits [. digits] [e [sign] digits]`.
+#[inline]
 fn decimal_float(s: &[u8], i: usize) -> (f64, usize) {
     match scan_decimal(s, i, false) {
         Some(d) => (d.value(s, i), d.end),
@@ -181,6 +186,7 @@ impl Decimal {
     /// (Clinger's fast path, which rounds once and so correctly), else by the standard
     /// library's parser, which rounds correctly as glibc does, saturates huge exponents
     /// and accepts this syntax (`5.`, `.5`).
+    #[inline]
     fn value(&self, s: &[u8], start: usize) -> f64 {
         if self.whole && self.mantissa < (1u64 << 53) && (-22..=22).contains(&self.exp10) {
             let m = self.mantissa as f64;
@@ -201,6 +207,7 @@ impl Decimal {
 /// Scan `digits [. digits]` (at least one digit) and an exponent `e [sign] digits` from
 /// `i`. An `e` without digits ends the number before it (strtod), or, with `strict`,
 /// makes it no number at all (Radiance's `fskip`).
+#[inline]
 fn scan_decimal(s: &[u8], mut i: usize, strict: bool) -> Option<Decimal> {
     let mut mantissa: u64 = 0;
     let mut significant = 0usize; // digits taken into `mantissa` after leading zeros
