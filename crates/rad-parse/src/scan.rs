@@ -488,117 +488,11 @@ pub(crate) fn int_value(word: &str) -> Option<i64> {
         .ok()
 }
 
-/// A word as a real, if Radiance's `isflt` accepts it; the value as `atof` gives it.
+/// A word as a real, if Radiance's `isflt` accepts it; the value as `atof` gives it
+/// (one pass, exact by Clinger's fast path for the plain numbers of a scene).
 #[inline]
 pub(crate) fn real_value(word: &str) -> Option<f64> {
-    // Fast path for the plain numbers that make up almost all of a scene.
-    if let Ok(v) = fast_real(word) {
-        return Some(v);
-    }
-    cnum::isflt(word).then(|| cnum::atof(word))
-}
-
-/// Exact powers of ten representable in a double (10^0 .. 10^22).
-const POW10: [f64; 23] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
-    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
-];
-
-/// Plain `[-+]digits[.digits][e[-+]digits]` checked byte by byte and converted with
-/// the same correctly rounded result as glibc's `atof`: exactly when the digits fit in
-/// 53 bits and the power of ten is exact (one IEEE multiply or divide rounds correctly,
-/// Clinger's fast path), otherwise by the standard library's correctly rounded parser.
-#[inline]
-fn fast_real(word: &str) -> Result<f64, ()> {
-    let b = word.as_bytes();
-    let n = b.len();
-    let mut i = 0;
-    let neg = match b.first() {
-        Some(b'-') => {
-            i = 1;
-            true
-        }
-        Some(b'+') => {
-            i = 1;
-            false
-        }
-        _ => false,
-    };
-    let mut mant: u64 = 0;
-    let mut ndig = 0usize; // digits taken into mant (leading zeros not counted)
-    let mut seen = 0usize; // all digits seen
-    let mut exp10: i64 = 0;
-    let mut overflow = false;
-    while i < n && b[i].is_ascii_digit() {
-        let d = u64::from(b[i] - b'0');
-        if ndig < 19 {
-            mant = mant * 10 + d;
-            if mant != 0 {
-                ndig += 1;
-            }
-        } else {
-            overflow = true;
-        }
-        seen += 1;
-        i += 1;
-    }
-    if i < n && b[i] == b'.' {
-        i += 1;
-        while i < n && b[i].is_ascii_digit() {
-            let d = u64::from(b[i] - b'0');
-            if ndig < 19 {
-                mant = mant * 10 + d;
-                if mant != 0 {
-                    ndig += 1;
-                }
-                exp10 -= 1;
-            } else {
-                overflow = true;
-            }
-            seen += 1;
-            i += 1;
-        }
-    }
-    if seen == 0 {
-        return Err(());
-    }
-    if i < n && (b[i] == b'e' || b[i] == b'E') {
-        i += 1;
-        let eneg = match b.get(i) {
-            Some(b'-') => {
-                i += 1;
-                true
-            }
-            Some(b'+') => {
-                i += 1;
-                false
-            }
-            _ => false,
-        };
-        let e0 = i;
-        let mut e: i64 = 0;
-        while i < n && b[i].is_ascii_digit() {
-            e = (e * 10 + i64::from(b[i] - b'0')).min(1 << 20);
-            i += 1;
-        }
-        if i == e0 {
-            return Err(());
-        }
-        exp10 += if eneg { -e } else { e };
-    }
-    if i != n {
-        return Err(());
-    }
-    if !overflow && mant < (1u64 << 53) && (-22..=22).contains(&exp10) {
-        let m = mant as f64;
-        let v = if exp10 >= 0 {
-            m * POW10[exp10 as usize]
-        } else {
-            m / POW10[(-exp10) as usize]
-        };
-        return Ok(if neg { -v } else { v });
-    }
-    word.parse::<f64>().map_err(|_| ())
+    cnum::flt_value(word)
 }
 
 #[cfg(test)]
@@ -606,7 +500,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn fast_real_rounds_exactly_like_the_standard_parser() {
+    fn real_values_round_exactly_like_the_standard_parser() {
         // Both must be correctly rounded, so they agree bit for bit on every input.
         let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
         let mut next = || {
