@@ -4,27 +4,17 @@
 
 use rad_cli::cfmt::{self, Spec};
 use std::fmt::Write;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-fn best(mut run: impl FnMut()) -> Duration {
-    (0..5)
-        .map(|_| {
-            let t = Instant::now();
-            run();
-            t.elapsed()
-        })
-        .min()
-        .unwrap_or_default()
-}
+mod support;
+use support::best;
 
 fn main() {
     const N: usize = 1_000_000;
-    let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+    let mut next = support::xorshift();
     let vals: Vec<f64> = (0..N)
         .map(|_| {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
+            let x = next();
             let unit = (x >> 11) as f64 / (1u64 << 53) as f64;
             unit * 10f64.powi((x % 12) as i32 - 6)
         })

@@ -4,28 +4,14 @@
 
 use rad_cli::cnum;
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-fn best(mut run: impl FnMut()) -> Duration {
-    (0..5)
-        .map(|_| {
-            let t = Instant::now();
-            run();
-            t.elapsed()
-        })
-        .min()
-        .unwrap_or_default()
-}
+mod support;
+use support::best;
 
 fn main() {
     const N: usize = 1_000_000;
-    let mut x: u64 = 0x2545_F491_4F6C_DD1D;
-    let mut next = move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        x
-    };
+    let mut next = support::xorshift();
     // Words as rcalc and the scene reader meet them: %g-style reals and plain integers.
     let reals: Vec<String> = (0..N)
         .map(|_| {

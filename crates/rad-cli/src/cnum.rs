@@ -204,6 +204,23 @@ impl Decimal {
     }
 }
 
+/// The exponent `[sign] digits` at `i` (after the `e` or `p`) and where it ends; `None`
+/// without digits.
+#[inline]
+fn exponent(s: &[u8], i: usize) -> Option<(i64, usize)> {
+    let (negative, start) = sign(s, i);
+    let n = digits_from(s, start);
+    if n == 0 {
+        return None;
+    }
+    // Far beyond any double's range (in decimal or binary) the value is 0 or infinity
+    // already; the cap keeps the sum with the digits' own scale from overflowing.
+    let e = s[start..start + n]
+        .iter()
+        .fold(0i64, |v, &c| (v * 10 + i64::from(c - b'0')).min(1 << 20));
+    Some((if negative { -e } else { e }, start + n))
+}
+
 /// Scan `digits [. digits]` (at least one digit) and an exponent `e [sign] digits` from
 /// `i`. An `e` without digits ends the number before it (strtod), or, with `strict`,
 /// makes it no number at all (Radiance's `fskip`).
@@ -237,15 +254,9 @@ fn scan_decimal(s: &[u8], mut i: usize, strict: bool) -> Option<Decimal> {
         return None;
     }
     if matches!(s.get(i), Some(b'e' | b'E')) {
-        let (negative, start) = sign(s, i + 1);
-        let n = digits_from(s, start);
-        if n > 0 {
-            // Far beyond any double's range the value is 0 or infinity already.
-            let e = s[start..start + n]
-                .iter()
-                .fold(0i64, |v, &c| (v * 10 + i64::from(c - b'0')).min(1 << 20));
-            exp10 += if negative { -e } else { e };
-            i = start + n;
+        if let Some((e, end)) = exponent(s, i + 1) {
+            exp10 += e;
+            i = end;
         } else if strict {
             return None;
         }
@@ -288,15 +299,9 @@ fn hex_float(s: &[u8], mut i: usize) -> (f64, usize) {
         i += 1;
     }
     if matches!(s.get(i), Some(b'p' | b'P')) {
-        let (neg, e) = sign(s, i + 1);
-        let n = digits_from(s, e);
-        if n > 0 {
-            // Far beyond any double's range, the value is 0 or infinity already.
-            let p = s[e..e + n]
-                .iter()
-                .fold(0i64, |v, &c| (v * 10 + i64::from(c - b'0')).min(1_000_000));
-            exp2 += if neg { -p } else { p };
-            i = e + n;
+        if let Some((p, end)) = exponent(s, i + 1) {
+            exp2 += p;
+            i = end;
         }
     }
     (compose(mantissa, sticky, exp2), i)
