@@ -9,6 +9,16 @@ use std::time::Duration;
 mod support;
 use support::best;
 
+/// Nanoseconds per word of `read` over all `words`, best of five.
+fn per_word<T>(words: &[String], read: impl Fn(&str) -> T) -> f64 {
+    let d: Duration = best(|| {
+        for w in words {
+            black_box(read(black_box(w)));
+        }
+    });
+    d.as_nanos() as f64 / words.len().max(1) as f64
+}
+
 fn main() {
     const N: usize = 1_000_000;
     let mut next = support::xorshift();
@@ -25,47 +35,23 @@ fn main() {
         })
         .collect();
     let ints: Vec<String> = (0..N).map(|_| format!("{}", next() % 100_000)).collect();
-    let ns = |d: Duration| d.as_nanos() as f64 / N as f64;
-    let ours = best(|| {
-        for w in &reals {
-            black_box(cnum::atof(black_box(w)));
-        }
-    });
-    let std = best(|| {
-        for w in &reals {
-            black_box(black_box(w).parse::<f64>().unwrap_or(0.0));
-        }
-    });
+    let std = per_word(&reals, |w| w.parse::<f64>().unwrap_or(0.0));
+    for (name, ours) in [
+        ("cnum::atof", per_word(&reals, cnum::atof)),
+        (
+            "cnum::flt_value (isflt + atof)",
+            per_word(&reals, |w| cnum::flt_value(w).unwrap_or(0.0)),
+        ),
+    ] {
+        println!(
+            "reals: {name} {ours:.1} ns/word, str::parse::<f64> {std:.1} ns/word, ratio {:.2}",
+            ours / std
+        );
+    }
+    let std = per_word(&ints, |w| w.parse::<i32>().unwrap_or(0));
+    let ours = per_word(&ints, cnum::atoi);
     println!(
-        "reals: cnum::atof {:.1} ns/word, str::parse::<f64> {:.1} ns/word, ratio {:.2}",
-        ns(ours),
-        ns(std),
-        ns(ours) / ns(std)
-    );
-    let ours = best(|| {
-        for w in &reals {
-            black_box(cnum::flt_value(black_box(w)));
-        }
-    });
-    println!(
-        "reals: cnum::flt_value (isflt + atof) {:.1} ns/word, ratio to str::parse {:.2}",
-        ns(ours),
-        ns(ours) / ns(std)
-    );
-    let ours = best(|| {
-        for w in &ints {
-            black_box(cnum::atoi(black_box(w)));
-        }
-    });
-    let std = best(|| {
-        for w in &ints {
-            black_box(black_box(w).parse::<i32>().unwrap_or(0));
-        }
-    });
-    println!(
-        "integers: cnum::atoi {:.1} ns/word, str::parse::<i32> {:.1} ns/word, ratio {:.2}",
-        ns(ours),
-        ns(std),
-        ns(ours) / ns(std)
+        "integers: cnum::atoi {ours:.1} ns/word, str::parse::<i32> {std:.1} ns/word, ratio {:.2}",
+        ours / std
     );
 }
