@@ -228,17 +228,24 @@ pub struct AmbientValue {
     pub corral: u32,
 }
 
+/// A value in the tree, with what sumambient's tests read first in its first 64 bytes
+/// (list link, level, weight, normal, position) and the decoded frame next to them.
 #[derive(Clone, Copy, Debug)]
+#[repr(C)]
 struct StoredValue {
-    v: AmbientValue,
-    n: DVec3,
-    u: DVec3,
     next: u32,
+    lvl: i32,
+    weight: f64,
+    n: DVec3,
+    pos: DVec3,
+    rad: [f64; 2],
+    u: DVec3,
+    /// n x u, the frame's v axis.
+    v_ax: DVec3,
+    v: AmbientValue,
 }
 
 const NIL: u32 = u32::MAX;
-pub static HCOUNT: [std::sync::atomic::AtomicU64; 2] =
-    [const { std::sync::atomic::AtomicU64::new(0) }; 2];
 
 /// An octree node. `lo`/`hi` bound the reach of every value in the node and below it:
 /// a lookup outside them can take nothing from this subtree, so sumambient's traversal
@@ -329,16 +336,21 @@ impl AmbientTree {
         }
         let idx = self.vals.len() as u32;
         self.vals.push(StoredValue {
-            v: av,
-            n,
-            u,
             next: NIL,
+            lvl: av.lvl,
+            weight: av.weight,
+            n,
+            pos: av.pos,
+            rad: av.rad,
+            u,
+            v_ax: n.cross(u),
+            v: av,
         });
         // Keep the list sorted by level, then by decreasing weight (sumambient relies on it).
         let mut prev = NIL;
         let mut cur = self.nodes[at].head;
         while cur != NIL {
-            let c = &self.vals[cur as usize].v;
+            let c = &self.vals[cur as usize];
             if c.lvl > av.lvl || (c.lvl == av.lvl && c.weight <= av.weight) {
                 break;
             }
@@ -785,17 +797,20 @@ impl Ambient {
             }
         }
         if nd.head != NIL {
-            let first = &tree.vals[nd.head as usize].v;
+            let first = &tree.vals[nd.head as usize];
             if first.lvl <= al && r.weight < 0.6 {
                 maxangle = (maxangle - PI / 2.0) * wpow + PI / 2.0;
             }
         }
         let mut cur = nd.head;
+        let behind = -g.minarad * ambacc - 0.001;
+        let acc2 = ambacc * ambacc;
+        let maxangle2 = maxangle * maxangle;
+        let wlim = 0.9 * r.weight;
         while cur != NIL {
             let sv = &tree.vals[cur as usize];
             cur = sv.next;
-            let av = &sv.v;
-            if av.lvl > al || (av.lvl == al && av.weight < 0.9 * r.weight) {
+            if sv.lvl > al || (sv.lvl == al && sv.weight < wlim) {
                 break;
             }
             let w = sv.n;
@@ -804,30 +819,31 @@ impl Ambient {
                 continue;
             }
             let delta_r2 = 2.0 - 2.0 * d;
-            if delta_r2 >= maxangle * maxangle {
+            if delta_r2 >= maxangle2 {
                 continue;
             }
-            let ck0 = r.point - av.pos;
+            let ck0 = r.point - sv.pos;
             let d = ck0.dot(w);
-            if d < -g.minarad * ambacc - 0.001 {
+            if d < behind {
                 continue;
             }
-            let d = d / av.rad[0];
+            let d = d / sv.rad[0];
             let mut delta_t2 = d * d;
-            if delta_t2 >= ambacc * ambacc {
+            if delta_t2 >= acc2 {
                 continue;
             }
             let u_ax = sv.u;
-            let v_ax = w.cross(u_ax);
+            let v_ax = sv.v_ax;
             let u = ck0.dot(u_ax);
-            let d = u / av.rad[0];
+            let d = u / sv.rad[0];
             delta_t2 += d * d;
             let v = ck0.dot(v_ax);
-            let d = v / av.rad[1];
+            let d = v / sv.rad[1];
             delta_t2 += d * d;
-            if delta_t2 >= ambacc * ambacc {
+            if delta_t2 >= acc2 {
                 continue;
             }
+            let av = &sv.v;
             if av.corral != 0 && plug_a_leak(tracer, r, av, w, v.atan2(u)) {
                 continue;
             }
@@ -1584,8 +1600,6 @@ fn amb_hessian(
     gradrow: &mut Vec<[f64; 2]>,
 ) -> ([f64; 2], Option<[f64; 2]>) {
     let ai = |i: usize, j: usize| i * ns + j;
-    HCOUNT[0].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    HCOUNT[1].fetch_add((ns * ns) as u64, std::sync::atomic::Ordering::Relaxed);
     hessrow.clear();
     gradrow.clear();
     if want_ra {
