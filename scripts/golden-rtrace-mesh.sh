@@ -14,6 +14,53 @@ DET="-ab 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0 -lr 8"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
+# the .obj meshes (written by this script; deterministic): a bumpy 2 m x 2 m grid of 32
+# triangles with vertex normals and uv (smooth), without either (flat), with normals and
+# two usemtl materials (twomat)
+python3 - "$S" <<'PY'
+import math, sys
+d = sys.argv[1]
+n = 5
+def z(x, y): return 0.15*math.sin(2.1*x+0.3)*math.cos(1.7*y)
+def nrm(x, y):
+    h = 1e-4
+    dx = (z(x+h, y)-z(x-h, y))/(2*h); dy = (z(x, y+h)-z(x, y-h))/(2*h)
+    l = math.sqrt(dx*dx+dy*dy+1); return (-dx/l, -dy/l, 1/l)
+def write(fn, normals, uv, mats):
+    with open(f"{d}/{fn}", 'w') as f:
+        f.write("# bumpy 2 m x 2 m grid of %d triangles (written for the rtrace-rs mesh goldens)\n" % (2*(n-1)**2))
+        for j in range(n):
+            for i in range(n):
+                x, y = i*0.5, j*0.5
+                f.write("v %.6f %.6f %.6f\n" % (x, y, z(x, y)))
+        if normals:
+            for j in range(n):
+                for i in range(n):
+                    f.write("vn %.6f %.6f %.6f\n" % nrm(i*0.5, j*0.5))
+        if uv:
+            for j in range(n):
+                for i in range(n):
+                    f.write("vt %.6f %.6f\n" % (i/(n-1), j/(n-1)))
+        cur = None
+        for j in range(n-1):
+            for i in range(n-1):
+                if mats:
+                    m = mats[0] if i < 2 else mats[1]
+                    if m != cur:
+                        f.write("usemtl %s\n" % m); cur = m
+                a = j*n+i+1
+                def v(k):
+                    if uv and normals: return "%d/%d/%d" % (k, k, k)
+                    if normals: return "%d//%d" % (k, k)
+                    if uv: return "%d/%d" % (k, k)
+                    return str(k)
+                f.write("f %s %s %s\n" % (v(a), v(a+1), v(a+n+1)))
+                f.write("f %s %s %s\n" % (v(a), v(a+n+1), v(a+n)))
+write('smooth.obj', True, True, None)
+write('flat.obj', False, False, None)
+write('twomat.obj', True, False, ['red', 'blue'])
+PY
+
 # data made by the reference tools (committed; see fixtures/scenes-mesh/SOURCES.md)
 "$RADIANCE_REF_BIN/obj2mesh" $S/smooth.obj $S/smooth.rtm
 "$RADIANCE_REF_BIN/obj2mesh" $S/flat.obj $S/flat.rtm
