@@ -8,13 +8,13 @@
 
 use crate::datafile::DataArray;
 use crate::geometry::FTINY;
-use crate::material::{is_flat_hit, modifier_of, Modifier};
+use crate::material::{is_flat_hit, modifier_of, texture_facing, Modifier};
 use crate::patterns::{build_ctx, FuncCtx, FuncEnv};
 use crate::ray::{bright, rtype, Color, Ray};
 use crate::renderer::Tracer;
 use crate::scene_input::Primitive;
 use glam::DVec3;
-use rad_expr::{Evaluator, FuncId};
+use rad_expr::Evaluator;
 use std::cell::RefCell;
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -184,11 +184,46 @@ impl BrdfDat {
     }
 }
 
-/// The source direction in function space and the solid angle: the four arguments of the
-/// BRTD functions (dirbrdf's lddx).
-fn source_args(ctx: &FuncCtx, ldir: DVec3, omega: f64) -> [f64; 4] {
+/// Radiance dirbrdf(): the diffuse part toward a source and, where the non-diffuse part
+/// applies, `brdf`'s value for the source direction in function space and the solid angle
+/// (the four function arguments), coloured by the material for `colour_refl` (metfunc,
+/// metdata) or `colour_trans` (transfunc, transdata).
+#[allow(clippy::too_many_arguments)]
+fn dirbrdf(
+    nd: &BrdfDat,
+    ctx: &FuncCtx,
+    ev: &RefCell<Evaluator>,
+    ldir: DVec3,
+    omega: f64,
+    colour_refl: bool,
+    colour_trans: bool,
+    brdf: impl FnOnce(&mut Evaluator, &[f64; 4]) -> Option<Color>,
+) -> Color {
+    let ldot = nd.pnorm.dot(ldir);
+    let Some((cval, spec)) = nd.diffuse(ldot, omega) else {
+        return Color::ZERO;
+    };
+    if !spec {
+        return cval;
+    }
     let l = ctx.xf.dir(ldir);
-    [l.x, l.y, l.z, omega]
+    let Some(mut ctmp) = brdf(&mut ev.borrow_mut(), &[l.x, l.y, l.z, omega]) else {
+        return cval;
+    };
+    if bright(ctmp) <= FTINY {
+        return cval;
+    }
+    if ldot > 0.0 {
+        if colour_refl {
+            ctmp *= nd.mcolor;
+        }
+        cval + ctmp * (ldot * omega * nd.rspec)
+    } else {
+        if colour_trans {
+            ctmp *= nd.mcolor;
+        }
+        cval + ctmp * (-ldot * omega * nd.tspec)
+    }
 }
 
 impl BrtdFunc {
@@ -212,37 +247,18 @@ impl BrtdFunc {
             .flatten()
     }
 
-    fn dir(&self, ev: &RefCell<Evaluator>, nd: &BrdfDat, ldir: DVec3, omega: f64) -> Color {
-        let ldot = nd.pnorm.dot(ldir);
-        let Some((mut cval, spec)) = nd.diffuse(ldot, omega) else {
-            return Color::ZERO;
-        };
-        if !spec {
-            return cval;
-        }
-        let args = source_args(&self.ctx, ldir, omega);
-        let mut ev = ev.borrow_mut();
+    /// The BRTD functions' colour toward a source (dirbrdf's MAT_BRTDF case), before the
+    /// cosine and solid angle; None after an evaluation error.
+    fn brtd(&self, ev: &mut Evaluator, args: &[f64; 4]) -> Option<Color> {
         let mut c = [0.0; 3];
         for i in 0..3 {
             c[i] = match self.channels[i] {
                 Channel::Zero => 0.0,
                 Channel::Same(j) => c[j],
-                Channel::Func(k) => match ev.call(self.ctx.funcs[k], &args) {
-                    Ok(v) => v,
-                    Err(_) => return cval,
-                },
+                Channel::Func(k) => ev.call(self.ctx.funcs[k], args).ok()?,
             };
         }
-        let ctmp = Color::from_array(c);
-        if bright(ctmp) <= FTINY {
-            return cval;
-        }
-        cval += if ldot > 0.0 {
-            ctmp * (ldot * omega * nd.rspec)
-        } else {
-            ctmp * (-ldot * omega * nd.tspec)
-        };
-        cval
+        Some(Color::from_array(c))
     }
 }
 
@@ -344,7 +360,11 @@ impl Modifier for BrtdFunc {
         }
         if hasrefl || hastrans || self.brtd_direct {
             self.ctx.with_spare_context(t, r, brdf, |t, r, ev| {
-                t.direct(r, &|l, om| self.dir(ev, &nd, l, om));
+                t.direct(r, &|l, om| {
+                    dirbrdf(&nd, &self.ctx, ev, l, om, false, false, |e, a| {
+                        self.brtd(e, a)
+                    })
+                });
             });
         }
         true
@@ -355,51 +375,22 @@ impl Modifier for BrtdFunc {
 }
 
 impl FuncMat {
-    fn dir(&self, ev: &RefCell<Evaluator>, nd: &BrdfDat, ldir: DVec3, omega: f64) -> Color {
-        let ldot = nd.pnorm.dot(ldir);
-        let Some((mut cval, spec)) = nd.diffuse(ldot, omega) else {
-            return Color::ZERO;
-        };
-        if !spec {
-            return cval;
-        }
-        let args = source_args(&self.ctx, ldir, omega);
-        let mut ev = ev.borrow_mut();
-        let call = |ev: &mut Evaluator, f: FuncId, a: &[f64]| ev.call(f, a).ok();
-        let dtmp = match &self.data {
-            None => call(&mut ev, self.ctx.funcs[0], &args),
-            Some(d) => (|| {
+    /// The function's (or data's) grey value toward a source (dirbrdf's *func and *data
+    /// cases), before the colour, cosine and solid angle; None after an evaluation error.
+    fn brdf(&self, ev: &mut Evaluator, args: &[f64; 4]) -> Option<Color> {
+        let v = match &self.data {
+            None => ev.call(self.ctx.funcs[0], args).ok()?,
+            Some(d) => {
                 let mut pt = [0.0; crate::datafile::MAX_DIMENSIONS];
                 for i in 0..d.dimensions() {
-                    pt[i] = call(&mut ev, self.ctx.funcs[1 + i], &args)?;
+                    pt[i] = ev.call(self.ctx.funcs[1 + i], args).ok()?;
                 }
                 let v = d.value(&pt);
-                call(
-                    &mut ev,
-                    self.ctx.funcs[0],
-                    &[v, args[0], args[1], args[2], args[3]],
-                )
-            })(),
-        };
-        let Some(dtmp) = dtmp else {
-            return cval;
-        };
-        if dtmp <= FTINY {
-            return cval;
-        }
-        let mut ctmp = Color::splat(dtmp);
-        if ldot > 0.0 {
-            if self.kind == FuncKind::Metal {
-                ctmp *= nd.mcolor;
+                ev.call(self.ctx.funcs[0], &[v, args[0], args[1], args[2], args[3]])
+                    .ok()?
             }
-            cval += ctmp * (ldot * omega * nd.rspec);
-        } else {
-            if self.kind == FuncKind::Trans {
-                ctmp *= nd.mcolor;
-            }
-            cval += ctmp * (-ldot * omega * nd.tspec);
-        }
-        cval
+        };
+        Some(Color::splat(v))
     }
 }
 
@@ -409,16 +400,8 @@ impl Modifier for FuncMat {
         if r.crtype & rtype::SHADOW != 0 {
             return true;
         }
-        let omod = modifier_of(t, this);
-        if r.rod < 0.0 {
-            if !t.opts().backvis {
-                t.raytrans(r);
-                return true;
-            }
-            t.raytexture(r, omod);
-            r.flip_surface();
-        } else {
-            t.raytexture(r, omod);
+        if !texture_facing(t, this, r) {
+            return true;
         }
         let (pnorm, pdot) = r.perturbed_normal();
         let mcolor = self.color * r.pcol;
@@ -447,7 +430,10 @@ impl Modifier for FuncMat {
         }
         self.ctx
             .with_spare_context(t, r, Some((pnorm, pdot, mcolor)), |t, r, ev| {
-                t.direct(r, &|l, om| self.dir(ev, &nd, l, om));
+                t.direct(r, &|l, om| {
+                    let (cr, ct) = (self.kind == FuncKind::Metal, self.kind == FuncKind::Trans);
+                    dirbrdf(&nd, &self.ctx, ev, l, om, cr, ct, |e, a| self.brdf(e, a))
+                });
             });
         true
     }

@@ -436,6 +436,24 @@ pub(crate) fn is_flat_hit(t: &Tracer, r: &Ray) -> bool {
     }
 }
 
+/// The common start of the opaque materials (normal.c, aniso.c, ashikhmin.c, m_brdf.c's
+/// m_brdf2): a back-side hit without -bv passes the ray on and returns false; otherwise
+/// the textures are applied and a back-side hit is turned to face the ray.
+pub(crate) fn texture_facing(t: &mut Tracer, this: i32, r: &mut Ray) -> bool {
+    let omod = modifier_of(t, this);
+    if r.rod < 0.0 {
+        if !t.opts().backvis {
+            t.raytrans(r);
+            return false;
+        }
+        t.raytexture(r, omod);
+        r.flip_surface();
+    } else {
+        t.raytexture(r, omod);
+    }
+    true
+}
+
 /// The modifier of object `this` (OVOID for none).
 pub(crate) fn modifier_of(t: &Tracer, this: i32) -> i32 {
     if this < 0 {
@@ -474,16 +492,8 @@ impl NormalMat {
             return true;
         }
         let opts = t.opts();
-        let omod = modifier_of(t, this);
-        if r.rod < 0.0 {
-            if !opts.backvis {
-                t.raytrans(r);
-                return true;
-            }
-            t.raytexture(r, omod);
-            r.flip_surface();
-        } else {
-            t.raytexture(r, omod);
+        if !texture_facing(t, this, r) {
+            return true;
         }
         let mut nd = NormDat {
             specfl: 0,
@@ -904,16 +914,8 @@ impl Modifier for AnisoMat {
             return true;
         }
         let opts = t.opts();
-        let omod = modifier_of(t, this);
-        if r.rod < 0.0 {
-            if !opts.backvis {
-                t.raytrans(r);
-                return true;
-            }
-            t.raytexture(r, omod);
-            r.flip_surface();
-        } else {
-            t.raytexture(r, omod);
+        if !texture_facing(t, this, r) {
+            return true;
         }
         let (pnorm, mut pdot) = r.perturbed_normal();
         if pdot < 0.001 {
@@ -1163,16 +1165,8 @@ impl Modifier for Ashik2 {
             return true;
         }
         let opts = t.opts();
-        let omod = modifier_of(t, this);
-        if r.rod < 0.0 {
-            if !opts.backvis {
-                t.raytrans(r);
-                return true;
-            }
-            t.raytexture(r, omod);
-            r.flip_surface();
-        } else {
-            t.raytexture(r, omod);
+        if !texture_facing(t, this, r) {
+            return true;
         }
         let flat = is_flat_hit(t, r);
         let orient = self.orient.at(t, r);
