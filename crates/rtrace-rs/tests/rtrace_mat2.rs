@@ -240,3 +240,83 @@ fn antimatter_caps_with_first_material_match_reference_radiance() {
     let (ours, reference) = run_golden("anti_first_det");
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
 }
+
+/// Live cross-check (runs only with RADIANCE_REF_BIN set): random rays from random eye
+/// points toward the objects of the mat2, mist and text scenes, traced by the reference
+/// oconv + rtrace and by ours, agree within the deterministic tolerance.
+#[test]
+fn random_rays_match_live_reference_rtrace() {
+    let Some(bin) = std::env::var_os("RADIANCE_REF_BIN") else {
+        eprintln!("skipping live cross-check: RADIANCE_REF_BIN is not set");
+        return;
+    };
+    let lib = std::env::var("RADIANCE_REF_LIB").unwrap_or_default();
+    let root = repo();
+    let bin = PathBuf::from(bin);
+    let tmp = tempfile::tempdir().unwrap();
+    // a small LCG (Numerical Recipes constants): the rays differ per scene, never per run
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut rnd = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let opts = [
+        "-h-", "-ab", "0", "-dj", "0", "-ds", "0", "-dt", "0", "-dc", "1", "-ss", "0", "-lr", "8",
+        "-av", ".05", ".05", ".05", "-ov",
+    ];
+    for scene in ["mat2.rad", "mist.rad", "text.rad", "aniso.rad"] {
+        let mut rays = String::new();
+        for _ in 0..300 {
+            let eye = [-12.0 + 24.0 * rnd(), -12.0 + 4.0 * rnd(), 0.5 + 4.0 * rnd()];
+            let target = [-11.0 + 22.0 * rnd(), -4.5 + 5.5 * rnd(), 2.2 * rnd()];
+            let d: Vec<f64> = (0..3).map(|i| target[i] - eye[i]).collect();
+            let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            rays += &format!(
+                "{} {} {} {} {} {}\n",
+                eye[0],
+                eye[1],
+                eye[2],
+                d[0] / n,
+                d[1] / n,
+                d[2] / n
+            );
+        }
+        let rp = format!(".:fixtures/scenes-mat2:{lib}:lib");
+        let oct = tmp.path().join("s.oct");
+        let o = Command::new(bin.join("oconv"))
+            .current_dir(&root)
+            .env("RAYPATH", &rp)
+            .arg(format!("fixtures/scenes-mat2/{scene}"))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "reference oconv failed on {scene}");
+        std::fs::write(&oct, &o.stdout).unwrap();
+        let mut child = Command::new(bin.join("rtrace"))
+            .current_dir(&root)
+            .env("RAYPATH", &rp)
+            .args(opts)
+            .arg(&oct)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .spawn()
+            .unwrap();
+        child
+            .stdin
+            .take()
+            .unwrap()
+            .write_all(rays.as_bytes())
+            .unwrap();
+        let reference = String::from_utf8(child.wait_with_output().unwrap().stdout).unwrap();
+        let mut args: Vec<String> = opts.iter().map(|s| s.to_string()).collect();
+        args.push(format!("fixtures/scenes-mat2/{scene}"));
+        let argv: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = run_rtrace(&argv, rays.as_bytes());
+        assert!(out.status.success(), "our rtrace failed on {scene}");
+        let ours = String::from_utf8(out.stdout).unwrap();
+        let bad = count_mismatches(&ours, &reference, DET_TOL);
+        eprintln!("{scene}: {bad} of 300 random rays differ");
+        assert_eq!(bad, 0, "{scene}");
+    }
+}
