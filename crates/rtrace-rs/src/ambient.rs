@@ -256,6 +256,8 @@ struct TreeNode {
     head: u32,
     lo: [f64; 3],
     hi: [f64; 3],
+    /// Bit i set: child i holds values (the others need no look).
+    occupied: u8,
 }
 
 impl TreeNode {
@@ -264,6 +266,7 @@ impl TreeNode {
         head: NIL,
         lo: [f64::INFINITY; 3],
         hi: [f64::NEG_INFINITY; 3],
+        occupied: 0,
     };
 
     #[inline]
@@ -331,6 +334,7 @@ impl AmbientTree {
                     branch |= 1 << i;
                 }
             }
+            self.nodes[at].occupied |= 1 << branch;
             at = self.nodes[at].kid as usize + branch;
             self.nodes[at].extend(av.pos, reach);
         }
@@ -762,7 +766,8 @@ impl Ambient {
         if nd.kid != 0 {
             let s2 = s * 0.5;
             for i in 0..8 {
-                if !tree.nodes[nd.kid as usize + i].reaches(r.point) {
+                if nd.occupied & (1 << i) == 0 || !tree.nodes[nd.kid as usize + i].reaches(r.point)
+                {
                     continue;
                 }
                 let mut ck0 = c0;
