@@ -4,7 +4,9 @@
 //! touches geometry or the BVH. The formulas are those of Radiance's normal.c (plastic,
 //! metal, trans), aniso.c (plastic2, metal2, trans2), ashikhmin.c (ashik2), m_mirror.c,
 //! glass.c, dielectric.c, m_clip.c (antimatter) and source.c's m_light (light, illum,
-//! glow, spotlight).
+//! glow, spotlight). [`build`] also makes the modifiers of the neighbouring modules:
+//! function and data patterns ([`crate::patterns`], [`crate::datapatterns`]), the
+//! m_brdf.c materials ([`crate::brdf`]), text ([`crate::text`]) and mist ([`crate::mist`]).
 
 use crate::geometry::FTINY;
 use crate::ray::{bright, intens, rtype, Color, HitObj, Ray};
