@@ -472,13 +472,22 @@ impl<'a> Frame<'a> {
 
     /// Render rows `y_top` down to `y_bot` (Radiance row numbers, 0 = bottom), returning
     /// them top first, with their distances.
-    fn render_rows(&self, y_top: i64, y_bot: i64) -> (Vec<Rgbf>, Vec<f32>) {
+    /// Rows `y_top` down to `y_bot + 1` (and `y_bot` too when `last`), between the
+    /// shared rows `top` (at `y_top`) and `bottom` (at `y_bot`).
+    fn render_rows(
+        &self,
+        y_top: i64,
+        y_bot: i64,
+        top: &BoundaryRow,
+        bottom: &BoundaryRow,
+        last: bool,
+    ) -> (Vec<Rgbf>, Vec<f32>) {
         let mut s = self.strip();
         let w = self.hres as usize;
-        let n = (y_top - y_bot + 1) as usize;
+        let n = (y_top - y_bot + last as i64) as usize;
         let mut out = vec![[0f32; 3]; w * n];
         let mut zout = vec![0f32; w * n];
-        s.render_strip(y_top, y_bot, &mut out, &mut zout);
+        s.render_strip(y_top, y_bot, top, bottom, last, &mut out, &mut zout);
         let r0 = s.t.nrays;
         self.rays.fetch_add(r0, Ordering::Relaxed);
         (out, zout)
@@ -554,13 +563,15 @@ impl<'a> Frame<'a> {
             return Ok(());
         }
         let caching = self.engine.is_some_and(|e| e.caches());
+        // Strips meet on shared sampled rows, as rpict's scanline blocks do: row
+        // `bounds[k]` ends strip k - 1 and starts strip k, sampled once (first pass).
         let sr = self.strip_rows();
-        let mut strips = Vec::new();
-        let mut y = rows_top;
-        while y >= 0 {
-            let bot = (y - sr + 1).max(0);
-            strips.push((y, bot));
-            y = bot - 1;
+        let mut bounds = vec![rows_top];
+        while let Some(&y) = bounds.last() {
+            if y == 0 {
+                break;
+            }
+            bounds.push((y - sr).max(0));
         }
         if caching {
             // Fill the cache coarse to fine before the picture proper, so that the
@@ -588,10 +599,33 @@ impl<'a> Frame<'a> {
         }
         // Without the cache grouping changes nothing but how often rows are written out
         // and progress reported; with it, the groups are the passes.
+        // The shared rows first, in units of a few rows.
+        let idx: Vec<usize> = (0..bounds.len()).collect();
+        let rows: Vec<Vec<BoundaryRow>> = self.run_pass_collect(
+            &idx.chunks(BOUNDARY_ROWS_PER_UNIT).collect::<Vec<_>>(),
+            |ks| {
+                let mut st = self.strip();
+                let out = ks
+                    .iter()
+                    .map(|&k| st.boundary_row(bounds[k], (k as i64) * (sr / self.steps().1)))
+                    .collect();
+                self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
+                out
+            },
+        )?;
+        let rows: Vec<BoundaryRow> = rows.into_iter().flatten().collect();
+        if rows.len() == 1 {
+            return emit(finish(rows[0].drawn.clone(), rows[0].drawn_z.clone()));
+        }
+        // Without the cache grouping changes nothing but how often rows are written out
+        // and progress reported; with it, the groups are the passes.
+        let strips: Vec<usize> = (0..rows.len() - 1).collect();
         let group = if caching { 8 } else { 32 };
         for chunk in strips.chunks(group) {
-            let results = self.run_pass_collect(chunk, |(t, b)| {
-                let (c, z) = self.render_rows(*t, *b);
+            let results = self.run_pass_collect(chunk, |&k| {
+                let last = k + 2 == rows.len();
+                let (c, z) =
+                    self.render_rows(bounds[k], bounds[k + 1], &rows[k], &rows[k + 1], last);
                 finish(c, z)
             })?;
             for u in results {
@@ -836,34 +870,65 @@ impl Strip<'_, '_> {
             .draw(&mut self.t, &f.view, f.hres, f.vres, bar, z, y0, n);
     }
 
-    /// rpict render() over rows `y_top` down to `y_bot`; `out` gets the rows top first.
-    fn render_strip(&mut self, y_top: i64, y_bot: i64, out: &mut [Rgbf], zout: &mut [f32]) {
+    /// A shared row: rpict's fillscanline at row `y`, the `index`-th sampled row of the
+    /// picture from the top (its zig-zag parity), and a copy with the small sources drawn.
+    fn boundary_row(&mut self, y: i64, index: i64) -> BoundaryRow {
+        let f = self.frame;
+        let w = f.hres as usize;
+        let (hstep, _) = f.steps();
+        let mut row = vec![[0f32; 3]; w];
+        let mut z = vec![0f32; w];
+        let mut sd = (hstep > 2).then(|| vec![hstep; (f.hres / hstep + 2) as usize]);
+        let mut nc = index as u64;
+        self.fillscanline(&mut row, &mut z, &mut sd, &mut nc, y, hstep);
+        let mut drawn = vec![row.clone()];
+        let mut drawn_z = vec![z.clone()];
+        // rpict never draws into the picture's top row (drawsources covers each block
+        // but its first row).
+        if y < f.vres - 1 {
+            self.draw_sources(&mut drawn, &mut drawn_z, y);
+        }
+        BoundaryRow {
+            row,
+            z,
+            sd,
+            drawn: drawn.pop().unwrap_or_default(),
+            drawn_z: drawn_z.pop().unwrap_or_default(),
+        }
+    }
+
+    /// rpict render() between the shared rows `top` (row `y_top`, taken with its sources
+    /// drawn) and `bottom` (row `y_bot`, interpolated from as sampled); `out` gets rows
+    /// `y_top` down to `y_bot + 1`, and `y_bot` (drawn) too when `last`.
+    #[allow(clippy::too_many_arguments)]
+    fn render_strip(
+        &mut self,
+        y_top: i64,
+        y_bot: i64,
+        top: &BoundaryRow,
+        bottom: &BoundaryRow,
+        last: bool,
+        out: &mut [Rgbf],
+        zout: &mut [f32],
+    ) {
         let f = self.frame;
         let w = f.hres as usize;
         let (hstep, ystep0) = f.steps();
         let ps = f.psample as usize;
         let mut bar: Vec<Vec<Rgbf>> = vec![vec![[0f32; 3]; w]; ps + 1];
         let mut zbar: Vec<Vec<f32>> = vec![vec![0f32; w]; ps + 1];
-        let mut sd = (hstep > 2).then(|| vec![hstep; (f.hres / hstep + 2) as usize]);
-        let mut nc = 0u64;
+        let mut sd = top.sd.clone();
+        // The zig-zag parity continues from the top row's.
+        let mut nc = ((f.vres - 1 - y_top) / ystep0 + 1) as u64;
         let put = |out: &mut [Rgbf], zout: &mut [f32], row: i64, src: &[Rgbf], zsrc: &[f32]| {
             let k = (y_top - row) as usize * w;
             out[k..k + w].copy_from_slice(src);
             zout[k..k + w].copy_from_slice(zsrc);
         };
-        let mut ypos = y_top;
-        {
-            let (b0, z0) = (&mut bar[0], &mut zbar[0]);
-            self.fillscanline(b0, z0, &mut sd, &mut nc, ypos, hstep);
-        }
-        // rpict draws small sources into each scanline block but its first row, the
-        // picture's top row (drawsources over rows ypos .. ypos+ystep-1); a strip's top
-        // row other than the picture's is drawn here, before the block below uses it.
-        if ypos < f.vres - 1 {
-            self.draw_sources(&mut bar[..1], &mut zbar[..1], ypos);
-        }
+        bar[0].copy_from_slice(&top.drawn);
+        zbar[0].copy_from_slice(&top.drawn_z);
         let mut ystep = ystep0;
-        ypos -= ystep;
+        let mut ypos = y_top - ystep;
         while ypos > y_bot - ystep {
             if ypos < y_bot {
                 ystep += ypos - y_bot;
@@ -872,19 +937,45 @@ impl Strip<'_, '_> {
             let ys = ystep as usize;
             bar.swap(0, ys);
             zbar.swap(0, ys);
-            {
+            if ypos == y_bot {
+                bar[0].copy_from_slice(&bottom.row);
+                zbar[0].copy_from_slice(&bottom.z);
+            } else {
                 let (b0, z0) = (&mut bar[0], &mut zbar[0]);
                 self.fillscanline(b0, z0, &mut sd, &mut nc, ypos, hstep);
             }
             self.fillscanbar(&mut bar, &mut zbar, ypos, ystep);
-            self.draw_sources(&mut bar[..ys], &mut zbar[..ys], ypos);
+            if ypos == y_bot {
+                // The shared row gets its sources in its own copy (`drawn`).
+                if ys > 1 {
+                    self.draw_sources(&mut bar[1..ys], &mut zbar[1..ys], ypos + 1);
+                }
+            } else {
+                self.draw_sources(&mut bar[..ys], &mut zbar[..ys], ypos);
+            }
             for i in (1..=ys).rev() {
                 put(out, zout, ypos + i as i64, &bar[i], &zbar[i]);
             }
             ypos -= ystep;
         }
-        put(out, zout, y_bot, &bar[0], &zbar[0]);
+        if last {
+            put(out, zout, y_bot, &bottom.drawn, &bottom.drawn_z);
+        }
     }
+}
+
+/// Shared rows per work unit of the first pass.
+const BOUNDARY_ROWS_PER_UNIT: usize = 4;
+
+/// A row that two strips share: as sampled (the strip above interpolates from it) and
+/// with the small sources drawn in (the picture's row, which the strip below starts
+/// from), with the fillscanline state that the next row down continues.
+struct BoundaryRow {
+    row: Vec<Rgbf>,
+    z: Vec<f32>,
+    sd: Option<Vec<i64>>,
+    drawn: Vec<Rgbf>,
+    drawn_z: Vec<f32>,
 }
 
 /// The per-row costs of a pass's work units as one list, top first (units may share
