@@ -547,7 +547,7 @@ pub fn build_ctx(
 }
 
 /// The parameter count of the function named by string argument `i` (see
-/// [`FuncEnv::parameter_count`]).
+/// `FuncEnv::parameter_count`).
 pub fn parameter_count(p: &Primitive, file: usize, i: usize) -> usize {
     FuncEnv::parameter_count(&p.sargs[file], &p.sargs[i])
 }
