@@ -249,7 +249,8 @@ impl<'p> ExprState<'p> {
     pub fn new(env: Option<&'p FuncEnv>) -> ExprState<'p> {
         ExprState {
             ev: env.map(|e| Evaluator::new(&e.prog)),
-            spare: env.map(|e| Evaluator::new(&e.prog)),
+            // made on first use: most scenes have no m_brdf.c materials
+            spare: None,
             env,
         }
     }
