@@ -755,7 +755,13 @@ impl Strip<'_, '_> {
             z[h] = d;
             ncut = 1;
         } else {
-            let ratio = h as f64 / len as f64;
+            // h / len, looked up for the short spans rpict's sampling makes (the same
+            // f64 quotient, without a division per interpolated pixel).
+            let ratio = if l < SPAN_RATIO.len() {
+                SPAN_RATIO[l]
+            } else {
+                h as f64 / len as f64
+            };
             let mut c = [0f32; 3];
             for k in 0..3 {
                 let v = line[l][k] * ratio as f32;
@@ -963,6 +969,17 @@ impl Strip<'_, '_> {
         }
     }
 }
+
+/// (len / 2) / len for the span lengths of fillsample (integer halving, as rpict).
+const SPAN_RATIO: [f64; 64] = {
+    let mut t = [0.0; 64];
+    let mut l = 1;
+    while l < 64 {
+        t[l] = (l / 2) as f64 / l as f64;
+        l += 1;
+    }
+    t
+};
 
 /// Shared rows per work unit of the first pass.
 const BOUNDARY_ROWS_PER_UNIT: usize = 4;
