@@ -5,6 +5,9 @@
 # pfilt's Gaussian, see tests/rpict_bench.rs; pixels over 30,000 cd/m2 are judged by
 # their solid angle instead of the per-pixel error).
 # Usage: scripts/bench-rpict.sh [pv|pv_u]   (pv: gensky sky; pv_u: same sun, uniform sky)
+# OUT=dir keeps the pictures there; converged references already in OUT (converged_ab0.hdr,
+# converged_ab2.hdr, made by an earlier run for the same scene) are reused, since the -ab 2
+# one costs the reference minutes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -42,18 +45,25 @@ for case in ab0 ab2 ab0_ps1; do
   read -r rw ru < <(t "$OUT/ref_$case.hdr" "$R/rpict" $V -x $RES -y $RES $A "$OUT/scene.oct")
   # shellcheck disable=SC2086
   read -r ow ou < <(t "$OUT/ours_$case.hdr" "$O" $V -x $RES -y $RES $A "$OUT/scene.oct")
-  echo "$case: reference ${rw}s wall (${ru}s cpu), ours ${ow}s wall (${ou}s cpu): wall ratio $(echo "$rw / $ow" | bc -l | cut -c1-5)x"
+  echo "$case: reference ${rw}s wall (${ru}s cpu), ours ${ow}s wall (${ou}s cpu): wall ratio $(echo "$rw / $ow" | bc -l | cut -c1-5)x, cpu ratio $(echo "$ru / $ou" | bc -l | cut -c1-5)x"
 done
+echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 # Converged references, reduced to 128 x 128 by the reference pfilt: -ab 0 with every
 # pixel traced (-ps 1) at full resolution; -ab 2 with the issue's converged settings
 # (-ab 2 -ad 8192 -as 4096 -aa 0.05, -ps 1) at CONVRES (default 256).
 CONVRES=${CONVRES:-256}
-# shellcheck disable=SC2086
-"$R/rpict" $V -x $RES -y $RES -ps 1 "$OUT/scene.oct" 2>/dev/null | "$R/pfilt" -1 -r 1 -x 128 -y 128 -pa 1 > "$OUT/converged_ab0.hdr"
-# shellcheck disable=SC2086
-read -r cw cu < <(t "$OUT/converged_ab2_full.hdr" "$R/rpict" $V -x $CONVRES -y $CONVRES -ps 1 -ab 2 -ad 8192 -as 4096 -aa 0.05 "$OUT/scene.oct")
-"$R/pfilt" -1 -r 1 -x 128 -y 128 -pa 1 "$OUT/converged_ab2_full.hdr" > "$OUT/converged_ab2.hdr"
-echo "converged -ab 2 reference at $CONVRES x $CONVRES: ${cw}s wall (${cu}s cpu)"
+if [ ! -s "$OUT/converged_ab0.hdr" ]; then
+  # shellcheck disable=SC2086
+  "$R/rpict" $V -x $RES -y $RES -ps 1 "$OUT/scene.oct" 2>/dev/null | "$R/pfilt" -1 -r 1 -x 128 -y 128 -pa 1 > "$OUT/converged_ab0.hdr"
+fi
+if [ ! -s "$OUT/converged_ab2.hdr" ]; then
+  # shellcheck disable=SC2086
+  read -r cw cu < <(t "$OUT/converged_ab2_full.hdr" "$R/rpict" $V -x $CONVRES -y $CONVRES -ps 1 -ab 2 -ad 8192 -as 4096 -aa 0.05 "$OUT/scene.oct")
+  "$R/pfilt" -1 -r 1 -x 128 -y 128 -pa 1 "$OUT/converged_ab2_full.hdr" > "$OUT/converged_ab2.hdr"
+  echo "converged -ab 2 reference at $CONVRES x $CONVRES: ${cw}s wall (${cu}s cpu)"
+else
+  echo "converged references reused from $OUT"
+fi
 cd "$ROOT"
 RPICT_BENCH_DIR=$OUT cargo test -q -p rtrace-rs --release --test rpict_bench -- --ignored --nocapture 2>/dev/null | grep -E "^ab[02]"
 echo "pictures in $OUT"
