@@ -1476,6 +1476,7 @@ fn vector_angle(sin_t: f64, cos_t: f64) -> f64 {
     }
 }
 
+#[inline(always)]
 fn comp_fftri(sa: &[HemiSample], n0: usize, n1: usize) -> FfTri {
     let (s0, s1) = (&sa[n0], &sa[n1]);
     let r_i = s0.l;
@@ -1515,6 +1516,7 @@ fn comp_fftri(sa: &[HemiSample], n0: usize, n1: usize) -> FfTri {
 /// projection on the hemisphere's u and v axes reaches the radii (ambHessian's
 /// eigenvectors), and in the (u, v, n) frame that projection is the upper-left block.
 /// Radiance's compose_matrix(a, b) is a b^T + b a^T.
+#[inline(always)]
 fn comp_hessian(f: &FfTri) -> [f64; 3] {
     let d1 = f.rdot_r;
     let d2 = f.rdot_r1;
@@ -1553,6 +1555,7 @@ fn comp_hessian(f: &FfTri) -> [f64; 3] {
 }
 
 /// The tangent-plane components (u, v) of Radiance's comp_gradient.
+#[inline(always)]
 fn comp_gradient(f: &FfTri) -> [f64; 2] {
     let f1 = 2.0 * f.rcp.z;
     let c = 0.5 / PI;
@@ -1577,6 +1580,7 @@ fn neg3(h: &mut [f64; 3]) {
 }
 
 /// Y of the farthest of three samples (Radiance back_ambval).
+#[inline(always)]
 fn back_ambval(sa: &[HemiSample], n1: usize, n2: usize, n3: usize) -> f64 {
     if sa[n1].d <= sa[n2].d {
         if sa[n1].d <= sa[n3].d {
