@@ -30,6 +30,14 @@ golden mats_det "$S/mats.rad" $S/mats.rays "$DET -dr 0 -av 0.02 0.02 0.02 -ovrx"
 golden mats_ds "$S/mats.rad" $S/mats.rays "-ab 0 -dj 0 -ds 0.2 -dt 0 -dc 1 -ss 0 -lr 8 -dr 0 -ov"
 golden mats_dist "$S/mats.rad" $S/mats.rays "$DET -dr 0 -olRX"
 golden pv_det "$S/pv_panel.rad $S/gensky_0621_1030.rad" $S/pv_panel.rays "$DET -av 1000 1000 1000 -ov"
+# virtual sources in mirrors: -dr 1 to 3, pretest off, source subdivision, and the
+# materials scene with its mirror now relaying (rtrace's default -dr 2)
+golden virt_dr1_I "$S/mirrors.rad" $S/mirrors.rays "$DET -dr 1 -I -ov"
+golden virt_dr2 "$S/mirrors.rad" $S/mirrors.rays "$DET -ov"
+golden virt_dr3_I "$S/mirrors.rad" $S/mirrors.rays "$DET -dr 3 -I -ov"
+golden virt_dp0_I "$S/mirrors.rad" $S/mirrors.rays "$DET -dp 0 -I -ov"
+golden virt_ds_I "$S/mirrors.rad" $S/mirrors.rays "-ab 0 -dj 0 -ds 0.1 -dt 0 -dc 1 -ss 0 -lr 8 -I -ov"
+golden mats_relay "$S/mats.rad" $S/mats.rays "$DET -av 0.02 0.02 0.02 -ov"
 
 # jittered sources: 24 rays repeated 400 times each; tests compare per-ray means
 python3 - "$S/mats.rays" > "$S/jitter.rays" <<'PY'

@@ -215,6 +215,9 @@ pub fn set_sun(t: &mut crate::renderer::Tracer, ss: &SunSky) {
         src.ss[1] = dir.cross(u);
         src.ss[2] = DVec3::ZERO;
         t.light_override = Some((m, ss.sun_radiance));
+        // the sun's images in mirrors move with it
+        let ren = t.ren;
+        crate::virtuals::reproject(&ren.scene, &mut t.srcs);
     }
     t.sky = ss.sky.clone();
     t.ambient_override = ss.ambient;

@@ -45,3 +45,4 @@ pub mod scene;
 pub mod scene_input;
 pub mod source;
 pub mod srcdraw;
+pub mod virtuals;

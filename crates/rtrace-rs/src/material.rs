@@ -1226,6 +1226,21 @@ pub struct Mirror {
     pub alt: Option<i32>,
 }
 
+impl Mirror {
+    /// An ordinary mirror reflection: along the textured normal where it perturbs, else
+    /// (or if that would penetrate) the pure reflection.
+    fn reflect_dir(&self, r: &Ray, nr: &mut Ray, rpure: &mut bool) {
+        if r.crtype & rtype::AMBIENT == 0 && r.pert.dot(r.pert) > FTINY * FTINY {
+            let (pn, pd) = r.perturbed_normal();
+            nr.dir = r.dir + pn * (2.0 * pd);
+            *rpure = false;
+        }
+        if *rpure || nr.dir.dot(r.ron) <= FTINY {
+            nr.dir = r.dir + r.ron * (2.0 * r.rod);
+        }
+    }
+}
+
 impl Modifier for Mirror {
     fn shade(&self, t: &mut Tracer, this: i32, r: &mut Ray) -> bool {
         let scene = t.scene();
@@ -1254,16 +1269,21 @@ impl Modifier for Mirror {
         t.raytexture(r, omod);
         let mcolor = self.color * r.pcol;
         let mut rpure = true;
-        let Ok(mut nr) = t.spawn(r, rtype::REFLECTED, Some(mcolor)) else {
-            return true;
-        };
-        if r.crtype & rtype::AMBIENT == 0 && r.pert.dot(r.pert) > FTINY * FTINY {
-            let (pn, pd) = r.perturbed_normal();
-            nr.dir = r.dir + pn * (2.0 * pd);
-            rpure = false;
-        }
-        if rpure || nr.dir.dot(r.ron) <= FTINY {
+        let mut nr;
+        if r.rsrc >= 0 {
+            // relaying a virtual source: the pure reflection, aimed at the source it
+            // relays (limits and textures do not apply)
+            nr = match t.spawn(r, rtype::REFLECTED, Some(mcolor)) {
+                Ok(x) | Err(x) => x,
+            };
             nr.dir = r.dir + r.ron * (2.0 * r.rod);
+            nr.rsrc = t.srcs[r.rsrc as usize].relayed.map_or(-1, |s| s as i32);
+        } else {
+            let Ok(x) = t.spawn(r, rtype::REFLECTED, Some(mcolor)) else {
+                return true;
+            };
+            nr = x;
+            self.reflect_dir(r, &mut nr, &mut rpure);
         }
         t.rayvalue(&mut nr);
         nr.rcol *= nr.rcoef;

@@ -76,7 +76,8 @@ pub struct Renderer {
     pub ambient: Box<dyn AmbientCalc>,
     /// Radiance's `Lamb`: the white Lambertian used for -i irradiance (colour pi).
     lamb: NormalMat,
-    src_shape: Vec<SrcShapeKind>,
+    /// How each source is partitioned (a virtual source: as its real source).
+    pub(crate) src_shape: Vec<SrcShapeKind>,
 }
 
 /// One contribution candidate in direct().
@@ -140,13 +141,17 @@ impl Renderer {
                 _ => SrcShapeKind::Other,
             })
             .collect();
-        Renderer {
+        let mut ren = Renderer {
             scene,
             opts,
             ambient,
             lamb: NormalMat::lambertian(),
             src_shape,
-        }
+        };
+        // sources seen in mirrors (Radiance markvirtuals() after marksources())
+        let warnings = crate::virtuals::mark_virtuals(&mut ren);
+        ren.scene.warnings.extend(warnings);
+        ren
     }
 
     /// A per-thread tracer; `seed` decorrelates threads' random numbers.
@@ -456,7 +461,10 @@ impl<'r> Tracer<'r> {
             return;
         };
         let (sflags, so) = (sp.sflags, sp.so);
-        let hit = if sflags & SDISTANT != 0 {
+        // a virtual source is reached through its relay surface
+        let hit = if sflags & SVIRTUAL != 0 {
+            self.hit_source_object(so, r)
+        } else if sflags & SDISTANT != 0 {
             self.sourcehit(r)
         } else {
             self.hit_source_object(so, r)
@@ -471,7 +479,7 @@ impl<'r> Tracer<'r> {
     }
 
     /// Intersect the ray with one object only (for srcvalue's aim at a local source).
-    fn hit_source_object(&mut self, so: u32, r: &mut Ray) -> bool {
+    pub(crate) fn hit_source_object(&mut self, so: u32, r: &mut Ray) -> bool {
         let scene = self.scene();
         let ObjKind::Surface(s) = &scene.objects[so as usize].kind else {
             return false;
@@ -516,11 +524,16 @@ impl<'r> Tracer<'r> {
 
     /// Radiance srcray(): the next shadow ray from `r`'s hit towards a source sample.
     fn srcray(&mut self, sr: &mut Ray, r: &Ray, si: &mut SrcIndex) -> bool {
-        let _scene = self.scene();
-        let o = self.opts();
         *sr = match self.spawn(r, rtype::SHADOW, None) {
             Ok(x) | Err(x) => x,
         };
+        self.next_source_ray(sr, si)
+    }
+
+    /// The sampling loop of srcray(): aim `sr` (origin set) at the next source sample that
+    /// passes the spotlight and proximity tests; false when there are no more.
+    pub(crate) fn next_source_ray(&mut self, sr: &mut Ray, si: &mut SrcIndex) -> bool {
+        let o = self.opts();
         loop {
             let rng = &mut self.rng;
             let mut jit = || rng.next_f64();
@@ -643,7 +656,8 @@ impl<'r> Tracer<'r> {
                 let so = self.srcs[c.sno].so;
                 let mut val = c.val;
                 let mut blocked = false;
-                if scene.intersect(&mut shadow) && shadow.ro != HitObj::Obj(so) {
+                let follow = self.srcs[c.sno].sflags & source::SFOLLOW != 0;
+                if scene.intersect(&mut shadow) && (shadow.ro != HitObj::Obj(so) || follow) {
                     self.raycont(&mut shadow);
                     if bright(shadow.rcol) <= FTINY {
                         blocked = true;

@@ -16,6 +16,8 @@ pub const SVIRTUAL: u32 = 0o20;
 pub const SFLAT: u32 = 0o40;
 pub const SCIR: u32 = 0o100;
 pub const SCYL: u32 = 0o200;
+/// Shadow rays to this (virtual) source are followed through the relay (not only to it).
+pub const SFOLLOW: u32 = 0o400;
 
 /// Maximum partitions per source (MAXSPART).
 pub const MAXSPART: usize = 64;
@@ -49,6 +51,8 @@ pub struct SrcRec {
     pub prox: f64,
     pub spot: Option<Spot>,
     pub sflags: u32,
+    /// For a virtual source (SVIRTUAL): the source it relays (Radiance `sa.sv.sn`).
+    pub relayed: Option<usize>,
 }
 
 impl SrcRec {
@@ -126,6 +130,7 @@ pub fn mark_sources(scene: &Scene) -> Result<Vec<SrcRec>, SceneError> {
             prox: 0.0,
             spot: None,
             sflags: 0,
+            relayed: None,
         };
         match shape {
             Shape::Face(f) => {

@@ -11,6 +11,11 @@ fn repo() -> PathBuf {
 
 /// Run our rtrace with the options and rays of golden `name`; returns (ours, reference).
 fn run_golden(name: &str) -> (String, String) {
+    run_golden_with(name, &[])
+}
+
+/// As run_golden, with `extra` options after the golden's own.
+fn run_golden_with(name: &str, extra: &[&str]) -> (String, String) {
     let root = repo();
     let g = root.join("fixtures/golden/rtrace-rs");
     let cmd = std::fs::read_to_string(g.join(format!("{name}.cmd"))).unwrap();
@@ -35,6 +40,7 @@ fn run_golden(name: &str) -> (String, String) {
             format!(".:fixtures/scenes:{}", root.join("lib").display()),
         )
         .args(&words)
+        .args(extra)
         .args(&scenes)
         .stdin(std::process::Stdio::piped())
         .stdout(std::process::Stdio::piped())
@@ -122,6 +128,35 @@ fn ray_distances_match_reference_radiance() {
 fn pv_panel_under_gensky_sun_matches_reference() {
     let (o, r) = run_golden("pv_det");
     assert_eq!(count_mismatches(&o, &r, DET_TOL), 0);
+}
+
+/// Virtual sources (-dr/-dp): the sun, a lamp and a spotlight relayed by mirrors onto the
+/// floor and walls, through glass and past a blocker; the same deterministic tolerance.
+#[test]
+fn virtual_sources_in_mirrors_match_reference_radiance() {
+    for name in [
+        "virt_dr1_I",
+        "virt_dr2",
+        "virt_dr3_I",
+        "virt_dp0_I",
+        "virt_ds_I",
+        "mats_relay",
+    ] {
+        let (ours, reference) = run_golden(name);
+        assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0, "{name}");
+    }
+}
+
+/// The relays matter in these goldens: the reference's -dr 0 answer (no virtual sources)
+/// differs from its -dr 1 answer on many rays, so the test above can fail.
+#[test]
+fn virtual_source_goldens_depend_on_the_relays() {
+    let (ours_dr0, _) = run_golden_with("virt_dr1_I", &["-dr", "0"]);
+    let reference =
+        std::fs::read_to_string(repo().join("fixtures/golden/rtrace-rs/virt_dr1_I.out")).unwrap();
+    let differ = count_mismatches(&ours_dr0, &reference, DET_TOL);
+    // by a live count with the reference (-dr 0 against -dr 1): 189 of 600 rays differ
+    assert!(differ > 100, "only {differ} rays depend on the relays");
 }
 
 #[test]
