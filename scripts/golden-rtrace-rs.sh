@@ -38,6 +38,12 @@ golden virt_dr3_I "$S/mirrors.rad" $S/mirrors.rays "$DET -dr 3 -I -ov"
 golden virt_dp0_I "$S/mirrors.rad" $S/mirrors.rays "$DET -dp 0 -I -ov"
 golden virt_ds_I "$S/mirrors.rad" $S/mirrors.rays "-ab 0 -dj 0 -ds 0.1 -dt 0 -dc 1 -ss 0 -lr 8 -I -ov"
 golden mats_relay "$S/mats.rad" $S/mats.rays "$DET -av 0.02 0.02 0.02 -ov"
+# rpict (default -dr 1) on the mirror scene, every pixel traced without jitter
+VIRT_VIEW="-vp 0 -8 6 -vd 0 1 -0.7 -vh 70 -vv 60 -x 200 -y 160 -ps 1 -pj 0 -dj 0"
+"$RADIANCE_REF_BIN/oconv" $S/mirrors.rad > "$tmp/mirrors.oct"
+echo "oconv $S/mirrors.rad > mirrors.oct; rpict $VIRT_VIEW mirrors.oct" > "$G/virt_rpict.cmd"
+"$RADIANCE_REF_BIN/rpict" $VIRT_VIEW "$tmp/mirrors.oct" > "$G/virt_rpict.hdr"
+"$RADIANCE_REF_BIN/rpict" $VIRT_VIEW -dr 0 "$tmp/mirrors.oct" > "$G/virt_rpict_dr0.hdr"
 
 # jittered sources: 24 rays repeated 400 times each; tests compare per-ray means
 python3 - "$S/mats.rays" > "$S/jitter.rays" <<'PY'
