@@ -774,7 +774,13 @@ impl Strip<'_, '_> {
         let ps = f.psample as usize;
         let mut bar: Vec<Vec<Rgbf>> = vec![vec![[0f32; 3]; w]; ps + 1];
         let mut zbar: Vec<Vec<f32>> = vec![vec![0f32; w]; ps + 1];
-        let mut sd = (hstep > 2).then(|| vec![hstep; (f.hres / hstep + 2) as usize]);
+        // rpict's sampdens has hres/hstep + 2 entries, but fillscanline reads one past
+        // them on some rows (-ps 8 at 128 wide); that entry is fresh heap memory in C, a 0
+        let mut sd = (hstep > 2).then(|| {
+            let mut v = vec![hstep; (f.hres / hstep + 2) as usize];
+            v.push(0);
+            v
+        });
         let mut nc = 0u64;
         let put = |out: &mut [Rgbf], zout: &mut [f32], row: i64, src: &[Rgbf], zsrc: &[f32]| {
             let k = (y_top - row) as usize * w;
