@@ -126,6 +126,6 @@ criterion fisheye.hdr
 # evalglare's first line: "dgp,dgi,ugr,vcp,cgi,Lveil: values"; DGP is the first value
 for d in ref ours; do sed -n 's/^dgp[^:]*: *//p' "$W/$d/glare.txt" | cut -d' ' -f1 > "$W/$d/dgp.txt"; done
 close dgp.txt 0.02
-criterion room.hdr
+criterion room_def.hdr
 echo "work files in $W"
 exit $fail

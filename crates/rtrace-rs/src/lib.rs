@@ -35,6 +35,7 @@ pub mod geometry;
 pub mod material;
 pub mod mesh;
 pub mod oconv;
+pub mod octree_file;
 pub mod options;
 pub mod patterns;
 pub mod ray;

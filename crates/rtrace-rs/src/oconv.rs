@@ -2,6 +2,7 @@
 //! frozen scene file (header + the scene text as parsed) that our rtrace/rpict read.
 
 use crate::scene_input::{self, Primitive, FROZEN_MAGIC};
+use glam::DVec3;
 use std::io::Write;
 
 /// Write primitives back as scene text (one primitive per line group).
@@ -33,51 +34,100 @@ pub fn write_primitives(w: &mut impl Write, prims: &[Primitive]) -> std::io::Res
     Ok(())
 }
 
-/// Run oconv with its command line (without the program name); the frozen scene goes to
-/// `out`. Options -f -w -n -r -b -i are accepted; `-i octree` adds our frozen scene first.
+/// Run oconv with its command line (without the program name); the octree goes to `out`:
+/// Radiance's octree prefix (header, bounding cube, scene files; see [`crate::octree_file`])
+/// followed by our frozen scene. Options as Radiance's oconv reads them, before the first
+/// scene file: -f -w -n -r -b, and `-i octree` to add to one of our octrees.
 pub fn run(args: &[String], out: &mut impl Write) -> Result<(), String> {
-    let mut files = Vec::new();
     let mut prims = Vec::new();
+    let mut given = None;
+    let mut old_cube = None;
+    let mut frozen = false;
+    let mut old_files: Vec<String> = Vec::new();
     let mut i = 0;
-    while i < args.len() {
+    let num = |s: Option<&String>, what: &str| -> Result<f64, String> {
+        s.and_then(|v| v.parse::<f64>().ok())
+            .ok_or_else(|| format!("bad value for {what}"))
+    };
+    while i < args.len() && args[i].starts_with('-') {
         let a = &args[i];
         match a.as_str() {
-            "-f" | "-w" => i += 1,
+            "-" => break,
+            "-f" => frozen = true,
+            "-w" => {}
             "-n" | "-r" => {
                 args.get(i + 1)
                     .ok_or_else(|| format!("missing value after {a}"))?;
-                i += 2
+                i += 1
             }
             "-b" => {
-                if args.len() < i + 5 {
-                    return Err("missing bounding cube after -b".into());
-                }
-                i += 5
+                let o = DVec3::new(
+                    num(args.get(i + 1), "-b")?,
+                    num(args.get(i + 2), "-b")?,
+                    num(args.get(i + 3), "-b")?,
+                );
+                // oconv widens the given cube by its margin
+                let m = crate::octree_file::OMARGIN;
+                given = Some((o - DVec3::splat(m), num(args.get(i + 4), "-b")? + 2.0 * m));
+                i += 4
             }
             "-i" => {
                 let f = args.get(i + 1).ok_or("missing octree after -i")?;
+                let data =
+                    std::fs::read(f).map_err(|e| format!("cannot open octree \"{f}\": {e}"))?;
+                if let Some(pre) = crate::octree_file::read_prefix(&data) {
+                    old_cube = Some((pre.cuorg, pre.cusize));
+                    if pre.files.is_empty() {
+                        frozen = true;
+                    }
+                    old_files = pre.files;
+                }
                 let (p, _) = scene_input::load_scene_arg(f).map_err(|e| e.to_string())?;
                 prims.extend(p);
-                i += 2
-            }
-            s if s.starts_with('-') && s.len() > 1 => {
-                return Err(format!("command line error at '{s}'"))
-            }
-            _ => {
-                files.push(a.clone());
                 i += 1
             }
+            _ => return Err(format!("unknown option: '{a}'")),
         }
+        i += 1;
     }
+    if given.is_some() && old_cube.is_some() {
+        return Err("only one of '-b' or '-i'".into());
+    }
+    let mut files: Vec<String> = args[i..].to_vec();
     if files.is_empty() && prims.is_empty() {
         files.push("-".to_string());
     }
+    let start = prims.len();
     prims.extend(scene_input::load_files(&files).map_err(|e| e.to_string())?);
     // check the scene builds (undefined modifiers etc.) before writing it
     crate::scene::Scene::build(&prims).map_err(|e| e.to_string())?;
+    // Radiance records the scene files unless frozen or read from standard input
+    if files.iter().any(|f| f == "-") {
+        frozen = true;
+    }
+    let mut names = old_files;
+    names.extend(files.iter().filter(|f| *f != "-").cloned());
+    if frozen {
+        names.clear();
+    }
+    let (cuorg, cusize) = match old_cube {
+        Some(c) => {
+            crate::octree_file::scene_cube(
+                &prims[start..],
+                Some((c.0 + DVec3::splat(1e-5), c.1 - 2e-5)),
+            )?;
+            c
+        }
+        None => crate::octree_file::scene_cube(&prims[start..], given)?,
+    };
+    let command = std::iter::once("oconv".to_string())
+        .chain(args.iter().cloned())
+        .collect::<Vec<_>>()
+        .join(" ");
     let mut text = Vec::new();
+    crate::octree_file::write_prefix(&mut text, &command, cuorg, cusize, &names, prims.len());
     writeln!(text, "{FROZEN_MAGIC}").map_err(|e| e.to_string())?;
-    writeln!(text, "oconv {}", args.join(" ")).map_err(|e| e.to_string())?;
+    writeln!(text, "{command}").map_err(|e| e.to_string())?;
     writeln!(text).map_err(|e| e.to_string())?;
     write_primitives(&mut text, &prims).map_err(|e| e.to_string())?;
     out.write_all(&text)

@@ -293,6 +293,13 @@ pub const FROZEN_MAGIC: &str = "#?RTRACE-RS-SCENE";
 pub fn load_scene_arg(path: &str) -> Result<(Vec<Primitive>, Vec<String>), InputError> {
     let data = std::fs::read(path)
         .map_err(|e| InputError(format!("cannot open octree file \"{path}\": {e}")))?;
+    // our oconv's octree: Radiance's prefix, then our frozen scene
+    let data = match crate::octree_file::read_prefix(&data) {
+        Some(pre) if data[pre.body..].starts_with(FROZEN_MAGIC.as_bytes()) => {
+            data[pre.body..].to_vec()
+        }
+        _ => data,
+    };
     if data.starts_with(FROZEN_MAGIC.as_bytes()) {
         // header lines until the blank line, then scene text
         let text = String::from_utf8_lossy(&data);
