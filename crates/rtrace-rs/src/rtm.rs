@@ -464,10 +464,6 @@ pub fn parse_rtm(data: &[u8], file: &str) -> Result<RtmMesh, String> {
     Ok(m)
 }
 
-/// Radiance's OCTFMT and OCTMAGIC (octree.h).
-const OCTFMT: &str = "Radiance_octree";
-const OCTMAGIC: i64 = 4 * 8 + 251;
-
 /// What a reference-oconv octree holds for us: the scene files it was made from, or (for a
 /// frozen octree, oconv -f) the objects themselves.
 pub enum OctreeScene {
@@ -478,33 +474,19 @@ pub enum OctreeScene {
 /// Read a reference octree (Radiance readoct() with IO_FILES|IO_SCENE; the octree itself
 /// is skipped).
 pub fn parse_octree(data: &[u8], file: &str) -> Result<OctreeScene, String> {
-    let start = check_header(data, OCTFMT, file)?;
+    check_header(data, crate::octree_file::OCTREE_FORMAT, file)?;
+    let pre = crate::octree_file::read_prefix(data)
+        .ok_or_else(|| format!("{file}: truncated or incompatible octree"))?;
+    if !pre.files.is_empty() {
+        return Ok(OctreeScene::Files(pre.files));
+    }
+    let trunc = |e: String| e.replace("truncated mesh file", "truncated octree");
+    let objsize = pre.objsize;
     let mut rd = Reader {
         data,
-        pos: start,
+        pos: pre.body,
         file,
     };
-    let trunc = |e: String| e.replace("truncated mesh file", "truncated octree");
-    let objsize = rd.int(2).map_err(trunc)? - OCTMAGIC;
-    if objsize <= 0 || objsize > MAXOBJSIZ {
-        return Err(rd.err("incompatible octree format"));
-    }
-    let objsize = objsize as usize;
-    for _ in 0..4 {
-        rd.str().map_err(trunc)?;
-    }
-    let mut files = Vec::new();
-    loop {
-        let s = rd.str().map_err(trunc)?;
-        if s.is_empty() {
-            break;
-        }
-        files.push(s.to_string());
-    }
-    if !files.is_empty() {
-        return Ok(OctreeScene::Files(files));
-    }
-    rd.int(objsize).map_err(trunc)?;
     skip_tree(&mut rd, objsize).map_err(|e| e.replace("mesh ", ""))?;
     let mut prims = Vec::new();
     read_binary_scene(&mut rd, objsize, &mut prims).map_err(trunc)?;

@@ -293,6 +293,11 @@ pub const FROZEN_MAGIC: &str = "#?RTRACE-RS-SCENE";
 pub fn load_scene_arg(path: &str) -> Result<(Vec<Primitive>, Vec<String>), InputError> {
     let data = std::fs::read(path)
         .map_err(|e| InputError(format!("cannot open octree file \"{path}\": {e}")))?;
+    // our oconv's octree: Radiance's prefix, then our frozen scene
+    let data: &[u8] = match crate::octree_file::read_prefix(&data) {
+        Some(pre) if data[pre.body..].starts_with(FROZEN_MAGIC.as_bytes()) => &data[pre.body..],
+        _ => &data,
+    };
     if data.starts_with(FROZEN_MAGIC.as_bytes()) {
         // header lines until the blank line, then scene text, then (after a NUL byte) the
         // prebuilt meshes of crate::bvh_cache
@@ -351,7 +356,7 @@ pub fn load_scene_arg(path: &str) -> Result<(Vec<Primitive>, Vec<String>), Input
         }
         // the scene files follow the octree's bounds in its binary part (Radiance
         // readoct); a frozen octree (oconv -f) holds the objects themselves
-        let files = match crate::rtm::parse_octree(&data, path).map_err(InputError)? {
+        let files = match crate::rtm::parse_octree(data, path).map_err(InputError)? {
             crate::rtm::OctreeScene::Files(f) => f,
             crate::rtm::OctreeScene::Frozen(prims) => return Ok((prims, header)),
         };
@@ -376,7 +381,7 @@ pub fn load_scene_arg(path: &str) -> Result<(Vec<Primitive>, Vec<String>), Input
         let prims = load_files(&resolved)?;
         return Ok((prims, header));
     }
-    let prims = parse_into_vec(&data, path)?;
+    let prims = parse_into_vec(data, path)?;
     Ok((prims, Vec::new()))
 }
 

@@ -226,7 +226,11 @@ fn truncated_mesh_cache_in_our_scene_file_is_a_fatal_error() {
     let dir = tempfile::tempdir().unwrap();
     let oct = oconv_mesh_scene(dir.path(), "smooth.rtm");
     let data = std::fs::read(&oct).unwrap();
-    let nul = data.iter().position(|&c| c == 0).unwrap();
+    // the scene text follows Radiance's octree prefix (which has NULs of its own) and ends
+    // at the NUL before the mesh cache
+    let magic = b"#?RTRACE-RS-SCENE";
+    let text = data.windows(magic.len()).position(|w| w == magic).unwrap();
+    let nul = text + data[text..].iter().position(|&c| c == 0).unwrap();
     for cut in [nul + 5, nul + 30, (nul + data.len()) / 2, data.len() - 1] {
         std::fs::write(&oct, &data[..cut]).unwrap();
         let out = rtrace(
