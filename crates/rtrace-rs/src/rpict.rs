@@ -884,7 +884,13 @@ impl Strip<'_, '_> {
         let (hstep, _) = f.steps();
         let mut row = vec![[0f32; 3]; w];
         let mut z = vec![0f32; w];
-        let mut sd = (hstep > 2).then(|| vec![hstep; (f.hres / hstep + 2) as usize]);
+        // rpict's sampdens has hres/hstep + 2 entries, but fillscanline reads one past
+        // them on some rows (-ps 8 at 128 wide); that entry is fresh heap memory in C, a 0
+        let mut sd = (hstep > 2).then(|| {
+            let mut v = vec![hstep; (f.hres / hstep + 2) as usize];
+            v.push(0);
+            v
+        });
         let mut nc = index as u64;
         self.fillscanline(&mut row, &mut z, &mut sd, &mut nc, y, hstep);
         let mut drawn = vec![row.clone()];
