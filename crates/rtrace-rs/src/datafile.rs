@@ -113,13 +113,18 @@ impl DataArray {
         let bad = |line: usize, what: &str, got: &str| {
             format!("{shown}:{line}: bad format in data file (expected {what}, found \"{got}\")")
         };
+        // Radiance fgetval(): words of fewer than 64 characters, checked with isint/isflt
+        // and read with atoi/atof (so "inf" or "0x10" are refused as C's tests refuse them)
         let int = |(s, line): (&str, usize), what: &str| -> Result<i64, String> {
-            s.parse::<i64>().map_err(|_| bad(line, what, s))
+            if s.len() < 64 && rad_cli::cnum::isint(s) {
+                Ok(i64::from(rad_cli::cnum::atoi(s)))
+            } else {
+                Err(bad(line, what, s))
+            }
         };
         let real = |(s, line): (&str, usize), what: &str| -> Result<f32, String> {
-            // fgetval reads words of fewer than 64 characters
-            match s.parse::<f64>() {
-                Ok(v) if s.len() < 64 => Ok(v as f32),
+            match rad_cli::cnum::flt_value(s) {
+                Some(v) if s.len() < 64 => Ok(v as f32),
                 _ => Err(bad(line, what, s)),
             }
         };

@@ -86,7 +86,7 @@ impl Orientation {
         let ctx = crate::patterns::build_ctx(p, env, 3, &[0, 1, 2], &[])?;
         let nums: Vec<f64> = p.sargs[..3]
             .iter()
-            .filter_map(|a| a.parse::<f64>().ok())
+            .filter_map(rad_cli::cnum::flt_value)
             .collect();
         Ok(if nums.len() == 3 {
             Orientation::Fixed(ctx.fwd.vector(DVec3::new(nums[0], nums[1], nums[2])))
