@@ -75,3 +75,11 @@ if [ -z "$ONLY" ] || [[ ambfile == $ONLY ]]; then
   "$R/rpict" $VPV -x 32 -y 32 -ab 1 -aa 0.2 -ad 256 -as 64 -af "$OUT/pv_u_ab1.amb" "$TMP/pv_u.oct" > /dev/null
   echo "rpict $VPV -x 32 -y 32 -ab 1 -aa 0.2 -ad 256 -as 64 -af pv_u_ab1.amb pv_u.oct > /dev/null" > "$OUT/pv_u_ab1.amb.cmd"
 fi
+
+# rpict -defaults listings (the option defaults, and as other options change them).
+if [ -z "$ONLY" ] || [[ defaults == $ONLY ]]; then
+  "$R/rpict" -defaults > "$OUT/defaults.out"
+  echo "rpict -defaults > defaults.out" > "$OUT/defaults.out.cmd"
+  "$R/rpict" -w- -u+ -ab 2 -x 100 -pm 0.5 -defaults > "$OUT/defaults_changed.out"
+  echo "rpict -w- -u+ -ab 2 -x 100 -pm 0.5 -defaults > defaults_changed.out" > "$OUT/defaults_changed.out.cmd"
+fi

@@ -340,15 +340,12 @@ impl RenderOptions {
             if self.do_irrad { "-i+" } else { "-i-" },
             if self.do_irrad { "on" } else { "off" }
         );
-        s += &format!(
-            "-u{}\t\t\t\t# {} Monte Carlo sampling\n",
-            pm(self.rand_samp),
-            if self.rand_samp {
-                "uncorrelated"
-            } else {
-                "correlated"
-            }
-        );
+        // renderopts.c print_rdefaults wording
+        s += if self.rand_samp {
+            "-u+\t\t\t\t# uncorrelated Monte Carlo sampling\n"
+        } else {
+            "-u-\t\t\t\t# correlated quasi-Monte Carlo sampling\n"
+        };
         s += &format!(
             "-bv{}\t\t\t\t# back face visibility {}\n",
             pm(self.backvis),

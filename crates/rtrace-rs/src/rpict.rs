@@ -360,7 +360,11 @@ pub fn defaults_text(o: &RpictOptions) -> String {
     s += &format!("-ps {:<9}\t\t\t# pixel sample\n", o.psample);
     s += &format!("-pt {:.6}\t\t\t# pixel threshold\n", o.maxdiff);
     s += &format!("-t  {:<9}\t\t\t# time between reports\n", o.ralrm);
-    s += "-w+\t\t\t\t# warning messages on\n";
+    s += if o.warnings {
+        "-w+\t\t\t\t# warning messages on\n"
+    } else {
+        "-w-\t\t\t\t# warning messages off\n"
+    };
     s += &o.render.defaults_text();
     s
 }

@@ -355,3 +355,33 @@ fn motion_blur_uses_the_previous_view_of_a_sequence() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// rpict -defaults lists the same options, values and words as the reference rpict
+/// (fixtures/golden/rpict/defaults*.out, scripts/golden-rpict.sh), also after options
+/// changed some of them (-w-, -u+, -ab, -x, -pm). Exact text.
+#[test]
+fn defaults_listing_matches_reference() {
+    let golden = repo().join("fixtures/golden/rpict");
+    for (args, file) in [
+        (&["-defaults"][..], "defaults.out"),
+        (
+            &[
+                "-w-",
+                "-u+",
+                "-ab",
+                "2",
+                "-x",
+                "100",
+                "-pm",
+                "0.5",
+                "-defaults",
+            ][..],
+            "defaults_changed.out",
+        ),
+    ] {
+        let o = rpict(args, &scenes(), None);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let want = std::fs::read_to_string(golden.join(file)).unwrap();
+        assert_eq!(String::from_utf8_lossy(&o.stdout), want, "{file}");
+    }
+}
