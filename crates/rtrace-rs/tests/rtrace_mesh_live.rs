@@ -1,0 +1,143 @@
+//! Live cross-check of meshes and instances against the reference rtrace on random rays
+//! (runs only when RADIANCE_REF_BIN is set, see ../shared/tools/radiance-ref; otherwise it
+//! prints a notice and returns): the mesh fixtures, transformed, with per-triangle
+//! materials and as octree instances.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Run `prog` from the repository root with RAYPATH `.` and `lib` (its .cal library).
+fn pipe(prog: &Path, lib: &str, args: &[&str], input: &[u8]) -> Vec<u8> {
+    let mut c = Command::new(prog)
+        .current_dir(repo())
+        .env("RAYPATH", format!(".:{lib}"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // feed the rays from a thread: the output is bigger than a pipe buffer
+    let mut stdin = c.stdin.take().unwrap();
+    let input = input.to_vec();
+    let feeder = std::thread::spawn(move || {
+        let _ = stdin.write_all(&input);
+    });
+    let out = c.wait_with_output().unwrap().stdout;
+    let _ = feeder.join();
+    out
+}
+
+#[test]
+fn random_rays_through_meshes_and_instances_match_reference_live() {
+    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
+        eprintln!(
+            "skipping random_rays_through_meshes_and_instances_match_reference_live: \
+             RADIANCE_REF_BIN is not set"
+        );
+        return;
+    };
+    let bin = PathBuf::from(bin);
+    let ref_lib = std::env::var("RADIANCE_REF_LIB").unwrap_or_default();
+    let our_lib = repo().join("lib").to_string_lossy().into_owned();
+    let dir = tempfile::tempdir().unwrap();
+    let rad = dir.path().join("all.rad");
+    // all mesh fixtures in one scene, with rotations about every axis, mirror and scale
+    std::fs::write(
+        &rad,
+        "void light lamp 0 0 3 40 40 40\n\
+         lamp sphere bulb 0 0 4 1 1 6 0.4\n\
+         void plastic grey 0 0 5 .5 .5 .5 .02 .05\n\
+         void brightfunc uvb 2 uvpat fixtures/scenes-mesh/uv.cal 0 0\n\
+         uvb plastic uvgrey 0 0 5 .6 .6 .6 .04 .08\n\
+         uvgrey mesh s1 1 fixtures/scenes-mesh/smooth.rtm 0 0\n\
+         uvgrey mesh s2 10 fixtures/scenes-mesh/smooth.rtm -rx 20 -ry -15 -mx -t 5 0 0.3 0 0\n\
+         grey mesh f1 9 fixtures/scenes-mesh/flat.rtm -rz 60 -s 1.3 -t 0 4 0 0 0\n\
+         void mesh t1 5 fixtures/scenes-mesh/twomat.rtm -t -3 0 0 0 0\n\
+         void instance i1 9 fixtures/scenes-mesh/sub.oct -ry 10 -s 0.8 -t 3 4 0.2 0 0\n\
+         grey instance i2 5 fixtures/scenes-mesh/subf.oct -t -3 4 0 0 0\n",
+    )
+    .unwrap();
+    let rads = rad.to_string_lossy().into_owned();
+    let oct = dir.path().join("all.oct");
+    std::fs::write(&oct, pipe(&bin.join("oconv"), &ref_lib, &[&rads], b"")).unwrap();
+    let mut seed = 977u64;
+    let mut rnd = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut rays = String::new();
+    for _ in 0..3000 {
+        let o = [rnd() * 12.0 - 5.0, rnd() * 9.0 - 2.5, rnd() * 3.0 + 1.5];
+        let d = [rnd() * 1.2 - 0.6, rnd() * 1.2 - 0.6, -1.0];
+        rays += &format!("{} {} {} {} {} {}\n", o[0], o[1], o[2], d[0], d[1], d[2]);
+    }
+    let opts = [
+        "-h-",
+        "-ab",
+        "0",
+        "-dj",
+        "0",
+        "-ds",
+        "0",
+        "-dt",
+        "0",
+        "-dc",
+        "1",
+        "-ss",
+        "0",
+        "-lr",
+        "8",
+        "-ovnNcLsmM",
+    ];
+    let octs = oct.to_string_lossy().into_owned();
+    let mut ref_args: Vec<&str> = opts.to_vec();
+    ref_args.push(&octs);
+    let reference = String::from_utf8(pipe(
+        &bin.join("rtrace"),
+        &ref_lib,
+        &ref_args,
+        rays.as_bytes(),
+    ))
+    .unwrap();
+    let mut our_args: Vec<&str> = opts.to_vec();
+    our_args.push(&rads);
+    let ours = String::from_utf8(pipe(
+        Path::new(env!("CARGO_BIN_EXE_rtrace")),
+        &our_lib,
+        &our_args,
+        rays.as_bytes(),
+    ))
+    .unwrap();
+    let (a, b): (Vec<&str>, Vec<&str>) = (reference.lines().collect(), ours.lines().collect());
+    assert_eq!(a.len(), 3000);
+    assert_eq!(b.len(), 3000);
+    // Tolerance: the issue's 0.5 % or 1e-6 absolute at deterministic settings
+    let mut bad = 0;
+    let mut hits = 0;
+    for (x, y) in a.iter().zip(&b) {
+        hits += !x.ends_with("*\t*\t*\t") as usize;
+        let ok = x.split('\t').zip(y.split('\t')).all(|(u, v)| {
+            match (u.parse::<f64>(), v.parse::<f64>()) {
+                (Ok(p), Ok(q)) => (p - q).abs() <= 1e-6 || (p - q).abs() <= 0.005 * p.abs(),
+                _ => u == v,
+            }
+        });
+        if !ok {
+            bad += 1;
+            if bad <= 5 {
+                eprintln!("reference {x}\nours      {y}");
+            }
+        }
+    }
+    // the objects cover about a fifth of the area the rays start over
+    assert!(hits > 500, "only {hits} rays hit something");
+    assert_eq!(bad, 0, "{bad} of 3000 records differ");
+}
