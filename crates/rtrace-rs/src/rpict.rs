@@ -477,24 +477,34 @@ impl<'a> Frame<'a> {
     /// Render rows `y_top` down to `y_bot` (Radiance row numbers, 0 = bottom), returning
     /// them top first, with their distances.
     /// Rows `y_top` down to `y_bot + 1` (and `y_bot` too when `last`), between the
-    /// shared rows `top` (at `y_top`) and `bottom` (at `y_bot`).
-    fn render_rows(
+    /// shared rows `top` (at `y_top`) and `bottom` (at `y_bot`), handed to `finish`
+    /// (top first, with their distances) in buffers this thread reuses strip after strip.
+    fn render_rows<U>(
         &self,
         y_top: i64,
         y_bot: i64,
         top: &BoundaryRow,
         bottom: &BoundaryRow,
         last: bool,
-    ) -> (Vec<Rgbf>, Vec<f32>) {
+        finish: &impl Fn(&[Rgbf], &[f32]) -> U,
+    ) -> U {
+        thread_local! {
+            static BUFFERS: std::cell::RefCell<(Vec<Rgbf>, Vec<f32>)> =
+                const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+        }
         let mut s = self.strip();
         let w = self.hres as usize;
         let n = (y_top - y_bot + last as i64) as usize;
-        let mut out = vec![[0f32; 3]; w * n];
-        let mut zout = vec![0f32; w * n];
+        let (mut out, mut zout) = BUFFERS.with(|b| std::mem::take(&mut *b.borrow_mut()));
+        out.clear();
+        out.resize(w * n, [0f32; 3]);
+        zout.clear();
+        zout.resize(w * n, 0f32);
         s.render_strip(y_top, y_bot, top, bottom, last, &mut out, &mut zout);
-        let r0 = s.t.nrays;
-        self.rays.fetch_add(r0, Ordering::Relaxed);
-        (out, zout)
+        self.rays.fetch_add(s.t.nrays, Ordering::Relaxed);
+        let u = finish(&out, &zout);
+        BUFFERS.with(|b| *b.borrow_mut() = (out, zout));
+        u
     }
 
     /// Render pixels on a coarse grid, columns `x0 .. x1` of rows `y_top` down to
@@ -544,7 +554,7 @@ impl<'a> Frame<'a> {
         let w = self.hres as usize;
         self.render_strips(
             rows_top,
-            |c, z| (c, z),
+            |c, z| (c.to_vec(), z.to_vec()),
             |(c, z)| {
                 for (row, zrow) in c.chunks(w).zip(z.chunks(w)) {
                     emit(row, zrow)?;
@@ -560,7 +570,7 @@ impl<'a> Frame<'a> {
     pub fn render_strips<U: Send>(
         &self,
         rows_top: i64,
-        finish: impl Fn(Vec<Rgbf>, Vec<f32>) -> U + Sync,
+        finish: impl Fn(&[Rgbf], &[f32]) -> U + Sync,
         mut emit: impl FnMut(U) -> Result<(), RpictError>,
     ) -> Result<(), RpictError> {
         if rows_top < 0 {
@@ -619,7 +629,7 @@ impl<'a> Frame<'a> {
         )?;
         let rows: Vec<BoundaryRow> = rows.into_iter().flatten().collect();
         if rows.len() == 1 {
-            return emit(finish(rows[0].drawn.clone(), rows[0].drawn_z.clone()));
+            return emit(finish(&rows[0].drawn, &rows[0].drawn_z));
         }
         // Without the cache grouping changes nothing but how often rows are written out
         // and progress reported; with it, the groups are the passes.
@@ -628,9 +638,14 @@ impl<'a> Frame<'a> {
         for chunk in strips.chunks(group) {
             let results = self.run_pass_collect(chunk, |&k| {
                 let last = k + 2 == rows.len();
-                let (c, z) =
-                    self.render_rows(bounds[k], bounds[k + 1], &rows[k], &rows[k + 1], last);
-                finish(c, z)
+                self.render_rows(
+                    bounds[k],
+                    bounds[k + 1],
+                    &rows[k],
+                    &rows[k + 1],
+                    last,
+                    &finish,
+                )
             })?;
             for u in results {
                 emit(u)?;
@@ -1490,7 +1505,7 @@ fn render_frame(
     let w = hres as usize;
     let use_z = zout.is_some();
     // Scanlines are encoded on the rendering threads; this thread only writes them.
-    let encode = |c: Vec<Rgbf>, z: Vec<f32>| {
+    let encode = |c: &[Rgbf], z: &[f32]| {
         let mut bytes = Vec::with_capacity(c.len() * 4 + 64);
         let mut colrs = Vec::with_capacity(w);
         for row in c.chunks(w) {
