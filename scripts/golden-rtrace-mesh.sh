@@ -65,8 +65,10 @@ PY
 "$RADIANCE_REF_BIN/obj2mesh" $S/smooth.obj $S/smooth.rtm
 "$RADIANCE_REF_BIN/obj2mesh" $S/flat.obj $S/flat.rtm
 "$RADIANCE_REF_BIN/obj2mesh" -a $S/mats.rad $S/twomat.obj $S/twomat.rtm
+"$RADIANCE_REF_BIN/obj2mesh" -a $S/patmats.rad $S/twomat.obj $S/patmesh.rtm
 "$RADIANCE_REF_BIN/oconv" $S/sub.rad > $S/sub.oct
 "$RADIANCE_REF_BIN/oconv" -f $S/sub.rad > $S/subf.oct
+"$RADIANCE_REF_BIN/oconv" $S/patsub.rad > $S/patsub.oct
 
 # rays: a grid looking down on each mesh and a few slanted ones
 python3 - "$S" <<'PY'
@@ -88,6 +90,8 @@ grid("smooth.rays", 0, 2, 0, 2, 12, 16)
 grid("flat_xf.rays", -0.2, 4.5, -0.2, 2.2, 14, 16)
 grid("twomat.rays", 0, 2, 0, 5, 12, 16)
 grid("instance.rays", -4.5, 4.5, -1.5, 4.5, 16, 16)
+grid("patmesh.rays", -0.5, 4.5, -0.5, 3, 14, 8)
+grid("instance_pat.rays", -4.5, 4.5, -1.5, 4.5, 16, 8)
 PY
 
 # golden NAME SCENE "RTRACE OPTIONS"
@@ -103,3 +107,5 @@ golden smooth $S/smooth.rad "$DET -ovnNcLpsmM"
 golden flat_xf $S/flat_xf.rad "$DET -ovnNcLpsmM"
 golden twomat $S/twomat.rad "$DET -ovnNcLpsmM"
 golden instance $S/instance.rad "$DET -ovnNcLpsmM"
+golden patmesh $S/patmesh.rad "$DET -ovnNcLpsmM"
+golden instance_pat $S/instance_pat.rad "$DET -ovnNcLpsmM"

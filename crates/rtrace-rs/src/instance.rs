@@ -20,6 +20,8 @@ pub struct InstanceXf {
     pub fwd: Transform,
     pub bwd: Transform,
     pub identity: bool,
+    /// The transform arguments as written.
+    pub args: Vec<String>,
 }
 
 impl InstanceXf {
@@ -35,6 +37,7 @@ impl InstanceXf {
             fwd: fx.forward,
             bwd: fx.backward,
             identity,
+            args: fx.args,
         })
     }
 

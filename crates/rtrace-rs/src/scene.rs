@@ -164,6 +164,34 @@ pub fn load_mesh_file(file: &str) -> Result<Arc<MeshGeom>, String> {
     Ok(Arc::new(MeshGeom::from_rtm(file, m)))
 }
 
+/// Modifier types whose string arguments end with a transform of their function context
+/// (Radiance getfunc() users), which an instance's transform extends.
+const TAKES_TRANSFORM: &[&str] = &[
+    "texfunc",
+    "texdata",
+    "brightfunc",
+    "colorfunc",
+    "brightdata",
+    "colordata",
+    "colorpict",
+    "mixfunc",
+    "mixdata",
+    "mixpict",
+    "plastic2",
+    "metal2",
+    "trans2",
+    "ashik2",
+    "BRTDfunc",
+    "plasfunc",
+    "metfunc",
+    "transfunc",
+    "plasdata",
+    "metdata",
+    "transdata",
+    "prism1",
+    "prism2",
+];
+
 struct Builder<'a> {
     objects: Vec<Object>,
     warnings: Vec<String>,
@@ -175,6 +203,8 @@ struct Builder<'a> {
     mesh_ids: HashMap<String, u32>,
     groups: Vec<Group>,
     group_ids: HashMap<String, u32>,
+    /// Octree files with modifiers that take a transform.
+    group_needs_xf: std::collections::HashSet<String>,
     /// Octree files being loaded (instance recursion check).
     loading: Vec<String>,
     load_mesh: &'a MeshLoader<'a>,
@@ -440,9 +470,18 @@ impl Builder<'_> {
             let err = |e: String| SceneError(format!("{loc}: {e}"));
             // mesh file errors name the file (Radiance readmesh: "(file): what")
             let target = if is_mesh {
-                InstTarget::Mesh(self.mesh(&file)?)
+                // Radiance hands the mesh's own materials the instance transform (o_mesh
+                // sets r->rox), so their patterns see mesh coordinates: here they get
+                // copies with the transform appended to their own
+                let ins = &self.instances[inst as usize];
+                let own = self.objects[ins.obj as usize].modifier == OVOID && !ins.xf.identity;
+                let args = if own { ins.xf.args.clone() } else { Vec::new() };
+                InstTarget::Mesh(self.mesh(&file, &args)?)
             } else {
-                InstTarget::Octree(self.octree(&file).map_err(|e| err(e.0))?)
+                let ins = &self.instances[inst as usize];
+                let own = self.objects[ins.obj as usize].modifier == OVOID && !ins.xf.identity;
+                let args = if own { ins.xf.args.clone() } else { Vec::new() };
+                InstTarget::Octree(self.octree(&file, &args).map_err(|e| err(e.0))?)
             };
             self.instances[inst as usize].target = target;
         }
@@ -450,14 +489,26 @@ impl Builder<'_> {
     }
 
     /// The mesh entry of a file, loaded (materials and pseudo objects appended) once.
-    fn mesh(&mut self, file: &str) -> Result<u32, SceneError> {
-        if let Some(&id) = self.mesh_ids.get(file) {
+    fn mesh(&mut self, file: &str, xf_args: &[String]) -> Result<u32, SceneError> {
+        let key = format!("{file}\0{}", xf_args.join(" "));
+        if let Some(&id) = self.mesh_ids.get(&key) {
             return Ok(id);
         }
-        let geom = (self.load_mesh)(file).map_err(SceneError)?;
+        let geom = match self.meshes.iter().find(|m| m.geom.file == file) {
+            Some(m) => m.geom.clone(),
+            None => (self.load_mesh)(file).map_err(SceneError)?,
+        };
+        let mut materials = geom.materials.clone();
+        if !xf_args.is_empty() {
+            for m in &mut materials {
+                if TAKES_TRANSFORM.contains(&m.kind.as_str()) {
+                    m.sargs.extend(xf_args.iter().cloned());
+                }
+            }
+        }
         let mat0 = self.objects.len() as i32;
         let mut names = HashMap::new();
-        let listed = self.add_prims(&geom.materials, &mut names)?;
+        let listed = self.add_prims(&materials, &mut names)?;
         if let Some(&s) = listed.first() {
             let o = &self.objects[s as usize];
             return Err(SceneError(format!(
@@ -488,13 +539,21 @@ impl Builder<'_> {
             mat0,
             pseudo0,
         });
-        self.mesh_ids.insert(file.to_string(), id);
+        self.mesh_ids.insert(key, id);
         Ok(id)
     }
 
     /// The group of an octree file (ours, or the reference oconv's), loaded once.
-    fn octree(&mut self, file: &str) -> Result<u32, SceneError> {
-        if let Some(&id) = self.group_ids.get(file) {
+    /// `xf_args`: the transform of a void-modifier instance, which Radiance hands the
+    /// octree's modifiers for their patterns (o_instance sets r->rox); the octree's scene is
+    /// loaded once more for such a transform only if it has modifiers that take one.
+    fn octree(&mut self, file: &str, xf_args: &[String]) -> Result<u32, SceneError> {
+        let key = format!("{file}\0{}", xf_args.join(" "));
+        if let Some(&id) = self.group_ids.get(&key).or_else(|| {
+            self.group_ids
+                .get(&format!("{file}\0"))
+                .filter(|_| !self.group_needs_xf.contains(file))
+        }) {
             return Ok(id);
         }
         if self.loading.iter().any(|f| f == file) || self.loading.len() > 16 {
@@ -502,8 +561,27 @@ impl Builder<'_> {
         }
         let path = find_scene_file(file)
             .ok_or_else(|| SceneError(format!("cannot find octree file \"{file}\"")))?;
-        let (prims, _) =
+        let (mut prims, _) =
             crate::scene_input::load_scene_arg(&path).map_err(|e| SceneError(e.to_string()))?;
+        let takes = prims
+            .iter()
+            .any(|p| TAKES_TRANSFORM.contains(&p.kind.as_str()));
+        if takes {
+            self.group_needs_xf.insert(file.to_string());
+        }
+        let key = if takes && !xf_args.is_empty() {
+            for p in &mut prims {
+                if TAKES_TRANSFORM.contains(&p.kind.as_str()) {
+                    p.sargs.extend(xf_args.iter().cloned());
+                }
+            }
+            key
+        } else {
+            format!("{file}\0")
+        };
+        if let Some(&id) = self.group_ids.get(&key) {
+            return Ok(id);
+        }
         self.loading.push(file.to_string());
         let first = self.objects.len();
         let npend = self.pending.len();
@@ -521,7 +599,7 @@ impl Builder<'_> {
         );
         let id = self.groups.len() as u32;
         self.groups.push(g);
-        self.group_ids.insert(file.to_string(), id);
+        self.group_ids.insert(key, id);
         Ok(id)
     }
 }
@@ -630,6 +708,7 @@ impl Scene {
             mesh_ids: HashMap::new(),
             groups: Vec::new(),
             group_ids: HashMap::new(),
+            group_needs_xf: std::collections::HashSet::new(),
             loading: Vec::new(),
             load_mesh,
         };

@@ -133,15 +133,27 @@ fn mesh_triangle_materials_match_reference() {
 }
 
 #[test]
+fn mesh_materials_see_mesh_coordinates_under_a_transform_as_reference() {
+    check_golden("patmesh", false);
+}
+
+#[test]
 fn octree_instances_match_reference() {
     check_golden("instance", false);
+}
+
+#[test]
+fn instanced_patterns_see_instance_coordinates_as_reference() {
+    check_golden("instance_pat", false);
 }
 
 #[test]
 fn meshes_through_our_oconv_match_reference() {
     check_golden("smooth", true);
     check_golden("twomat", true);
+    check_golden("patmesh", true);
     check_golden("instance", true);
+    check_golden("instance_pat", true);
 }
 
 /// rtrace on a scene whose mesh file is `rtm` bytes: (success, stderr).
