@@ -38,6 +38,13 @@ golden virt_dr3_I "$S/mirrors.rad" $S/mirrors.rays "$DET -dr 3 -I -ov"
 golden virt_dp0_I "$S/mirrors.rad" $S/mirrors.rays "$DET -dp 0 -I -ov"
 golden virt_ds_I "$S/mirrors.rad" $S/mirrors.rays "-ab 0 -dj 0 -ds 0.1 -dt 0 -dc 1 -ss 0 -lr 8 -I -ov"
 golden mats_relay "$S/mats.rad" $S/mats.rays "$DET -av 0.02 0.02 0.02 -ov"
+# light-redirecting prism1/prism2 panels and their virtual sources (m_direct.c):
+# -dr 1 and 2, radiance and irradiance, pretest off, source subdivision
+golden prism_dr1_I "$S/prisms.rad" $S/prisms.rays "$DET -dr 1 -I -ov"
+golden prism_dr2 "$S/prisms.rad" $S/prisms.rays "$DET -ov"
+golden prism_dr2_I "$S/prisms.rad" $S/prisms.rays "$DET -I -ov"
+golden prism_dp0_I "$S/prisms.rad" $S/prisms.rays "$DET -dp 0 -I -ov"
+golden prism_ds_I "$S/prisms.rad" $S/prisms.rays "-ab 0 -dj 0 -ds 0.1 -dt 0 -dc 1 -ss 0 -lr 8 -I -ov"
 # rpict (default -dr 1) on the mirror scene, every pixel traced without jitter
 VIRT_VIEW="-vp 0 -8 6 -vd 0 1 -0.7 -vh 70 -vv 60 -x 200 -y 160 -ps 1 -pj 0 -dj 0"
 "$RADIANCE_REF_BIN/oconv" $S/mirrors.rad > "$tmp/mirrors.oct"

@@ -43,6 +43,7 @@ pub mod oconv;
 pub mod octree_file;
 pub mod options;
 pub mod patterns;
+pub mod prism;
 pub mod ray;
 pub mod renderer;
 pub mod rpict;

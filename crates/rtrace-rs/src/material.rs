@@ -45,6 +45,11 @@ pub trait Modifier: Send + Sync {
     fn is_transparent_illum(&self) -> bool {
         false
     }
+    /// For prism1/prism2: the light-redirecting material, whose projections make
+    /// virtual sources (Radiance's VSMATERIAL of m_direct.c).
+    fn director(&self) -> Option<&crate::prism::Director> {
+        None
+    }
     /// Diffuse reflectance seen by the annual-study records (0 if not meaningful).
     fn diffuse_reflectance(&self) -> Color {
         Color::ZERO
@@ -309,7 +314,8 @@ pub fn build(
             };
             Box::new(Antimatter { mods, first })
         }
-        "prism1" | "prism2" | "BSDF" | "aBSDF" => {
+        "prism1" | "prism2" => Box::new(crate::prism::Director::build(p, funcs)?),
+        "BSDF" | "aBSDF" => {
             return Err(format!(
                 "modifier type \"{}\" is not supported yet by this rtrace",
                 p.kind

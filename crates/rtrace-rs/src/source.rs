@@ -53,6 +53,9 @@ pub struct SrcRec {
     pub sflags: u32,
     /// For a virtual source (SVIRTUAL): the source it relays (Radiance `sa.sv.sn`).
     pub relayed: Option<usize>,
+    /// For a virtual source: which of its relay's projections made it (Radiance
+    /// `sa.sv.pn`; always 0 for a mirror, 0 or 1 for prism2).
+    pub relay_proj: u8,
 }
 
 impl SrcRec {
@@ -131,6 +134,7 @@ pub fn mark_sources(scene: &Scene) -> Result<Vec<SrcRec>, SceneError> {
             spot: None,
             sflags: 0,
             relayed: None,
+            relay_proj: 0,
         };
         match shape {
             Shape::Face(f) => {

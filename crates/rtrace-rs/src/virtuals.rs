@@ -20,21 +20,55 @@ const MINSAMPLES: usize = 16;
 /// Most tries per pretest ray to land on the relay surface (STESTMAX).
 const STESTMAX: usize = 32;
 
-/// The reflection through a mirror plane `n . p = offs` (Radiance mirrorproj()).
-#[derive(Debug, Clone, Copy)]
-struct MirrorProj {
-    n: DVec3,
-    offs: f64,
+/// An affine projection of the source geometry into its virtual image (Radiance's MAT4
+/// in its row-vector convention): `p' = p M + t`. The mirror reflection is one case
+/// (mirrorproj()), the shear of a prism's redirection another (m_direct.c dir_proj()).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Affine {
+    /// Rows of the 3x3 part: `m[i][j]` multiplies component `i` into component `j`.
+    pub m: [[f64; 3]; 3],
+    pub t: DVec3,
 }
 
-impl MirrorProj {
-    /// A point (multp3).
-    fn point(&self, p: DVec3) -> DVec3 {
-        p - self.n * (2.0 * (self.n.dot(p) - self.offs))
+impl Affine {
+    pub const IDENTITY: Affine = Affine {
+        m: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        t: DVec3::ZERO,
+    };
+
+    /// The reflection through the plane `n . p = offs` (mirrorproj()).
+    pub fn mirror(n: DVec3, offs: f64) -> Affine {
+        let mut a = Affine::IDENTITY;
+        for i in 0..3 {
+            for j in 0..3 {
+                a.m[i][j] = -2.0 * n[i] * n[j];
+            }
+            a.m[i][i] += 1.0;
+            a.t[i] = 2.0 * offs * n[i];
+        }
+        a
     }
+
+    /// A point (multp3).
+    pub fn point(&self, p: DVec3) -> DVec3 {
+        self.vector(p) + self.t
+    }
+
     /// A direction (multv3).
-    fn vector(&self, v: DVec3) -> DVec3 {
-        v - self.n * (2.0 * self.n.dot(v))
+    pub fn vector(&self, v: DVec3) -> DVec3 {
+        let m = &self.m;
+        DVec3::new(
+            v.x * m[0][0] + v.y * m[1][0] + v.z * m[2][0],
+            v.x * m[0][1] + v.y * m[1][1] + v.z * m[2][1],
+            v.x * m[0][2] + v.y * m[1][2] + v.z * m[2][2],
+        )
+    }
+
+    /// Radiance isident4(): every element within FTINY of the identity's.
+    fn is_identity(&self) -> bool {
+        let id = Affine::IDENTITY;
+        (0..3).all(|i| (0..3).all(|j| (self.m[i][j] - id.m[i][j]).abs() <= FTINY))
+            && self.t.abs().max_element() <= FTINY
     }
 }
 
@@ -50,7 +84,7 @@ pub fn plane_of(scene: &Scene, obj: u32) -> Option<(DVec3, f64)> {
 }
 
 /// The disk that bounds a flat surface: centre and squared radius (getmaxdisk).
-fn max_disk(scene: &Scene, obj: u32) -> (DVec3, f64) {
+pub(crate) fn max_disk(scene: &Scene, obj: u32) -> (DVec3, f64) {
     match &scene.objects[obj as usize].kind {
         ObjKind::Surface(Shape::Face(f)) => {
             if f.area == 0.0 {
@@ -70,17 +104,28 @@ fn max_disk(scene: &Scene, obj: u32) -> (DVec3, f64) {
     }
 }
 
-/// Is object `o` a relay surface: a surface whose material is a mirror?
-fn is_mirror_surface(scene: &Scene, o: usize) -> bool {
+/// Is object `o` a relay surface: a surface whose material is a mirror, prism1 or prism2
+/// (Radiance isvlight())?
+fn is_vlight_surface(scene: &Scene, o: usize) -> bool {
     let ob = &scene.objects[o];
     if !matches!(ob.kind, ObjKind::Surface(_)) || ob.modifier == OVOID || ob.material == OVOID {
         return false;
     }
-    scene.objects[ob.material as usize].otype == "mirror"
+    matches!(
+        scene.objects[ob.material as usize].otype.as_str(),
+        "mirror" | "prism1" | "prism2"
+    )
+}
+
+/// The prism material of a relay surface, if it is one.
+fn director_of(scene: &Scene, relay: u32) -> Option<&crate::prism::Director> {
+    scene
+        .modifier(scene.objects[relay as usize].material)?
+        .director()
 }
 
 /// The mirror's projection of source `s`, if the source is in front of it (mir_proj()).
-fn mirror_projection(scene: &Scene, relay: u32, s: &SrcRec) -> Option<MirrorProj> {
+fn mirror_projection(scene: &Scene, relay: u32, s: &SrcRec) -> Option<Affine> {
     let (n, od) = plane_of(scene, relay)?;
     let offs = if s.sflags & SDISTANT != 0 { 0.0 } else { od };
     // the extreme point of the source towards the mirror, with the correction for how
@@ -108,7 +153,7 @@ fn mirror_projection(scene: &Scene, relay: u32, s: &SrcRec) -> Option<MirrorProj
     if sc.dot(n) <= offs + FTINY {
         return None;
     }
-    Some(MirrorProj { n, offs: od })
+    Some(Affine::mirror(n, od))
 }
 
 /// The relay disk seen from source `sn` (getdisk()): centre and squared radius, 0 when
@@ -238,17 +283,24 @@ fn beam_disk(scene: &Scene, relay: u32, sp: &Spot, dir: DVec3) -> (DVec3, f64) {
     (sp.aim + dir * dist, sp.siz / PI / (d * d))
 }
 
-/// The geometry of the virtual source of `srcs[sn]` in relay `relay` (makevsrc() up to
-/// its pretest): the new record with SFOLLOW set, the relay disk centre and squared
-/// radius; None where Radiance makes no source.
+/// The geometry of the virtual source of `srcs[sn]` in relay `relay` under projection
+/// `pm`, number `pn` of the relay's (makevsrc() up to its pretest): the new record with
+/// SFOLLOW set, the relay disk centre and squared radius; None where Radiance makes no
+/// source.
 fn project_source(
     scene: &Scene,
     srcs: &[SrcRec],
     relay: u32,
     sn: usize,
+    pm: &Affine,
+    pn: u8,
 ) -> Option<(SrcRec, DVec3, f64)> {
     let s = &srcs[sn];
-    let pm = mirror_projection(scene, relay, s)?;
+    if pm.is_identity() {
+        // Radiance's makevsrc() answers 0 here, which vproject() takes for source 0
+        // (see the report); no source is made
+        return None;
+    }
     let mut nsflags = s.sflags | SVIRTUAL | SSPOT | SFOLLOW;
     let (mut ocent, mut maxrad2) = relay_disk(scene, srcs, relay, sn);
     if maxrad2 <= FTINY {
@@ -365,6 +417,7 @@ fn project_source(
         spot: (nsflags & SSPOT != 0).then_some(ourspot),
         sflags: nsflags,
         relayed: Some(sn),
+        relay_proj: pn,
     };
     Some((rec, ocent, maxrad2))
 }
@@ -488,7 +541,7 @@ pub fn mark_virtuals(ren: &mut Renderer) -> Vec<String> {
     let scene = &ren.scene;
     let mut relays = Vec::new();
     for (i, o) in scene.objects.iter().enumerate() {
-        if !is_mirror_surface(scene, i) {
+        if !is_vlight_surface(scene, i) {
             continue;
         }
         if plane_of(scene, i as u32).is_none() {
@@ -519,19 +572,42 @@ fn add_virtuals(ren: &mut Renderer, relays: &[u32], sn: usize, nr: i32) {
         if relay == ren.scene.sources[sn].so {
             continue; // an object cannot project itself
         }
-        let Some((mut rec, oc, r2)) = project_source(&ren.scene, &ren.scene.sources, relay, sn)
-        else {
-            continue;
-        };
-        rec.sflags = pretest(ren, rec.sflags, relay, oc, r2, sn);
-        if rec.sflags & SSKIP != 0 {
-            continue; // obstructed
+        for (pm, pn) in projections(ren, relay, sn) {
+            let Some((mut rec, oc, r2)) =
+                project_source(&ren.scene, &ren.scene.sources, relay, sn, &pm, pn)
+            else {
+                continue;
+            };
+            rec.sflags = pretest(ren, rec.sflags, relay, oc, r2, sn);
+            if rec.sflags & SSKIP != 0 {
+                continue; // obstructed
+            }
+            ren.scene.sources.push(rec);
+            let ns = ren.scene.sources.len() - 1;
+            let shape = base_shape(ren, ns);
+            ren.src_shape.push(shape);
+            add_virtuals(ren, relays, ns, nr - 1);
         }
-        ren.scene.sources.push(rec);
-        let ns = ren.scene.sources.len() - 1;
-        let shape = base_shape(ren, ns);
-        ren.src_shape.push(shape);
-        add_virtuals(ren, relays, ns, nr - 1);
+    }
+}
+
+/// The projections of source `sn` through relay `relay` with their numbers (the
+/// VSMATERIAL's vproj() for each of its nproj): a mirror's reflection, a prism's shears.
+fn projections(ren: &Renderer, relay: u32, sn: usize) -> Vec<(Affine, u8)> {
+    let scene = &ren.scene;
+    let s = &scene.sources[sn];
+    match director_of(scene, relay) {
+        None => mirror_projection(scene, relay, s)
+            .map(|pm| (pm, 0))
+            .into_iter()
+            .collect(),
+        Some(d) => {
+            // the test ray evaluates the prism's expressions: a tracer for its evaluator
+            let mut t = ren.tracer(0);
+            (0..d.nproj)
+                .filter_map(|n| d.projection(&mut t, relay, s, n).map(|pm| (pm, n as u8)))
+                .collect()
+        }
     }
 }
 
@@ -544,7 +620,15 @@ pub fn reproject(scene: &Scene, srcs: &mut [SrcRec]) {
             continue;
         };
         let relay = srcs[i].so;
-        match project_source(scene, srcs, relay, sn) {
+        // a prism's projection needs its expressions evaluated with a tracer, which the
+        // annual study does not hand over: its virtual sources are dropped when the sun
+        // moves (a mirror's are redrawn)
+        let pm = if director_of(scene, relay).is_some() {
+            None
+        } else {
+            mirror_projection(scene, relay, &srcs[sn])
+        };
+        match pm.and_then(|pm| project_source(scene, srcs, relay, sn, &pm, 0)) {
             Some((rec, _, _)) if srcs[sn].sflags & SSKIP == 0 => srcs[i] = rec,
             _ => srcs[i].sflags |= SSKIP,
         }

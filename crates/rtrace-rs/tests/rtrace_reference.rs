@@ -159,6 +159,36 @@ fn virtual_source_goldens_depend_on_the_relays() {
     assert!(differ > 100, "only {differ} rays depend on the relays");
 }
 
+/// Light-redirecting prism1/prism2 panels (m_direct.c) under the sun and a lamp: their
+/// redirections of view rays and of shadow rays aimed at their virtual sources, with
+/// expressions from a .cal file (DxA DyA DzA, a function transform) and constant ones;
+/// the same deterministic tolerance.
+#[test]
+fn prism_redirections_match_reference_radiance() {
+    for name in [
+        "prism_dr1_I",
+        "prism_dr2",
+        "prism_dr2_I",
+        "prism_dp0_I",
+        "prism_ds_I",
+    ] {
+        let (ours, reference) = run_golden(name);
+        assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0, "{name}");
+    }
+}
+
+/// The prisms' virtual sources matter in these goldens: without relays (-dr 0) the
+/// floor under the panels gets none of the redirected light.
+#[test]
+fn prism_goldens_depend_on_the_virtual_sources() {
+    let (ours_dr0, _) = run_golden_with("prism_dr1_I", &["-dr", "0"]);
+    let reference =
+        std::fs::read_to_string(repo().join("fixtures/golden/rtrace-rs/prism_dr1_I.out")).unwrap();
+    let differ = count_mismatches(&ours_dr0, &reference, DET_TOL);
+    // by a live count with the reference (-dr 0 against -dr 1): 106 of 300 rays differ
+    assert!(differ > 80, "only {differ} rays depend on the relays");
+}
+
 #[test]
 fn jittered_sources_match_reference_mean() {
     // -dj 0.7 -ds 0.1: 24 rays repeated 400 times; per-ray means within 2 % (the issue's
