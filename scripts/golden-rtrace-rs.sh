@@ -38,10 +38,13 @@ golden virt_dr3_I "$S/mirrors.rad" $S/mirrors.rays "$DET -dr 3 -I -ov"
 golden virt_dp0_I "$S/mirrors.rad" $S/mirrors.rays "$DET -dp 0 -I -ov"
 golden virt_ds_I "$S/mirrors.rad" $S/mirrors.rays "-ab 0 -dj 0 -ds 0.1 -dt 0 -dc 1 -ss 0 -lr 8 -I -ov"
 golden mats_relay "$S/mats.rad" $S/mats.rays "$DET -av 0.02 0.02 0.02 -ov"
-# light-redirecting prism1/prism2 panels and their virtual sources (m_direct.c):
-# -dr 1 and 2, radiance and irradiance, pretest off, source subdivision
+# light-redirecting prism1/prism2 panels and their virtual sources (m_direct.c), and a
+# floor mirror relaying a prism's sun (two relays): -dr 1 and 2, radiance (with the
+# mirrored and unmirrored parts) and irradiance, pretest off, source subdivision. The
+# scene has no small occluders in the relayed light, so the pretest's random samples
+# cannot decide a source either way (the reference gives the same at -dp 32 to 1024)
 golden prism_dr1_I "$S/prisms.rad" $S/prisms.rays "$DET -dr 1 -I -ov"
-golden prism_dr2 "$S/prisms.rad" $S/prisms.rays "$DET -ov"
+golden prism_dr2 "$S/prisms.rad" $S/prisms.rays "$DET -ovrx"
 golden prism_dr2_I "$S/prisms.rad" $S/prisms.rays "$DET -I -ov"
 golden prism_dp0_I "$S/prisms.rad" $S/prisms.rays "$DET -dp 0 -I -ov"
 golden prism_ds_I "$S/prisms.rad" $S/prisms.rays "-ab 0 -dj 0 -ds 0.1 -dt 0 -dc 1 -ss 0 -lr 8 -I -ov"

@@ -159,10 +159,10 @@ fn virtual_source_goldens_depend_on_the_relays() {
     assert!(differ > 100, "only {differ} rays depend on the relays");
 }
 
-/// Light-redirecting prism1/prism2 panels (m_direct.c) under the sun and a lamp: their
-/// redirections of view rays and of shadow rays aimed at their virtual sources, with
-/// expressions from a .cal file (DxA DyA DzA, a function transform) and constant ones;
-/// the same deterministic tolerance.
+/// Light-redirecting prism1/prism2 panels (m_direct.c) under the sun and a lamp, and a
+/// floor mirror relaying one panel's sun: their redirections of view rays and of shadow
+/// rays aimed at their virtual sources, with expressions from a .cal file (DxA DyA DzA, a
+/// function transform) and constant ones; the same deterministic tolerance.
 #[test]
 fn prism_redirections_match_reference_radiance() {
     for name in [
@@ -178,15 +178,21 @@ fn prism_redirections_match_reference_radiance() {
 }
 
 /// The prisms' virtual sources matter in these goldens: without relays (-dr 0) the
-/// floor under the panels gets none of the redirected light.
+/// floor under the panels gets none of the redirected light, and with one relay (-dr 1)
+/// the wall lit by the floor mirror's image of a panel's sun gets none of that.
 #[test]
 fn prism_goldens_depend_on_the_virtual_sources() {
+    let golden = |n: &str| {
+        std::fs::read_to_string(repo().join(format!("fixtures/golden/rtrace-rs/{n}.out"))).unwrap()
+    };
     let (ours_dr0, _) = run_golden_with("prism_dr1_I", &["-dr", "0"]);
-    let reference =
-        std::fs::read_to_string(repo().join("fixtures/golden/rtrace-rs/prism_dr1_I.out")).unwrap();
-    let differ = count_mismatches(&ours_dr0, &reference, DET_TOL);
-    // by a live count with the reference (-dr 0 against -dr 1): 106 of 300 rays differ
-    assert!(differ > 80, "only {differ} rays depend on the relays");
+    let differ = count_mismatches(&ours_dr0, &golden("prism_dr1_I"), DET_TOL);
+    // by a live count with the reference (-dr 0 against -dr 1): 119 of 340 rays differ
+    assert!(differ > 90, "only {differ} rays depend on the relays");
+    let (ours_dr1, _) = run_golden_with("prism_dr2_I", &["-dr", "1"]);
+    let differ = count_mismatches(&ours_dr1, &golden("prism_dr2_I"), DET_TOL);
+    // by a live count with the reference (-dr 1 against -dr 2): 37 of 340 rays differ
+    assert!(differ > 25, "only {differ} rays depend on the second relay");
 }
 
 #[test]
