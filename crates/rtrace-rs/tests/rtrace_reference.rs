@@ -221,3 +221,38 @@ fn jittered_sources_match_reference_mean() {
         );
     }
 }
+
+/// Bad prism arguments are clear errors naming the primitive, not panics: too few string
+/// arguments for prism2 (9 are the least: four expressions twice and the file) and a
+/// function file that is not there.
+#[test]
+fn bad_prism_arguments_are_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    for (tag, mat) in [
+        ("few", "void prism2 bad 5 c dx dy dz prisms.cal 0 0"),
+        (
+            "nofile",
+            "void prism1 bad 5 c dx dy dz no_such_file.cal 0 0",
+        ),
+    ] {
+        let scene = dir.path().join(format!("{tag}.rad"));
+        std::fs::write(
+            &scene,
+            format!("{mat}\nbad polygon p 0 0 9  0 0 0  1 0 0  0 1 0\n"),
+        )
+        .unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+            .current_dir(repo())
+            .env("RAYPATH", ".:fixtures/scenes")
+            .arg(&scene)
+            .stdin(std::process::Stdio::null())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{tag}: rtrace accepted it");
+        assert!(
+            err.contains("fatal") && err.contains("\"bad\""),
+            "{tag}: {err}"
+        );
+    }
+}
