@@ -1632,10 +1632,9 @@ impl Modifier for Light {
 // ---------------------------------------------------------------------------------------
 // antimatter (m_clip.c)
 
-/// antimatter: surfaces of the listed modifiers are invisible inside it (m_clip.c). The
-/// cut surfaces ("caps") Radiance shades with a non-void first modifier when the ray is
-/// inside a clipped object need the ray's ancestry, which the ray record does not keep:
-/// such antimatter behaves as with "void" first (tests/rtrace_mat2.rs documents the gap).
+/// antimatter: surfaces of the listed modifiers are invisible inside it (m_clip.c). With a
+/// non-void first modifier, a ray inside a clipped object (by its ancestry, see
+/// [`crate::ray::Ancestry`]) sees the cut surface ("cap") in that material.
 #[derive(Debug, Clone)]
 pub struct Antimatter {
     pub mods: Vec<i32>,
@@ -1654,6 +1653,12 @@ impl Modifier for Antimatter {
             }
         }
         r.newcset = cset;
+        // a material first: inside the cut object (more front-side entries than exits
+        // along the ray's ancestry), the cut face shows that material
+        if self.first != OVOID && r.ancestry.inside_count(&self.mods) > 0 {
+            r.flip_surface();
+            return t.rayshade(r, self.first);
+        }
         t.raytrans(r);
         true
     }

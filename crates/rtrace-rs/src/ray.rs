@@ -82,6 +82,40 @@ impl ClipSet {
     }
 }
 
+/// The surfaces a ray's ancestors went through (not reflected off), nearest last: the
+/// modifier of each hit and whether the ray entered it (its front side). Radiance's
+/// antimatter with a material first (m_clip.c) walks the ray tree's parent chain for this;
+/// a ray here carries the few entries instead. Deeper chains keep their first entries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Ancestry {
+    n: u8,
+    /// Modifier index, or -(index + 2) when the ray left through the back.
+    hits: [i32; 8],
+}
+
+impl Ancestry {
+    pub fn push(&mut self, modifier: i32, entering: bool) {
+        if (self.n as usize) < self.hits.len() {
+            self.hits[self.n as usize] = if entering { modifier } else { -(modifier + 2) };
+            self.n += 1;
+        }
+    }
+    /// Front-side entries minus back-side exits through surfaces of `mods`.
+    pub fn inside_count(&self, mods: &[i32]) -> i32 {
+        self.hits[..self.n as usize]
+            .iter()
+            .map(|&h| {
+                let (m, front) = if h >= -1 { (h, true) } else { (-h - 2, false) };
+                match (mods.contains(&m), front) {
+                    (false, _) => 0,
+                    (true, true) => 1,
+                    (true, false) => -1,
+                }
+            })
+            .sum()
+    }
+}
+
 /// One ray and its result.
 #[derive(Debug, Clone)]
 pub struct Ray {
@@ -126,6 +160,7 @@ pub struct Ray {
     pub eval: Eval,
     pub clipset: ClipSet,
     pub newcset: ClipSet,
+    pub ancestry: Ancestry,
     /// Sum of `rot` of the ancestors counted by raydist(r, PRIMARY), excluding this ray.
     pub parent_primary_dist: f64,
     /// Number of ancestors.
@@ -184,6 +219,7 @@ impl Ray {
             eval: Eval::Trace,
             clipset: ClipSet::default(),
             newcset: ClipSet::default(),
+            ancestry: Ancestry::default(),
             parent_primary_dist: 0.0,
             depth: 0,
             rno: 0,

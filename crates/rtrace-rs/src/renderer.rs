@@ -210,6 +210,14 @@ impl<'r> Tracer<'r> {
         match &mut r {
             Ok(x) | Err(x) => {
                 x.rno = self.nrays;
+                // what antimatter caps count: rays that go on through a surface (the
+                // reference 6.0a counts every link that is not a reflection)
+                if rt & rtype::RAYREFL == 0 {
+                    if let HitObj::Obj(o) = parent.ro {
+                        let m = self.scene().objects[o as usize].modifier;
+                        x.ancestry.push(m, parent.rod > 0.0);
+                    }
+                }
             }
         }
         self.nrays += 1;

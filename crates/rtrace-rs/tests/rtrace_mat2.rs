@@ -232,10 +232,9 @@ fn antimatter_with_void_first_modifier_matches_reference_radiance() {
 
 /// Antimatter whose first modifier is a material shades the cut surface ("cap") with it
 /// when the ray is inside a clipped object (m_clip.c walks the ray's ancestors counting
-/// transmissions through surfaces of clipped modifiers). Our ray record keeps no
-/// ancestry yet, so caps are not drawn: this documents the gap against the reference.
+/// transmissions through surfaces of clipped modifiers; ours carries that count on the
+/// ray, crate::ray::Ancestry). Same deterministic tolerance as the other goldens.
 #[test]
-#[ignore = "needs the ray ancestry (Radiance RAY parent chain) in ray.rs/renderer.rs"]
 fn antimatter_caps_with_first_material_match_reference_radiance() {
     let (ours, reference) = run_golden("anti_first_det");
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
