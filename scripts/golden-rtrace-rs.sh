@@ -48,6 +48,9 @@ golden prism_dr2 "$S/prisms.rad" $S/prisms.rays "$DET -ovrx"
 golden prism_dr2_I "$S/prisms.rad" $S/prisms.rays "$DET -I -ov"
 golden prism_dp0_I "$S/prisms.rad" $S/prisms.rays "$DET -dp 0 -I -ov"
 golden prism_ds_I "$S/prisms.rad" $S/prisms.rays "-ab 0 -dj 0 -ds 0.1 -dt 0 -dc 1 -ss 0 -lr 8 -I -ov"
+# a pass-through prism1 (no-op projection): Radiance adds source 0's images again
+golden prism_pass_dr1_I "$S/prisms.pass.rad" $S/prisms.pass.rays "$DET -dr 1 -I -ov"
+golden prism_pass_dr2_I "$S/prisms.pass.rad" $S/prisms.pass.rays "$DET -I -ov"
 # rpict (default -dr 1) on the mirror scene, every pixel traced without jitter
 VIRT_VIEW="-vp 0 -8 6 -vd 0 1 -0.7 -vh 70 -vv 60 -x 200 -y 160 -ps 1 -pj 0 -dj 0"
 "$RADIANCE_REF_BIN/oconv" $S/mirrors.rad > "$tmp/mirrors.oct"

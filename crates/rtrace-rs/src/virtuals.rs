@@ -297,9 +297,7 @@ fn project_source(
 ) -> Option<(SrcRec, DVec3, f64)> {
     let s = &srcs[sn];
     if pm.is_identity() {
-        // Radiance's makevsrc() answers 0 here, which vproject() takes for source 0
-        // (see the report); no source is made
-        return None;
+        return None; // no-op (add_virtuals() handles Radiance's answer)
     }
     let mut nsflags = s.sflags | SVIRTUAL | SSPOT | SFOLLOW;
     let (mut ocent, mut maxrad2) = relay_disk(scene, srcs, relay, sn);
@@ -573,6 +571,15 @@ fn add_virtuals(ren: &mut Renderer, relays: &[u32], sn: usize, nr: i32) {
             continue; // an object cannot project itself
         }
         for (pm, pn) in projections(ren, relay, sn) {
+            if pm.is_identity() {
+                // Radiance quirk (rtrace -dr): makevsrc() answers 0 for a no-op projection
+                // (a prism passing light straight on), which vproject() takes for the new
+                // source's number, so the virtual sources of source 0 are added once more
+                // with the relays left (its projection number lands in the real source's
+                // aiming counter, which only the aiming-failure warning reads)
+                add_virtuals(ren, relays, 0, nr - 1);
+                continue;
+            }
             let Some((mut rec, oc, r2)) =
                 project_source(&ren.scene, &ren.scene.sources, relay, sn, &pm, pn)
             else {

@@ -171,6 +171,8 @@ fn prism_redirections_match_reference_radiance() {
         "prism_dr2_I",
         "prism_dp0_I",
         "prism_ds_I",
+        "prism_pass_dr1_I",
+        "prism_pass_dr2_I",
     ] {
         let (ours, reference) = run_golden(name);
         assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0, "{name}");
@@ -193,6 +195,11 @@ fn prism_goldens_depend_on_the_virtual_sources() {
     let differ = count_mismatches(&ours_dr1, &golden("prism_dr2_I"), DET_TOL);
     // by a live count with the reference (-dr 1 against -dr 2): 37 of 340 rays differ
     assert!(differ > 25, "only {differ} rays depend on the second relay");
+    // a pass-through prism doubles the sun's image in the floor mirror at -dr 2 (Radiance's
+    // makevsrc() no-op answer): by a live count with the reference, 10 of 100 rays differ
+    let (ours_dr1, _) = run_golden_with("prism_pass_dr2_I", &["-dr", "1"]);
+    let differ = count_mismatches(&ours_dr1, &golden("prism_pass_dr2_I"), DET_TOL);
+    assert!(differ >= 8, "only {differ} rays see the doubled image");
 }
 
 #[test]
