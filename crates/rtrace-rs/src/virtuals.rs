@@ -1,8 +1,9 @@
-//! Virtual light sources (Radiance's virtuals.c with the mirror projection of m_mirror.c):
-//! a light source seen in a planar mirror becomes a source of its own behind the mirror,
-//! so that surfaces lit by the reflection receive it in their direct calculation. `-dr`
-//! sets how many relays deep this goes, `-dp` how densely each new source is pretested
-//! for obstruction.
+//! Virtual light sources (Radiance's virtuals.c with the mirror projection of m_mirror.c
+//! and the prism shears of m_direct.c, see [`crate::prism`]): a light source seen in a
+//! planar mirror or through a prism1/prism2 surface becomes a source of its own, so that
+//! surfaces lit by the reflection or redirection receive it in their direct calculation.
+//! `-dr` sets how many relays deep this goes, `-dp` how densely each new source is
+//! pretested for obstruction.
 
 use crate::geometry::{ConeKind, FTINY};
 use crate::ray::{bright, rtype, Eval, HitObj, Ray};
