@@ -276,6 +276,22 @@ fn degenerate_polygons_and_alias_loops_warn_and_go_on() {
     assert_eq!(v, vec![1.0, 1.0, 1.0]);
 }
 
+/// A dispersive dielectric (non-zero Hartmann constant) is traced without dispersion:
+/// that must be said, not differ from Radiance silently.
+#[test]
+fn dispersive_dielectric_warns() {
+    let d = tempfile::tempdir().unwrap();
+    let s = write_scene(
+        d.path(),
+        "g.rad",
+        "void dielectric g 0 0 5 .9 .9 .9 1.5 60\ng sphere ball 0 0 4 0 0 0 1\n",
+    );
+    let out = rtrace(&["-h-", "-ov", &s], b"0 -5 0 0 1 0\n");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("dielectric \"g\": dispersion"), "{err}");
+}
+
 #[test]
 fn truncated_binary_rays_warn_and_keep_complete_records() {
     let d = tempfile::tempdir().unwrap();
