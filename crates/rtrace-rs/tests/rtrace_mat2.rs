@@ -5,13 +5,12 @@
 //! Bad input (missing or malformed files, wrong argument counts) must fail with a message
 //! naming the file and line, never a panic.
 
+mod common;
+
+use common::{count_mismatches, repo, run_golden_in, DET_TOL};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// RAYPATH for our rtrace: the scene directory, then fixtures/scenes for Radiance's
 /// rayinit.cal (copied there unchanged), then the repository's lib.
@@ -23,76 +22,13 @@ fn raypath(root: &Path) -> String {
 }
 
 fn run_rtrace(args: &[&str], input: &[u8]) -> Output {
-    let root = repo();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rtrace"))
-        .current_dir(&root)
-        .env("RAYPATH", raypath(&root))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child.stdin.take().unwrap().write_all(input).unwrap();
-    child.wait_with_output().unwrap()
+    common::run_rtrace(args, input, &raypath(&repo()))
 }
 
 /// Run our rtrace with the options and rays of golden `name`; returns (ours, reference).
 fn run_golden(name: &str) -> (String, String) {
-    let root = repo();
-    let g = root.join("fixtures/golden/rtrace-mat2");
-    let cmd = std::fs::read_to_string(g.join(format!("{name}.cmd"))).unwrap();
-    // "oconv SCENES > NAME.oct; rtrace -h- OPTS NAME.oct < RAYS"
-    let (oconv, rt) = cmd.trim().split_once("; ").unwrap();
-    let scenes: Vec<&str> = oconv
-        .trim_start_matches("oconv ")
-        .split(" > ")
-        .next()
-        .unwrap()
-        .split_whitespace()
-        .collect();
-    let (rtargs, rays) = rt.split_once(" < ").unwrap();
-    let mut words: Vec<&str> = rtargs.split_whitespace().skip(1).collect();
-    words.pop(); // the octree
-    words.extend(scenes);
-    let input = std::fs::read(root.join(rays)).unwrap();
-    let out = run_rtrace(&words, &input);
-    assert!(
-        out.status.success(),
-        "rtrace failed for {name}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let reference = std::fs::read_to_string(g.join(format!("{name}.out"))).unwrap();
-    (String::from_utf8(out.stdout).unwrap(), reference)
+    run_golden_in("rtrace-mat2", name, &[], &raypath(&repo()))
 }
-
-/// Compare record by record: numbers within `rel` relative or 1e-6 absolute, words equal.
-/// Returns the number of records that differ.
-fn count_mismatches(ours: &str, reference: &str, rel: f64) -> usize {
-    let a: Vec<&str> = reference.lines().collect();
-    let b: Vec<&str> = ours.lines().collect();
-    assert_eq!(a.len(), b.len(), "record count");
-    let mut bad = 0;
-    for (i, (x, y)) in a.iter().zip(&b).enumerate() {
-        let ok = x.split('\t').zip(y.split('\t')).all(|(u, v)| {
-            match (u.parse::<f64>(), v.parse::<f64>()) {
-                (Ok(p), Ok(q)) => (p - q).abs() <= 1e-6 || (p - q).abs() <= rel * p.abs(),
-                _ => u == v,
-            }
-        });
-        if !ok {
-            bad += 1;
-            if bad <= 8 {
-                eprintln!("record {}: reference {x}\n           ours      {y}", i + 1);
-            }
-        }
-    }
-    bad
-}
-
-// Tolerance: 0.5 % or 1e-6 absolute, the requirement for deterministic settings
-// (-ab 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0; -lr 8 avoids the reference's Russian roulette).
-const DET_TOL: f64 = 0.005;
 
 #[test]
 fn func_and_data_materials_and_patterns_match_reference_radiance() {

@@ -3,85 +3,24 @@
 //! reproduced by our rtrace on the .rad scenes and on the scene compiled by our oconv;
 //! damaged mesh files give clear errors.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+mod common;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use common::{count_mismatches, golden_cmd, repo, DET_TOL};
+use std::path::{Path, PathBuf};
+use std::process::Command;
 
 /// Run our rtrace with `args` from the repository root, rays on stdin.
 fn rtrace(args: &[String], input: &[u8]) -> std::process::Output {
-    let root = repo();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rtrace"))
-        .current_dir(&root)
-        .env("RAYPATH", format!(".:{}", root.join("lib").display()))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    use std::io::Write;
-    // rtrace may exit on a bad scene before reading its rays: a broken pipe is fine here
-    let _ = child.stdin.take().unwrap().write_all(input);
-    child.wait_with_output().unwrap()
+    common::run_rtrace(args, input, &format!(".:{}", repo().join("lib").display()))
 }
-
-/// The golden's scene files, rtrace options (without the octree) and rays file.
-fn golden_cmd(name: &str) -> (Vec<String>, Vec<String>, String) {
-    let g = repo().join("fixtures/golden/rtrace-mesh");
-    let cmd = std::fs::read_to_string(g.join(format!("{name}.cmd"))).unwrap();
-    // "oconv SCENES > NAME.oct; rtrace -h- OPTS NAME.oct < RAYS"
-    let (oconv, rt) = cmd.trim().split_once("; ").unwrap();
-    let scenes = oconv
-        .trim_start_matches("oconv ")
-        .split(" > ")
-        .next()
-        .unwrap()
-        .split_whitespace()
-        .map(String::from)
-        .collect();
-    let (rtargs, rays) = rt.split_once(" < ").unwrap();
-    let mut words: Vec<String> = rtargs
-        .split_whitespace()
-        .skip(1)
-        .map(String::from)
-        .collect();
-    words.pop();
-    (scenes, words, rays.to_string())
-}
-
-/// Compare record by record: numbers within `rel` relative or 1e-6 absolute, words equal.
-fn count_mismatches(ours: &str, reference: &str, rel: f64) -> usize {
-    let a: Vec<&str> = reference.lines().collect();
-    let b: Vec<&str> = ours.lines().collect();
-    assert_eq!(a.len(), b.len(), "record count");
-    let mut bad = 0;
-    for (i, (x, y)) in a.iter().zip(&b).enumerate() {
-        let ok = x.split('\t').zip(y.split('\t')).all(|(u, v)| {
-            match (u.parse::<f64>(), v.parse::<f64>()) {
-                (Ok(p), Ok(q)) => (p - q).abs() <= 1e-6 || (p - q).abs() <= rel * p.abs(),
-                _ => u == v,
-            }
-        });
-        if !ok {
-            bad += 1;
-            if bad <= 5 {
-                eprintln!("record {}: reference {x}\n           ours      {y}", i + 1);
-            }
-        }
-    }
-    bad
-}
-
-// Tolerance: 0.5 % or 1e-6 absolute, the requirement for deterministic settings
-// (-ab 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0; -lr 8 avoids the reference's Russian roulette).
-const DET_TOL: f64 = 0.005;
 
 /// Our rtrace on the golden's .rad scene (`via_oconv`: on the scene our oconv compiled).
 fn check_golden(name: &str, via_oconv: bool) {
-    let (scenes, mut opts, rays) = golden_cmd(name);
+    let common::GoldenCmd {
+        scenes,
+        mut opts,
+        rays,
+    } = golden_cmd("rtrace-mesh", name);
     let root = repo();
     let dir = tempfile::tempdir().unwrap();
     if via_oconv {
@@ -109,9 +48,7 @@ fn check_golden(name: &str, via_oconv: bool) {
         "rtrace failed for {name}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let reference =
-        std::fs::read_to_string(root.join(format!("fixtures/golden/rtrace-mesh/{name}.out")))
-            .unwrap();
+    let reference = common::golden_out("rtrace-mesh", name);
     let ours = String::from_utf8(out.stdout).unwrap();
     assert!(reference.lines().count() > 100, "golden has its records");
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0, "{name}");

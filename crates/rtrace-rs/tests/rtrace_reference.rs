@@ -2,12 +2,10 @@
 //! scripts/golden-rtrace-rs.sh (each with the exact reference command in its .cmd file)
 //! are reproduced by our rtrace binary on the same scenes and rays.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use common::{count_mismatches, repo, run_golden_in, DET_TOL};
+use std::process::Command;
 
 /// Run our rtrace with the options and rays of golden `name`; returns (ours, reference).
 fn run_golden(name: &str) -> (String, String) {
@@ -16,71 +14,9 @@ fn run_golden(name: &str) -> (String, String) {
 
 /// As run_golden, with `extra` options after the golden's own.
 fn run_golden_with(name: &str, extra: &[&str]) -> (String, String) {
-    let root = repo();
-    let g = root.join("fixtures/golden/rtrace-rs");
-    let cmd = std::fs::read_to_string(g.join(format!("{name}.cmd"))).unwrap();
-    let cmd = cmd.trim();
-    // "oconv SCENES > NAME.oct; rtrace -h- OPTS NAME.oct < RAYS"
-    let (oconv, rt) = cmd.split_once("; ").unwrap();
-    let scenes: Vec<&str> = oconv
-        .trim_start_matches("oconv ")
-        .split(" > ")
-        .next()
-        .unwrap()
-        .split_whitespace()
-        .collect();
-    let (rtargs, rays) = rt.split_once(" < ").unwrap();
-    let mut words: Vec<&str> = rtargs.split_whitespace().skip(1).collect();
-    words.pop(); // the octree
-    let input = std::fs::read(root.join(rays)).unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rtrace"))
-        .current_dir(&root)
-        .env(
-            "RAYPATH",
-            format!(".:fixtures/scenes:{}", root.join("lib").display()),
-        )
-        .args(&words)
-        .args(extra)
-        .args(&scenes)
-        .stdin(std::process::Stdio::piped())
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    use std::io::Write;
-    child.stdin.take().unwrap().write_all(&input).unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert!(out.status.success(), "rtrace failed for {name}");
-    let reference = std::fs::read_to_string(g.join(format!("{name}.out"))).unwrap();
-    (String::from_utf8(out.stdout).unwrap(), reference)
+    let raypath = format!(".:fixtures/scenes:{}", repo().join("lib").display());
+    run_golden_in("rtrace-rs", name, extra, &raypath)
 }
-
-/// Compare record by record: numbers within `rel` relative or 1e-6 absolute, words equal.
-/// Returns the number of records that differ.
-fn count_mismatches(ours: &str, reference: &str, rel: f64) -> usize {
-    let a: Vec<&str> = reference.lines().collect();
-    let b: Vec<&str> = ours.lines().collect();
-    assert_eq!(a.len(), b.len(), "record count");
-    let mut bad = 0;
-    for (i, (x, y)) in a.iter().zip(&b).enumerate() {
-        let ok = x.split('\t').zip(y.split('\t')).all(|(u, v)| {
-            match (u.parse::<f64>(), v.parse::<f64>()) {
-                (Ok(p), Ok(q)) => (p - q).abs() <= 1e-6 || (p - q).abs() <= rel * p.abs(),
-                _ => u == v,
-            }
-        });
-        if !ok {
-            bad += 1;
-            if bad <= 5 {
-                eprintln!("record {}: reference {x}\n           ours      {y}", i + 1);
-            }
-        }
-    }
-    bad
-}
-
-// Tolerance: 0.5 % or 1e-6 absolute, the requirement for deterministic settings
-// (-ab 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0; -lr 8 avoids the reference's Russian roulette).
-const DET_TOL: f64 = 0.005;
 
 #[test]
 fn every_primitive_matches_reference_radiance() {

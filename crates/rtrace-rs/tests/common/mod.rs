@@ -1,0 +1,117 @@
+//! Shared by the rtrace golden tests (tests/rtrace_reference.rs, rtrace_mat2.rs,
+//! rtrace_mesh.rs): a golden's reference command read back from its .cmd file, our rtrace
+//! run on the same scene and rays, and the record-by-record comparison.
+#![allow(dead_code)]
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+/// Tolerance: 0.5 % or 1e-6 absolute, issue 7's requirement for deterministic settings
+/// (-ab 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0; -lr 8 avoids the reference's Russian roulette).
+pub const DET_TOL: f64 = 0.005;
+
+pub fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// What a golden's .cmd records: "oconv SCENES > NAME.oct; rtrace -h- OPTS NAME.oct < RAYS".
+pub struct GoldenCmd {
+    pub scenes: Vec<String>,
+    /// rtrace's options, without the octree.
+    pub opts: Vec<String>,
+    pub rays: String,
+}
+
+/// The command of golden `name` in fixtures/golden/`dir`.
+pub fn golden_cmd(dir: &str, name: &str) -> GoldenCmd {
+    let g = repo().join("fixtures/golden").join(dir);
+    let cmd = std::fs::read_to_string(g.join(format!("{name}.cmd"))).unwrap();
+    let (oconv, rt) = cmd.trim().split_once("; ").unwrap();
+    let scenes = oconv
+        .trim_start_matches("oconv ")
+        .split(" > ")
+        .next()
+        .unwrap()
+        .split_whitespace()
+        .map(String::from)
+        .collect();
+    let (rtargs, rays) = rt.split_once(" < ").unwrap();
+    let mut opts: Vec<String> = rtargs
+        .split_whitespace()
+        .skip(1)
+        .map(String::from)
+        .collect();
+    opts.pop(); // the octree
+    GoldenCmd {
+        scenes,
+        opts,
+        rays: rays.to_string(),
+    }
+}
+
+/// The reference's output of golden `name` in fixtures/golden/`dir`.
+pub fn golden_out(dir: &str, name: &str) -> String {
+    let g = repo().join("fixtures/golden").join(dir);
+    std::fs::read_to_string(g.join(format!("{name}.out"))).unwrap()
+}
+
+/// Run our rtrace from the repository root with `raypath`, rays on stdin.
+pub fn run_rtrace<S: AsRef<std::ffi::OsStr>>(args: &[S], input: &[u8], raypath: &str) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+        .current_dir(repo())
+        .env("RAYPATH", raypath)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // rtrace may exit on a bad scene before reading its rays: a broken pipe is fine here
+    let _ = child.stdin.take().unwrap().write_all(input);
+    child.wait_with_output().unwrap()
+}
+
+/// Our rtrace on golden `name` of fixtures/golden/`dir` (its options, then `extra`, then
+/// its scene files); returns (ours, reference).
+pub fn run_golden_in(dir: &str, name: &str, extra: &[&str], raypath: &str) -> (String, String) {
+    let g = golden_cmd(dir, name);
+    let mut args: Vec<String> = g.opts.clone();
+    args.extend(extra.iter().map(|s| s.to_string()));
+    args.extend(g.scenes.iter().cloned());
+    let input = std::fs::read(repo().join(&g.rays)).unwrap();
+    let out = run_rtrace(&args, &input, raypath);
+    assert!(
+        out.status.success(),
+        "rtrace failed for {name}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (
+        String::from_utf8(out.stdout).unwrap(),
+        golden_out(dir, name),
+    )
+}
+
+/// Compare record by record: numbers within `rel` relative or 1e-6 absolute, words equal.
+/// Returns the number of records that differ (the first few are printed).
+pub fn count_mismatches(ours: &str, reference: &str, rel: f64) -> usize {
+    let a: Vec<&str> = reference.lines().collect();
+    let b: Vec<&str> = ours.lines().collect();
+    assert_eq!(a.len(), b.len(), "record count");
+    let mut bad = 0;
+    for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+        let ok = x.split('\t').zip(y.split('\t')).all(|(u, v)| {
+            match (u.parse::<f64>(), v.parse::<f64>()) {
+                (Ok(p), Ok(q)) => (p - q).abs() <= 1e-6 || (p - q).abs() <= rel * p.abs(),
+                _ => u == v,
+            }
+        });
+        if !ok {
+            bad += 1;
+            if bad <= 8 {
+                eprintln!("record {}: reference {x}\n           ours      {y}", i + 1);
+            }
+        }
+    }
+    bad
+}
