@@ -5,33 +5,11 @@
 use std::fmt;
 use std::io::Read;
 use std::path::Path;
-use std::sync::Arc;
 
-/// Where a primitive was defined, for error messages.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Location {
-    pub file: Arc<str>,
-    pub line: usize,
-}
-
-impl fmt::Display for Location {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}", self.file, self.line)
-    }
-}
-
-/// One scene primitive as written: `modifier type name  ns s..  ni i..  nr r..`
-/// (an `alias` keeps its target as its single string argument).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Primitive {
-    pub modifier: String,
-    pub kind: String,
-    pub name: String,
-    pub sargs: Vec<String>,
-    pub iargs: Vec<i64>,
-    pub rargs: Vec<f64>,
-    pub loc: Location,
-}
+/// Where a primitive was defined, and the primitive as written (`modifier type name  ns
+/// s..  ni i..  nr r..`; an `alias` keeps its target as its one string argument): the
+/// scene reader is rad-parse's, the one getbbox and xform use.
+pub use rad_parse::{Location, Primitive};
 
 /// A scene input error, naming the file and line.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -45,220 +23,27 @@ impl fmt::Display for InputError {
 
 impl std::error::Error for InputError {}
 
-struct Tokens<'a> {
-    text: &'a [u8],
-    pos: usize,
-    line: usize,
-}
-
-impl<'a> Tokens<'a> {
-    /// Skip white space and `#` comments; stop at a `!command` line start.
-    fn skip(&mut self) {
-        while self.pos < self.text.len() {
-            let c = self.text[self.pos];
-            if c == b'\n' {
-                self.line += 1;
-                self.pos += 1;
-            } else if c.is_ascii_whitespace() {
-                self.pos += 1;
-            } else if c == b'#' {
-                while self.pos < self.text.len() && self.text[self.pos] != b'\n' {
-                    self.pos += 1;
-                }
-            } else {
-                break;
-            }
-        }
-    }
-
-    fn word(&mut self) -> Option<&'a str> {
-        self.skip();
-        if self.pos >= self.text.len() {
-            return None;
-        }
-        let start = self.pos;
-        if self.text[self.pos] == b'"' {
-            // Radiance's fgetword keeps quoted words whole (without the quotes)
-            self.pos += 1;
-            let s = self.pos;
-            while self.pos < self.text.len() && self.text[self.pos] != b'"' {
-                if self.text[self.pos] == b'\n' {
-                    self.line += 1;
-                }
-                self.pos += 1;
-            }
-            let w = std::str::from_utf8(&self.text[s..self.pos]).ok();
-            self.pos = (self.pos + 1).min(self.text.len());
-            return w;
-        }
-        while self.pos < self.text.len() && !self.text[self.pos].is_ascii_whitespace() {
-            self.pos += 1;
-        }
-        std::str::from_utf8(&self.text[start..self.pos]).ok()
-    }
-
-    /// The rest of a `!command` line, with backslash-newline continuations joined.
-    fn command_line(&mut self) -> String {
-        let mut s = String::new();
-        self.pos += 1; // the '!'
-        while self.pos < self.text.len() {
-            let c = self.text[self.pos];
-            if c == b'\\' && self.text.get(self.pos + 1) == Some(&b'\n') {
-                self.pos += 2;
-                self.line += 1;
-                s.push(' ');
-                continue;
-            }
-            if c == b'\n' {
-                break;
-            }
-            s.push(c as char);
-            self.pos += 1;
-        }
-        s
+impl From<rad_parse::ParseError> for InputError {
+    fn from(e: rad_parse::ParseError) -> Self {
+        InputError(e.to_string())
     }
 }
 
-/// Parse scene text; `file` names it in messages, `depth` limits nested `!commands`.
+/// Parse scene text (running its `!command` lines as Radiance does); `file` names it in
+/// messages.
 pub fn parse_str(text: &str, file: &str) -> Result<Vec<Primitive>, InputError> {
     let mut out = Vec::new();
-    parse_into(text.as_bytes(), file, 0, &mut out)?;
+    let opts = rad_parse::ReadOptions::default();
+    rad_parse::load::read_text(text, file, &opts, &mut |p| {
+        out.push(p.to_owned_primitive());
+        Ok(())
+    })?;
     Ok(out)
 }
 
-fn parse_into(
-    text: &[u8],
-    file: &str,
-    depth: usize,
-    out: &mut Vec<Primitive>,
-) -> Result<(), InputError> {
-    let fname: Arc<str> = Arc::from(file);
-    let mut tk = Tokens {
-        text,
-        pos: 0,
-        line: 1,
-    };
-    loop {
-        tk.skip();
-        if tk.pos >= tk.text.len() {
-            return Ok(());
-        }
-        if tk.text[tk.pos] == b'!' {
-            let line = tk.line;
-            let cmd = tk.command_line();
-            if depth > 8 {
-                return Err(InputError(format!(
-                    "{file}:{line}: too many nested commands"
-                )));
-            }
-            let output = std::process::Command::new("sh")
-                .arg("-c")
-                .arg(&cmd)
-                .stderr(std::process::Stdio::inherit())
-                .output()
-                .map_err(|e| InputError(format!("{file}:{line}: cannot run \"{cmd}\": {e}")))?;
-            if !output.status.success() {
-                return Err(InputError(format!(
-                    "{file}:{line}: error running \"{cmd}\""
-                )));
-            }
-            parse_into(&output.stdout, &format!("!{cmd}"), depth + 1, out)?;
-            continue;
-        }
-        let line = tk.line;
-        let loc = Location {
-            file: fname.clone(),
-            line,
-        };
-        let err = |what: &str| InputError(format!("{file}:{line}: {what}"));
-        let modifier = tk
-            .word()
-            .ok_or_else(|| err("missing modifier"))?
-            .to_string();
-        let kind = tk
-            .word()
-            .ok_or_else(|| err("missing object type"))?
-            .to_string();
-        let name = tk
-            .word()
-            .ok_or_else(|| err("missing object name"))?
-            .to_string();
-        if kind == "alias" {
-            // `mod alias name target`
-            let target = tk
-                .word()
-                .ok_or_else(|| err("missing alias reference"))?
-                .to_string();
-            out.push(Primitive {
-                modifier,
-                kind,
-                name,
-                sargs: vec![target],
-                iargs: vec![],
-                rargs: vec![],
-                loc,
-            });
-            continue;
-        }
-        let count = |tk: &mut Tokens, what: &str| -> Result<usize, InputError> {
-            let w = tk
-                .word()
-                .ok_or_else(|| err(&format!("missing {what} argument count")))?;
-            let n: i64 = w
-                .parse()
-                .map_err(|_| err(&format!("bad {what} argument count \"{w}\"")))?;
-            if !(0..=1_000_000_000).contains(&n) {
-                return Err(err(&format!("bad {what} argument count \"{w}\"")));
-            }
-            Ok(n as usize)
-        };
-        let ns = count(&mut tk, "string")?;
-        let mut sargs = Vec::with_capacity(ns.min(64));
-        for _ in 0..ns {
-            sargs.push(
-                tk.word()
-                    .ok_or_else(|| err("missing string argument"))?
-                    .to_string(),
-            );
-        }
-        let ni = count(&mut tk, "integer")?;
-        let mut iargs = Vec::with_capacity(ni.min(64));
-        for _ in 0..ni {
-            let w = tk.word().ok_or_else(|| err("missing integer argument"))?;
-            iargs.push(
-                w.parse::<i64>()
-                    .map_err(|_| err(&format!("bad integer argument \"{w}\"")))?,
-            );
-        }
-        let nr = count(&mut tk, "real")?;
-        let mut rargs = Vec::with_capacity(nr.min(1 << 16));
-        for _ in 0..nr {
-            let w = tk.word().ok_or_else(|| err("missing real argument"))?;
-            let x = parse_real(w).ok_or_else(|| err(&format!("bad real argument \"{w}\"")))?;
-            rargs.push(x);
-        }
-        out.push(Primitive {
-            modifier,
-            kind,
-            name,
-            sargs,
-            iargs,
-            rargs,
-            loc,
-        });
-    }
-}
-
-/// A real argument as Radiance's `atof` after `isflt` accepts it (also `.5`, `5.`, `1e3`).
-fn parse_real(w: &str) -> Option<f64> {
-    let x = w.parse::<f64>().ok()?;
-    // "nan"/"inf" parse in Rust but are not numbers to Radiance's isflt
-    if w.bytes()
-        .any(|c| c.is_ascii_alphabetic() && c != b'e' && c != b'E')
-    {
-        return None;
-    }
-    Some(x)
+fn parse_into(text: &[u8], file: &str, out: &mut Vec<Primitive>) -> Result<(), InputError> {
+    out.extend(parse_str(&String::from_utf8_lossy(text), file)?);
+    Ok(())
 }
 
 /// Load scene files in order; `-` is stdin.
@@ -280,7 +65,7 @@ pub fn load_files(paths: &[String]) -> Result<Vec<Primitive>, InputError> {
         } else {
             p.as_str()
         };
-        parse_into(&text, name, 0, &mut out)?;
+        parse_into(&text, name, &mut out)?;
     }
     Ok(out)
 }
@@ -387,7 +172,7 @@ pub fn load_scene_arg(path: &str) -> Result<(Vec<Primitive>, Vec<String>), Input
 
 fn parse_into_vec(data: &[u8], path: &str) -> Result<Vec<Primitive>, InputError> {
     let mut out = Vec::new();
-    parse_into(data, path, 0, &mut out)?;
+    parse_into(data, path, &mut out)?;
     Ok(out)
 }
 

@@ -230,7 +230,7 @@ fn bad_scenes_give_clear_errors() {
             "n.rad",
             "void plastic a 0 0 5 1 1 1 0 0\na polygon q 0 0 9 0 0 0 nan 0 0 2 0 0\n",
         ),
-        "n.rad:2: bad real argument \"nan\"",
+        "n.rad:2:25: polygon \"q\": bad real argument 4 \"nan\"",
     );
     fails_with(
         &write_scene(
@@ -242,7 +242,7 @@ fn bad_scenes_give_clear_errors() {
     );
     fails_with(
         &write_scene(p, "t.rad", "void plastic a 0 0 5 1 1 1\n"),
-        "t.rad:1: missing real argument",
+        "t.rad:2:1: unexpected end of file: plastic \"a\" declares 5 real arguments, found 3",
     );
     fails_with(
         &write_scene(p, "r.rad", "void plastic a 0 0 3 1 1 1\n"),
@@ -250,7 +250,7 @@ fn bad_scenes_give_clear_errors() {
     );
     fails_with(
         &write_scene(p, "k.rad", "void nosuchtype a 0 0 0\n"),
-        "unknown object type \"nosuchtype\"",
+        "k.rad:1:6: unknown type \"nosuchtype\"",
     );
     let missing = p.join("missing.rad");
     fails_with(missing.to_str().unwrap(), "cannot open");
