@@ -118,21 +118,28 @@ fn bool_opt(arg: &str, len: usize, cur: bool) -> Result<bool, OptionError> {
     rad_cli::bool_switch(arg, len, cur).ok_or_else(|| OptionError(arg.to_string()))
 }
 
-/// Radiance's `atof`: the longest numeric prefix, 0 if none (getrenderopt uses atof after
-/// `badarg` checked the word looks like a number).
+/// An option's number as getrenderopt reads it: `badarg` checks the word is a number
+/// (isfltd: no `inf`, `nan` or junk), then atof.
 fn num(args: &[String], i: usize) -> Result<f64, OptionError> {
     let opt = &args[0];
     let v = args.get(i).ok_or_else(|| OptionError(opt.clone()))?;
-    v.parse::<f64>()
-        .ok()
-        .filter(|x| x.is_finite())
-        .ok_or_else(|| OptionError(opt.clone()))
+    // badarg's check (isfltd), then atof
+    // (an overflow to infinity, which atof would give for 1e400, is refused too)
+    let x = rad_cli::cnum::atof(v);
+    if !rad_cli::cnum::isfltd(v, b" \t\r\n") || !x.is_finite() {
+        return Err(OptionError(opt.clone()));
+    }
+    Ok(x)
 }
 
 fn int(args: &[String], i: usize) -> Result<i32, OptionError> {
     let opt = &args[0];
     let v = args.get(i).ok_or_else(|| OptionError(opt.clone()))?;
-    v.parse::<i32>().map_err(|_| OptionError(opt.clone()))
+    // badarg's check (isintd), then atoi
+    if !rad_cli::cnum::isintd(v, b" \t\r\n") {
+        return Err(OptionError(opt.clone()));
+    }
+    Ok(rad_cli::cnum::atoi(v))
 }
 
 impl RenderOptions {
