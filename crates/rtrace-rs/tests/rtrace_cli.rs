@@ -276,6 +276,32 @@ fn degenerate_polygons_and_alias_loops_warn_and_go_on() {
     assert_eq!(v, vec![1.0, 1.0, 1.0]);
 }
 
+/// Option values are checked as Radiance's badarg does (isfltd/isintd, then atof/atoi):
+/// the reference rtrace refuses `-av inf inf inf` and `-ab 2x` and accepts `-ab +0`.
+#[test]
+fn option_values_are_checked_like_badarg() {
+    let scene = repo().join("fixtures/scenes/prims.rad");
+    let scene = scene.to_str().unwrap();
+    for bad in [
+        &["-av", "inf", "inf", "inf"][..],
+        &["-ab", "2x"],
+        &["-dj", "1e400"],
+    ] {
+        let mut args = vec!["-h-"];
+        args.extend_from_slice(bad);
+        args.push(scene);
+        let out = rtrace(&args, b"0 0 1 0 0 -1\n");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("command line error"), "{bad:?}: {err}");
+    }
+    let out = rtrace(&["-h-", "-ab", "+0", scene], b"0 0 1 0 0 -1\n");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 /// A dispersive dielectric (non-zero Hartmann constant) is traced without dispersion:
 /// that must be said, not differ from Radiance silently.
 #[test]
