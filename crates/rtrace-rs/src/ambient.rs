@@ -2695,47 +2695,13 @@ mod hesscmp {
         (ra, pg)
     }
 
+    /// The full 3x3 Hessian projected onto the tangent plane, then the same eigen step
+    /// (the part under test is the Hessian assembly, not the eigen solution).
     fn old_eigenvectors(uv: &mut [DVec3; 2], hessian: &OldMat3, maxarad: f64) -> [f64; 2] {
         let row = |i: usize| DVec3::new(hessian[i][0], hessian[i][1], hessian[i][2]);
         let a = DVec3::new(row(0).dot(uv[0]), row(1).dot(uv[0]), row(2).dot(uv[0]));
         let b = DVec3::new(row(0).dot(uv[1]), row(1).dot(uv[1]), row(2).dot(uv[1]));
-        let h00 = uv[0].dot(a);
-        let h01 = uv[0].dot(b);
-        let h10 = uv[1].dot(a);
-        let h11 = uv[1].dot(b);
-        let (n, mut ev) = quadratic_roots(1.0, -h00 - h11, h00 * h11 - h01 * h10);
-        if n == 1 {
-            ev[1] = ev[0];
-        }
-        if n == 0 {
-            return [maxarad; 2];
-        }
-        ev[0] = ev[0].abs();
-        ev[1] = ev[1].abs();
-        if ev[0] <= FTINY * FTINY || ev[1] <= FTINY * FTINY {
-            return [maxarad; 2];
-        }
-        let (ra, slope1) = if ev[0] > ev[1] {
-            (
-                [(4.0 / ev[0]).sqrt().sqrt(), (4.0 / ev[1]).sqrt().sqrt()],
-                ev[1],
-            )
-        } else {
-            (
-                [(4.0 / ev[1]).sqrt().sqrt(), (4.0 / ev[0]).sqrt().sqrt()],
-                ev[0],
-            )
-        };
-        if h01.abs() <= FTINY {
-            return ra;
-        }
-        let slope1 = (slope1 - h00) / h01;
-        let xmag1 = (1.0 / (1.0 + slope1 * slope1)).sqrt();
-        let nb = uv[0] * xmag1 + uv[1] * (slope1 * xmag1);
-        let na = uv[0] * (slope1 * xmag1) - uv[1] * xmag1;
-        uv[0] = na;
-        uv[1] = nb;
-        ra
+        eigenvectors(uv, [uv[0].dot(a), uv[0].dot(b), uv[1].dot(b)], maxarad)
     }
 
     /// Same radii and gradients up to rounding (1e-6 relative: the two differ only in

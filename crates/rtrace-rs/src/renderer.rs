@@ -78,6 +78,9 @@ pub struct Renderer {
     lamb: NormalMat,
     /// How each source is partitioned (a virtual source: as its real source).
     pub(crate) src_shape: Vec<SrcShapeKind>,
+    /// Rays carry their transmission ancestry only if some antimatter has a material
+    /// first (the caps of m_clip.c are its one use).
+    track_ancestry: bool,
 }
 
 /// One contribution candidate in direct().
@@ -141,12 +144,19 @@ impl Renderer {
                 _ => SrcShapeKind::Other,
             })
             .collect();
+        let track_ancestry = scene.objects.iter().any(|o| {
+            o.otype == "antimatter"
+                && o.src
+                    .as_ref()
+                    .is_some_and(|p| p.sargs.first().is_some_and(|f| f != "void"))
+        });
         let mut ren = Renderer {
             scene,
             opts,
             ambient,
             lamb: NormalMat::lambertian(),
             src_shape,
+            track_ancestry,
         };
         // sources seen in mirrors (Radiance markvirtuals() after marksources())
         let warnings = crate::virtuals::mark_virtuals(&mut ren);
@@ -212,7 +222,7 @@ impl<'r> Tracer<'r> {
                 x.rno = self.nrays;
                 // what antimatter caps count: rays that go on through a surface (the
                 // reference 6.0a counts every link that is not a reflection)
-                if rt & rtype::RAYREFL == 0 {
+                if self.ren.track_ancestry && rt & rtype::RAYREFL == 0 {
                     if let HitObj::Obj(o) = parent.ro {
                         let m = self.scene().objects[o as usize].modifier;
                         x.ancestry.push(m, parent.rod > 0.0);

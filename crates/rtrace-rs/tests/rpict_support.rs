@@ -98,68 +98,9 @@ pub fn render_with(o: &RpictOptions, files: &[String]) -> Picture {
     render_picture(&ren, engine.as_ref(), o).expect("render")
 }
 
-/// pfilt -1 -r 1 -x ncols -y nrows: one pass, Gaussian of radius 1 output pixel
-/// (pfilt.c pass2 / pf3.c dogauss with its lookup table), rows top first.
+/// pfilt -1 -r 1 -x ncols -y nrows (rad-picture's port of pf3.c dogauss), rows top first.
 pub fn pfilt_gauss(p: &Picture, ncols: usize, nrows: usize) -> Vec<[f32; 3]> {
-    let (xres, yres) = (p.width as i64, p.height as i64);
-    let x_c = ncols as f64 / xres as f64;
-    let y_r = nrows as f64 / yres as f64;
-    let checkrad = 2.0;
-    let mut rad = 1.0f64;
-    if nrows as i64 >= yres && ncols as i64 >= xres {
-        rad *= (y_r + x_c) / 2.0;
-    }
-    let xrad = (checkrad * rad / x_c) as i64 + 1;
-    let yrad = (checkrad * rad / y_r) as i64 + 1;
-    let gtabsiz = (444.0 * checkrad * checkrad) as usize;
-    let d = x_c * y_r * 0.25 / (rad * rad);
-    let g0 = (-d).exp();
-    let table: Vec<f64> = (0..gtabsiz)
-        .map(|x| {
-            if x as f64 * 0.05 <= d {
-                g0
-            } else {
-                (-(x as f64) * 0.05).exp()
-            }
-        })
-        .collect();
-    let look = |v: f64| table[((20.0 * v + 0.5) as usize).min(gtabsiz - 1)];
-    let mut out = vec![[0f32; 3]; ncols * nrows];
-    for r in 0..nrows {
-        let ycent = ((r as f64 + 0.5) * yres as f64 / nrows as f64) as i64;
-        for c in 0..ncols {
-            let xcent = ((c as f64 + 0.5) * xres as f64 / ncols as f64) as i64;
-            let mut wsum = 1e-6;
-            let mut sum = [0f64; 3];
-            for y in (ycent - yrad)..=(ycent + yrad) {
-                if y < 0 {
-                    continue;
-                }
-                if y >= yres {
-                    break;
-                }
-                let dy = (y_r * (y as f64 + 0.5) - (r as f64 + 0.5)) / rad;
-                for x in (xcent - xrad)..=(xcent + xrad) {
-                    if x < 0 || x >= xres {
-                        continue;
-                    }
-                    let dx = (x_c * (x as f64 + 0.5) - (c as f64 + 0.5)) / rad;
-                    let w = look(dx * dx + dy * dy);
-                    wsum += w;
-                    let v = p.get(x as usize, y as usize);
-                    for k in 0..3 {
-                        sum[k] += w * v[k] as f64;
-                    }
-                }
-            }
-            out[r * ncols + c] = [
-                (sum[0] / wsum) as f32,
-                (sum[1] / wsum) as f32,
-                (sum[2] / wsum) as f32,
-            ];
-        }
-    }
-    out
+    rad_picture::compare::pfilt_gauss(p, ncols, nrows, 1.0).pixels
 }
 
 /// radcompare's statistics between a reference and a test picture of the same size:

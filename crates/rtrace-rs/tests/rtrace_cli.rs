@@ -318,11 +318,10 @@ fn dispersive_dielectric_warns() {
     assert!(err.contains("dielectric \"g\": dispersion"), "{err}");
 }
 
-#[test]
-fn truncated_binary_rays_warn_and_keep_complete_records() {
-    let d = tempfile::tempdir().unwrap();
+/// A white square and a float ray stream (-ffa) of one ray and four floats of a second.
+fn truncated_float_rays(dir: &Path) -> (String, Vec<u8>) {
     let s = write_scene(
-        d.path(),
+        dir,
         "s.rad",
         "void plastic a 0 0 5 1 1 1 0 0\na polygon p 0 0 12 -1 -1 0 1 -1 0 1 1 0 -1 1 0\n",
     );
@@ -330,6 +329,13 @@ fn truncated_binary_rays_warn_and_keep_complete_records() {
     for x in [0f32, 0., 1., 0., 0., -1., 0., 0., 1., 0.] {
         input.extend_from_slice(&x.to_le_bytes());
     }
+    (s, input)
+}
+
+#[test]
+fn truncated_binary_rays_warn_and_keep_complete_records() {
+    let d = tempfile::tempdir().unwrap();
+    let (s, input) = truncated_float_rays(d.path());
     let out = rtrace(&["-h-", "-ffa", "-av", "1", "1", "1", &s], &input);
     assert!(out.status.success());
     assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 1);
@@ -370,15 +376,7 @@ fn defaults_listing_matches_reference() {
 #[test]
 fn warnings_off_with_w_minus() {
     let d = tempfile::tempdir().unwrap();
-    let s = write_scene(
-        d.path(),
-        "s.rad",
-        "void plastic a 0 0 5 1 1 1 0 0\na polygon p 0 0 12 -1 -1 0 1 -1 0 1 1 0 -1 1 0\n",
-    );
-    let mut input = Vec::new();
-    for x in [0f32, 0., 1., 0., 0., -1., 0., 0., 1., 0.] {
-        input.extend_from_slice(&x.to_le_bytes());
-    }
+    let (s, input) = truncated_float_rays(d.path());
     let quiet = rtrace(&["-w-", "-h-", "-ffa", "-av", "1", "1", "1", &s], &input);
     assert!(quiet.status.success());
     assert_eq!(String::from_utf8_lossy(&quiet.stdout).lines().count(), 1);
