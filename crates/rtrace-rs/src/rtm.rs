@@ -480,9 +480,11 @@ pub enum OctreeScene {
 /// Read a reference octree (Radiance readoct() with IO_FILES|IO_SCENE; the octree itself
 /// is skipped).
 pub fn parse_octree(data: &[u8], file: &str) -> Result<OctreeScene, String> {
-    check_header(data, crate::octree_file::OCTREE_FORMAT, file)?;
-    let pre = crate::octree_file::read_prefix(data)
-        .ok_or_else(|| format!("{file}: truncated or incompatible octree"))?;
+    let Some(pre) = crate::octree_file::read_prefix(data) else {
+        // say what is wrong: the magic, the format, or what follows the header
+        check_header(data, crate::octree_file::OCTREE_FORMAT, file)?;
+        return Err(format!("{file}: truncated or incompatible octree"));
+    };
     if !pre.files.is_empty() {
         return Ok(OctreeScene::Files(pre.files));
     }
