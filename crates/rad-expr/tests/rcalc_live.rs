@@ -183,22 +183,83 @@ fn run(bin: &str, args: &[String], input: &str) -> (Vec<u8>, Option<bool>) {
     (out, status.and_then(|s| s.code()).map(|c| c == 0))
 }
 
+/// One live cross-check against the reference rcalc: the two binaries, the trial count
+/// (RCALC_LIVE_TRIALS raises it for a longer hunt) and the disagreements found so far.
+struct Live {
+    reference: String,
+    ours: &'static str,
+    trials: usize,
+    failures: Vec<String>,
+}
+
+impl Live {
+    /// None (after a notice) when RADIANCE_REF_BIN is unset: the check is skipped.
+    fn new(what: &str) -> Option<Live> {
+        let Ok(refbin) = std::env::var("RADIANCE_REF_BIN") else {
+            eprintln!("skipping live rcalc {what}cross-check: RADIANCE_REF_BIN is not set");
+            return None;
+        };
+        let trials = std::env::var("RCALC_LIVE_TRIALS")
+            .ok()
+            .and_then(|t| t.parse().ok())
+            .unwrap_or(300);
+        Some(Live {
+            reference: format!("{refbin}/rcalc"),
+            ours: env!("CARGO_BIN_EXE_rcalc"),
+            trials,
+            failures: Vec::new(),
+        })
+    }
+
+    /// Run both on `args` and `input`; a disagreement is recorded (and its inputs dumped
+    /// to $RCALC_LIVE_DUMP/<tag><trial>.args/.in). Where the reference crashes (endless
+    /// recursion overflows its stack; its buffered output is lost), ours must fail with an
+    /// error; the output is not compared. `show` puts both outputs in the report.
+    fn compare(&mut self, tag: &str, trial: usize, args: &[String], input: &str, show: bool) {
+        let (o, ok_o) = run(self.ours, args, input);
+        let (w, ok_w) = run(&self.reference, args, input);
+        let agree = match ok_w {
+            None => ok_o == Some(false),
+            Some(_) => o == w && ok_o == ok_w,
+        };
+        if agree {
+            return;
+        }
+        if let Ok(dir) = std::env::var("RCALC_LIVE_DUMP") {
+            let base = format!("{dir}/{tag}{trial}");
+            let _ = std::fs::write(format!("{base}.args"), args.join("\n"));
+            let _ = std::fs::write(format!("{base}.in"), input);
+        }
+        let mut m = format!("trial {trial}: rcalc {args:?}");
+        if show {
+            m.push_str(&format!(
+                "\nours ({ok_o:?}):\n{}\nreference ({ok_w:?}):\n{}",
+                String::from_utf8_lossy(&o),
+                String::from_utf8_lossy(&w)
+            ));
+        }
+        self.failures.push(m);
+    }
+
+    /// Fail with the first `most` disagreements, if there were any.
+    fn finish(self, most: usize) {
+        assert!(
+            self.failures.is_empty(),
+            "{} of {} differ:\n{}",
+            self.failures.len(),
+            self.trials,
+            self.failures[..self.failures.len().min(most)].join("\n")
+        );
+    }
+}
+
 #[test]
 fn random_expressions_match_reference_rcalc() {
-    let Ok(refbin) = std::env::var("RADIANCE_REF_BIN") else {
-        eprintln!("skipping live rcalc cross-check: RADIANCE_REF_BIN is not set");
+    let Some(mut live) = Live::new("") else {
         return;
     };
-    let reference = format!("{refbin}/rcalc");
-    let ours = env!("CARGO_BIN_EXE_rcalc");
     let mut r = Rng(0x9e37_79b9_7f4a_7c15);
-    let mut failures = Vec::new();
-    // RCALC_LIVE_TRIALS raises the count for a longer hunt (scripts/golden-rad-expr.sh users).
-    let trials: usize = std::env::var("RCALC_LIVE_TRIALS")
-        .ok()
-        .and_then(|t| t.parse().ok())
-        .unwrap_or(300);
-    for trial in 0..trials {
+    for trial in 0..live.trials {
         let prog = program(&mut r);
         let input = records(&mut r);
         let mut args = Vec::new();
@@ -217,33 +278,9 @@ fn random_expressions_match_reference_rcalc() {
             args.push("-e".to_string());
             args.push(format!("$9 = {};", expr(&mut r, 2)));
         }
-        let (o, ok_o) = run(ours, &args, &input);
-        let (w, ok_w) = run(&reference, &args, &input);
-        // Where the reference crashes (endless recursion overflows its stack; its buffered
-        // output is lost), ours must fail with an error; the output is not compared.
-        let agree = match ok_w {
-            None => ok_o == Some(false),
-            Some(_) => o == w && ok_o == ok_w,
-        };
-        if !agree {
-            if let Ok(dir) = std::env::var("RCALC_LIVE_DUMP") {
-                let base = format!("{dir}/trial{trial}");
-                let _ = std::fs::write(format!("{base}.args"), args.join("\n"));
-                let _ = std::fs::write(format!("{base}.in"), &input);
-            }
-            failures.push(format!(
-                "trial {trial}: rcalc {args:?}\nours ({ok_o:?}):\n{}\nreference ({ok_w:?}):\n{}",
-                String::from_utf8_lossy(&o),
-                String::from_utf8_lossy(&w)
-            ));
-        }
+        live.compare("trial", trial, &args, &input, true);
     }
-    assert!(
-        failures.is_empty(),
-        "{} of {trials} differ:\n{}",
-        failures.len(),
-        failures[..failures.len().min(5)].join("\n")
-    );
+    live.finish(5);
 }
 
 /// Chains of + - * / with constants and parentheses, compared bit for bit through `-od`:
@@ -278,19 +315,11 @@ fn chain(r: &mut Rng, depth: u32) -> String {
 
 #[test]
 fn arithmetic_chains_match_reference_rcalc_bit_for_bit() {
-    let Ok(refbin) = std::env::var("RADIANCE_REF_BIN") else {
-        eprintln!("skipping live rcalc -od cross-check: RADIANCE_REF_BIN is not set");
+    let Some(mut live) = Live::new("-od ") else {
         return;
     };
-    let reference = format!("{refbin}/rcalc");
-    let ours = env!("CARGO_BIN_EXE_rcalc");
     let mut r = Rng(0x2545_f491_4f6c_dd1d);
-    let trials: usize = std::env::var("RCALC_LIVE_TRIALS")
-        .ok()
-        .and_then(|t| t.parse().ok())
-        .unwrap_or(300);
-    let mut failures = Vec::new();
-    for trial in 0..trials {
+    for trial in 0..live.trials {
         let mut prog = format!(
             "x = {:.17}; y = $2*{};",
             r.unit() * 10.0 - 5.0,
@@ -305,46 +334,20 @@ fn arithmetic_chains_match_reference_rcalc_bit_for_bit() {
             args.push("-n".to_string());
         }
         args.extend(["-od".to_string(), "-e".to_string(), prog]);
-        let (o, ok_o) = run(ours, &args, &input);
-        let (w, ok_w) = run(&reference, &args, &input);
-        let agree = match ok_w {
-            None => ok_o == Some(false),
-            Some(_) => o == w && ok_o == ok_w,
-        };
-        if !agree {
-            if let Ok(dir) = std::env::var("RCALC_LIVE_DUMP") {
-                let base = format!("{dir}/chain{trial}");
-                let _ = std::fs::write(format!("{base}.args"), args.join("\n"));
-                let _ = std::fs::write(format!("{base}.in"), &input);
-            }
-            failures.push(format!("trial {trial}: rcalc {args:?}"));
-        }
+        live.compare("chain", trial, &args, &input, false);
     }
-    assert!(
-        failures.is_empty(),
-        "{} of {trials} differ:\n{}",
-        failures.len(),
-        failures[..failures.len().min(5)].join("\n")
-    );
+    live.finish(5);
 }
 
 /// Random record templates (`-i`, `-o`, with -b -l -p -P toggles) over random text.
 #[test]
 fn random_templates_match_reference_rcalc() {
-    let Ok(refbin) = std::env::var("RADIANCE_REF_BIN") else {
-        eprintln!("skipping live rcalc template cross-check: RADIANCE_REF_BIN is not set");
+    let Some(mut live) = Live::new("template ") else {
         return;
     };
-    let reference = format!("{refbin}/rcalc");
-    let ours = env!("CARGO_BIN_EXE_rcalc");
     let mut r = Rng(0x5151_7272_9393_b4b4);
-    let trials: usize = std::env::var("RCALC_LIVE_TRIALS")
-        .ok()
-        .and_then(|t| t.parse().ok())
-        .unwrap_or(300);
     let lits = ["a=", " b=", ",", " ", "  ", ":", "x", "\t", "name ", "$$"];
-    let mut failures = Vec::new();
-    for trial in 0..trials {
+    for trial in 0..live.trials {
         let mut fmt = String::new();
         let nf = 1 + r.below(4);
         for k in 0..nf {
@@ -399,29 +402,7 @@ fn random_templates_match_reference_rcalc() {
             args.push("-o".to_string());
             args.push(format!("<{outfmt}>"));
         }
-        let (o, ok_o) = run(ours, &args, &input);
-        let (w, ok_w) = run(&reference, &args, &input);
-        let agree = match ok_w {
-            None => ok_o == Some(false),
-            Some(_) => o == w && ok_o == ok_w,
-        };
-        if !agree {
-            if let Ok(dir) = std::env::var("RCALC_LIVE_DUMP") {
-                let base = format!("{dir}/tmpl{trial}");
-                let _ = std::fs::write(format!("{base}.args"), args.join("\n"));
-                let _ = std::fs::write(format!("{base}.in"), &input);
-            }
-            failures.push(format!(
-                "trial {trial}: rcalc {args:?}\nours ({ok_o:?}):\n{}\nreference ({ok_w:?}):\n{}",
-                String::from_utf8_lossy(&o),
-                String::from_utf8_lossy(&w)
-            ));
-        }
+        live.compare("tmpl", trial, &args, &input, true);
     }
-    assert!(
-        failures.is_empty(),
-        "{} of {trials} differ:\n{}",
-        failures.len(),
-        failures[..failures.len().min(3)].join("\n")
-    );
+    live.finish(3);
 }

@@ -62,6 +62,9 @@ pub struct Comparer {
     pub limits: Limits,
     pub diff2sum: f64,
     pub nsum: u64,
+    /// The largest (relative) difference checked so far, refused or not: with a negative
+    /// -max (no limit) and every value checked, radcompare's worst case for a report.
+    pub max_diff: f64,
     /// What radcompare prints on standard output, in order.
     pub messages: String,
     progname: String,
@@ -73,6 +76,7 @@ impl Comparer {
             limits,
             diff2sum: 0.0,
             nsum: 0,
+            max_diff: 0.0,
             messages: String::new(),
             progname: "radcompare".into(),
         }
@@ -95,6 +99,7 @@ impl Comparer {
             }
             diff2 /= av2;
         }
+        self.max_diff = self.max_diff.max(diff2.sqrt());
         if l.max_lim >= 0.0 && diff2 > l.max_lim * l.max_lim {
             let rel = if l.rel_min > 0.0 { "relative " } else { "" };
             let m = format!(
@@ -126,6 +131,15 @@ impl Comparer {
             p = 2;
         }
         self.real_check(c1[p] as f64, c2[p] as f64)
+    }
+
+    /// The RMS of the differences accepted so far (0 when none).
+    pub fn rms(&self) -> f64 {
+        if self.nsum == 0 {
+            0.0
+        } else {
+            (self.diff2sum / self.nsum as f64).sqrt()
+        }
     }
 
     /// radcompare's `good_RMS`, naming the two inputs.

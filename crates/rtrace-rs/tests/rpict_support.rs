@@ -103,32 +103,22 @@ pub fn pfilt_gauss(p: &Picture, ncols: usize, nrows: usize) -> Vec<[f32; 3]> {
     rad_picture::compare::pfilt_gauss(p, ncols, nrows, 1.0).pixels
 }
 
-/// radcompare's statistics between a reference and a test picture of the same size:
-/// per pixel, for the channel mean and for the reference's largest channel,
+/// radcompare's statistics between a reference and a test picture of the same size
+/// (rad-picture's radcompare with no -max limit, so every pixel counts): per pixel, for
+/// the channel mean and for the reference's largest channel,
 /// |a - b| / max((|a| + |b|) / 2, rel); returns (max, rms).
 pub fn radcompare(reference: &[[f32; 3]], test: &[[f32; 3]], rel: f64) -> (f64, f64) {
+    use rad_picture::compare::{Comparer, Limits};
     assert_eq!(reference.len(), test.len());
-    let mut max = 0f64;
-    let mut sum2 = 0f64;
-    let mut n = 0usize;
+    let mut c = Comparer::new(Limits {
+        rel_min: rel,
+        max_lim: -1.0,
+        ..Limits::default()
+    });
     for (a, b) in reference.iter().zip(test) {
-        let ma = (a[0] + a[1] + a[2]) as f64 / 3.0;
-        let mb = (b[0] + b[1] + b[2]) as f64 / 3.0;
-        let k = if a[0] >= a[1] && a[0] >= a[2] {
-            0
-        } else if a[1] >= a[2] {
-            1
-        } else {
-            2
-        };
-        for (x, y) in [(ma, mb), (a[k] as f64, b[k] as f64)] {
-            let d = (x - y).abs() / ((x.abs() + y.abs()) / 2.0).max(rel);
-            max = max.max(d);
-            sum2 += d * d;
-            n += 1;
-        }
+        c.color_check(*a, *b);
     }
-    (max, (sum2 / n.max(1) as f64).sqrt())
+    (c.max_diff, c.rms())
 }
 
 /// Radiance's render-test criterion on two full pictures: both reduced as by `pfilt -1
