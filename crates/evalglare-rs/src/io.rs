@@ -264,39 +264,9 @@ pub fn picture_bytes(p: &OutPicture, date_lines: &str) -> Vec<u8> {
     out
 }
 
-/// CAPDATE= and GMT= lines for now (UTC for both: no time-zone database is consulted).
-pub fn date_lines_now() -> String {
-    let secs = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs() as i64)
-        .unwrap_or(0);
-    let days = secs.div_euclid(86400);
-    let rem = secs.rem_euclid(86400);
-    // Civil-from-days (H. Hinnant's algorithm).
-    let z = days + 719468;
-    let era = z.div_euclid(146097);
-    let doe = z - era * 146097;
-    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + if m <= 2 { 1 } else { 0 };
-    let t = format!(
-        "{:04}:{:02}:{:02} {:02}:{:02}:{:02}",
-        y,
-        m,
-        d,
-        rem / 3600,
-        rem % 3600 / 60,
-        rem % 60
-    );
-    format!("CAPDATE= {t}\nGMT= {t}\n")
-}
-
 /// Write an output picture.
 pub fn write_picture(path: &str, p: &OutPicture) -> Result<(), IoError> {
-    let bytes = picture_bytes(p, &date_lines_now());
+    let bytes = picture_bytes(p, &rad_picture::header::capdate_lines());
     let mut f = std::fs::File::create(path).map_err(|e| IoError::Write(path.to_string(), e))?;
     f.write_all(&bytes)
         .map_err(|e| IoError::Write(path.to_string(), e))

@@ -233,3 +233,63 @@ impl Header {
         self.lines.push(line.into());
     }
 }
+
+/// The `CAPDATE=` and `GMT=` lines Radiance's fputnow() writes into a header, for now.
+/// CAPDATE is local time in Radiance; no time-zone database is consulted here, so both
+/// lines give UTC (the same as Radiance's on a machine whose local time is UTC).
+pub fn capdate_lines() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs() as i64)
+        .unwrap_or(0);
+    capdate_lines_at(secs)
+}
+
+/// [`capdate_lines`] for a time in seconds since 1970-01-01 00:00:00 UTC.
+pub fn capdate_lines_at(unix_secs: i64) -> String {
+    let s = date_time(unix_secs);
+    format!("CAPDATE= {s}\nGMT= {s}\n")
+}
+
+/// `YYYY:MM:DD HH:MM:SS` (Radiance's header date form) of a Unix time, by the proleptic
+/// Gregorian calendar (H. Hinnant's civil-from-days).
+fn date_time(unix_secs: i64) -> String {
+    let days = unix_secs.div_euclid(86400);
+    let rem = unix_secs.rem_euclid(86400);
+    let z = days + 719468;
+    let era = z.div_euclid(146097);
+    let doe = z - era * 146097;
+    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}:{m:02}:{d:02} {:02}:{:02}:{:02}",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+#[cfg(test)]
+mod date_tests {
+    /// Expected dates from Python's datetime.utcfromtimestamp (an independent calendar).
+    #[test]
+    fn header_dates_follow_the_gregorian_calendar() {
+        for (t, want) in [
+            (0, "1970:01:01 00:00:00"),
+            (951782400, "2000:02:29 00:00:00"),
+            (951868799, "2000:02:29 23:59:59"),
+            (4102531199, "2100:01:01 23:59:59"),
+            (-1, "1969:12:31 23:59:59"),
+        ] {
+            assert_eq!(super::date_time(t), want, "unix time {t}");
+        }
+        assert_eq!(
+            super::capdate_lines_at(0),
+            "CAPDATE= 1970:01:01 00:00:00\nGMT= 1970:01:01 00:00:00\n"
+        );
+    }
+}

@@ -561,8 +561,8 @@ impl Ambient {
                 p.super_samples,
                 p.resolution,
                 header_command,
-                software_id(),
-                capdate_line(),
+                crate::rtrace::software_id(),
+                rad_picture::header::capdate_lines(),
                 AMBFMT
             );
             out.write_all(head.as_bytes())
@@ -1975,50 +1975,6 @@ fn trim_zeros(s: &str) -> &str {
     } else {
         s
     }
-}
-
-/// The SOFTWARE= identification this project writes.
-pub fn software_id() -> String {
-    format!(
-        "RADIANCE 6.0a lastmod (rtrace-rs {})",
-        env!("CARGO_PKG_VERSION")
-    )
-}
-
-/// Radiance's `fputnow` line, `CAPDATE= YYYY:MM:DD HH:MM:SS\nGMT= ...\n`.
-pub fn capdate_line() -> String {
-    let now = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs() as i64)
-        .unwrap_or(0);
-    let (y, mo, d, h, mi, s) = civil_from_unix(now);
-    format!(
-        "CAPDATE= {y:04}:{mo:02}:{d:02} {h:02}:{mi:02}:{s:02}\nGMT= {y:04}:{mo:02}:{d:02} {h:02}:{mi:02}:{s:02}\n"
-    )
-}
-
-fn civil_from_unix(t: i64) -> (i64, u32, u32, u32, u32, u32) {
-    let days = t.div_euclid(86400);
-    let secs = t.rem_euclid(86400);
-    // Howard Hinnant's days-to-civil algorithm.
-    let z = days + 719468;
-    let era = z.div_euclid(146097);
-    let doe = z - era * 146097;
-    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-    let y = yoe + era * 400;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
-    let y = if m <= 2 { y + 1 } else { y };
-    (
-        y,
-        m,
-        d,
-        (secs / 3600) as u32,
-        ((secs / 60) % 60) as u32,
-        (secs % 60) as u32,
-    )
 }
 
 fn put_int(buf: &mut Vec<u8>, v: i64, siz: usize) {

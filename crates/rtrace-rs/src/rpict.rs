@@ -1255,7 +1255,7 @@ pub fn run(o: RpictOptions) -> Result<(), RpictError> {
     }
     header_base += &o.command_line;
     header_base.push('\n');
-    header_base += &format!("SOFTWARE= {}\n", crate::ambient::software_id());
+    header_base += &format!("SOFTWARE= {}\n", crate::rtrace::software_id());
     let seed = if ropts.rand_samp {
         std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
@@ -1427,7 +1427,7 @@ fn render_frame(
     if !(0.99..=1.01).contains(&pa) {
         head += &format!("PIXASPECT={}\n", crate::ambient::fmt_g(pa));
     }
-    head += &crate::ambient::capdate_line();
+    head += &rad_picture::header::capdate_lines();
     head += PRIMARIES_LINE;
     head += "\nFORMAT=32-bit_rle_rgbe\n\n";
     head += &format!("-Y {:8} +X {:8}\n", vres, hres);

@@ -23,38 +23,6 @@ pub fn software_id() -> String {
     )
 }
 
-/// `CAPDATE= YYYY:MM:DD HH:MM:SS` and `GMT= ...` lines for now (Radiance fputnow; this
-/// writes UTC for both, as on a machine whose local time is UTC).
-pub fn capdate_lines() -> String {
-    let secs = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs() as i64)
-        .unwrap_or(0);
-    let days = secs.div_euclid(86400);
-    let rem = secs.rem_euclid(86400);
-    // civil-from-days (Howard Hinnant)
-    let z = days + 719468;
-    let era = z.div_euclid(146097);
-    let doe = z - era * 146097;
-    let yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-    let y = yoe + era * 400;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = if m <= 2 { y + 1 } else { y };
-    let s = format!(
-        "{:04}:{:02}:{:02} {:02}:{:02}:{:02}",
-        y,
-        m,
-        d,
-        rem / 3600,
-        rem / 60 % 60,
-        rem % 60
-    );
-    format!("CAPDATE= {s}\nGMT= {s}\n")
-}
-
 /// One output specification letter (rtrace -o).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Out {
@@ -705,7 +673,7 @@ pub fn main(argv: &[String]) -> Result<(), String> {
         h += &words.join(" ");
         h.push('\n');
         h += &format!("SOFTWARE= {}\n", software_id());
-        h += &capdate_lines();
+        h += &rad_picture::header::capdate_lines();
         if ncomp > 0 {
             h += &format!("NCOMP={ncomp}\n");
         }

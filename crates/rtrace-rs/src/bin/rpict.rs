@@ -7,7 +7,7 @@ fn main() -> std::process::ExitCode {
         let argv: Vec<String> = std::env::args().skip(1).collect();
         match parse_args(&argv)? {
             Command::Version => {
-                println!("{}", rtrace_rs::ambient::software_id());
+                println!("{}", rtrace_rs::rtrace::software_id());
                 Ok(())
             }
             Command::Defaults(text) => {
