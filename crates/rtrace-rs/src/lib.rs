@@ -35,6 +35,7 @@ pub mod brdf;
 pub mod bvh_cache;
 pub mod datafile;
 pub mod datapatterns;
+pub mod dispersion;
 pub mod geometry;
 pub mod instance;
 pub mod material;

@@ -1418,10 +1418,11 @@ impl Modifier for Glass {
 }
 
 // ---------------------------------------------------------------------------------------
-// dielectric, interface (dielectric.c, without dispersion)
+// dielectric, interface (dielectric.c)
 
 /// dielectric and interface: refraction with Fresnel reflection and absorption in the
-/// medium (dielectric.c; the Hartmann dispersion of lights is not reproduced).
+/// medium (dielectric.c); with `-dH+` a dielectric's Hartmann constant disperses the light
+/// sources seen through it ([`crate::dispersion`]).
 #[derive(Debug, Clone)]
 pub struct Dielectric {
     pub interface: bool,
@@ -1504,13 +1505,24 @@ impl Modifier for Dielectric {
                     d1 *= hastexture as f64;
                     p.dir = (r.dir * nratio + r.ron * d1).normalize();
                 }
-                p.cext = ctrans;
-                p.albedo = talb;
-                t.rayvalue(&mut p);
-                p.rcol *= p.rcoef;
-                r.rcol += p.rcol;
-                if flatsurface || (1.0 - FTINY..=1.0 + FTINY).contains(&nratio) {
-                    r.rxt = r.rot + p.distance();
+                // the exit ray of a dispersing dielectric shows the sources it disperses
+                // instead (Radiance dielectric.c built with DISPERSE; our -dH+)
+                let dispersed = !self.interface
+                    && r.rod <= 0.0
+                    && r.crtype & rtype::SHADOW == 0
+                    && t.opts().disperse
+                    && t.opts().directvis
+                    && a[4] != 0.0
+                    && crate::dispersion::disperse(t, r, a[3], a[4], p.dir, trans, ctrans, talb);
+                if !dispersed {
+                    p.cext = ctrans;
+                    p.albedo = talb;
+                    t.rayvalue(&mut p);
+                    p.rcol *= p.rcoef;
+                    r.rcol += p.rcol;
+                    if flatsurface || (1.0 - FTINY..=1.0 + FTINY).contains(&nratio) {
+                        r.rxt = r.rot + p.distance();
+                    }
                 }
             }
         }

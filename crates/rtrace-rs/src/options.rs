@@ -24,6 +24,10 @@ pub struct RenderOptions {
     pub directvis: bool,
     /// -ds: source subdivision size ratio.
     pub srcsizerat: f64,
+    /// -dH: disperse light sources seen through a `dielectric` with a Hartmann constant
+    /// (an option of this project, off by default: the reference 6.0a binaries are built
+    /// without Radiance's DISPERSE; see [`crate::dispersion`]).
+    pub disperse: bool,
     /// -me: medium extinction.
     pub cextinction: [f64; 3],
     /// -ma: medium albedo.
@@ -78,6 +82,7 @@ impl Default for RenderOptions {
             vspretest: 512,
             directvis: true,
             srcsizerat: 0.2,
+            disperse: false,
             cextinction: [0.0; 3],
             salbedo: [0.0; 3],
             seccg: 0.0,
@@ -203,6 +208,10 @@ impl RenderOptions {
                 }
                 b'v' => {
                     self.directvis = bool_opt(a, 3, self.directvis)?;
+                    Ok(Some(0))
+                }
+                b'H' => {
+                    self.disperse = bool_opt(a, 3, self.disperse)?;
                     Ok(Some(0))
                 }
                 b's' => {

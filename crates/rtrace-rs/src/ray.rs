@@ -165,6 +165,9 @@ pub struct Ray {
     pub parent_primary_dist: f64,
     /// Number of ancestors.
     pub depth: u32,
+    /// The ray refracted into the medium this ray travels in (dielectric dispersion,
+    /// [`crate::dispersion`]): set on each REFRACTED ray, inherited by its children.
+    pub refraction_entry: Option<crate::dispersion::RefractionEntry>,
     /// Unique ray number (rno).
     pub rno: u64,
 }
@@ -223,6 +226,7 @@ impl Ray {
             parent_primary_dist: 0.0,
             depth: 0,
             rno: 0,
+            refraction_entry: None,
         };
         r.clear();
         r
@@ -264,6 +268,13 @@ impl Ray {
         let mut r = parent.clone();
         r.rcoef = rcoef;
         r.rtype = rt;
+        if rt == rtype::REFRACTED {
+            r.refraction_entry = Some(crate::dispersion::RefractionEntry {
+                dir: parent.dir,
+                normal: parent.ron,
+                nested: parent.crtype & rtype::REFRACTED != 0,
+            });
+        }
         if parent.rot >= FHUGE * 0.99 {
             r.rweight = 0.0;
             r.clear();

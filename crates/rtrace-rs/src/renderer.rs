@@ -541,7 +541,7 @@ impl<'r> Tracer<'r> {
     }
 
     /// Radiance srcray(): the next shadow ray from `r`'s hit towards a source sample.
-    fn srcray(&mut self, sr: &mut Ray, r: &Ray, si: &mut SrcIndex) -> bool {
+    pub(crate) fn srcray(&mut self, sr: &mut Ray, r: &Ray, si: &mut SrcIndex) -> bool {
         *sr = match self.spawn(r, rtype::SHADOW, None) {
             Ok(x) | Err(x) => x,
         };

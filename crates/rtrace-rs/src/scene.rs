@@ -416,16 +416,6 @@ impl Builder<'_> {
                     let lookup = |n: &str| last_mod.get(n).copied();
                     let m = material::build(p, &lookup, &mut self.funcs)
                         .map_err(|e| prim_err(p, &e))?;
-                    if p.kind == "dielectric" && p.rargs.get(4).is_some_and(|&hc| hc != 0.0) {
-                        // Radiance disperses light sources seen through it (dielectric.c
-                        // disperse()); not simulated here, so say so rather than differ
-                        // silently
-                        self.warnings.push(format!(
-                            "{}: dielectric \"{}\": dispersion (Hartmann constant) is not \
-                             simulated; light sources seen through it are not dispersed",
-                            p.loc, p.name
-                        ));
-                    }
                     self.objects.push(Object {
                         name: p.name.clone(),
                         otype: p.kind.clone(),

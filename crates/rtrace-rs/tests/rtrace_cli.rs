@@ -302,10 +302,10 @@ fn option_values_are_checked_like_badarg() {
     );
 }
 
-/// A dispersive dielectric (non-zero Hartmann constant) is traced without dispersion:
-/// that must be said, not differ from Radiance silently.
+/// A dispersive dielectric (non-zero Hartmann constant) loads silently, as in the
+/// reference 6.0a rtrace (whose build has no dispersion; ours is the -dH+ option).
 #[test]
-fn dispersive_dielectric_warns() {
+fn dispersive_dielectric_loads_without_warning_like_reference() {
     let d = tempfile::tempdir().unwrap();
     let s = write_scene(
         d.path(),
@@ -315,7 +315,12 @@ fn dispersive_dielectric_warns() {
     let out = rtrace(&["-h-", "-ov", &s], b"0 -5 0 0 1 0\n");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
-    assert!(err.contains("dielectric \"g\": dispersion"), "{err}");
+    // the reference's only message here: the scene has no light source
+    assert_eq!(
+        err.trim(),
+        "rtrace: warning - no light sources found",
+        "{err}"
+    );
 }
 
 /// A white square and a float ray stream (-ffa) of one ray and four floats of a second.
