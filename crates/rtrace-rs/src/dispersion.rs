@@ -19,6 +19,7 @@
 //! closest of the plain variants tried, 53 of its 120 entries differing by 1 to 11.
 
 use crate::geometry::FTINY;
+pub use crate::ray::RefractionEntry;
 use crate::ray::{bright, rtype, Color, Ray};
 use crate::renderer::Tracer;
 use crate::source::SrcIndex;
@@ -189,15 +190,6 @@ fn lambda(n0: f64, hc: f64, v2: DVec3, dv: DVec3, lr: DVec3) -> i32 {
     }
     // C's double-to-int conversion truncates (saturating here where C is undefined)
     (hc / denom) as i32
-}
-
-/// Where a ray through the glass came in: the direction and surface normal of the ray
-/// that was refracted into it, and whether that ray had itself been refracted already.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RefractionEntry {
-    pub dir: DVec3,
-    pub normal: DVec3,
-    pub nested: bool,
 }
 
 /// Add the dispersed light sources seen along exit ray `vt` of ray `r` leaving a

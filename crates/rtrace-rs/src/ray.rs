@@ -116,6 +116,16 @@ impl Ancestry {
     }
 }
 
+/// Where a ray in a medium came in (what Radiance's dielectric.c finds by walking up the
+/// ray tree to the last REFRACTED ray's parent): that parent's direction and surface
+/// normal, and whether it had itself been refracted already.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RefractionEntry {
+    pub dir: DVec3,
+    pub normal: DVec3,
+    pub nested: bool,
+}
+
 /// One ray and its result.
 #[derive(Debug, Clone)]
 pub struct Ray {
@@ -167,7 +177,7 @@ pub struct Ray {
     pub depth: u32,
     /// The ray refracted into the medium this ray travels in (dielectric dispersion,
     /// [`crate::dispersion`]): set on each REFRACTED ray, inherited by its children.
-    pub refraction_entry: Option<crate::dispersion::RefractionEntry>,
+    pub refraction_entry: Option<RefractionEntry>,
     /// Unique ray number (rno).
     pub rno: u64,
 }
@@ -269,7 +279,7 @@ impl Ray {
         r.rcoef = rcoef;
         r.rtype = rt;
         if rt == rtype::REFRACTED {
-            r.refraction_entry = Some(crate::dispersion::RefractionEntry {
+            r.refraction_entry = Some(RefractionEntry {
                 dir: parent.dir,
                 normal: parent.ron,
                 nested: parent.crtype & rtype::REFRACTED != 0,
