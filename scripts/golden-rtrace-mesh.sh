@@ -6,7 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 eval "$(../shared/tools/radiance-ref)"
-export RAYPATH=.:$RADIANCE_REF_LIB
+# lib/ for helvet.fnt (the reference install has no fonts)
+export RAYPATH=.:$RADIANCE_REF_LIB:lib
 S=fixtures/scenes-mesh
 G=fixtures/golden/rtrace-mesh
 mkdir -p "$G"
@@ -69,6 +70,11 @@ PY
 "$RADIANCE_REF_BIN/oconv" $S/sub.rad > $S/sub.oct
 "$RADIANCE_REF_BIN/oconv" -f $S/sub.rad > $S/subf.oct
 "$RADIANCE_REF_BIN/oconv" $S/patsub.rad > $S/patsub.oct
+# nested instances: patmid.oct places patsub.oct and patmesh.rtm; textmid.oct textsub.oct
+"$RADIANCE_REF_BIN/oconv" $S/patmid.rad > $S/patmid.oct
+"$RADIANCE_REF_BIN/obj2mesh" -a $S/textmats.rad $S/twomat.obj $S/textmesh.rtm
+"$RADIANCE_REF_BIN/oconv" $S/textsub.rad > $S/textsub.oct
+"$RADIANCE_REF_BIN/oconv" $S/textmid.rad > $S/textmid.oct
 
 # rays: a grid looking down on each mesh and a few slanted ones
 python3 - "$S" <<'PY'
@@ -92,6 +98,8 @@ grid("twomat.rays", 0, 2, 0, 5, 12, 16)
 grid("instance.rays", -4.5, 4.5, -1.5, 4.5, 16, 16)
 grid("patmesh.rays", -0.5, 4.5, -0.5, 3, 14, 8)
 grid("instance_pat.rays", -4.5, 4.5, -1.5, 4.5, 16, 8)
+grid("instance_nested.rays", -5, 6.5, -1.5, 6, 22, 8)
+grid("instance_text.rays", -4.5, 5, -3.5, 4.7, 30, 8)
 PY
 
 # golden NAME SCENE "RTRACE OPTIONS"
@@ -109,3 +117,5 @@ golden twomat $S/twomat.rad "$DET -ovnNcLpsmM"
 golden instance $S/instance.rad "$DET -ovnNcLpsmM"
 golden patmesh $S/patmesh.rad "$DET -ovnNcLpsmM"
 golden instance_pat $S/instance_pat.rad "$DET -ovnNcLpsmM"
+golden instance_nested $S/instance_nested.rad "$DET -ovnNcLpsmM"
+golden instance_text $S/instance_text.rad "$DET -ovnNcLpsmM"

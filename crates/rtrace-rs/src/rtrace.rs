@@ -1093,7 +1093,7 @@ fn print_record(
                 let s = match ro {
                     None => "*",
                     Some(o) => {
-                        let m = scene.objects[o].material;
+                        let m = scene.named_material(o);
                         if m == OVOID {
                             "void"
                         } else {

@@ -207,7 +207,50 @@ struct Builder<'a> {
     group_needs_xf: std::collections::HashSet<String>,
     /// Octree files being loaded (instance recursion check).
     loading: Vec<String>,
+    /// The transform the modifiers being added see their objects through (Radiance
+    /// r->rox): the composed transform of every void-modifier instance level above them,
+    /// innermost first, as transform arguments (empty at the top level).
+    mod_xf: Vec<String>,
     load_mesh: &'a MeshLoader<'a>,
+}
+
+/// Text patterns: no transform arguments of their own, but Radiance's do_text() takes the
+/// point through the instance transform (r->rox) all the same.
+const TEXT_KINDS: &[&str] = &["brighttext", "colortext", "mixtext"];
+
+/// Whether a modifier type sees its object through an instance transform.
+fn sees_instance_xf(kind: &str) -> bool {
+    TAKES_TRANSFORM.contains(&kind) || TEXT_KINDS.contains(&kind)
+}
+
+/// Append transform `then` (arguments) to transform arguments `args`, so that `args` is
+/// applied first. `-i 1` between them closes any `-i` group of `args` (Radiance xf()
+/// repeats the steps since the last `-i`), so the two compose as written.
+fn then_xf(args: &mut Vec<String>, then: &[String]) {
+    if then.is_empty() {
+        return;
+    }
+    if !args.is_empty() {
+        args.extend(["-i".to_string(), "1".to_string()]);
+    }
+    args.extend(then.iter().cloned());
+}
+
+/// Build a modifier; `mod_xf` is the instance transform of [`Builder::mod_xf`], which
+/// the caller has already appended to the arguments of the TAKES_TRANSFORM types and
+/// which the text patterns get here.
+fn build_modifier(
+    p: &Primitive,
+    lookup: &dyn Fn(&str) -> Option<i32>,
+    funcs: &mut crate::patterns::FuncEnv,
+    mod_xf: &[String],
+) -> Result<Box<dyn Modifier>, String> {
+    if !mod_xf.is_empty() {
+        if let Some(m) = crate::text::build_placed(p, lookup, mod_xf) {
+            return m;
+        }
+    }
+    material::build(p, lookup, funcs)
 }
 
 impl Builder<'_> {
@@ -259,8 +302,13 @@ impl Builder<'_> {
                 let mut np = tp.clone();
                 np.name = p.name.clone();
                 let kind = ObjKind::Modifier(
-                    material::build(&np, &|n: &str| last_mod.get(n).copied(), &mut self.funcs)
-                        .map_err(|e| prim_err(p, &e))?,
+                    build_modifier(
+                        &np,
+                        &|n: &str| last_mod.get(n).copied(),
+                        &mut self.funcs,
+                        &self.mod_xf,
+                    )
+                    .map_err(|e| prim_err(p, &e))?,
                 );
                 self.objects.push(Object {
                     name: p.name.clone(),
@@ -414,7 +462,7 @@ impl Builder<'_> {
                 }
                 None => {
                     let lookup = |n: &str| last_mod.get(n).copied();
-                    let m = material::build(p, &lookup, &mut self.funcs)
+                    let m = build_modifier(p, &lookup, &mut self.funcs, &self.mod_xf)
                         .map_err(|e| prim_err(p, &e))?;
                     if p.kind == "dielectric" && p.rargs.get(4).is_some_and(|&hc| hc != 0.0) {
                         // Radiance disperses light sources seen through it (dielectric.c
@@ -474,28 +522,46 @@ impl Builder<'_> {
     }
 
     /// Load the targets of the instances queued since `from` (recursively for octrees).
-    fn load_pending(&mut self, from: usize) -> Result<(), SceneError> {
+    /// Returns whether a void-modifier instance among them places something whose
+    /// modifiers see its transform (so the enclosing octree's scene depends on the
+    /// transform it is placed with).
+    fn load_pending(&mut self, from: usize) -> Result<bool, SceneError> {
         let queued: Vec<_> = self.pending.drain(from..).collect();
+        let mut depends = false;
         for (inst, file, is_mesh, loc) in queued {
             let err = |e: String| SceneError(format!("{loc}: {e}"));
+            // Radiance hands the placed modifiers the instance transform (o_mesh and
+            // o_instance set r->rox when the object's modifier is void), composed with the
+            // transforms of the instances this one sits in (o_instance multiplies
+            // rcont.rox by its own): here they get copies with the transforms appended to
+            // their own, innermost first
+            let ins = &self.instances[inst as usize];
+            let own = self.objects[ins.obj as usize].modifier == OVOID;
+            let mut args = Vec::new();
+            if own {
+                if !ins.xf.identity {
+                    args.extend(ins.xf.args.iter().cloned());
+                }
+                then_xf(&mut args, &self.mod_xf);
+            }
             // mesh file errors name the file (Radiance readmesh: "(file): what")
             let target = if is_mesh {
-                // Radiance hands the mesh's own materials the instance transform (o_mesh
-                // sets r->rox), so their patterns see mesh coordinates: here they get
-                // copies with the transform appended to their own
-                let ins = &self.instances[inst as usize];
-                let own = self.objects[ins.obj as usize].modifier == OVOID && !ins.xf.identity;
-                let args = if own { ins.xf.args.clone() } else { Vec::new() };
-                InstTarget::Mesh(self.mesh(&file, &args)?)
+                let id = self.mesh(&file, &args)?;
+                depends |= own
+                    && self.meshes[id as usize]
+                        .geom
+                        .materials
+                        .iter()
+                        .any(|m| sees_instance_xf(&m.kind));
+                InstTarget::Mesh(id)
             } else {
-                let ins = &self.instances[inst as usize];
-                let own = self.objects[ins.obj as usize].modifier == OVOID && !ins.xf.identity;
-                let args = if own { ins.xf.args.clone() } else { Vec::new() };
-                InstTarget::Octree(self.octree(&file, &args).map_err(|e| err(e.0))?)
+                let id = self.octree(&file, &args).map_err(|e| err(e.0))?;
+                depends |= own && self.group_needs_xf.contains(&file);
+                InstTarget::Octree(id)
             };
             self.instances[inst as usize].target = target;
         }
-        Ok(())
+        Ok(depends)
     }
 
     /// The mesh entry of a file, loaded (materials and pseudo objects appended) once.
@@ -512,13 +578,17 @@ impl Builder<'_> {
         if !xf_args.is_empty() {
             for m in &mut materials {
                 if TAKES_TRANSFORM.contains(&m.kind.as_str()) {
+                    m.sargs.extend(["-i".to_string(), "1".to_string()]);
                     m.sargs.extend(xf_args.iter().cloned());
                 }
             }
         }
         let mat0 = self.objects.len() as i32;
         let mut names = HashMap::new();
-        let listed = self.add_prims(&materials, &mut names)?;
+        let outer = std::mem::replace(&mut self.mod_xf, xf_args.to_vec());
+        let listed = self.add_prims(&materials, &mut names);
+        self.mod_xf = outer;
+        let listed = listed?;
         if let Some(&s) = listed.first() {
             let o = &self.objects[s as usize];
             return Err(SceneError(format!(
@@ -554,9 +624,10 @@ impl Builder<'_> {
     }
 
     /// The group of an octree file (ours, or the reference oconv's), loaded once.
-    /// `xf_args`: the transform of a void-modifier instance, which Radiance hands the
-    /// octree's modifiers for their patterns (o_instance sets r->rox); the octree's scene is
-    /// loaded once more for such a transform only if it has modifiers that take one.
+    /// `xf_args`: the transform of a void-modifier instance (composed with those of the
+    /// void instances it sits in), which Radiance hands the octree's modifiers for their
+    /// patterns (o_instance sets r->rox); the octree's scene is loaded once more for such
+    /// a transform only if its modifiers, or those of what it places in turn, see one.
     fn octree(&mut self, file: &str, xf_args: &[String]) -> Result<u32, SceneError> {
         let key = format!("{file}\0{}", xf_args.join(" "));
         if let Some(&id) = self.group_ids.get(&key).or_else(|| {
@@ -573,33 +644,31 @@ impl Builder<'_> {
             .ok_or_else(|| SceneError(format!("cannot find octree file \"{file}\"")))?;
         let (mut prims, _) =
             crate::scene_input::load_scene_arg(&path).map_err(|e| SceneError(e.to_string()))?;
-        let takes = prims
-            .iter()
-            .any(|p| TAKES_TRANSFORM.contains(&p.kind.as_str()));
-        if takes {
-            self.group_needs_xf.insert(file.to_string());
-        }
-        let key = if takes && !xf_args.is_empty() {
+        let takes = prims.iter().any(|p| sees_instance_xf(&p.kind));
+        if !xf_args.is_empty() {
             for p in &mut prims {
                 if TAKES_TRANSFORM.contains(&p.kind.as_str()) {
+                    p.sargs.extend(["-i".to_string(), "1".to_string()]);
                     p.sargs.extend(xf_args.iter().cloned());
                 }
             }
-            key
-        } else {
-            format!("{file}\0")
-        };
-        if let Some(&id) = self.group_ids.get(&key) {
-            return Ok(id);
         }
         self.loading.push(file.to_string());
         let first = self.objects.len();
         let npend = self.pending.len();
         let mut names = HashMap::new();
-        let surfaces = self.add_prims(&prims, &mut names)?;
-        self.resolve_materials(first)?;
-        self.load_pending(npend)?;
+        let outer = std::mem::replace(&mut self.mod_xf, xf_args.to_vec());
+        let loaded = self
+            .add_prims(&prims, &mut names)
+            .and_then(|s| self.resolve_materials(first).map(|_| s))
+            .and_then(|s| self.load_pending(npend).map(|nested| (s, nested)));
+        self.mod_xf = outer;
+        let (surfaces, nested) = loaded?;
         self.loading.pop();
+        let depends = takes || nested;
+        if depends {
+            self.group_needs_xf.insert(file.to_string());
+        }
         let g = build_group(
             &self.objects,
             &self.instances,
@@ -609,6 +678,7 @@ impl Builder<'_> {
         );
         let id = self.groups.len() as u32;
         self.groups.push(g);
+        let key = if depends { key } else { format!("{file}\0") };
         self.group_ids.insert(key, id);
         Ok(id)
     }
@@ -720,6 +790,7 @@ impl Scene {
             group_ids: HashMap::new(),
             group_needs_xf: std::collections::HashSet::new(),
             loading: Vec::new(),
+            mod_xf: Vec::new(),
             load_mesh,
         };
         let mut names = HashMap::new();
@@ -770,6 +841,32 @@ impl Scene {
             HitObj::Obj(i) => self.objects[i as usize].material,
             _ => OVOID,
         }
+    }
+
+    /// Radiance findmaterial() as rtrace -oM names it: the material of object `o`, or,
+    /// where the modifier chain ends without one, a mixture whose own modifier is void
+    /// (initotypes.c: "void mixture de facto material"); OVOID if neither.
+    pub fn named_material(&self, o: usize) -> i32 {
+        let m = self.objects[o].material;
+        if m != OVOID {
+            return m;
+        }
+        let mut k = self.objects[o].modifier;
+        for _ in 0..=self.objects.len() {
+            if k == OVOID {
+                break;
+            }
+            let ob = &self.objects[k as usize];
+            if ob.modifier == OVOID {
+                return if self.modifier(k).is_some_and(|x| x.is_mixture()) {
+                    k
+                } else {
+                    OVOID
+                };
+            }
+            k = ob.modifier;
+        }
+        OVOID
     }
 
     fn is_transparent_mat(&self, m: i32) -> bool {

@@ -8,6 +8,7 @@ use crate::ray::{Color, Ray};
 use crate::renderer::Tracer;
 use crate::scene_input::Primitive;
 use glam::DVec3;
+use rad_parse::transform::{FullTransform, Transform};
 use std::sync::Arc;
 
 /// One glyph: its outline (x, y pairs in 0..=255) and extent.
@@ -285,12 +286,40 @@ pub struct Text {
     spacing: Option<f64>,
     font: Arc<Font>,
     lines: Vec<TextLine>,
+    /// World to text coordinates for text placed by instances (Radiance do_text() takes
+    /// the hit point through r->rox's backward transform).
+    placement: Option<Transform>,
 }
 
 /// Build a text modifier, or None if `p` is not one.
 pub fn build(
     p: &Primitive,
     lookup: &dyn Fn(&str) -> Option<i32>,
+) -> Option<Result<Box<dyn Modifier>, String>> {
+    build_with(p, lookup, None)
+}
+
+/// [`build`] for text placed by instances: `xf_args` is the transform (as arguments) that
+/// takes the text's coordinates to the world's.
+pub fn build_placed(
+    p: &Primitive,
+    lookup: &dyn Fn(&str) -> Option<i32>,
+    xf_args: &[String],
+) -> Option<Result<Box<dyn Modifier>, String>> {
+    if !matches!(p.kind.as_str(), "brighttext" | "colortext" | "mixtext") {
+        return None;
+    }
+    let placement = match FullTransform::from_args(xf_args) {
+        Ok(x) => x.backward,
+        Err(_) => return Some(Err("bad instance transform".into())),
+    };
+    build_with(p, lookup, Some(placement))
+}
+
+fn build_with(
+    p: &Primitive,
+    lookup: &dyn Fn(&str) -> Option<i32>,
+    placement: Option<Transform>,
 ) -> Option<Result<Box<dyn Modifier>, String>> {
     let (fndx, tndx, sndx) = match p.kind.as_str() {
         "brighttext" => (0, 1, 11),
@@ -381,6 +410,7 @@ pub fn build(
             spacing,
             font,
             lines,
+            placement,
         }))
     })())
 }
@@ -424,7 +454,11 @@ impl Text {
 
 impl Modifier for Text {
     fn shade(&self, t: &mut Tracer, _this: i32, r: &mut Ray) -> bool {
-        let fg = self.in_text(r.rop);
+        let p = match &self.placement {
+            Some(b) => b.point(r.rop),
+            None => r.rop,
+        };
+        let fg = self.in_text(p);
         match self.kind {
             TextKind::Bright { fore, back } => r.pcol *= if fg { fore } else { back },
             TextKind::Color { fore, back } => r.pcol *= if fg { fore } else { back },

@@ -85,12 +85,24 @@ fn instanced_patterns_see_instance_coordinates_as_reference() {
 }
 
 #[test]
+fn nested_instances_compose_transforms_for_patterns_as_reference() {
+    check_golden("instance_nested", false);
+}
+
+#[test]
+fn text_patterns_in_instances_and_meshes_see_their_coordinates_as_reference() {
+    check_golden("instance_text", false);
+}
+
+#[test]
 fn meshes_through_our_oconv_match_reference() {
     check_golden("smooth", true);
     check_golden("twomat", true);
     check_golden("patmesh", true);
     check_golden("instance", true);
     check_golden("instance_pat", true);
+    check_golden("instance_nested", true);
+    check_golden("instance_text", true);
 }
 
 /// rtrace on a scene whose mesh file is `rtm` bytes: (success, stderr).

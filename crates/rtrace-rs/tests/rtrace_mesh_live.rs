@@ -141,3 +141,121 @@ fn random_rays_through_meshes_and_instances_match_reference_live() {
     assert!(hits > 500, "only {hits} rays hit something");
     assert_eq!(bad, 0, "{bad} of 3000 records differ");
 }
+
+/// `n` random rays from above over the box `x0..x1`, `y0..y1` (LCG seeded with `seed`).
+fn random_rays_from_above(n: usize, seed: u64, x: (f64, f64), y: (f64, f64)) -> String {
+    let mut seed = seed;
+    let mut rnd = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut rays = String::new();
+    for _ in 0..n {
+        let o = [
+            x.0 + rnd() * (x.1 - x.0),
+            y.0 + rnd() * (y.1 - y.0),
+            rnd() * 3.0 + 1.5,
+        ];
+        let d = [rnd() * 1.2 - 0.6, rnd() * 1.2 - 0.6, -1.0];
+        rays += &format!("{} {} {} {} {} {}\n", o[0], o[1], o[2], d[0], d[1], d[2]);
+    }
+    rays
+}
+
+#[test]
+fn random_rays_through_nested_instances_and_instanced_text_match_reference_live() {
+    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
+        eprintln!(
+            "skipping random_rays_through_nested_instances_and_instanced_text_match_reference_live: \
+             RADIANCE_REF_BIN is not set"
+        );
+        return;
+    };
+    let bin = PathBuf::from(bin);
+    // lib/ for helvet.fnt (the reference install has no fonts)
+    let ref_lib = format!(
+        "{}:lib",
+        std::env::var("RADIANCE_REF_LIB").unwrap_or_default()
+    );
+    let our_lib = repo().join("lib").to_string_lossy().into_owned();
+    let dir = tempfile::tempdir().unwrap();
+    // the two golden scenes (their sub-octrees made by the reference oconv, see
+    // scripts/golden-rtrace-mesh.sh): patterns and text through two and three levels
+    for (k, (scene, x, y)) in [
+        ("instance_nested", (-5.0, 6.5), (-1.5, 6.0)),
+        ("instance_text", (-4.5, 5.0), (-3.5, 4.7)),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let rad = format!("fixtures/scenes-mesh/{scene}.rad");
+        let oct = dir.path().join(format!("{scene}.oct"));
+        std::fs::write(&oct, pipe(&bin.join("oconv"), &ref_lib, &[&rad], b"")).unwrap();
+        let rays = random_rays_from_above(2000, 31 + k as u64, x, y);
+        let opts = [
+            "-h-",
+            "-ab",
+            "0",
+            "-dj",
+            "0",
+            "-ds",
+            "0",
+            "-dt",
+            "0",
+            "-dc",
+            "1",
+            "-ss",
+            "0",
+            "-lr",
+            "8",
+            "-ovnNcLsmM",
+        ];
+        let octs = oct.to_string_lossy().into_owned();
+        let mut ref_args: Vec<&str> = opts.to_vec();
+        ref_args.push(&octs);
+        let reference = String::from_utf8(pipe(
+            &bin.join("rtrace"),
+            &ref_lib,
+            &ref_args,
+            rays.as_bytes(),
+        ))
+        .unwrap();
+        let mut our_args: Vec<&str> = opts.to_vec();
+        our_args.push(&rad);
+        let ours = String::from_utf8(pipe(
+            Path::new(env!("CARGO_BIN_EXE_rtrace")),
+            &our_lib,
+            &our_args,
+            rays.as_bytes(),
+        ))
+        .unwrap();
+        let (a, b): (Vec<&str>, Vec<&str>) = (reference.lines().collect(), ours.lines().collect());
+        assert_eq!(a.len(), 2000, "{scene}: reference records");
+        assert_eq!(b.len(), 2000, "{scene}: our records");
+        // Tolerance: the issue's 0.5 % or 1e-6 absolute at deterministic settings
+        let mut bad = 0;
+        let mut hits = 0;
+        for (x, y) in a.iter().zip(&b) {
+            hits += !x.ends_with("*\t*\t*\t") as usize;
+            let ok = x.split('\t').zip(y.split('\t')).all(|(u, v)| {
+                match (u.parse::<f64>(), v.parse::<f64>()) {
+                    (Ok(p), Ok(q)) => (p - q).abs() <= 1e-6 || (p - q).abs() <= 0.005 * p.abs(),
+                    _ => u == v,
+                }
+            });
+            if !ok {
+                bad += 1;
+                if bad <= 5 {
+                    eprintln!("{scene}: reference {x}\nours      {y}");
+                }
+            }
+        }
+        // the placed objects cover a tenth (nested) to a third (text) of the area the
+        // rays start over: enough hits that the check is not empty
+        eprintln!("{scene}: {hits} of 2000 rays hit, {bad} records differ");
+        assert!(hits > 150, "{scene}: only {hits} rays hit something");
+        assert_eq!(bad, 0, "{scene}: {bad} of 2000 records differ");
+    }
+}
