@@ -338,13 +338,15 @@ impl Study {
                 rows[p as usize / w].push(p);
             }
         }
+        // the sun's sources (and virtual sources) once for all rows
+        let sun = annual::sun_sources(&v.renderer, ss);
         let mut over: Vec<(usize, f64, f64)> = rows
             .par_iter()
             .enumerate()
             .filter(|(_, r)| !r.is_empty())
             .flat_map_iter(|(row, pixels)| {
                 let mut tr = v.renderer.tracer(row as u64 + 1);
-                annual::set_sun(&mut tr, ss);
+                annual::apply_sun(&mut tr, &sun, ss);
                 let mut out = Vec::new();
                 for &p in pixels {
                     let p = p as usize;

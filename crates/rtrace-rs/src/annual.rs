@@ -197,30 +197,74 @@ fn sun_index(ren: &Renderer) -> Option<(usize, i32)> {
     scene.sources.iter().enumerate().find_map(|(i, s)| {
         let o = &scene.objects[s.so as usize];
         let m = o.modifier;
-        (m >= 0 && scene.objects[m as usize].name == SUN_MATERIAL).then_some((i, m))
+        (s.relayed.is_none() && m >= 0 && scene.objects[m as usize].name == SUN_MATERIAL)
+            .then_some((i, m))
     })
 }
 
-/// Point a tracer's annual sun at `ss` (direction, size, radiance), sky and ambient.
-pub fn set_sun(t: &mut crate::renderer::Tracer, ss: &SunSky) {
-    if let Some((si, m)) = sun_index(t.ren) {
-        let src = &mut t.srcs[si];
-        let dir = ss.sun_dir.normalize();
-        src.sloc = dir;
-        let theta = std::f64::consts::PI / 360.0 * ss.sun_angle;
-        src.ss2 = 2.0 * std::f64::consts::PI * (1.0 - theta.cos());
-        src.srad = (src.ss2 / std::f64::consts::PI).sqrt();
-        let u = crate::source::perpendicular(dir) * (0.5 * src.ss2.sqrt());
-        src.ss[0] = u;
-        src.ss[1] = dir.cross(u);
-        src.ss[2] = DVec3::ZERO;
-        t.light_override = Some((m, ss.sun_radiance));
-        // the sun's images in mirrors move with it
-        let ren = t.ren;
-        crate::virtuals::reproject(&ren.scene, &mut t.srcs);
+/// The light sources of the annual scene for one sun: the sun's record moved and sized,
+/// and the virtual sources (mirrors, prism1/prism2, `-dr` relays deep, pretested with
+/// `-dp`) made anew for it, the same as a scene built with that sun would have them.
+/// Make it once per sun and hand it to every tracer with [`apply_sun`].
+pub struct SunSources {
+    srcs: Vec<crate::source::SrcRec>,
+    light_override: Option<(i32, Color)>,
+}
+
+impl SunSources {
+    /// The light sources: the real ones, then the virtual ones.
+    pub fn sources(&self) -> &[crate::source::SrcRec] {
+        &self.srcs
     }
+}
+
+/// The sources of `ren`'s annual scene (made by [`scene_with_sun`]) with the sun of `ss`.
+pub fn sun_sources(ren: &Renderer, ss: &SunSky) -> SunSources {
+    let scene = &ren.scene;
+    let Some((si, m)) = sun_index(ren) else {
+        return SunSources {
+            srcs: scene.sources.clone(),
+            light_override: None,
+        };
+    };
+    // the real sources come first, the virtual ones after them (markvirtuals())
+    let nreal = scene
+        .sources
+        .iter()
+        .take_while(|s| s.relayed.is_none())
+        .count();
+    let mut real = scene.sources[..nreal].to_vec();
+    let src = &mut real[si];
+    let dir = ss.sun_dir.normalize();
+    src.sloc = dir;
+    let theta = std::f64::consts::PI / 360.0 * ss.sun_angle;
+    src.ss2 = 2.0 * std::f64::consts::PI * (1.0 - theta.cos());
+    src.srad = (src.ss2 / std::f64::consts::PI).sqrt();
+    let u = crate::source::perpendicular(dir) * (0.5 * src.ss2.sqrt());
+    src.ss[0] = u;
+    src.ss[1] = dir.cross(u);
+    src.ss[2] = DVec3::ZERO;
+    let light_override = Some((m, ss.sun_radiance));
+    SunSources {
+        srcs: crate::virtuals::virtual_sources_for(ren, real, light_override),
+        light_override,
+    }
+}
+
+/// Prepare a tracer with the sources of one sun (from [`sun_sources`]), and the sky and
+/// ambient of `ss`.
+pub fn apply_sun(t: &mut crate::renderer::Tracer, sun: &SunSources, ss: &SunSky) {
+    t.set_sources(sun.srcs.clone());
+    t.light_override = sun.light_override;
     t.sky = ss.sky.clone();
     t.ambient_override = ss.ambient;
+}
+
+/// Point a tracer's annual sun at `ss` (direction, size, radiance, the virtual sources
+/// made for it), sky and ambient: [`sun_sources`] then [`apply_sun`].
+pub fn set_sun(t: &mut crate::renderer::Tracer, ss: &SunSky) {
+    let sun = sun_sources(t.ren, ss);
+    apply_sun(t, &sun, ss);
 }
 
 /// Shade one record with a prepared tracer (Radiance's raytrace() after localhit()).
@@ -246,11 +290,12 @@ pub fn shade_record(t: &mut crate::renderer::Tracer, rec: &HitRecord) -> Color {
 pub fn shade(ren: &Renderer, rec: &ViewRecords, ss: &SunSky) -> Vec<Color> {
     let per = rec.samples;
     let w = rec.width;
+    let sun = sun_sources(ren, ss);
     (0..rec.height)
         .into_par_iter()
         .flat_map_iter(|row| {
             let mut t = ren.tracer(row as u64 + 1);
-            set_sun(&mut t, ss);
+            apply_sun(&mut t, &sun, ss);
             let mut out = Vec::with_capacity(w);
             for col in 0..w {
                 let base = (row * w + col) * per;

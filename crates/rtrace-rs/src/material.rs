@@ -1264,10 +1264,12 @@ impl Mirror {
 
 impl Modifier for Mirror {
     fn shade(&self, t: &mut Tracer, this: i32, r: &mut Ray) -> bool {
-        let scene = t.scene();
-        let src_so = |rs: i32| scene.sources.get(rs as usize).map(|s| HitObj::Obj(s.so));
+        // the tracer's sources (the annual study's differ from the scene's)
+        let rsrc_so = (r.rsrc >= 0)
+            .then(|| t.srcs.get(r.rsrc as usize).map(|s| HitObj::Obj(s.so)))
+            .flatten();
         if let Some(alt) = self.alt {
-            if (r.rsrc < 0 || src_so(r.rsrc) != Some(r.ro))
+            if (r.rsrc < 0 || rsrc_so != Some(r.ro))
                 && !(r.crtype & (rtype::AMBIENT | rtype::SPECULAR) != 0 && r.rod > 0.0)
             {
                 if alt == OVOID {
@@ -1277,7 +1279,7 @@ impl Modifier for Mirror {
                 return t.rayshade(r, alt);
             }
         }
-        if r.rsrc >= 0 && src_so(r.rsrc) != Some(r.ro) {
+        if r.rsrc >= 0 && rsrc_so != Some(r.ro) {
             return true;
         }
         if r.rod < 0.0 {
@@ -1566,17 +1568,18 @@ impl Modifier for Light {
             r.rcoef = Color::ZERO;
             return true;
         }
+        // the tracer's sources (the annual study's differ from the scene's): object, flags
         let src = if r.rsrc >= 0 {
-            scene.sources.get(r.rsrc as usize)
+            t.srcs.get(r.rsrc as usize).map(|s| (s.so, s.sflags))
         } else {
             None
         };
         let is_illum = self.kind == LightKind::Illum;
-        if let Some(s) = src {
-            if HitObj::Obj(s.so) != r.ro {
+        if let Some((so, sflags)) = src {
+            if HitObj::Obj(so) != r.ro {
                 // wrongsource unless an illum that may pass
                 let weak = {
-                    let m = scene.objects[s.so as usize].material;
+                    let m = scene.objects[so as usize].material;
                     scene.modifier(m).is_some_and(|md| {
                         matches!(
                             md.light_info(),
@@ -1584,7 +1587,7 @@ impl Modifier for Light {
                         )
                     })
                 };
-                let illumblock = s.sflags & SVIRTUAL == 0 && r.rod > 0.0 && weak;
+                let illumblock = sflags & SVIRTUAL == 0 && r.rod > 0.0 && weak;
                 if !is_illum || illumblock {
                     r.rcoef = Color::ZERO;
                     return true;
@@ -1594,7 +1597,7 @@ impl Modifier for Light {
         // passillum
         if is_illum
             && (r.rsrc < 0
-                || src.is_none_or(|s| HitObj::Obj(s.so) != r.ro || s.sflags & SVIRTUAL != 0))
+                || src.is_none_or(|(so, sflags)| HitObj::Obj(so) != r.ro || sflags & SVIRTUAL != 0))
         {
             if let Some(alt) = self.alt {
                 return t.rayshade(r, alt);

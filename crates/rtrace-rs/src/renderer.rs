@@ -76,8 +76,10 @@ pub struct Renderer {
     pub ambient: Box<dyn AmbientCalc>,
     /// Radiance's `Lamb`: the white Lambertian used for -i irradiance (colour pi).
     lamb: NormalMat,
-    /// How each source is partitioned (a virtual source: as its real source).
+    /// How each real source is partitioned (a virtual source is as its real source).
     pub(crate) src_shape: Vec<SrcShapeKind>,
+    /// The flat mirror and prism surfaces that relay sources (-dr), in object order.
+    pub(crate) relays: Vec<u32>,
     /// Rays carry their transmission ancestry only if some antimatter has a material
     /// first (the caps of m_clip.c are its one use).
     track_ancestry: bool,
@@ -156,6 +158,7 @@ impl Renderer {
             ambient,
             lamb: NormalMat::lambertian(),
             src_shape,
+            relays: Vec::new(),
             track_ancestry,
         };
         // sources seen in mirrors (Radiance markvirtuals() after marksources())
@@ -232,6 +235,13 @@ impl<'r> Tracer<'r> {
         }
         self.nrays += 1;
         r
+    }
+
+    /// Use `srcs` as this tracer's light sources (the annual study's sun and the virtual
+    /// sources made for it), with fresh shadow-test statistics.
+    pub(crate) fn set_sources(&mut self, srcs: Vec<source::SrcRec>) {
+        self.src_stats = vec![(2, 1); srcs.len()];
+        self.srcs = srcs;
     }
 
     /// Evaluate a ray according to its kind (Radiance rayvalue()).
@@ -556,15 +566,15 @@ impl<'r> Tracer<'r> {
             let rng = &mut self.rng;
             let mut jit = || rng.next_f64();
             let shapes = &self.ren.src_shape;
-            let d = source::next_sample(
-                &self.srcs,
-                sr,
-                si,
-                o.srcsizerat,
-                o.dstrsrc,
-                &mut jit,
-                &|sn| shapes[sn],
-            );
+            let srcs = &self.srcs;
+            // a virtual source is partitioned as the real source it relays
+            let shape = |mut sn: usize| {
+                while let Some(b) = srcs[sn].relayed {
+                    sn = b;
+                }
+                shapes[sn]
+            };
+            let d = source::next_sample(srcs, sr, si, o.srcsizerat, o.dstrsrc, &mut jit, &shape);
             if d == 0.0 {
                 return false;
             }

@@ -6,10 +6,10 @@
 //! pretested for obstruction.
 
 use crate::geometry::{ConeKind, FTINY};
-use crate::ray::{bright, rtype, Eval, HitObj, Ray};
-use crate::renderer::Renderer;
+use crate::ray::{bright, rtype, Color, Eval, HitObj, Ray};
+use crate::renderer::{Renderer, Tracer};
 use crate::scene::{ObjKind, Scene, Shape, OVOID};
-use crate::source::{Spot, SrcShapeKind};
+use crate::source::Spot;
 use crate::source::{
     SrcIndex, SrcRec, SCIR, SDISTANT, SFLAT, SFOLLOW, SPROX, SSKIP, SSPOT, SVIRTUAL,
 };
@@ -424,7 +424,8 @@ fn project_source(
 /// Pretest a new virtual source (vstestvis()): sample points on the relay disk and trace
 /// to the relayed source. Entirely blocked: SSKIP; entirely clear: SFOLLOW dropped, so that
 /// shadow rays stop at the relay; otherwise the flags stay and every shadow ray is followed.
-fn pretest(ren: &Renderer, flags: u32, relay: u32, oc: DVec3, or2: f64, sn: usize) -> u32 {
+fn pretest(m: &Marking, flags: u32, relay: u32, oc: DVec3, or2: f64, sn: usize) -> u32 {
+    let ren = m.ren;
     let o = &ren.opts;
     if o.vspretest <= 0 {
         return flags;
@@ -433,7 +434,7 @@ fn pretest(ren: &Renderer, flags: u32, relay: u32, oc: DVec3, or2: f64, sn: usiz
     let Some((onorm, _)) = plane_of(scene, relay) else {
         return flags;
     };
-    let s = &scene.sources[sn];
+    let s = &m.srcs[sn];
     let mut n = if s.sflags & SDISTANT != 0 {
         let ext = scene.bbox.1 - scene.bbox.0;
         // oconv's cube: the largest extent plus its margins
@@ -452,7 +453,7 @@ fn pretest(ren: &Renderer, flags: u32, relay: u32, oc: DVec3, or2: f64, sn: usiz
     let stestlim = n * STESTMAX;
     let mut ssn = 0usize;
     let (mut nhit, mut nok) = (0usize, 0usize);
-    let mut t = ren.tracer(5827 + 931 * sn as u64);
+    let mut t = m.tracer(5827 + 931 * sn as u64);
     let mut si = SrcIndex::new();
     for _ in 0..n {
         // a point on the relay surface, reached from one unit in front of its plane
@@ -522,22 +523,29 @@ fn shadow_root(ren: &Renderer, org: DVec3) -> Ray {
     r
 }
 
-/// The shape used to partition virtual source `i`: its real source's (nextssamp()).
-fn base_shape(ren: &Renderer, mut i: usize) -> SrcShapeKind {
-    while let Some(b) = ren.scene.sources[i].relayed {
-        i = b;
-    }
-    ren.src_shape[i]
+/// The sources being marked: the real ones, then the virtual ones as they are added,
+/// with the emitted radiance the tracers of the pretests see (the annual study's sun).
+struct Marking<'r> {
+    ren: &'r Renderer,
+    srcs: Vec<SrcRec>,
+    light_override: Option<(i32, Color)>,
 }
 
-/// Radiance markvirtuals(): append the virtual sources of every source in every mirror,
-/// `-dr` relays deep. Returns the warnings Radiance prints (non-flat mirrors).
-pub fn mark_virtuals(ren: &mut Renderer) -> Vec<String> {
-    let mut warnings = Vec::new();
-    if ren.opts.directrelay <= 0 {
-        return warnings;
+impl<'r> Marking<'r> {
+    /// A tracer that sees the sources marked so far (Radiance's pretests trace with the
+    /// source list as it stands).
+    fn tracer(&self, seed: u64) -> Tracer<'r> {
+        let mut t = self.ren.tracer(seed);
+        t.set_sources(self.srcs.clone());
+        t.light_override = self.light_override;
+        t
     }
-    let scene = &ren.scene;
+}
+
+/// The relay surfaces of a scene (mirror, prism1 or prism2 surfaces that are flat), and
+/// the warnings Radiance prints for the others.
+pub(crate) fn relay_surfaces(scene: &Scene) -> (Vec<u32>, Vec<String>) {
+    let mut warnings = Vec::new();
     let mut relays = Vec::new();
     for (i, o) in scene.objects.iter().enumerate() {
         if !is_vlight_surface(scene, i) {
@@ -552,58 +560,97 @@ pub fn mark_virtuals(ren: &mut Renderer) -> Vec<String> {
         }
         relays.push(i as u32);
     }
+    (relays, warnings)
+}
+
+/// Radiance markvirtuals(): append the virtual sources of every source in every mirror,
+/// `-dr` relays deep. Returns the warnings Radiance prints (non-flat mirrors).
+pub fn mark_virtuals(ren: &mut Renderer) -> Vec<String> {
+    if ren.opts.directrelay <= 0 {
+        return Vec::new();
+    }
+    let (relays, warnings) = relay_surfaces(&ren.scene);
     if relays.is_empty() {
         return warnings;
     }
-    let nr = ren.opts.directrelay;
-    for sn in (0..ren.scene.sources.len()).rev() {
-        add_virtuals(ren, &relays, sn, nr);
-    }
+    ren.scene.sources = with_virtuals(ren, &relays, ren.scene.sources.clone(), None);
+    ren.relays = relays;
     warnings
 }
 
+/// The real sources `real` (the renderer's, some of them moved) with the virtual sources
+/// a scene built with them would have: markvirtuals() run again, with the same `-dr`
+/// depth, the same pretests (`-dp`) and the same random numbers. `light_override` is the
+/// emitted radiance the pretests see for a light material (the annual study's sun).
+pub fn virtual_sources_for(
+    ren: &Renderer,
+    real: Vec<SrcRec>,
+    light_override: Option<(i32, Color)>,
+) -> Vec<SrcRec> {
+    if ren.opts.directrelay <= 0 || ren.relays.is_empty() {
+        return real;
+    }
+    with_virtuals(ren, &ren.relays, real, light_override)
+}
+
+/// markvirtuals() over the real sources `srcs`: they and their virtual sources.
+fn with_virtuals(
+    ren: &Renderer,
+    relays: &[u32],
+    srcs: Vec<SrcRec>,
+    light_override: Option<(i32, Color)>,
+) -> Vec<SrcRec> {
+    let mut m = Marking {
+        ren,
+        srcs,
+        light_override,
+    };
+    let nr = ren.opts.directrelay;
+    for sn in (0..m.srcs.len()).rev() {
+        add_virtuals(&mut m, relays, sn, nr);
+    }
+    m.srcs
+}
+
 /// addvirtuals()/vproject(): the virtual sources of source `sn`, `nr` relays deep.
-fn add_virtuals(ren: &mut Renderer, relays: &[u32], sn: usize, nr: i32) {
-    if nr <= 0 || ren.scene.sources[sn].sflags & SSKIP != 0 {
+fn add_virtuals(m: &mut Marking, relays: &[u32], sn: usize, nr: i32) {
+    if nr <= 0 || m.srcs[sn].sflags & SSKIP != 0 {
         return;
     }
     for &relay in relays {
-        if relay == ren.scene.sources[sn].so {
+        if relay == m.srcs[sn].so {
             continue; // an object cannot project itself
         }
-        for (pm, pn) in projections(ren, relay, sn) {
+        for (pm, pn) in projections(m, relay, sn) {
             if pm.is_identity() {
                 // Radiance quirk (rtrace -dr): makevsrc() answers 0 for a no-op projection
                 // (a prism passing light straight on), which vproject() takes for the new
                 // source's number, so the virtual sources of source 0 are added once more
                 // with the relays left (its projection number lands in the real source's
                 // aiming counter, which only the aiming-failure warning reads)
-                add_virtuals(ren, relays, 0, nr - 1);
+                add_virtuals(m, relays, 0, nr - 1);
                 continue;
             }
-            let Some((mut rec, oc, r2)) =
-                project_source(&ren.scene, &ren.scene.sources, relay, sn, &pm, pn)
+            let Some((mut rec, oc, r2)) = project_source(&m.ren.scene, &m.srcs, relay, sn, &pm, pn)
             else {
                 continue;
             };
-            rec.sflags = pretest(ren, rec.sflags, relay, oc, r2, sn);
+            rec.sflags = pretest(m, rec.sflags, relay, oc, r2, sn);
             if rec.sflags & SSKIP != 0 {
                 continue; // obstructed
             }
-            ren.scene.sources.push(rec);
-            let ns = ren.scene.sources.len() - 1;
-            let shape = base_shape(ren, ns);
-            ren.src_shape.push(shape);
-            add_virtuals(ren, relays, ns, nr - 1);
+            m.srcs.push(rec);
+            let ns = m.srcs.len() - 1;
+            add_virtuals(m, relays, ns, nr - 1);
         }
     }
 }
 
 /// The projections of source `sn` through relay `relay` with their numbers (the
 /// VSMATERIAL's vproj() for each of its nproj): a mirror's reflection, a prism's shears.
-fn projections(ren: &Renderer, relay: u32, sn: usize) -> Vec<(Affine, u8)> {
-    let scene = &ren.scene;
-    let s = &scene.sources[sn];
+fn projections(m: &Marking, relay: u32, sn: usize) -> Vec<(Affine, u8)> {
+    let scene = &m.ren.scene;
+    let s = &m.srcs[sn];
     match director_of(scene, relay) {
         None => mirror_projection(scene, relay, s)
             .map(|pm| (pm, 0))
@@ -611,34 +658,10 @@ fn projections(ren: &Renderer, relay: u32, sn: usize) -> Vec<(Affine, u8)> {
             .collect(),
         Some(d) => {
             // the test ray evaluates the prism's expressions: a tracer for its evaluator
-            let mut t = ren.tracer(0);
+            let mut t = m.ren.tracer(0);
             (0..d.nproj)
                 .filter_map(|n| d.projection(&mut t, relay, s, n).map(|pm| (pm, n as u8)))
                 .collect()
-        }
-    }
-}
-
-/// Recompute virtual sources after their real sources moved (the annual study's sun):
-/// each keeps its relay, is redrawn from its (already updated) relayed source, and has
-/// every shadow ray followed, since the pretest was for the old position.
-pub fn reproject(scene: &Scene, srcs: &mut [SrcRec]) {
-    for i in 0..srcs.len() {
-        let Some(sn) = srcs[i].relayed else {
-            continue;
-        };
-        let relay = srcs[i].so;
-        // a prism's projection needs its expressions evaluated with a tracer, which the
-        // annual study does not hand over: its virtual sources are dropped when the sun
-        // moves (a mirror's are redrawn)
-        let pm = if director_of(scene, relay).is_some() {
-            None
-        } else {
-            mirror_projection(scene, relay, &srcs[sn])
-        };
-        match pm.and_then(|pm| project_source(scene, srcs, relay, sn, &pm, 0)) {
-            Some((rec, _, _)) if srcs[sn].sflags & SSKIP == 0 => srcs[i] = rec,
-            _ => srcs[i].sflags |= SSKIP,
         }
     }
 }
