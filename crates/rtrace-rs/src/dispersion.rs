@@ -15,8 +15,11 @@
 //! The cumulative tristimulus table is derived here from the CIE 1931 2 degree observer
 //! (data/cie1931_2deg_5nm.tsv): 5 nm samples summed from 360 nm up to each 10 nm step plus
 //! 5 nm, normalised to 255 and rounded. Radiance's own table is not a reproducible
-//! integration of the CIE data (its ȳ has a heavier blue tail); this derivation is the
-//! closest of the plain variants tried, 53 of its 120 entries differing by 1 to 11.
+//! integration of the CIE data (its ȳ has a heavier blue tail); of the variants tried
+//! (1, 5 or 10 nm data, sums or trapezoids, up to w, w + 5 or w + 10 nm, rounded or
+//! truncated; the CIE 1964 10 degree observer and the Judd and Judd-Vos ȳ are no closer)
+//! this one has the fewest differing entries (53 of 120, by 1 to 11) and the smallest
+//! median error on dispersed rays against Radiance's DISPERSE build.
 
 use crate::geometry::FTINY;
 pub use crate::ray::RefractionEntry;
