@@ -2,7 +2,7 @@
 //! drawn with Radiance's helvet.fnt vector font (falsecolor-rs's psign).
 
 use crate::accumulate::GlareMaps;
-use falsecolor_rs::font::{psign, Font, SignStyle};
+use falsecolor_rs::font::{self, psign, Font, SignStyle};
 use image::{Rgb, RgbImage};
 
 const MONTHS: [&str; 12] = [
@@ -47,7 +47,7 @@ impl Canvas {
         Canvas {
             img: RgbImage::from_pixel(w, h, Rgb(WHITE)),
             // without a font the pictures still come out, unlabelled
-            font: Font::helvet().ok(),
+            font: font::helvet().ok(),
         }
     }
 

@@ -1,9 +1,9 @@
-//! Radiance's polygonal vector fonts (helvet.fnt) and the text pictures psign makes of
-//! them: glyph loading, squeezed and uniform character spacing, the 3x3 super-sampled
-//! parity fill, all in the integer arithmetic of Radiance's font.c and psign.c so the
-//! legend's text has the same pixels.
+//! The text pictures psign makes of Radiance's polygonal vector fonts (helvet.fnt, read
+//! and spaced by rad-font): the 3x3 super-sampled parity fill, in the integer arithmetic
+//! of Radiance's psign.c so the legend's text has the same pixels.
 
 use crate::colr::{setcolr, Colr, ColrImage};
+pub use rad_font::{Font, FontError, Glyph};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -13,182 +13,11 @@ const EMBEDDED_HELVET: &str = include_str!("../../../lib/helvet.fnt");
 /// psign's super-sampling factor (`SSS`).
 const SSS: i64 = 3;
 
-/// One glyph: its closed outline in the font's 0..255 grid and its extent.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Glyph {
-    pub vertices: Vec<(u8, u8)>,
-    pub left: i64,
-    pub right: i64,
-    pub top: i64,
-    pub bottom: i64,
-}
-
-/// A loaded font: glyphs by character code and the mean glyph width.
-#[derive(Debug, Clone)]
-pub struct Font {
-    glyphs: Vec<Option<Glyph>>,
-    /// Mean width of the glyphs that have an extent (font.c's `mwidth`).
-    pub mwidth: i64,
-}
-
-/// A font file that is not what font.c expects.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct FontError {
-    pub file: String,
-    pub what: String,
-}
-
-impl fmt::Display for FontError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} in font file \"{}\"", self.what, self.file)
-    }
-}
-
-impl std::error::Error for FontError {}
-
-impl Font {
-    /// helvet.fnt from RAYPATH as psign finds it, or the embedded copy if it is not there.
-    pub fn helvet() -> Result<Font, FontError> {
-        match find_on_raypath("helvet.fnt") {
-            Some(path) => {
-                let text = std::fs::read_to_string(&path).map_err(|e| FontError {
-                    file: path.display().to_string(),
-                    what: format!("cannot read ({e})"),
-                })?;
-                Font::parse(&text, &path.display().to_string())
-            }
-            None => Font::parse(EMBEDDED_HELVET, "helvet.fnt (built in)"),
-        }
-    }
-
-    /// Parse a font file: `code nverts x y x y ...` integers, `#` comments (font.c getfont).
-    pub fn parse(text: &str, file: &str) -> Result<Font, FontError> {
-        let err = |what: String| FontError {
-            file: file.to_string(),
-            what,
-        };
-        let mut words = text
-            .lines()
-            .flat_map(|l| l.split('#').next().unwrap_or("").split_whitespace());
-        let mut glyphs: Vec<Option<Glyph>> = vec![None; 256];
-        let (mut wsum, mut ngly) = (0i64, 0i64);
-        while let Some(w) = words.next() {
-            let code: i64 = w.parse().map_err(|_| err("non-integer".into()))?;
-            if !(1..=255).contains(&code) {
-                return Err(err(format!("illegal character ({code})")));
-            }
-            if glyphs[code as usize].is_some() {
-                return Err(err(format!("duplicate character ({code})")));
-            }
-            let nv: i64 = words
-                .next()
-                .and_then(|w| w.parse().ok())
-                .filter(|n| (0..=32000).contains(n))
-                .ok_or_else(|| err(format!("bad # vertices for character ({code})")))?;
-            let mut g = Glyph {
-                vertices: Vec::with_capacity(nv as usize),
-                left: 128,
-                right: 128,
-                top: 128,
-                bottom: 128,
-            };
-            for _ in 0..nv {
-                let mut xy = [0u8; 2];
-                for v in xy.iter_mut() {
-                    *v = words
-                        .next()
-                        .and_then(|w| w.parse::<i64>().ok())
-                        .filter(|n| (0..=255).contains(n))
-                        .ok_or_else(|| err(format!("bad vertex for character ({code})")))?
-                        as u8;
-                }
-                // font.c follows the limits with if/else-if from 128, so a coordinate
-                // below the current minimum never also raises the maximum.
-                let (x, y) = (xy[0] as i64, xy[1] as i64);
-                if x < g.left {
-                    g.left = x;
-                } else if x > g.right {
-                    g.right = x;
-                }
-                if y < g.bottom {
-                    g.bottom = y;
-                } else if y > g.top {
-                    g.top = y;
-                }
-                g.vertices.push((xy[0], xy[1]));
-            }
-            if g.right - g.left != 0 && g.top - g.bottom != 0 {
-                ngly += 1;
-                wsum += g.right - g.left;
-            }
-            glyphs[code as usize] = Some(g);
-        }
-        let mwidth = if ngly > 0 { wsum / ngly } else { 0 };
-        Ok(Font { glyphs, mwidth })
-    }
-
-    fn glyph(&self, c: u8) -> Option<&Glyph> {
-        self.glyphs[c as usize].as_ref()
-    }
-
-    /// font.c `uniftext`: every known character one full cell (255) wide. Returns the
-    /// per-character offsets (one more than characters) and the line width.
-    fn uniform_spacing(&self, text: &[u8]) -> (Vec<i64>, i64) {
-        let mut sp = Vec::with_capacity(text.len() + 1);
-        sp.push(0);
-        let mut len = 0;
-        for &c in text {
-            let s = if self.glyph(c).is_some() { 255 } else { 0 };
-            len += s;
-            sp.push(s);
-        }
-        (sp, len)
-    }
-
-    /// font.c `squeeztext`: characters packed by their extents with `cis` units between.
-    fn squeezed_spacing(&self, text: &[u8], cis: i64) -> (Vec<i64>, i64) {
-        let mut sp = vec![0i64; text.len() + 1];
-        let mut k = 0usize;
-        let mut t = 0usize;
-        let mut linelen = 0;
-        let mut gp: Option<&Glyph> = None;
-        while t < text.len() {
-            gp = self.glyph(text[t]);
-            t += 1;
-            if gp.is_some() {
-                break;
-            }
-            sp[k] = 0;
-            k += 1;
-        }
-        let cis = cis / 2;
-        sp[k] = cis;
-        while let Some(g) = gp {
-            if !g.vertices.is_empty() {
-                sp[k] += cis - g.left;
-                linelen += sp[k];
-                k += 1;
-                sp[k] = g.right + cis;
-            } else {
-                linelen += sp[k];
-                k += 1;
-                sp[k] = self.mwidth;
-            }
-            gp = None;
-            while t < text.len() {
-                gp = self.glyph(text[t]);
-                t += 1;
-                if gp.is_some() {
-                    break;
-                }
-                linelen += sp[k];
-                k += 1;
-                sp[k] = 0;
-            }
-        }
-        sp[k] += cis;
-        linelen += sp[k];
-        (sp, linelen)
+/// helvet.fnt from RAYPATH as psign finds it, or the embedded copy if it is not there.
+pub fn helvet() -> Result<Font, FontError> {
+    match find_on_raypath("helvet.fnt") {
+        Some(path) => Font::read(&path),
+        None => Font::parse(EMBEDDED_HELVET, "helvet.fnt (built in)"),
     }
 }
 
@@ -256,18 +85,18 @@ impl std::error::Error for SignTooLarge {}
 
 pub fn psign(font: &Font, lines: &[&[u8]], style: &SignStyle) -> Result<ColrImage, SignTooLarge> {
     let cheight = style.height * SSS;
-    let spaced: Vec<(Vec<i64>, i64)> = lines
+    let spaced: Vec<(Vec<i32>, i32)> = lines
         .iter()
         .map(|l| {
             if style.spacing < -1.0 / 256.0 {
-                font.squeezed_spacing(l, (style.spacing * -256.0) as i64)
+                font.squeezed_spacing(l, (style.spacing * -256.0) as i32)
             } else {
                 // Positive spacing (proportional text) is not something falsecolor asks for.
                 font.uniform_spacing(l)
             }
         })
         .collect();
-    let maxwidth = spaced.iter().map(|s| s.1).max().unwrap_or(0);
+    let maxwidth = spaced.iter().map(|s| i64::from(s.1)).max().unwrap_or(0);
     let nlines = lines.len() as i64;
     let cwidth = (cheight as f64 / style.aspect + 0.5) as i64;
     let mut xsiz = (maxwidth * cwidth) >> 8;
@@ -291,7 +120,7 @@ pub fn psign(font: &Font, lines: &[&[u8]], style: &SignStyle) -> Result<ColrImag
         let ty0 = l as i64 * 256;
         let mut c = 0;
         for (i, &ch) in line.iter().enumerate() {
-            c += sp[i];
+            c += i64::from(sp[i]);
             if let Some(g) = font.glyph(ch) {
                 map.glyph(g, c, ty0, cwidth, cheight);
             }
@@ -336,10 +165,10 @@ impl Bitmap {
 
     /// psign `mapglyph`: the glyph outline's edges, each toggling one bit per scanline.
     fn glyph(&mut self, g: &Glyph, tx0: i64, ty0: i64, cwidth: i64, cheight: i64) {
-        let map = |v: (u8, u8)| {
+        let map = |v: [u8; 2]| {
             (
-                ((v.0 as i64 + tx0) * cwidth) >> 8,
-                ((v.1 as i64 + ty0) * cheight) >> 8,
+                ((v[0] as i64 + tx0) * cwidth) >> 8,
+                ((v[1] as i64 + ty0) * cheight) >> 8,
             )
         };
         let Some(&last) = g.vertices.last() else {
@@ -436,16 +265,5 @@ mod tests {
         // The space has no outline but exists, so it takes the mean width when squeezed.
         assert_eq!(f.glyph(b' ').map(|g| g.vertices.len()), Some(0));
         assert!(f.mwidth > 0 && f.mwidth < 256);
-    }
-
-    #[test]
-    fn bad_font_is_refused_with_the_character() {
-        let e = Font::parse("300 0\n", "x.fnt").unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "illegal character (300) in font file \"x.fnt\""
-        );
-        let e = Font::parse("65 2 1 2 3\n", "x.fnt").unwrap_err();
-        assert!(e.to_string().starts_with("bad vertex for character (65)"));
     }
 }

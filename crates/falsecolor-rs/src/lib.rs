@@ -28,7 +28,7 @@
 //! let opts = Options::parse(&["-log".into(), "4".into()]).unwrap();
 //! let raw = rad_picture::RawPicture::read(std::path::Path::new("scene.hdr")).unwrap();
 //! let pic = falsecolor_rs::colr::Source::from_raw(raw);
-//! let font = falsecolor_rs::font::Font::helvet().unwrap();
+//! let font = falsecolor_rs::font::helvet().unwrap();
 //! let out = render(&opts, &Inputs { picture: &pic, background: None }, &font).unwrap();
 //! # let _ = out;
 //! ```
@@ -502,7 +502,7 @@ fn read_picture(name: &str) -> Result<Source, FalsecolorError> {
 /// PNG of `--png`).
 pub fn cli_main(args: Vec<String>) -> Result<(), FalsecolorError> {
     let opts = Options::parse(&args)?;
-    let font = Font::helvet()?;
+    let font = font::helvet()?;
     let img = if opts.show_palettes {
         palettes_picture(&font)
     } else {

@@ -8,226 +8,15 @@ use crate::ray::{Color, Ray};
 use crate::renderer::Tracer;
 use crate::scene_input::Primitive;
 use glam::DVec3;
+use rad_font::{Font, Glyph};
 use rad_parse::transform::{FullTransform, Transform};
 use std::sync::Arc;
 
-/// One glyph: its outline (x, y pairs in 0..=255) and extent.
-#[derive(Debug, Clone, Default)]
-struct Glyph {
-    verts: Vec<[u8; 2]>,
-    left: u8,
-    right: u8,
-    top: u8,
-    bottom: u8,
-}
-
-/// A polygonal font (Radiance FONT).
-#[derive(Debug, Clone)]
-pub struct Font {
-    glyphs: Vec<Option<Glyph>>,
-    mwidth: i32,
-}
-
-impl Font {
-    /// Read font file `name` along RAYPATH (Radiance getfont()); errors name file and line.
-    pub fn load(name: &str) -> Result<Font, String> {
-        let path =
-            rad_expr::find_file(name).ok_or_else(|| format!("cannot find font file \"{name}\""))?;
-        let shown = path.display().to_string();
-        let text =
-            std::fs::read(&path).map_err(|e| format!("cannot open font file \"{shown}\": {e}"))?;
-        Self::parse(&String::from_utf8_lossy(&text), &shown)
-    }
-
-    /// Parse the text of a font file; `shown` names it in errors.
-    pub fn parse(text: &str, shown: &str) -> Result<Font, String> {
-        // white-space separated integers with '#' comments (fgetval), with line numbers
-        let mut words = text.lines().enumerate().flat_map(|(n, l)| {
-            let l = l.split('#').next().unwrap_or("");
-            l.split_whitespace().map(move |w| (w, n + 1))
-        });
-        let mut glyphs: Vec<Option<Glyph>> = vec![None; 256];
-        let (mut wsum, mut ngly) = (0i64, 0i64);
-        let int = |w: (&str, usize)| -> Result<i64, String> {
-            w.0.parse::<i64>()
-                .map_err(|_| format!("{shown}:{}: non-integer in font file (\"{}\")", w.1, w.0))
-        };
-        while let Some(w) = words.next() {
-            let gn = int(w)?;
-            if !(1..=255).contains(&gn) {
-                return Err(format!(
-                    "{shown}:{}: illegal character ({gn}) in font file",
-                    w.1
-                ));
-            }
-            if glyphs[gn as usize].is_some() {
-                return Err(format!(
-                    "{shown}:{}: duplicate character ({gn}) in font file",
-                    w.1
-                ));
-            }
-            let bad = |what: &str, line: usize| {
-                format!("{shown}:{line}: {what} character ({gn}) in font file")
-            };
-            let nw = words.next().ok_or_else(|| bad("bad # vertices for", w.1))?;
-            let nv = int(nw)?;
-            if !(0..=32000).contains(&nv) {
-                return Err(bad("bad # vertices for", nw.1));
-            }
-            let mut g = Glyph {
-                verts: Vec::with_capacity(nv as usize),
-                left: 128,
-                right: 128,
-                top: 128,
-                bottom: 128,
-            };
-            for _ in 0..nv {
-                let mut xy = [0u8; 2];
-                for c in &mut xy {
-                    let vw = words.next().ok_or_else(|| bad("bad vertex for", nw.1))?;
-                    let v = int(vw)?;
-                    if !(0..=255).contains(&v) {
-                        return Err(bad("bad vertex for", vw.1));
-                    }
-                    *c = v as u8;
-                }
-                // font.c's extent tracking: a value below the low mark is never also
-                // compared with the high mark
-                if xy[0] < g.left {
-                    g.left = xy[0];
-                } else if xy[0] > g.right {
-                    g.right = xy[0];
-                }
-                if xy[1] < g.bottom {
-                    g.bottom = xy[1];
-                } else if xy[1] > g.top {
-                    g.top = xy[1];
-                }
-                g.verts.push(xy);
-            }
-            if g.right != g.left && g.top != g.bottom {
-                ngly += 1;
-                wsum += (g.right - g.left) as i64;
-            }
-            glyphs[gn as usize] = Some(g);
-        }
-        Ok(Font {
-            glyphs,
-            mwidth: if ngly > 0 { (wsum / ngly) as i32 } else { 0 },
-        })
-    }
-
-    fn glyph(&self, c: u8) -> Option<&Glyph> {
-        self.glyphs[c as usize].as_ref()
-    }
-
-    /// Radiance uniftext(): every character 255 wide.
-    fn uniform(&self, s: &[u8], sp: &mut [i32]) -> i32 {
-        sp[0] = 0;
-        let mut len = 0;
-        for (i, &c) in s.iter().enumerate() {
-            sp[i + 1] = if self.glyph(c).is_some() { 255 } else { 0 };
-            len += sp[i + 1];
-        }
-        len
-    }
-
-    /// Radiance squeeztext(): glyph widths plus `cis` between characters.
-    fn squeeze(&self, s: &[u8], sp: &mut [i32], cis: i32) -> i32 {
-        let mut len = 0;
-        let mut k = 0; // index into s
-        let mut j = 0; // index into sp
-        let next = |k: &mut usize| -> Option<&Glyph> {
-            let g = s.get(*k).and_then(|&c| self.glyph(c));
-            *k += 1;
-            g
-        };
-        let mut gp = None;
-        while k < s.len() {
-            gp = next(&mut k);
-            if gp.is_some() {
-                break;
-            }
-            sp[j] = 0;
-            j += 1;
-        }
-        let cis = cis / 2;
-        sp[j] = cis;
-        while let Some(g) = gp {
-            if !g.verts.is_empty() {
-                sp[j] += cis - g.left as i32;
-                len += sp[j];
-                j += 1;
-                sp[j] = g.right as i32 + cis;
-            } else {
-                len += sp[j];
-                j += 1;
-                sp[j] = self.mwidth;
-            }
-            gp = None;
-            while k < s.len() {
-                gp = next(&mut k);
-                if gp.is_some() {
-                    break;
-                }
-                len += sp[j];
-                j += 1;
-                sp[j] = 0;
-            }
-        }
-        sp[j] += cis;
-        len += sp[j];
-        len
-    }
-
-    /// Radiance proptext(): squeezed, then spread so words align to `mwidth + cis` per
-    /// character, tabbing at runs of more than `nsi` spaces.
-    fn proportional(&self, s: &[u8], sp: &mut [i32], cis: i32, nsi: usize) -> i32 {
-        self.squeeze(s, sp, cis);
-        let mut width = sp[0];
-        let mut spi = 1;
-        let mut tp = 0;
-        let is_glyph = |k: usize| s.get(k).is_some_and(|&c| self.glyph(c).is_some());
-        let is_space = |k: usize| {
-            s.get(k)
-                .and_then(|&c| self.glyph(c))
-                .is_some_and(|g| g.verts.is_empty())
-        };
-        while tp < s.len() {
-            let (mut len, mut alen) = (0i32, 0i32);
-            let mut nsp = spi;
-            let mut end = tp;
-            let mut tab = tp;
-            while end < s.len() {
-                tab = end + 1;
-                alen += sp[nsp];
-                nsp += 1;
-                if is_glyph(end) {
-                    while is_space(tab) {
-                        alen += sp[nsp];
-                        nsp += 1;
-                        tab += 1;
-                    }
-                    len += (tab - end) as i32;
-                }
-                if nsi > 0 && tab - end > nsi {
-                    break;
-                }
-                end = tab;
-            }
-            len *= self.mwidth + cis;
-            width += len;
-            len -= alen;
-            while spi < nsp {
-                let a = len / (nsp - spi) as i32;
-                sp[spi] += a;
-                spi += 1;
-                len -= a;
-            }
-            tp = tab;
-        }
-        width
-    }
+/// Read font file `name` along RAYPATH (Radiance getfont()); errors name file and line.
+fn load_font(name: &str) -> Result<Font, String> {
+    let path =
+        rad_expr::find_file(name).ok_or_else(|| format!("cannot find font file \"{name}\""))?;
+    Font::read(&path).map_err(|e| e.to_string())
 }
 
 /// Radiance inglyph(): whether (x, y) in [0, 255) lies inside glyph `g`.
@@ -242,11 +31,11 @@ fn inglyph(x: f64, y: f64, g: Option<&Glyph>) -> bool {
     }
     // test points at half units so no comparison is an equality
     let (xlb, ylb) = (xlb << 1 | 1, ylb << 1 | 1);
-    let n = g.verts.len();
+    let n = g.vertices.len();
     let mut ncross = 0;
     for k in 0..n {
-        let p0 = g.verts[(k + n - 1) % n];
-        let p1 = g.verts[k];
+        let p0 = g.vertices[(k + n - 1) % n];
+        let p1 = g.vertices[k];
         let (p0x, p0y, p1x, p1y) = (p0[0] as i32, p0[1] as i32, p1[0] as i32, p1[1] as i32);
         if ((p0y << 1) > ylb) ^ ((p1y << 1) > ylb) {
             let tv = ((p0x << 1) > xlb) as i32 | ((((p1x << 1) > xlb) as i32) << 1);
@@ -364,19 +153,18 @@ fn build_with(
             ls
         };
         let font =
-            Arc::new(Font::load(&p.sargs[fndx]).map_err(|e| format!("font load error: {e}"))?);
+            Arc::new(load_font(&p.sargs[fndx]).map_err(|e| format!("font load error: {e}"))?);
         let spacing = a.get(sndx).copied();
         let isp = (spacing.unwrap_or(0.0) * 255.0) as i32;
         let lines = texts
             .into_iter()
             .map(|text| {
-                let mut spc = vec![0i32; text.len() + 2];
-                let width = if isp < 0 {
-                    font.squeeze(&text, &mut spc, -isp)
+                let (spc, width) = if isp < 0 {
+                    font.squeezed_spacing(&text, -isp)
                 } else if isp > 0 {
-                    font.proportional(&text, &mut spc, isp, 3)
+                    font.proportional_spacing(&text, isp, 3)
                 } else {
-                    font.uniform(&text, &mut spc)
+                    font.uniform_spacing(&text)
                 };
                 TextLine { text, spc, width }
             })
@@ -489,13 +277,5 @@ mod tests {
         assert!(!inglyph(5.0, 100.0, g));
         assert!(!inglyph(100.0, 220.0, g));
         assert_eq!(f.mwidth, 190);
-    }
-
-    #[test]
-    fn malformed_font_names_file_and_line() {
-        let e = Font::parse("65 2\n10 10\n300 1\n", "t.fnt").unwrap_err();
-        assert!(e.starts_with("t.fnt:3:"), "{e}");
-        let e = Font::parse("65 1 10 10\n65 0\n", "t.fnt").unwrap_err();
-        assert!(e.contains("duplicate"), "{e}");
     }
 }
