@@ -4,7 +4,9 @@
 //! record starts at its stored hit exactly as Radiance's raytrace() continues after
 //! localhit(), so only the shadow rays towards the sun (skipped where the material's
 //! coefficient for the sun is zero, e.g. the sun behind the surface) and the specular
-//! rays of mirror-like materials are traced per sun position.
+//! rays of mirror-like materials are traced per sun position. The sun's images in mirrors
+//! and prism1/prism2 surfaces (virtual sources, -dr/-dp) are made anew for every sun, as a
+//! scene built with that sun has them ([`sun_sources`]).
 //!
 //! ```no_run
 //! use rtrace_rs::{annual, options::RenderOptions, scene_input};

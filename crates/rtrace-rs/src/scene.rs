@@ -1100,3 +1100,43 @@ impl Scene {
         None
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rad_parse::transform::FullTransform;
+
+    fn words(s: &str) -> Vec<String> {
+        s.split_whitespace().map(String::from).collect()
+    }
+
+    #[test]
+    fn appended_transforms_compose_as_instance_levels_do() {
+        // an inner transform ending in an -i group, then an outer one: the arguments
+        // joined by then_xf must give Radiance's multmat4(inner, outer) (o_instance)
+        let (inner, outer) = (words("-t 1 0 0 -i 3 -rz 30"), words("-s 2 -t 0 5 0"));
+        let mut joined = inner.clone();
+        then_xf(&mut joined, &outer);
+        let j = FullTransform::from_args(&joined).unwrap();
+        let (a, b) = (
+            FullTransform::from_args(&inner).unwrap(),
+            FullTransform::from_args(&outer).unwrap(),
+        );
+        let fwd = a.forward.then(&b.forward);
+        let bwd = b.backward.then(&a.backward);
+        let p = DVec3::new(0.3, -1.2, 0.7);
+        // by hand: (0.3,-1.2,0.7) + x 1, turned 90 degrees (3 x 30), doubled, up 5 in y
+        let by_hand = DVec3::new(2.4, 7.6, 1.4);
+        for t in [&j.forward, &fwd] {
+            assert!((t.point(p) - by_hand).length() < 1e-12, "{}", t.point(p));
+        }
+        // the same scale, and the backward transforms agree (to rounding, 1e-12)
+        assert_eq!(j.forward.scale, fwd.scale);
+        assert!((j.backward.point(by_hand) - bwd.point(by_hand)).length() < 1e-12);
+        assert!((j.backward.point(by_hand) - p).length() < 1e-12);
+        // an empty side adds nothing (no -i 1 either)
+        let mut only = Vec::new();
+        then_xf(&mut only, &outer);
+        assert_eq!(only, outer);
+    }
+}
