@@ -4,21 +4,17 @@
 # are rpict's own) with the 0.5-degree gensky sun in view, at
 # rpict's default adaptive sampling (-ps 4), where only rpict's drawsources pass puts the
 # sun into the picture. Run from the repository root.
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 R=$RADIANCE_REF_BIN
 export RAYPATH=.:$RADIANCE_REF_LIB
 OUT=$PWD/fixtures/golden/rpict
 mkdir -p "$OUT"
 cd fixtures/scenes-rpict
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
-"$R/oconv" sky_jun21_10h.rad skyenv.rad pv_array.rad > "$TMP/pv.oct"
+"$R/oconv" sky_jun21_10h.rad skyenv.rad pv_array.rad > "$tmp/pv.oct"
 name=pv_sun_vta_ps4
 opts="-vta -vp -7.8 -0.1 6.6 -vd 0.652658 -0.109559 0.3 -vu 0 0 1 -vh 180 -vv 180 -x 200 -y 200 -pj 0"
 # shellcheck disable=SC2086
-"$R/rpict" $opts "$TMP/pv.oct" > "$OUT/$name.hdr"
+"$R/rpict" $opts "$tmp/pv.oct" > "$OUT/$name.hdr"
 {
   echo "# in fixtures/scenes-rpict, RAYPATH=.:\$RADIANCE_REF_LIB, Radiance 6.0a"
   echo "oconv sky_jun21_10h.rad skyenv.rad pv_array.rad > pv.oct"

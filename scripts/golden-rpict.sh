@@ -3,22 +3,18 @@
 # Each golden NAME has: NAME.hdr (reference rpict picture), NAME_128.hdr (the same reduced
 # by the reference `pfilt -1 -r 1 -x 128 -y 128 -pa 1`, Radiance's test/renders/Makefile
 # reduction), and NAME.cmd (the exact commands). Run from the repository root.
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 R=$RADIANCE_REF_BIN
 export RAYPATH=.:$RADIANCE_REF_LIB
 OUT=$PWD/fixtures/golden/rpict
 mkdir -p "$OUT"
 cd fixtures/scenes-rpict
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
 
-"$R/oconv" materials.rad > "$TMP/materials.oct"
-"$R/oconv" sky_jun21_10h.rad skyenv.rad room.rad > "$TMP/room.oct"
-"$R/oconv" sky_jun21_10h.rad skyenv.rad pv_array.rad > "$TMP/pv.oct"
-"$R/oconv" sun_jun21_10h.rad skyenv_uniform.rad room.rad > "$TMP/room_u.oct"
-"$R/oconv" sun_jun21_10h.rad skyenv_uniform.rad pv_array.rad > "$TMP/pv_u.oct"
+"$R/oconv" materials.rad > "$tmp/materials.oct"
+"$R/oconv" sky_jun21_10h.rad skyenv.rad room.rad > "$tmp/room.oct"
+"$R/oconv" sky_jun21_10h.rad skyenv.rad pv_array.rad > "$tmp/pv.oct"
+"$R/oconv" sun_jun21_10h.rad skyenv_uniform.rad room.rad > "$tmp/room_u.oct"
+"$R/oconv" sun_jun21_10h.rad skyenv_uniform.rad pv_array.rad > "$tmp/pv_u.oct"
 
 # name | octree (its scene files, for our rpict) | rpict options
 VMAT="-vp 0 -3 2 -vd 0 1 -0.3 -vu 0 0 1 -vh 60 -vv 45"
@@ -50,7 +46,7 @@ for g in "${GOLDENS[@]}"; do
   IFS='|' read -r name oct opts <<< "$g"
   if [ -n "$ONLY" ] && [[ $name != $ONLY ]]; then continue; fi
   # shellcheck disable=SC2086
-  "$R/rpict" $opts "$TMP/$oct" > "$OUT/$name.hdr"
+  "$R/rpict" $opts "$tmp/$oct" > "$OUT/$name.hdr"
   "$R/pfilt" -1 -r 1 -x 128 -y 128 -pa 1 "$OUT/$name.hdr" > "$OUT/${name}_128.hdr"
   {
     echo "# in fixtures/scenes-rpict, RAYPATH=.:\$RADIANCE_REF_LIB, Radiance 6.0a"
@@ -72,7 +68,7 @@ done
 # A reference ambient file (Radiance 6.0a layout, magic 561), for the -af reading test.
 if [ -z "$ONLY" ] || [[ ambfile == $ONLY ]]; then
   rm -f "$OUT/pv_u_ab1.amb"
-  "$R/rpict" $VPV -x 32 -y 32 -ab 1 -aa 0.2 -ad 256 -as 64 -af "$OUT/pv_u_ab1.amb" "$TMP/pv_u.oct" > /dev/null
+  "$R/rpict" $VPV -x 32 -y 32 -ab 1 -aa 0.2 -ad 256 -as 64 -af "$OUT/pv_u_ab1.amb" "$tmp/pv_u.oct" > /dev/null
   echo "rpict $VPV -x 32 -y 32 -ab 1 -aa 0.2 -ad 256 -as 64 -af pv_u_ab1.amb pv_u.oct > /dev/null" > "$OUT/pv_u_ab1.amb.cmd"
 fi
 
