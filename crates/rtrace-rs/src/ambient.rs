@@ -49,6 +49,13 @@ pub fn bright(c: &Rgb) -> f64 {
     crate::ray::bright(DVec3::from_array(*c))
 }
 
+/// Radiance's `scolor_mean()`: the mean of the channels (6.0a's normalisation of the
+/// hemisphere samples for the Hessian and gradients).
+#[inline]
+pub fn channel_mean(c: &Rgb) -> f64 {
+    (c[0] + c[1] + c[2]) / 3.0
+}
+
 /// Radiance's `intens()`: the largest component.
 #[inline]
 pub fn intens(c: &Rgb) -> f64 {
@@ -421,6 +428,8 @@ pub struct AmbientLocal {
     /// ambHessian's row buffers, reused.
     hess_rows: Vec<[f64; 3]>,
     grad_rows: Vec<[f64; 2]>,
+    /// The work unit's lot of traded sample positions (made when first needed).
+    lot: Option<Box<TradeLot>>,
 }
 
 impl AmbientLocal {
@@ -432,7 +441,14 @@ impl AmbientLocal {
             scratch: Vec::new(),
             hess_rows: Vec::new(),
             grad_rows: Vec::new(),
+            lot: None,
         }
+    }
+
+    /// The unit's lot of traded sample positions; a new one is seeded from `rng`.
+    fn trade_lot(&mut self, rng: &mut SampleRng) -> &mut TradeLot {
+        self.lot
+            .get_or_insert_with(|| Box::new(TradeLot::new(mix(rng.next().to_bits(), 0x1075))))
     }
 
     /// Number of values made in this overlay.
@@ -797,7 +813,9 @@ impl Ambient {
                     );
                 }
             }
-            if wsum >= 0.05 && s2 > g.minarad * 10.0 {
+            // Radiance 6.0a's sumambient: a cell is good enough once its children gave
+            // weight and the cell is larger than the smallest reach (minarad / -aa).
+            if wsum >= 0.05 && s2 * ambacc > g.minarad {
                 return wsum;
             }
         }
@@ -808,7 +826,7 @@ impl Ambient {
             }
         }
         let mut cur = nd.head;
-        let behind = -g.minarad * ambacc - 0.001;
+        let behind = -g.minarad * ambacc;
         let acc2 = ambacc * ambacc;
         let maxangle2 = maxangle * maxangle;
         let wlim = 0.9 * r.weight;
@@ -898,7 +916,8 @@ impl Ambient {
         local.tree.insert(&self.geo, av);
         local.logsum.add(&av.val);
         local.made.push(av);
-        if rn != r.normal {
+        // Texture: the perturbed normal departs from the surface normal (6.0a's test).
+        if rn.dot(r.normal) < 0.9999 {
             let stored = local.tree.vals.last().map(|s| (s.u, s.n));
             if let Some((u, _)) = stored {
                 let w = r.normal;
@@ -960,7 +979,9 @@ impl Ambient {
         let mut want_pg = want_cache;
         let mut want_dg = want_dg;
         let mut want_corral = want_cache;
-        let b = bright(rcol);
+        // Radiance 6.0a normalises the samples by the mean of their channels
+        // (scolor_mean), not by luminance, from here on one channel.
+        let b = channel_mean(rcol);
         let (d, k) = if b > FTINY {
             (0.99 * (ns * ns) as f64 / b, 0.01)
         } else {
@@ -971,7 +992,7 @@ impl Ambient {
         };
         let (ux, uy) = (hemi.ux, hemi.uy);
         for s in sa.iter_mut() {
-            s.y = bright(&s.v) * d + k;
+            s.y = channel_mean(&s.v) * d + k;
             let rel = s.p - r.point;
             s.l = DVec3::new(rel.dot(ux), rel.dot(uy), rel.dot(r.normal));
             s.rl2 = 1.0 / s.l.dot(s.l);
@@ -1069,14 +1090,15 @@ impl Ambient {
         wt: f64,
     ) -> Option<Hemi> {
         let p = &self.params;
-        if bright(rcol) <= FTINY {
+        // Insignificance test on the largest channel (6.0a's sintens).
+        if intens(rcol) <= FTINY {
             return None;
         }
         let mut wt = wt;
         let caching = self.geo.accuracy > FTINY;
         if !caching {
             // Avoid rays dying of low weight deep in the recursion (ambcomp.c).
-            let d = 0.8 * intens(rcol) * r.weight / (p.divisions as f64 * p.min_weight);
+            let d = 0.8 * intens(rcol) * r.weight / (p.divisions as f64 * p.min_weight + 1e-20);
             if wt > d {
                 wt = d;
             }
@@ -1118,7 +1140,8 @@ impl Ambient {
             return Some(hp);
         }
         let nss = (p.super_samples as f64 * wt + 0.5) as i64;
-        if nss > 8 {
+        // 6.0a super-samples only when there are at least four extra samples per row.
+        if nss >= 4 * n as i64 {
             self.ambsupersamp(tracer, sa, &mut hp, r, nss, &mut rng);
             *rcol = hp.acol;
         }
@@ -1143,22 +1166,38 @@ impl Ambient {
         let weight_coef = if caching { [AVGREFL; 3] } else { hp.acoef };
         let cell_seed = mix(mix(mix(r.seed, i as u64), j as u64), n as u64);
         let mut srng = SampleRng::new(cell_seed);
-        let mut spt = [srng.next(), srng.next()];
-        let mut dir;
-        let mut tries = 0;
-        loop {
-            let (dx, dy) = square_to_disk(
-                (j as f64 + spt[1]) / ns as f64,
-                (i as f64 + spt[0]) / ns as f64,
-            );
-            let zd = (1.0 - dx * dx - dy * dy).max(0.0).sqrt();
-            dir = (hp.ux * dx + hp.uy * dy + r.normal * zd).normalize();
-            tries += 1;
-            if n != 0 || tries > 64 || !amb_collision(sa, ns, r.point, i, j, dir) {
+        // `ss`: the position in the division (unit square), `spt` its disk point.
+        let mut ss = [srng.next(), srng.next()];
+        let to_disk = |ss: &[f64; 2]| {
+            square_to_disk(
+                (j as f64 + ss[1]) / ns as f64,
+                (i as f64 + ss[0]) / ns as f64,
+            )
+        };
+        let mut spt = to_disk(&ss);
+        // Radiance 6.0a's ambsample: a first sample too close to a neighbour's is traded
+        // for a position from the "used car lot" (up to 20 times), then put in the middle
+        // of its division at random. The lot recycles the traded positions, so the
+        // positions used stay uniform over the divisions (no collision bias).
+        let mut trade_ok = if n == 0 && ns >= 4 { 21 } else { 0 };
+        while trade_ok > 0 {
+            trade_ok -= 1;
+            if !amb_collision(sa, ns, r.point, hp.ux, hp.uy, i, j, spt) {
                 break;
             }
-            spt = [rng.next(), rng.next()];
+            if trade_ok > 0 {
+                tracer.ambient_local().trade_lot(rng).trade(&mut ss);
+            } else {
+                ss = [
+                    MINSDIST + (1.0 - 2.0 * MINSDIST) * rng.next(),
+                    MINSDIST + (1.0 - 2.0 * MINSDIST) * rng.next(),
+                ];
+            }
+            spt = to_disk(&ss);
         }
+        let (dx, dy) = spt;
+        let zd = (1.0 - dx * dx - dy * dy).max(0.0).sqrt();
+        let dir = (hp.ux * dx + hp.uy * dy + r.normal * zd).normalize();
         let child_seed = mix(cell_seed, 0xa3b1_95c4);
         let Some(res) = tracer.trace_ambient(r, dir, weight_coef, r.ambient_level + 1, child_seed)
         else {
@@ -1362,9 +1401,20 @@ struct Hemi {
     uy: DVec3,
 }
 
-fn amb_collision(sa: &[HemiSample], ns: usize, org: DVec3, i: usize, j: usize, dv: DVec3) -> bool {
-    let c = (PI / 4.0) / ns as f64;
-    let cos_thresh = 1.0 - 0.5 * c * c;
+/// Whether disk point `spt` of division (i, j) lies within MINSDIST of a division of a
+/// sampled neighbour's direction, measured on the disk (Radiance 6.0a ambcollision).
+#[allow(clippy::too_many_arguments)]
+fn amb_collision(
+    sa: &[HemiSample],
+    ns: usize,
+    org: DVec3,
+    ux: DVec3,
+    uy: DVec3,
+    i: usize,
+    j: usize,
+    spt: (f64, f64),
+) -> bool {
+    let lim = PI * MINSDIST * MINSDIST / (ns * ns) as f64;
     for ii in i.saturating_sub(1)..(i + 2).min(ns) {
         for jj in j.saturating_sub(1)..(j + 2).min(ns) {
             if ii == i && jj == j {
@@ -1374,8 +1424,10 @@ fn amb_collision(sa: &[HemiSample], ns: usize, org: DVec3, i: usize, j: usize, d
             if ap.d <= 0.5 / FHUGE {
                 continue;
             }
-            let avec = ap.p - org;
-            if avec.dot(dv) >= cos_thresh * avec.length() {
+            let avec = (ap.p - org).normalize_or_zero();
+            let dx = avec.dot(ux) - spt.0;
+            let dy = avec.dot(uy) - spt.1;
+            if dx * dx + dy * dy < lim {
                 return true;
             }
         }
@@ -1383,19 +1435,135 @@ fn amb_collision(sa: &[HemiSample], ns: usize, org: DVec3, i: usize, j: usize, d
     false
 }
 
-/// Variance estimate per division from neighbour differences (Radiance getambdiffs).
-fn amb_diffs(sa: &[HemiSample], ns: usize, acoef: &Rgb) -> Vec<f32> {
-    let normf = 1.0 / bright(acoef);
-    let mut earr = vec![0f32; ns * ns];
-    // Two black neighbours differ by nothing (the 5.4 source divides 0 by 0 here; the
-    // reference 6.0a super-samples next to black samples, so it does not poison them).
-    let d2 = |b: f64, b1: f64| {
-        let s = b + b1;
-        if s <= 0.0 {
-            return 0.0;
+/// Minimum spacing of first samples, in divisions (Radiance 6.0a ambcomp.c MINSDIST).
+const MINSDIST: f64 = 0.2;
+/// Positions in the lot of trade_patchsamp (XLOTSIZ).
+const LOT_SIZE: usize = 512;
+/// The lot's "other" class: positions in no corner of the division.
+const LOT_OTHER: usize = 4;
+/// Corner positions beyond which a mid-division sample is traded for a corner one.
+const LOT_CORNER_TARGET: usize = (LOT_SIZE as f64 * MINSDIST / (1.0 - MINSDIST)) as usize;
+
+/// Radiance 6.0a's "used car lot" of division positions (ambcomp.c trade_patchsamp):
+/// a sample position that collides is parked here and another taken out, so colliding
+/// positions are used later elsewhere instead of being thrown away. Entries stay grouped
+/// by class (the four corners of the division, then the rest); `bounds[c]` ends class
+/// c. Radiance keeps one lot per process; here each work unit has its own, seeded from
+/// the first hemisphere that needs it, so results do not depend on threads.
+#[derive(Clone, Debug)]
+pub struct TradeLot {
+    pos: Vec<[f64; 2]>,
+    bounds: [usize; LOT_OTHER + 1],
+    rng: SampleRng,
+}
+
+/// Which corner (0..3) of its division a position lies in, or LOT_OTHER.
+fn lot_class(ss: &[f64; 2]) -> usize {
+    if ss[0] < MINSDIST {
+        if ss[1] < MINSDIST {
+            return 0;
         }
+        if ss[1] > 1.0 - MINSDIST {
+            return 2;
+        }
+    } else if ss[0] > 1.0 - MINSDIST {
+        if ss[1] < MINSDIST {
+            return 1;
+        }
+        if ss[1] > 1.0 - MINSDIST {
+            return 3;
+        }
+    }
+    LOT_OTHER
+}
+
+impl TradeLot {
+    fn new(seed: u64) -> Self {
+        TradeLot {
+            pos: vec![[0.0; 2]; LOT_SIZE],
+            bounds: [0; LOT_OTHER + 1],
+            rng: SampleRng::new(seed),
+        }
+    }
+
+    fn irandom(&mut self, m: usize) -> usize {
+        ((self.rng.next() * m as f64) as usize).min(m.saturating_sub(1))
+    }
+
+    /// Exchange `ss` for a parked position (trade_patchsamp).
+    pub fn trade(&mut self, ss: &mut [f64; 2]) {
+        let sclass = lot_class(ss);
+        let mut x;
+        loop {
+            while self.bounds[LOT_OTHER] < LOT_SIZE {
+                let k = self.bounds[LOT_OTHER];
+                self.pos[k] = [self.rng.next(), self.rng.next()];
+                self.bounds[LOT_OTHER] += 1;
+            }
+            let b = self.bounds;
+            x = match sclass {
+                // A mid-division sample takes a corner one once there are enough.
+                LOT_OTHER => {
+                    let m = if b[LOT_OTHER - 1] > LOT_CORNER_TARGET {
+                        b[LOT_OTHER - 1]
+                    } else {
+                        LOT_SIZE
+                    };
+                    self.irandom(m)
+                }
+                0 => b[0] + self.irandom(LOT_SIZE - b[0]),
+                c => {
+                    let w = b[c] - b[c - 1];
+                    let x = self.irandom(LOT_SIZE - w);
+                    if x >= b[c - 1] {
+                        x + w
+                    } else {
+                        x
+                    }
+                }
+            };
+            if x < LOT_SIZE {
+                break;
+            }
+            // Trapped in a corner: start the lot afresh (as Radiance does).
+            self.bounds = [0; LOT_OTHER + 1];
+        }
+        let repl = self.pos[x];
+        let mut rclass = (0..LOT_OTHER)
+            .find(|&c| x < self.bounds[c])
+            .unwrap_or(LOT_OTHER);
+        // Re-park so that the classes stay grouped, opening a slot in the class of `ss`.
+        while rclass > sclass {
+            self.pos[x] = self.pos[self.bounds[rclass - 1]];
+            rclass -= 1;
+            x = self.bounds[rclass];
+            self.bounds[rclass] += 1;
+        }
+        while rclass < sclass {
+            self.bounds[rclass] -= 1;
+            self.pos[x] = self.pos[self.bounds[rclass]];
+            x = self.bounds[rclass];
+            rclass += 1;
+        }
+        self.pos[x] = *ss;
+        *ss = repl;
+    }
+}
+
+/// Variance estimate per division from neighbour differences (Radiance 6.0a
+/// getambdiffs): squared differences of neighbouring samples, corrected for the number
+/// of neighbours at edges and corners, then blurred to reduce the bias of
+/// super-sampling. Only `(ns-1) x (ns-1)` estimates are spread, as the reference's loop
+/// does (its last row and column keep only what their neighbours spread to them).
+fn amb_diffs(sa: &[HemiSample], ns: usize, acoef: &Rgb) -> Vec<f32> {
+    let normf = 1.0 / (bright(acoef) + FTINY);
+    let nn = ns * ns;
+    // The final map first, the raw estimates after it (the reference's one allocation).
+    let mut earr = vec![0f32; 2 * nn];
+    let (out, raw) = earr.split_at_mut(nn);
+    let d2 = |b: f64, b1: f64| {
         let d = b - b1;
-        (d * d * normf / s) as f32
+        (d * d * normf / (b + b1 + FTINY)) as f32
     };
     for i in 0..ns {
         for j in 0..ns {
@@ -1403,38 +1571,48 @@ fn amb_diffs(sa: &[HemiSample], ns: usize, acoef: &Rgb) -> Vec<f32> {
             let b = bright(&sa[k].v);
             if i > 0 {
                 let e = d2(b, bright(&sa[k - ns].v));
-                earr[k] += e;
-                earr[k - ns] += e;
+                raw[k] += e;
+                raw[k - ns] += e;
             }
             if j == 0 {
                 continue;
             }
             let e = d2(b, bright(&sa[k - 1].v));
-            earr[k] += e;
-            earr[k - 1] += e;
+            raw[k] += e;
+            raw[k - 1] += e;
             if i == 0 {
                 continue;
             }
             let e = d2(b, bright(&sa[k - ns - 1].v));
-            earr[k] += e;
-            earr[k - ns - 1] += e;
+            raw[k] += e;
+            raw[k - ns - 1] += e;
         }
     }
-    // Correct for the number of neighbours at corners and edges.
-    let corner = 8.0 / 3.0;
-    let edge = 8.0 / 5.0;
-    earr[0] *= corner;
-    earr[ns - 1] *= corner;
-    earr[(ns - 1) * ns] *= corner;
-    earr[(ns - 1) * ns + ns - 1] *= corner;
+    // Correct for the number of neighbours at corners (3 of 6) and edges (5 of 6).
+    let corner = (6.0 / 3.0) as f32;
+    let edge = (6.0 / 5.0) as f32;
+    raw[0] *= corner;
+    raw[ns - 1] *= corner;
+    raw[(ns - 1) * ns] *= corner;
+    raw[(ns - 1) * ns + ns - 1] *= corner;
     for i in 1..ns.saturating_sub(1) {
-        earr[i * ns] *= edge;
-        earr[i * ns + ns - 1] *= edge;
+        raw[i * ns] *= edge;
+        raw[i * ns + ns - 1] *= edge;
     }
     for j in 1..ns.saturating_sub(1) {
-        earr[j] *= edge;
-        earr[(ns - 1) * ns + j] *= edge;
+        raw[j] *= edge;
+        raw[(ns - 1) * ns + j] *= edge;
     }
+    for i in 0..ns.saturating_sub(1) {
+        for j in 0..ns - 1 {
+            let k = i * ns + j;
+            let e = raw[k];
+            out[k] += 0.5 * e + 0.125 * (raw[k + 1] + raw[k + ns]);
+            out[k + 1] += 0.125 * e;
+            out[k + ns] += 0.125 * e;
+        }
+    }
+    earr.truncate(nn);
     earr
 }
 
