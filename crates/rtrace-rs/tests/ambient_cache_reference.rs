@@ -118,6 +118,9 @@ fn stats(vals: &[AmbientValue]) -> ValueStats {
     }
 }
 
+/// A statistic's name, how to read it, and its relative tolerance.
+type Check = (&'static str, fn(&ValueStats) -> f64, f64);
+
 fn check_independent_values(super_samples: u32) {
     let dir = tempfile::tempdir().unwrap();
     let amb = dir.path().join("o.amb");
@@ -141,7 +144,7 @@ fn check_independent_values(super_samples: u32) {
     // (-u+ seeds) on these 600 points, -as 0: median r0 0.8 %, r1 1.1 %, |pos. grad|
     // 3.6 %, |dir. grad| 1.2 %, mean irradiance 0.06 %. (Before following 6.0a's
     // super-sampling, our -as 128 radii were 3.7 % larger than the reference's.)
-    let checks: [(&str, fn(&ValueStats) -> f64, f64); 6] = [
+    let checks: [Check; 6] = [
         ("median r0", |s| s.r0, 0.035),
         ("median r1", |s| s.r1, 0.045),
         ("median |pos. gradient|", |s| s.pos_grad, 0.15),
