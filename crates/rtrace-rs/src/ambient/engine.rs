@@ -6,9 +6,10 @@
 //! Protocol for deterministic rendering (rpict): for each pass, each work unit calls
 //! [`AmbientEngine::begin_unit`], then [`AmbientEngine::begin_path`] before each primary
 //! ray, and [`AmbientEngine::end_unit`] at its end; the caller then hands the units'
-//! overlays to [`AmbientEngine::merge`] in work-unit order. Callers that do not follow
-//! the protocol (rtrace) still get a working cache: each thread then keeps its own
-//! overlay, never shared (results then depend on how rays fall on threads).
+//! overlays to [`AmbientEngine::merge`] in work-unit order (rpict's strips, rtrace's
+//! units of rays). Callers that do not follow the protocol still get a working cache:
+//! each thread then keeps its own overlay, never shared (results then depend on how
+//! rays fall on threads).
 
 use crate::ambient::{mix, AmbientSample, AmbientTracer, Rgb};
 use crate::ambient::{Ambient, AmbientError, AmbientHit, AmbientList, AmbientLocal, AmbientParams};
@@ -88,7 +89,20 @@ impl AmbientEngine {
         header_command: &str,
     ) -> Result<Arc<AmbientEngine>, AmbientError> {
         let (org, size) = scene_cube(scene);
-        let amb = Ambient::new(ambient_params(opts), org, size, header_command)?;
+        // Radiance 6.0a's initambfile records these settings too, before the octree.
+        let g = crate::ambient::fmt_g;
+        let header = format!(
+            "-dr {} -ds {} -dt {} -dc {} -ss {} -st {} -lr {} -lw {} -cw 380 780 -cs 3 {header_command}",
+            opts.directrelay,
+            g(opts.srcsizerat),
+            g(opts.shadthresh),
+            g(opts.shadcert),
+            g(opts.specjitter),
+            g(opts.specthresh),
+            opts.maxdepth,
+            g(opts.minweight),
+        );
+        let amb = Ambient::new(ambient_params(opts), org, size, header.trim_end())?;
         Ok(Arc::new(AmbientEngine {
             shared: RwLock::new(Arc::new(amb)),
         }))
