@@ -2394,6 +2394,83 @@ pub fn parse_ambient_file(data: &[u8]) -> Result<(Vec<AmbientValue>, usize), Str
 mod tests {
     use super::*;
 
+    /// The trade-in lot neither loses nor invents positions (what goes in comes out
+    /// later, the rest are its own uniform draws), and keeps each corner's positions in
+    /// that corner's group (ambcomp.c trade_patchsamp's invariants).
+    #[test]
+    fn trade_lot_conserves_positions_and_keeps_corners_grouped() {
+        let mut lot = TradeLot::new(7);
+        let mut rng = SampleRng::new(11);
+        let mut given = Vec::new();
+        let mut taken = Vec::new();
+        for k in 0..5000 {
+            // Many corner positions, to reach the corner target and the corner switches.
+            let mut ss = if k % 3 == 0 {
+                [rng.next() * 0.2, rng.next() * 0.2]
+            } else if k % 3 == 1 {
+                [1.0 - rng.next() * 0.2, rng.next()]
+            } else {
+                [rng.next(), rng.next()]
+            };
+            given.push(ss);
+            lot.trade(&mut ss);
+            taken.push(ss);
+            let b = lot.bounds;
+            assert_eq!(b[LOT_OTHER], LOT_SIZE);
+            for c in 0..LOT_OTHER {
+                let lo = if c == 0 { 0 } else { b[c - 1] };
+                assert!(lo <= b[c], "bounds {b:?}");
+                for p in &lot.pos[lo..b[c]] {
+                    assert_eq!(lot_class(p), c, "corner {c} holds {p:?}");
+                }
+            }
+        }
+        // Every position handed in is either still parked or was handed out again.
+        let key = |p: &[f64; 2]| (p[0].to_bits(), p[1].to_bits());
+        let mut out: std::collections::HashMap<(u64, u64), i32> = Default::default();
+        for p in taken.iter().chain(&lot.pos) {
+            *out.entry(key(p)).or_default() += 1;
+        }
+        let mut missing = 0;
+        for p in &given {
+            match out.get_mut(&key(p)) {
+                Some(n) if *n > 0 => *n -= 1,
+                _ => missing += 1,
+            }
+        }
+        // Only a restart after being trapped in a corner drops parked positions.
+        assert!(missing <= LOT_SIZE, "{missing} positions lost");
+    }
+
+    /// 6.0a's error map on a 2 x 2 hemisphere, by hand: one sample of brightness 1 among
+    /// black ones; raw estimates with the corner factor 6/3, then only cell (0, 0) spreads
+    /// (half to itself, an eighth to its right and lower neighbours).
+    #[test]
+    fn ambient_error_map_blurs_as_radiance_6() {
+        let mut sa = vec![HemiSample::default(); 4];
+        sa[0].v = [1.0; 3];
+        let acoef = [1.0; 3];
+        let e = amb_diffs(&sa, 2, &acoef);
+        // d2(1, 0) = 1 / (1 + FTINY) * normf, normf = 1 / (1 + FTINY); three neighbours
+        // of cell 0 differ from it: raw = (3, 1, 1, 1) d2, times 2 at every corner.
+        let d2 = 1.0 / ((1.0 + FTINY) * (1.0 + FTINY));
+        let raw = [6.0 * d2, 2.0 * d2, 2.0 * d2, 2.0 * d2];
+        let want = [
+            0.5 * raw[0] + 0.125 * (raw[1] + raw[2]),
+            0.125 * raw[0],
+            0.125 * raw[0],
+            0.0,
+        ];
+        for k in 0..4 {
+            assert!(
+                (e[k] as f64 - want[k]).abs() < 1e-6,
+                "cell {k}: {} vs {}",
+                e[k],
+                want[k]
+            );
+        }
+    }
+
     /// An environment of radiance `sky` for directions with dir.z > 0 and `ground` below,
     /// as seen from anywhere (no geometry): the analytic case of a tilted plane under a
     /// uniform sky.
