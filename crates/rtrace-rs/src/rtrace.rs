@@ -326,12 +326,24 @@ fn is_ws(c: u8) -> bool {
 }
 
 /// Could this -fa word be a number whose square underflows to zero (so that the ray is
-/// a zero-direction flush request)? Conservative: a word with a nonzero digit, no
-/// negative exponent and under 100 characters is at least 1e-100 in magnitude.
+/// a zero-direction flush request)? Conservative: a word under 60 characters with a
+/// nonzero digit before any exponent, and an exponent of at most two digits, is at
+/// least 1e-157 in magnitude, whose square is still a nonzero double. (So the usual
+/// `%e` directions of vwrays or rcalc, with exponents such as e-01, are not flushes,
+/// and such input is traced in parallel blocks.)
 fn maybe_tiny(w: &[u8]) -> bool {
-    w.len() >= 100
-        || !w.iter().any(|c| matches!(c, b'1'..=b'9'))
-        || w.windows(2).any(|p| matches!(p, [b'e' | b'E', b'-']))
+    if w.len() >= 60 {
+        return true;
+    }
+    let (mantissa, exponent) = match w.iter().position(|c| matches!(c, b'e' | b'E')) {
+        Some(k) => (&w[..k], &w[k + 1..]),
+        None => (w, &w[..0]),
+    };
+    if !mantissa.iter().any(|c| matches!(c, b'1'..=b'9')) {
+        return true;
+    }
+    let exp_digits = exponent.iter().filter(|c| c.is_ascii_digit()).count();
+    exponent.first() == Some(&b'-') && exp_digits > 2
 }
 
 impl<R: Read> RayInput<R> {
@@ -486,10 +498,14 @@ fn parse_isflt(w: &str) -> Option<f64> {
 /// Records per work unit of the ambient calculation (-ab > 0). The units, not the
 /// threads, decide which rays see which new cache values, so the results are the same
 /// for any -n; smaller units share values sooner (as one Radiance process does at once),
-/// larger ones cost fewer merges.
-const AMBIENT_UNIT_RAYS: usize = 256;
+/// larger ones cost fewer merges. The units of a pass do not see each other's new
+/// values, so a pass must be short for the cache to fill as Radiance's does: with 8
+/// units of 256 rays, 256 x 256 view rays of the PV scene made twice the reference's
+/// values (2043 against 999-1031); with 4 of 32, 1046-1089, within the reference's
+/// run-to-run scatter plus 5 % (scripts/check-ambient-cache-counts.sh), and faster.
+const AMBIENT_UNIT_RAYS: usize = 32;
 /// Work units per pass: values made in a pass join the cache at its end.
-const AMBIENT_PASS_UNITS: usize = 8;
+const AMBIENT_PASS_UNITS: usize = 4;
 
 /// How a chunk of records ended.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -1121,5 +1137,33 @@ fn print_record(
         out.write_all(line.as_bytes())
     } else {
         out.write_all(bin)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::maybe_tiny;
+
+    /// Block ends only where a direction word could square to zero: vwrays' `%e`
+    /// directions are not flushes; zeros, long words and huge negative exponents may be.
+    #[test]
+    fn direction_words_that_may_flush() {
+        for w in [
+            "-5.75523e-01",
+            "2.41869e-01",
+            "1",
+            "0.5",
+            "1.5E-05",
+            "3e-99",
+            "-0.0001",
+        ] {
+            assert!(!maybe_tiny(w.as_bytes()), "{w}");
+        }
+        for w in [
+            "0", "0.000", "-0e5", "0e-15", "1e-200", "2e-100", "+0.0E+00",
+        ] {
+            assert!(maybe_tiny(w.as_bytes()), "{w}");
+        }
+        assert!(maybe_tiny("0.".repeat(40).as_bytes()));
     }
 }
