@@ -15,7 +15,19 @@
 //! at the end of the pass. So the result depends on the pass/work-unit decomposition,
 //! which the caller keeps independent of the thread count, and never on scheduling.
 //! Radiance itself fills the cache in scan order; values therefore differ from the
-//! reference in their noise, not in their expectation.
+//! reference in their noise, not in their expectation. How many values the cache ends
+//! up with depends on that order, though: a value made where the cache is empty
+//! around it (a coarse grid first) covers more new ground than one made at the edge of
+//! covered rows (scan order). The reference rtrace fed the rays in our rpict's order
+//! (seeding grids, then every 16th row, then the strips) makes 13 % fewer values than
+//! in scan order, as our rpict does (scripts/check-ambient-cache-counts.sh); rtrace's
+//! short passes keep its counts within a few % of the reference's.
+//!
+//! The sampling follows the reference Radiance 6.0a's ambcomp.c, which is newer than
+//! the 5.4-era source of the project's read-only tree: first samples are kept apart on
+//! the disk and traded through a lot of positions ([`TradeLot`]), super-sampling
+//! starts at four extra samples per row with a blurred error map, and the Hessian and
+//! gradients see the mean of the channels.
 
 use glam::DVec3;
 use std::f64::consts::PI;
