@@ -75,6 +75,9 @@ PY
 "$RADIANCE_REF_BIN/obj2mesh" -a $S/textmats.rad $S/twomat.obj $S/textmesh.rtm
 "$RADIANCE_REF_BIN/oconv" $S/textsub.rad > $S/textsub.oct
 "$RADIANCE_REF_BIN/oconv" $S/textmid.rad > $S/textmid.oct
+# mirrors, prisms and lights inside an instance and a mesh (instance_relays, instance_lights)
+"$RADIANCE_REF_BIN/oconv" $S/relays_sub.rad > $S/relays_sub.oct
+"$RADIANCE_REF_BIN/obj2mesh" -a $S/relaymats.rad $S/twomat.obj $S/relaymesh.rtm
 
 # rays: a grid looking down on each mesh and a few slanted ones
 python3 - "$S" <<'PY'
@@ -101,6 +104,48 @@ grid("instance_pat.rays", -4.5, 4.5, -1.5, 4.5, 16, 8)
 grid("instance_nested.rays", -5, 6.5, -1.5, 6, 22, 8)
 grid("instance_text.rays", -4.5, 5, -3.5, 4.7, 30, 8)
 PY
+python3 - "$S" <<'PY'
+import sys, math
+d = sys.argv[1]
+# eye rays: a grid looking down on the floor, and fans from three eye points towards the
+# mirrors, the panels, the instances and the mesh
+with open(f"{d}/instance_relays.rays", "w") as f:
+    n = 20
+    for j in range(n):
+        for i in range(n):
+            x = -9.5 + 19 * (i + 0.37) / n
+            y = -9.5 + 15.5 * (j + 0.61) / n
+            f.write(f"{x:.5f} {y:.5f} 8 0 0 -1\n")
+    eyes = [(0, -9, 1.6), (-8, -8, 2.5), (7, -3, 1.2)]
+    targets = [(3.5, 4, 1.2), (-4, 1, 1.5), (-5, -5, 1), (5, -7, 0.3), (2.5, -2.5, 3), (-4.5, 0.5, 2.2), (2.5, 6, 3.2), (2, 1, 3.5)]
+    for e in eyes:
+        for t in targets:
+            for k in range(12):
+                a = 2 * math.pi * k / 12
+                r = 0.02 + 0.03 * (k % 4)
+                dx, dy, dz = t[0] - e[0], t[1] - e[1], t[2] - e[2]
+                l = math.sqrt(dx * dx + dy * dy + dz * dz)
+                dx, dy, dz = dx / l + r * math.cos(a), dy / l + r * math.sin(a), dz / l + r * math.sin(2 * a)
+                l = math.sqrt(dx * dx + dy * dy + dz * dz)
+                f.write(f"{e[0]} {e[1]} {e[2]} {dx/l:.6f} {dy/l:.6f} {dz/l:.6f}\n")
+# -I points: a grid on the floor (normal up) and on the back wall (normal -y)
+with open(f"{d}/instance_relays_irr.rays", "w") as f:
+    n = 16
+    for j in range(n):
+        for i in range(n):
+            x = -9.5 + 19 * (i + 0.37) / n
+            y = -9.5 + 15.5 * (j + 0.61) / n
+            f.write(f"{x:.5f} {y:.5f} 0.01 0 0 1\n")
+    for j in range(4):
+        for i in range(16):
+            x = -9.5 + 19 * (i + 0.5) / 16
+            z = 0.2 + 3.6 * (j + 0.5) / 4
+            f.write(f"{x:.5f} 5.99 {z:.5f} 0 -1 0\n")
+    # and under the canopy (normal down)
+    for j in range(4):
+        for i in range(8):
+            f.write(f"{0.25 + 0.5 * i:.5f} {0.25 + 0.5 * j:.5f} 3.49 0 0 -1\n")
+PY
 
 # golden NAME SCENE "RTRACE OPTIONS"
 golden() {
@@ -119,3 +164,21 @@ golden patmesh $S/patmesh.rad "$DET -ovnNcLpsmM"
 golden instance_pat $S/instance_pat.rad "$DET -ovnNcLpsmM"
 golden instance_nested $S/instance_nested.rad "$DET -ovnNcLpsmM"
 golden instance_text $S/instance_text.rad "$DET -ovnNcLpsmM"
+
+# golden_err NAME SCENE RAYS "RTRACE OPTIONS": as golden, with rays from $S/RAYS.rays and
+# the reference's warnings (sorted, once each) in NAME.err
+golden_err() {
+    local name=$1 scene=$2 rays=$3 opts=$4
+    "$RADIANCE_REF_BIN/oconv" $scene > "$tmp/$name.oct"
+    echo "oconv $scene > $name.oct; rtrace -h- $opts $name.oct < $S/$rays.rays" > "$G/$name.cmd"
+    "$RADIANCE_REF_BIN/rtrace" -h- $opts "$tmp/$name.oct" < "$S/$rays.rays" > "$G/$name.out" 2> "$tmp/err"
+    sort -u "$tmp/err" > "$G/$name.err"
+    echo "$name: $(wc -l < "$G/$name.out") records, $(wc -l < "$G/$name.err") warnings"
+}
+# relays and sources inside instances and a mesh are neither (marksources() and
+# markvirtuals() scan only the scene's own surfaces), at -dr 0, 1 and 2, rays and -I
+for dr in 0 1 2; do
+    golden_err instance_relays_dr$dr $S/instance_relays.rad instance_relays "$DET -dr $dr -ovnNcLlpsmM"
+    golden_err instance_relays_I_dr$dr $S/instance_relays.rad instance_relays_irr "$DET -dr $dr -I -ov"
+done
+golden_err instance_lights $S/instance_lights.rad instance_relays "$DET -dr 2 -ovnNcLlpsmM"

@@ -125,6 +125,9 @@ pub type MeshLoader<'a> = dyn Fn(&str) -> Result<Arc<MeshGeom>, String> + 'a;
 /// The compiled scene.
 pub struct Scene {
     pub objects: Vec<Object>,
+    /// How many of `objects` are the scene's own (Radiance nsceneobjs); those after them
+    /// came with meshes and instanced octrees, and are never light sources or relays.
+    pub scene_objects: usize,
     top: Group,
     /// Instanced octree scenes.
     pub groups: Vec<Group>,
@@ -799,6 +802,7 @@ impl Scene {
         };
         let mut scene = Scene {
             objects: b.objects,
+            scene_objects: nscene,
             top,
             groups: b.groups,
             meshes: b.meshes,

@@ -106,6 +106,11 @@ pub fn mark_sources(scene: &Scene) -> Result<Vec<SrcRec>, SceneError> {
         let ObjKind::Surface(shape) = &o.kind else {
             continue;
         };
+        // Radiance's instance and mesh are volumes, not surfaces (otypes.h T_V): under a
+        // light material they glow where rays hit them but are no light sources
+        if matches!(shape, Shape::Instance { .. }) {
+            continue;
+        }
         if o.modifier == OVOID || o.material == OVOID {
             continue;
         }

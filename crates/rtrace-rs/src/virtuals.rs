@@ -109,7 +109,12 @@ pub(crate) fn max_disk(scene: &Scene, obj: u32) -> (DVec3, f64) {
 /// (Radiance isvlight())?
 fn is_vlight_surface(scene: &Scene, o: usize) -> bool {
     let ob = &scene.objects[o];
-    if !matches!(ob.kind, ObjKind::Surface(_)) || ob.modifier == OVOID || ob.material == OVOID {
+    // an instance or mesh under a mirror is no surface to Radiance (T_V): no relay, and
+    // no "secondary sources not supported" warning either
+    if !matches!(ob.kind, ObjKind::Surface(ref s) if !matches!(s, Shape::Instance { .. }))
+        || ob.modifier == OVOID
+        || ob.material == OVOID
+    {
         return false;
     }
     matches!(
@@ -547,7 +552,10 @@ impl<'r> Marking<'r> {
 pub(crate) fn relay_surfaces(scene: &Scene) -> (Vec<u32>, Vec<String>) {
     let mut warnings = Vec::new();
     let mut relays = Vec::new();
-    for (i, o) in scene.objects.iter().enumerate() {
+    // Radiance markvirtuals() scans only the scene's own objects: a mirror or prism in an
+    // instanced octree or a mesh reflects and redirects rays that hit it but projects no
+    // virtual sources (rtrace -dr)
+    for (i, o) in scene.objects[..scene.scene_objects].iter().enumerate() {
         if !is_vlight_surface(scene, i) {
             continue;
         }

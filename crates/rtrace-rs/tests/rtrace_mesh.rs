@@ -14,8 +14,9 @@ fn rtrace(args: &[String], input: &[u8]) -> std::process::Output {
     common::run_rtrace(args, input, &format!(".:{}", repo().join("lib").display()))
 }
 
-/// Our rtrace on the golden's .rad scene (`via_oconv`: on the scene our oconv compiled).
-fn check_golden(name: &str, via_oconv: bool) {
+/// Our rtrace on the golden's .rad scene (`via_oconv`: on the scene our oconv compiled);
+/// returns what it printed on stderr.
+fn check_golden(name: &str, via_oconv: bool) -> String {
     let common::GoldenCmd {
         scenes,
         mut opts,
@@ -52,6 +53,29 @@ fn check_golden(name: &str, via_oconv: bool) {
     let ours = String::from_utf8(out.stdout).unwrap();
     assert!(reference.lines().count() > 100, "golden has its records");
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0, "{name}");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// The golden's records (as [`check_golden`]) and the reference's warnings (its .err, each
+/// once), except "aiming failure": Radiance's srcvalue() counts aim misses of the -dp
+/// pretest samples and warns, which rtrace-rs does not reproduce.
+fn check_golden_and_warnings(name: &str, via_oconv: bool) {
+    let err = check_golden(name, via_oconv);
+    let wanted = |t: &str| {
+        let mut v: Vec<String> = t
+            .lines()
+            .filter(|l| !l.contains("aiming failure"))
+            .map(String::from)
+            .collect();
+        v.sort();
+        v.dedup();
+        v
+    };
+    let g = repo()
+        .join("fixtures/golden/rtrace-mesh")
+        .join(format!("{name}.err"));
+    let reference = std::fs::read_to_string(g).unwrap();
+    assert_eq!(wanted(&err), wanted(&reference), "{name}: warnings");
 }
 
 #[test]
@@ -95,6 +119,23 @@ fn text_patterns_in_instances_and_meshes_see_their_coordinates_as_reference() {
 }
 
 #[test]
+fn relays_inside_instances_and_meshes_project_no_virtual_sources_as_reference() {
+    // mirrors and prism1 panels in an instanced octree or a mesh reflect and redirect the
+    // rays that hit them, but only the scene's own ones make virtual sources (-dr 1, 2);
+    // lights in them glow without being sources (the goldens of instance_relays.rad)
+    for dr in 0..=2 {
+        check_golden_and_warnings(&format!("instance_relays_dr{dr}"), false);
+        check_golden_and_warnings(&format!("instance_relays_I_dr{dr}"), false);
+    }
+}
+
+#[test]
+fn lights_only_inside_instances_and_meshes_are_no_sources_as_reference() {
+    // the reference warns "no light sources found" (its .err) and makes no virtual sources
+    check_golden_and_warnings("instance_lights", false);
+}
+
+#[test]
 fn meshes_through_our_oconv_match_reference() {
     check_golden("smooth", true);
     check_golden("twomat", true);
@@ -103,6 +144,8 @@ fn meshes_through_our_oconv_match_reference() {
     check_golden("instance_pat", true);
     check_golden("instance_nested", true);
     check_golden("instance_text", true);
+    check_golden_and_warnings("instance_relays_dr2", true);
+    check_golden_and_warnings("instance_relays_I_dr1", true);
 }
 
 /// rtrace on a scene whose mesh file is `rtm` bytes: (success, stderr).

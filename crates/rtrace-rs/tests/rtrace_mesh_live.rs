@@ -259,3 +259,93 @@ fn random_rays_through_nested_instances_and_instanced_text_match_reference_live(
         assert_eq!(bad, 0, "{scene}: {bad} of 2000 records differ");
     }
 }
+
+/// Records of the reference (on `oct`) and ours (on `rad`) that differ by more than the
+/// issue's 0.5 % or 1e-6 absolute at deterministic settings; also how many rays hit.
+fn differing_records(
+    bin: &Path,
+    ref_lib: &str,
+    our_lib: &str,
+    (rad, oct): (&str, &str),
+    opts: &[&str],
+    rays: &str,
+) -> (usize, usize) {
+    let run = |prog: &Path, lib: &str, scene: &str| {
+        let mut args = opts.to_vec();
+        args.push(scene);
+        String::from_utf8(pipe(prog, lib, &args, rays.as_bytes())).unwrap()
+    };
+    let reference = run(&bin.join("rtrace"), ref_lib, oct);
+    let ours = run(Path::new(env!("CARGO_BIN_EXE_rtrace")), our_lib, rad);
+    let (a, b): (Vec<&str>, Vec<&str>) = (reference.lines().collect(), ours.lines().collect());
+    let n = rays.lines().count();
+    assert_eq!(a.len(), n, "{rad}: reference records");
+    assert_eq!(b.len(), n, "{rad}: our records");
+    let mut bad = 0;
+    let mut hits = 0;
+    for (x, y) in a.iter().zip(&b) {
+        hits += !x.contains('*') as usize;
+        let ok = x.split('\t').zip(y.split('\t')).all(|(u, v)| {
+            match (u.parse::<f64>(), v.parse::<f64>()) {
+                (Ok(p), Ok(q)) => (p - q).abs() <= 1e-6 || (p - q).abs() <= 0.005 * p.abs(),
+                _ => u == v,
+            }
+        });
+        if !ok {
+            bad += 1;
+            if bad <= 5 {
+                eprintln!("{rad} {opts:?}: reference {x}\nours      {y}");
+            }
+        }
+    }
+    (hits, bad)
+}
+
+#[test]
+fn random_rays_past_relays_and_lights_inside_instances_match_reference_live() {
+    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
+        eprintln!(
+            "skipping random_rays_past_relays_and_lights_inside_instances_match_reference_live: \
+             RADIANCE_REF_BIN is not set"
+        );
+        return;
+    };
+    let bin = PathBuf::from(bin);
+    let ref_lib = std::env::var("RADIANCE_REF_LIB").unwrap_or_default();
+    let our_lib = repo().join("lib").to_string_lossy().into_owned();
+    let dir = tempfile::tempdir().unwrap();
+    let det = [
+        "-h-", "-ab", "0", "-dj", "0", "-ds", "0", "-dt", "0", "-dc", "1", "-ss", "0", "-lr", "8",
+        "-dr", "2",
+    ];
+    // -I points on the floor (normal up, from a ray grid's random origins dropped to it)
+    let floor: String = random_rays_from_above(400, 71, (-9.5, 9.5), (-9.5, 6.0))
+        .lines()
+        .map(|l| {
+            let v: Vec<&str> = l.split(' ').collect();
+            format!("{} {} 0.01 0 0 1\n", v[0], v[1])
+        })
+        .collect();
+    for (k, scene) in ["instance_relays", "instance_lights"]
+        .into_iter()
+        .enumerate()
+    {
+        let rad = format!("fixtures/scenes-mesh/{scene}.rad");
+        let oct = dir.path().join(format!("{scene}.oct"));
+        std::fs::write(&oct, pipe(&bin.join("oconv"), &ref_lib, &[&rad], b"")).unwrap();
+        let octs = oct.to_string_lossy().into_owned();
+        let rays = random_rays_from_above(1500, 53 + k as u64, (-9.5, 9.5), (-9.5, 6.0));
+        let mut opts = det.to_vec();
+        opts.push("-ovnNcLlpsmM");
+        let (hits, bad) = differing_records(&bin, &ref_lib, &our_lib, (&rad, &octs), &opts, &rays);
+        eprintln!("{scene}: {hits} of 1500 rays hit, {bad} records differ");
+        // the floor is under nearly every ray (a few slanted ones from its edges miss it)
+        assert!(hits > 1400, "{scene}: only {hits} rays hit something");
+        assert_eq!(bad, 0, "{scene}: {bad} of 1500 records differ");
+        let mut opts = det.to_vec();
+        opts.extend(["-I", "-ov"]);
+        let (_, bad) = differing_records(&bin, &ref_lib, &our_lib, (&rad, &octs), &opts, &floor);
+        eprintln!("{scene} -I: {bad} of 400 records differ");
+        assert_eq!(bad, 0, "{scene} -I: {bad} of 400 records differ");
+    }
+}
