@@ -103,6 +103,12 @@ grid("patmesh.rays", -0.5, 4.5, -0.5, 3, 14, 8)
 grid("instance_pat.rays", -4.5, 4.5, -1.5, 4.5, 16, 8)
 grid("instance_nested.rays", -5, 6.5, -1.5, 6, 22, 8)
 grid("instance_text.rays", -4.5, 5, -3.5, 4.7, 30, 8)
+# text_spacing: rows across the four text lines, looking down
+with open(f"{d}/text_spacing.rays", "w") as f:
+    for k in range(4):
+        for j in range(6):
+            for i in range(200):
+                f.write(f"{-1.5 + 0.025 * i:.5f} {2 * k + 1.48 - 0.5 * j / 6:.5f} 1 0 0 -1\n")
 PY
 python3 - "$S" <<'PY'
 import sys, math
@@ -182,3 +188,5 @@ for dr in 0 1 2; do
     golden_err instance_relays_I_dr$dr $S/instance_relays.rad instance_relays_irr "$DET -dr $dr -I -ov"
 done
 golden_err instance_lights $S/instance_lights.rad instance_relays "$DET -dr 2 -ovnNcLlpsmM"
+# text spacings that overflow font.c's shorts (lib/helvet.fnt along RAYPATH)
+golden_err text_spacing $S/text_spacing.rad text_spacing "$DET -ov"

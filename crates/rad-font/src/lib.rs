@@ -53,6 +53,14 @@ pub enum FontError {
     },
 }
 
+/// A spacing as font.c stores it: a C `short` (its spacing arrays are `short *`), and its
+/// `int` sums wrap as they do in C on the machines Radiance runs on, so that even a huge
+/// spacing argument (a text pattern's, times 255) gives Radiance's numbers, not a panic.
+#[inline]
+fn short(v: i32) -> i32 {
+    i32::from(v as i16)
+}
+
 /// The longest word fgetval() reads (its 64-byte buffer, terminator included).
 const MAX_WORD: usize = 63;
 
@@ -163,10 +171,10 @@ impl Font {
     /// than characters) and the line width, in font units.
     pub fn uniform_spacing(&self, text: &[u8]) -> (Vec<i32>, i32) {
         let mut sp = vec![0i32; text.len() + 2];
-        let mut len = 0;
+        let mut len = 0i32;
         for (i, &c) in text.iter().enumerate() {
             sp[i + 1] = if self.glyph(c).is_some() { 255 } else { 0 };
-            len += sp[i + 1];
+            len = len.wrapping_add(sp[i + 1]);
         }
         (sp, len)
     }
@@ -181,7 +189,7 @@ impl Font {
     }
 
     fn squeeze_into(&self, s: &[u8], sp: &mut [i32], cis: i32) -> i32 {
-        let mut len = 0;
+        let mut len = 0i32;
         let mut k = 0; // index into s
         let mut j = 0; // index into sp
         let next = |k: &mut usize| -> Option<&Glyph> {
@@ -199,15 +207,15 @@ impl Font {
             j += 1;
         }
         let cis = cis / 2;
-        sp[j] = cis;
+        sp[j] = short(cis);
         while let Some(g) = gp {
             if !g.vertices.is_empty() {
-                sp[j] += cis - i32::from(g.left);
-                len += sp[j];
+                sp[j] = short(sp[j].wrapping_add(cis.wrapping_sub(i32::from(g.left))));
+                len = len.wrapping_add(sp[j]);
                 j += 1;
-                sp[j] = i32::from(g.right) + cis;
+                sp[j] = short(i32::from(g.right).wrapping_add(cis));
             } else {
-                len += sp[j];
+                len = len.wrapping_add(sp[j]);
                 j += 1;
                 sp[j] = self.mwidth;
             }
@@ -217,14 +225,13 @@ impl Font {
                 if gp.is_some() {
                     break;
                 }
-                len += sp[j];
+                len = len.wrapping_add(sp[j]);
                 j += 1;
                 sp[j] = 0;
             }
         }
-        sp[j] += cis;
-        len += sp[j];
-        len
+        sp[j] = short(sp[j].wrapping_add(cis));
+        len.wrapping_add(sp[j])
     }
 
     /// font.c proptext(): squeezed, then spread so that words align to `mwidth + cis`
@@ -249,29 +256,30 @@ impl Font {
             let mut tab = tp;
             while end < s.len() {
                 tab = end + 1;
-                alen += sp[nsp];
+                alen = alen.wrapping_add(sp[nsp]);
                 nsp += 1;
                 if is_glyph(end) {
                     while is_space(tab) {
-                        alen += sp[nsp];
+                        alen = alen.wrapping_add(sp[nsp]);
                         nsp += 1;
                         tab += 1;
                     }
-                    len += (tab - end) as i32;
+                    len = len.wrapping_add((tab - end) as i32);
                 }
                 if nsi > 0 && tab - end > nsi {
                     break;
                 }
                 end = tab;
             }
-            len *= self.mwidth + cis;
-            width += len;
-            len -= alen;
+            len = len.wrapping_mul(self.mwidth.wrapping_add(cis));
+            width = width.wrapping_add(len);
+            len = len.wrapping_sub(alen);
             while spi < nsp {
-                let a = len / (nsp - spi) as i32;
-                sp[spi] += a;
+                // nsp - spi <= s.len() + 1 < 2^31: the line length is bounded by the caller
+                let a = len.wrapping_div((nsp - spi) as i32);
+                sp[spi] = short(sp[spi].wrapping_add(a));
                 spi += 1;
-                len -= a;
+                len = len.wrapping_sub(a);
             }
             tp = tab;
         }
@@ -306,6 +314,27 @@ mod tests {
         let (sp, len) = f.squeezed_spacing(b"A ", 20);
         assert_eq!(&sp[..3], &[10, 210, 200]);
         assert_eq!(len, 420);
+    }
+
+    #[test]
+    fn huge_spacings_wrap_as_font_c_shorts_by_hand() {
+        let f = Font::parse(BOX_AND_SPACE, "t.fnt").unwrap();
+        // cis 80000 -> 40000 each side, stored in font.c's short spacings: 40000 is
+        // -25536; -25536 + (40000 - 10) = 14454; right 200 + 40000 = 40200 is -25336, and
+        // -25336 + 40000 = 14664; the line is 14454 + 14664 = 29118 (unwrapped it would
+        // be 79990 + 80200)
+        let (sp, len) = f.squeezed_spacing(b"A", 80000);
+        assert_eq!((&sp[..], len), (&[14454, 14664, 0][..], 29118));
+        // the largest int (a text pattern's spacing argument 1e10 * 255 does not fit one):
+        // cis/2 = 0x3fffffff; low 16 bits: 0xffff = -1, -1 + 0x3fffffff - 10 -> 0xfff4 =
+        // -12, 200 + 0x3fffffff -> 0xc7 = 199, 199 + 0x3fffffff -> 0xc6 = 198
+        let (sp, len) = f.squeezed_spacing(b"A", i32::MAX);
+        assert_eq!((&sp[..], len), (&[-12, 198, 0][..], 186));
+        // no panic for the other extremes either (found by fuzz/fuzz_targets/font.rs)
+        for cis in [i32::MIN, i32::MAX, -1, 65536 * 3] {
+            f.squeezed_spacing(b"A A", cis);
+            f.proportional_spacing(b"A    A", cis, 3);
+        }
     }
 
     #[test]

@@ -155,12 +155,19 @@ fn build_with(
         let font =
             Arc::new(load_font(&p.sargs[fndx]).map_err(|e| format!("font load error: {e}"))?);
         let spacing = a.get(sndx).copied();
-        let isp = (spacing.unwrap_or(0.0) * 255.0) as i32;
+        // text.c: i = d * 255.0 into an int, which on x86 makes every value out of range
+        // (and NaN) INT_MIN, then squeeztext(-i) with -INT_MIN wrapping back to INT_MIN
+        let d = spacing.unwrap_or(0.0) * 255.0;
+        let isp = if d > -2_147_483_649.0 && d < 2_147_483_648.0 {
+            d as i32
+        } else {
+            i32::MIN
+        };
         let lines = texts
             .into_iter()
             .map(|text| {
                 let (spc, width) = if isp < 0 {
-                    font.squeezed_spacing(&text, -isp)
+                    font.squeezed_spacing(&text, isp.wrapping_neg())
                 } else if isp > 0 {
                     font.proportional_spacing(&text, isp, 3)
                 } else {

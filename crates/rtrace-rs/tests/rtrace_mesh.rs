@@ -136,6 +136,13 @@ fn lights_only_inside_instances_and_meshes_are_no_sources_as_reference() {
 }
 
 #[test]
+fn text_spacings_beyond_font_c_shorts_wrap_as_reference() {
+    // spacing arguments whose inter-character spacing overflows font.c's short arrays, or
+    // (1e10) text.c's int: the layout the reference makes of them
+    check_golden_and_warnings("text_spacing", false);
+}
+
+#[test]
 fn meshes_through_our_oconv_match_reference() {
     check_golden("smooth", true);
     check_golden("twomat", true);
