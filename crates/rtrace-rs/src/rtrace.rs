@@ -632,7 +632,7 @@ pub fn main(argv: &[String]) -> Result<(), String> {
         for w in &scene.warnings {
             crate::rtrace::diagnostics::warning(w);
         }
-        if !castonly && scene.sources.is_empty() {
+        if !castonly && !crate::source::found_sources(&scene, ro.ambounce) {
             crate::rtrace::diagnostics::warning("no light sources found");
         }
     }

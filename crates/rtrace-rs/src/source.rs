@@ -228,6 +228,36 @@ pub fn mark_sources(scene: &Scene) -> Result<Vec<SrcRec>, SceneError> {
     Ok(out)
 }
 
+/// Whether Radiance marksources() counts a light source found, or warns "no light sources
+/// found" (and then makes no virtual sources either): a source it will sample, or with
+/// `-ab` > 0 also a glow it leaves to the ambient calculation (a distant glow, or one of
+/// zero radius on a surface).
+pub fn found_sources(scene: &Scene, ambounce: i32) -> bool {
+    if scene.sources.iter().any(|s| s.sflags & SSKIP == 0) {
+        return true;
+    }
+    if ambounce <= 0 {
+        return false;
+    }
+    if scene.sources.iter().any(|s| s.sflags & SDISTANT != 0) {
+        return true;
+    }
+    scene.objects[..scene.scene_objects].iter().any(|o| {
+        let ObjKind::Surface(shape) = &o.kind else {
+            return false;
+        };
+        if matches!(shape, Shape::Instance { .. } | Shape::Source { .. }) || o.modifier == OVOID {
+            return false;
+        }
+        match scene.modifier(o.material).and_then(|m| m.light_info()) {
+            Some((LightKind::Glow { radius }, c)) => {
+                radius <= FTINY && (c.x > FTINY || c.y > FTINY || c.z > FTINY)
+            }
+            _ => false,
+        }
+    })
+}
+
 /// A source sample index (SRCINDEX): which source and partition comes next.
 #[derive(Debug, Clone)]
 pub struct SrcIndex {

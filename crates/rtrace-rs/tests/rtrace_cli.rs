@@ -421,3 +421,35 @@ fn error_file_takes_the_messages() {
     assert_eq!(lines[3], "");
     assert!(lines[4].starts_with("rtrace: fatal - ") && lines[4].contains("no_such_scene.rad"));
 }
+
+#[test]
+fn glows_left_to_the_ambient_calculation_count_as_sources_like_reference() {
+    // Radiance marksources() counts a zero-radius glow on a surface and a distant glow
+    // (neither sampled as a source) as found when -ab > 0, so it warns "no light sources
+    // found" for them only at -ab 0. Expected warnings as the reference rtrace 6.0a printed
+    // them for these two scenes (oconv g.rad > g.oct; echo '0 0 0.5 0 0 -1' | rtrace -h-
+    // -ab N -aa 0 -ad 16 g.oct): a warning at -ab 0, none at -ab 1, for both.
+    let dir = tempfile::tempdir().unwrap();
+    let floor = "void plastic w 0 0 5 .5 .5 .5 0 0\n\
+                 w polygon f 0 0 12 -5 -5 0 5 -5 0 5 5 0 -5 5 0\n";
+    let scenes = [
+        "void glow g 0 0 4 1 1 1 0\ng polygon p 0 0 12 0 0 1 1 0 1 1 1 1 0 1 1\n",
+        "void glow g 0 0 4 1 1 1 5\ng source sky 0 0 4 0 0 1 180\n",
+    ];
+    for (k, s) in scenes.iter().enumerate() {
+        let rad = write_scene(dir.path(), &format!("g{k}.rad"), &format!("{s}{floor}"));
+        for (ab, warned) in [("0", true), ("1", false)] {
+            let out = rtrace(
+                &["-h-", "-ab", ab, "-aa", "0", "-ad", "16", &rad],
+                b"0 0 0.5 0 0 -1\n",
+            );
+            assert!(out.status.success());
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(
+                err.contains("warning - no light sources found"),
+                warned,
+                "scene {k} -ab {ab}: {err}"
+            );
+        }
+    }
+}
