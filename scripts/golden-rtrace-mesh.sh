@@ -78,6 +78,7 @@ PY
 # mirrors, prisms and lights inside an instance and a mesh (instance_relays, instance_lights)
 "$RADIANCE_REF_BIN/oconv" $S/relays_sub.rad > $S/relays_sub.oct
 "$RADIANCE_REF_BIN/obj2mesh" -a $S/relaymats.rad $S/twomat.obj $S/relaymesh.rtm
+"$RADIANCE_REF_BIN/obj2mesh" -a $S/relaymats2.rad $S/twomat.obj $S/relaymesh2.rtm
 
 # rays: a grid looking down on each mesh and a few slanted ones
 python3 - "$S" <<'PY'

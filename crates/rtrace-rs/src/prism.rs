@@ -8,6 +8,7 @@ use crate::material::{is_flat_hit, Modifier};
 use crate::patterns::{build_ctx, FuncCtx, FuncEnv};
 use crate::ray::{rtype, Color, HitObj, Ray};
 use crate::renderer::Tracer;
+use crate::scene::{ObjKind, Shape};
 use crate::scene_input::Primitive;
 use crate::source::{SrcRec, SDISTANT};
 use crate::virtuals::{max_disk, plane_of, Affine};
@@ -102,7 +103,7 @@ impl Director {
         }
         t.rayvalue(&mut nr);
         r.rcol += nr.rcol * nr.rcoef;
-        if is_flat_hit(t, r) {
+        if is_flat_hit(t, r) || is_mesh_triangle(t, r) {
             r.rxt = r.rot + nr.distance();
         }
     }
@@ -159,6 +160,17 @@ impl Director {
         }
         Some(pm)
     }
+}
+
+/// Whether `r` hit a triangle of a void mesh with its own material: Radiance's mesh pseudo
+/// object has the face type, so m_direct.c's isflat() test holds for it (rtrace -ol of
+/// a prism1 mesh triangle), where the other materials' flatness tests also ask for an
+/// unperturbed normal, which [`crate::scene::Shape::MeshTri`] does not count as flat.
+fn is_mesh_triangle(t: &Tracer, r: &Ray) -> bool {
+    matches!(r.ro, HitObj::Obj(o) if matches!(
+        t.scene().objects[o as usize].kind,
+        ObjKind::Surface(Shape::MeshTri)
+    ))
 }
 
 impl Modifier for Director {
