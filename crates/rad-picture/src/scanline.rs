@@ -141,59 +141,59 @@ fn decode_old(
 pub fn encode_scanline(line: &[[u8; 4]], out: &mut Vec<u8>) {
     let len = line.len();
     if !(MIN_ENCODED_LEN..=MAX_ENCODED_LEN).contains(&len) {
-        for px in line {
-            out.extend_from_slice(px);
-        }
+        out.extend_from_slice(line.as_flattened());
         return;
     }
+    // At most one count byte per 128 literal bytes, and runs are shorter than what
+    // they stand for, but for the short runs of 2 (2 bytes each) after a literal.
+    out.reserve(4 + 4 * (2 * len + 2));
     out.extend_from_slice(&[2, 2, (len >> 8) as u8, (len & 0xff) as u8]);
-    let mut cnt = 1usize;
     for i in 0..4 {
-        let mut j = 0usize;
-        while j < len {
-            // Find the next run of at least MIN_RUN equal bytes.
-            let mut beg = j;
-            while beg < len {
-                cnt = 1;
-                while cnt < 127 && beg + cnt < len && line[beg + cnt][i] == line[beg][i] {
-                    cnt += 1;
-                }
-                if cnt >= MIN_RUN {
-                    break;
-                }
-                beg += cnt;
+        encode_component(line, i, out);
+    }
+}
+
+/// One component's run-length record of a scanline (fwritecolrs' loop for component
+/// `i`): runs of at least MIN_RUN equal bytes (at most 127), two or three equal
+/// bytes just before a run as a short run, the rest as literal blocks of up to 128.
+fn encode_component(line: &[[u8; 4]], i: usize, out: &mut Vec<u8>) {
+    let len = line.len();
+    let mut j = 0usize;
+    while j < len {
+        // Find the next run of at least MIN_RUN equal bytes.
+        let mut beg = j;
+        let mut cnt;
+        loop {
+            let v = line[beg][i];
+            let lim = (beg + 127).min(len);
+            let mut e = beg + 1;
+            while e < lim && line[e][i] == v {
+                e += 1;
             }
-            // Two or three equal bytes just before the run are written as a short run.
-            if beg - j > 1 && beg - j < MIN_RUN {
-                let mut c2 = j + 1;
-                loop {
-                    let same = line[c2][i] == line[j][i];
-                    c2 += 1;
-                    if !same {
-                        break;
-                    }
-                    if c2 == beg {
-                        out.push((128 + beg - j) as u8);
-                        out.push(line[j][i]);
-                        j = beg;
-                        break;
-                    }
-                }
-            }
-            while j < beg {
-                let n = (beg - j).min(128);
-                out.push(n as u8);
-                for px in &line[j..j + n] {
-                    out.push(px[i]);
-                }
-                j += n;
-            }
+            cnt = e - beg;
             if cnt >= MIN_RUN {
-                out.push((128 + cnt) as u8);
-                out.push(line[beg][i]);
-            } else {
-                cnt = 0;
+                break;
             }
+            beg = e;
+            if beg >= len {
+                break;
+            }
+        }
+        // Two or three equal bytes just before the run are written as a short run.
+        if beg - j > 1 && beg - j < MIN_RUN && line[j + 1..beg].iter().all(|p| p[i] == line[j][i]) {
+            out.push((128 + beg - j) as u8);
+            out.push(line[j][i]);
+            j = beg;
+        }
+        while j < beg {
+            let n = (beg - j).min(128);
+            out.push(n as u8);
+            out.extend(line[j..j + n].iter().map(|p| p[i]));
+            j += n;
+        }
+        if cnt >= MIN_RUN {
+            out.push((128 + cnt) as u8);
+            out.push(line[beg][i]);
             j += cnt;
         }
     }
@@ -202,6 +202,103 @@ pub fn encode_scanline(line: &[[u8; 4]], out: &mut Vec<u8>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The encoder as first written, a line-by-line transcription of fwritecolrs'
+    /// loop: the oracle of the faster encoder above.
+    fn encode_scanline_transcribed(line: &[[u8; 4]], out: &mut Vec<u8>) {
+        let len = line.len();
+        if !(MIN_ENCODED_LEN..=MAX_ENCODED_LEN).contains(&len) {
+            for px in line {
+                out.extend_from_slice(px);
+            }
+            return;
+        }
+        out.extend_from_slice(&[2, 2, (len >> 8) as u8, (len & 0xff) as u8]);
+        let mut cnt = 1usize;
+        for i in 0..4 {
+            let mut j = 0usize;
+            while j < len {
+                let mut beg = j;
+                while beg < len {
+                    cnt = 1;
+                    while cnt < 127 && beg + cnt < len && line[beg + cnt][i] == line[beg][i] {
+                        cnt += 1;
+                    }
+                    if cnt >= MIN_RUN {
+                        break;
+                    }
+                    beg += cnt;
+                }
+                if beg - j > 1 && beg - j < MIN_RUN {
+                    let mut c2 = j + 1;
+                    loop {
+                        let same = line[c2][i] == line[j][i];
+                        c2 += 1;
+                        if !same {
+                            break;
+                        }
+                        if c2 == beg {
+                            out.push((128 + beg - j) as u8);
+                            out.push(line[j][i]);
+                            j = beg;
+                            break;
+                        }
+                    }
+                }
+                while j < beg {
+                    let n = (beg - j).min(128);
+                    out.push(n as u8);
+                    for px in &line[j..j + n] {
+                        out.push(px[i]);
+                    }
+                    j += n;
+                }
+                if cnt >= MIN_RUN {
+                    out.push((128 + cnt) as u8);
+                    out.push(line[beg][i]);
+                } else {
+                    cnt = 0;
+                }
+                j += cnt;
+            }
+        }
+    }
+
+    /// The encoder gives the transcription's bytes exactly: random scanlines of every
+    /// length class (flat, encoded, near the limits) whose bytes come from a few
+    /// values, so that runs of every length (1 to past 127) and short runs occur.
+    #[test]
+    fn encoder_matches_fwritecolrs_transcription() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let lens = [
+            1usize, 5, 16, 17, 18, 31, 127, 128, 129, 255, 256, 300, 1024, 4000,
+        ];
+        for round in 0..3000 {
+            let len = lens[round % lens.len()];
+            let alphabet = 1 + (next() % 5) as u8;
+            let stick = next() % 100;
+            let mut line = Vec::with_capacity(len);
+            let mut px = [0u8; 4];
+            for _ in 0..len {
+                for c in px.iter_mut() {
+                    if next() % 100 >= stick {
+                        *c = (next() % alphabet as u64) as u8;
+                    }
+                }
+                line.push(px);
+            }
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            encode_scanline(&line, &mut a);
+            encode_scanline_transcribed(&line, &mut b);
+            assert_eq!(a, b, "scanline of {len} pixels, round {round}");
+        }
+    }
 
     fn roundtrip(line: &[[u8; 4]]) {
         let mut enc = Vec::new();

@@ -394,6 +394,8 @@ pub struct Frame<'a> {
 }
 
 type Rgbf = [f32; 3];
+/// A strip's scanline bar (rpict's scanbar) and its distances (zbar).
+type Bars = (Vec<Vec<Rgbf>>, Vec<Vec<f32>>);
 
 /// rpict's bigdiff(): some component differs by more than `md` relatively.
 #[inline]
@@ -474,37 +476,32 @@ impl<'a> Frame<'a> {
         }
     }
 
-    /// Render rows `y_top` down to `y_bot` (Radiance row numbers, 0 = bottom), returning
-    /// them top first, with their distances.
     /// Rows `y_top` down to `y_bot + 1` (and `y_bot` too when `last`), between the
-    /// shared rows `top` (at `y_top`) and `bottom` (at `y_bot`), handed to `finish`
-    /// (top first, with their distances) in buffers this thread reuses strip after strip.
-    fn render_rows<U>(
+    /// shared rows `top` (at `y_top`) and `bottom` (at `y_bot`), gathered by `sink`
+    /// (top first, with their distances when the frame keeps them).
+    #[allow(clippy::too_many_arguments)]
+    fn render_rows<S: StripSink>(
         &self,
         y_top: i64,
         y_bot: i64,
         top: &BoundaryRow,
         bottom: &BoundaryRow,
         last: bool,
-        finish: &impl Fn(&[Rgbf], &[f32]) -> U,
-    ) -> U {
-        thread_local! {
-            static BUFFERS: std::cell::RefCell<(Vec<Rgbf>, Vec<f32>)> =
-                const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
-        }
+        sink: &S,
+    ) -> S::Strip {
         let mut s = self.strip();
-        let w = self.hres as usize;
-        let n = (y_top - y_bot + last as i64) as usize;
-        let (mut out, mut zout) = BUFFERS.with(|b| std::mem::take(&mut *b.borrow_mut()));
-        out.clear();
-        out.resize(w * n, [0f32; 3]);
-        zout.clear();
-        zout.resize(w * n, 0f32);
-        s.render_strip(y_top, y_bot, top, bottom, last, &mut out, &mut zout);
+        let mut acc = sink.start();
+        if self.use_z {
+            s.render_strip::<true>(y_top, y_bot, top, bottom, last, &mut |r, z| {
+                sink.row(&mut acc, r, z)
+            });
+        } else {
+            s.render_strip::<false>(y_top, y_bot, top, bottom, last, &mut |r, z| {
+                sink.row(&mut acc, r, z)
+            });
+        }
         self.rays.fetch_add(s.t.nrays, Ordering::Relaxed);
-        let u = finish(&out, &zout);
-        BUFFERS.with(|b| *b.borrow_mut() = (out, zout));
-        u
+        acc
     }
 
     /// Render pixels on a coarse grid, columns `x0 .. x1` of rows `y_top` down to
@@ -545,33 +542,31 @@ impl<'a> Frame<'a> {
     }
 
     /// Render the rows of `rows` (top first) on all cores, in passes when the ambient
-    /// cache is on; `emit` receives each finished row (top first), with distances.
+    /// cache is on; `emit` receives each finished row (top first), with distances when
+    /// the frame keeps them (`use_z`; otherwise the distance row is empty).
     pub fn render(
         &self,
         rows_top: i64,
         mut emit: impl FnMut(&[Rgbf], &[f32]) -> Result<(), RpictError>,
     ) -> Result<(), RpictError> {
         let w = self.hres as usize;
-        self.render_strips(
-            rows_top,
-            |c, z| (c.to_vec(), z.to_vec()),
-            |(c, z)| {
-                for (row, zrow) in c.chunks(w).zip(z.chunks(w)) {
-                    emit(row, zrow)?;
-                }
-                Ok(())
-            },
-        )
+        self.render_strips(rows_top, &RowCopies, |(c, z)| {
+            let zw = if z.is_empty() { 0 } else { w };
+            for (k, row) in c.chunks(w).enumerate() {
+                emit(row, &z[k * zw..(k + 1) * zw])?;
+            }
+            Ok(())
+        })
     }
 
-    /// Render the rows from `rows_top` down in strips on all cores; `finish` turns each
-    /// strip's rows (top first) and distances into `U` on the rendering thread (e.g. the
-    /// encoded scanlines), and `emit` receives the strips in order, top first.
-    pub fn render_strips<U: Send>(
+    /// Render the rows from `rows_top` down in strips on all cores; `sink` gathers each
+    /// strip's rows (top first) on the rendering thread (e.g. encoding the scanlines),
+    /// and `emit` receives the strips in order, top first, as soon as each is next.
+    pub fn render_strips<S: StripSink>(
         &self,
         rows_top: i64,
-        finish: impl Fn(&[Rgbf], &[f32]) -> U + Sync,
-        mut emit: impl FnMut(U) -> Result<(), RpictError>,
+        sink: &S,
+        mut emit: impl FnMut(S::Strip) -> Result<(), RpictError>,
     ) -> Result<(), RpictError> {
         if rows_top < 0 {
             return Ok(());
@@ -611,8 +606,6 @@ impl<'a> Frame<'a> {
                 costs = merge_row_costs(measured);
             }
         }
-        // Without the cache grouping changes nothing but how often rows are written out
-        // and progress reported; with it, the groups are the passes.
         // The shared rows first, in units of a few rows.
         let idx: Vec<usize> = (0..bounds.len()).collect();
         let rows: Vec<Vec<BoundaryRow>> = self.run_pass_collect(
@@ -629,29 +622,86 @@ impl<'a> Frame<'a> {
         )?;
         let rows: Vec<BoundaryRow> = rows.into_iter().flatten().collect();
         if rows.len() == 1 {
-            return emit(finish(&rows[0].drawn, &rows[0].drawn_z));
+            let mut acc = sink.start();
+            sink.row(&mut acc, &rows[0].drawn, &rows[0].drawn_z);
+            return emit(acc);
         }
-        // Without the cache grouping changes nothing but how often rows are written out
-        // and progress reported; with it, the groups are the passes.
-        let strips: Vec<usize> = (0..rows.len() - 1).collect();
+        let nstrips = rows.len() - 1;
+        let strip = |k: usize| {
+            let last = k + 2 == rows.len();
+            self.render_rows(bounds[k], bounds[k + 1], &rows[k], &rows[k + 1], last, sink)
+        };
+        if !caching && rayon::current_thread_index().is_none() {
+            // Without the cache the strips are independent: the pool renders them in
+            // order while this thread writes each out as soon as it is the next one.
+            return self.stream_strips(nstrips, &strip, emit);
+        }
+        // With the cache the groups are the passes (each merges its values before the
+        // next starts); inside the pool (a caller's own parallel loop) this thread must
+        // not wait on work it cannot help with, so groups there too.
         let group = if caching { 8 } else { 32 };
+        let strips: Vec<usize> = (0..nstrips).collect();
         for chunk in strips.chunks(group) {
-            let results = self.run_pass_collect(chunk, |&k| {
-                let last = k + 2 == rows.len();
-                self.render_rows(
-                    bounds[k],
-                    bounds[k + 1],
-                    &rows[k],
-                    &rows[k + 1],
-                    last,
-                    &finish,
-                )
-            })?;
+            let results = self.run_pass_collect(chunk, |&k| strip(k))?;
             for u in results {
                 emit(u)?;
             }
         }
         Ok(())
+    }
+
+    /// Render strips `0 .. n` on the pool, handing each to `emit` on this thread in
+    /// order as soon as it and all before it are done. Work units keep the ambient
+    /// protocol (without a cache their values are none, so merging in arrival order
+    /// changes nothing).
+    fn stream_strips<U: Send>(
+        &self,
+        n: usize,
+        strip: &(impl Fn(usize) -> U + Sync),
+        mut emit: impl FnMut(U) -> Result<(), RpictError>,
+    ) -> Result<(), RpictError> {
+        let engine = self.engine;
+        let failed = std::sync::atomic::AtomicBool::new(false);
+        let mut result = Ok(());
+        rayon::in_place_scope(|s| {
+            let (tx, rx) = std::sync::mpsc::channel();
+            for k in 0..n {
+                let tx = tx.clone();
+                let failed = &failed;
+                s.spawn(move |_| {
+                    if failed.load(Ordering::Relaxed) {
+                        return;
+                    }
+                    if let Some(e) = engine {
+                        e.begin_unit();
+                    }
+                    let u = strip(k);
+                    let local = engine.map(|e| e.end_unit());
+                    let _ = tx.send((k, u, local));
+                });
+            }
+            drop(tx);
+            let mut pending: Vec<Option<(U, Option<crate::ambient::AmbientLocal>)>> =
+                (0..n).map(|_| None).collect();
+            let mut next = 0;
+            for (k, u, local) in rx {
+                pending[k] = Some((u, local));
+                while let Some((u, local)) = pending.get_mut(next).and_then(Option::take) {
+                    next += 1;
+                    let r = match (engine, local) {
+                        (Some(e), Some(l)) => e.merge(vec![l]).map_err(|e| err(e.to_string())),
+                        _ => Ok(()),
+                    }
+                    .and_then(|()| emit(u));
+                    if let Err(e) = r {
+                        failed.store(true, Ordering::Relaxed);
+                        result = Err(e);
+                        return;
+                    }
+                }
+            }
+        });
+        result
     }
 
     /// Run work units in parallel with the ambient protocol, merging their new cache
@@ -691,6 +741,7 @@ impl<'a> Frame<'a> {
 
 impl Strip<'_, '_> {
     /// rpict pixvalue(): trace the (jittered) view ray through pixel (x, y).
+    #[inline(never)]
     fn pixvalue(&mut self, x: i64, y: i64) -> (Rgbf, f32) {
         let f = self.frame;
         let seed = mix(f.seed, (y as u64) * (f.hres as u64) + x as u64);
@@ -747,9 +798,11 @@ impl Strip<'_, '_> {
 
     /// rpict fillsample(): fill the points between `line[0]` and `line[len]` along x
     /// (`xlen` > 0) or y, sampling where they differ and interpolating elsewhere;
-    /// returns the number of samples taken.
+    /// returns the number of samples taken. `Z`: distances are kept in `z` (rpict -z),
+    /// which is otherwise empty and never touched.
     #[allow(clippy::too_many_arguments)]
-    fn fillsample(
+    #[inline]
+    fn fillsample<const Z: bool>(
         &mut self,
         line: &mut [Rgbf],
         z: &mut [f32],
@@ -760,19 +813,103 @@ impl Strip<'_, '_> {
         b: i64,
     ) -> i64 {
         let len = if xlen > 0 { xlen } else { ylen };
-        if len <= 1 {
-            return 0;
+        match len {
+            ..=1 => 0,
+            2 | 3 => self.fill_short::<Z>(line, z, x, y, xlen, ylen, b),
+            _ => self.fill_span::<Z>(line, z, x, y, xlen, ylen, b),
         }
-        let f = self.frame;
+    }
+
+    /// fillsample over a span longer than 1: its midpoint, then its halves (those
+    /// of length 1 have nothing inside).
+    #[allow(clippy::too_many_arguments)]
+    fn fill_span<const Z: bool>(
+        &mut self,
+        line: &mut [Rgbf],
+        z: &mut [f32],
+        x: i64,
+        y: i64,
+        xlen: i64,
+        ylen: i64,
+        b: i64,
+    ) -> i64 {
+        let len = if xlen > 0 { xlen } else { ylen };
+        let h = (len >> 1) as usize;
+        let mut ncut = self.fill_midpoint::<Z>(line, z, x, y, xlen, ylen, b);
+        let (hx, hy) = (xlen >> 1, ylen >> 1);
+        let zl = if Z { &mut z[..=h] } else { &mut [][..] };
+        ncut += self.fillsample::<Z>(&mut line[..=h], zl, x, y, hx, hy, (b - 1) / 2);
+        let zr = if Z { &mut z[h..] } else { &mut [][..] };
+        ncut += self.fillsample::<Z>(
+            &mut line[h..],
+            zr,
+            x + hx,
+            y + hy,
+            xlen - hx,
+            ylen - hy,
+            b / 2,
+        );
+        ncut
+    }
+
+    /// fill_span for spans of 2 and 3, without calls: the midpoint and, for 3, the
+    /// midpoint of the second half (the first half is of length 1).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn fill_short<const Z: bool>(
+        &mut self,
+        line: &mut [Rgbf],
+        z: &mut [f32],
+        x: i64,
+        y: i64,
+        xlen: i64,
+        ylen: i64,
+        b: i64,
+    ) -> i64 {
+        let mut ncut = self.fill_midpoint::<Z>(line, z, x, y, xlen, ylen, b);
+        if xlen == 3 || ylen == 3 {
+            let zr = if Z { &mut z[1..] } else { &mut [][..] };
+            let (hx, hy) = (xlen >> 1, ylen >> 1);
+            ncut += self.fill_midpoint::<Z>(
+                &mut line[1..],
+                zr,
+                x + hx,
+                y + hy,
+                xlen - hx,
+                ylen - hy,
+                b / 2,
+            );
+        }
+        ncut
+    }
+
+    /// The midpoint of a span (fillsample's own step): sampled when forced (`b` > 0)
+    /// or when the ends differ, else interpolated; 1 if sampled.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn fill_midpoint<const Z: bool>(
+        &mut self,
+        line: &mut [Rgbf],
+        z: &mut [f32],
+        x: i64,
+        y: i64,
+        xlen: i64,
+        ylen: i64,
+        b: i64,
+    ) -> i64 {
+        let len = if xlen > 0 { xlen } else { ylen };
         let l = len as usize;
         let h = l >> 1;
-        let mut ncut;
-        let zdiff = f.use_z && 2.0 * (z[0] - z[l]).abs() as f64 > f.maxdiff * (z[0] + z[l]) as f64;
-        if b > 0 || zdiff || bigdiff(&line[0], &line[l], f.maxdiff) {
+        let maxdiff = self.frame.maxdiff;
+        let zdiff = Z && 2.0 * (z[0] - z[l]).abs() as f64 > maxdiff * (z[0] + z[l]) as f64;
+        let (c0, cl) = (line[0], line[l]);
+        if b > 0 || zdiff || bigdiff(&c0, &cl, maxdiff) {
             let (c, d) = self.pixvalue(x + (xlen >> 1), y + (ylen >> 1));
             line[h] = c;
-            z[h] = d;
-            ncut = 1;
+            if Z {
+                z[h] = d;
+            }
+            1
         } else {
             // h / len, looked up for the short spans rpict's sampling makes (the same
             // f64 quotient, without a division per interpolated pixel).
@@ -781,30 +918,21 @@ impl Strip<'_, '_> {
             } else {
                 h as f64 / len as f64
             };
-            let mut c = [0f32; 3];
-            for k in 0..3 {
-                let v = line[l][k] * ratio as f32;
-                c[k] = v + line[0][k] * (1.0 - ratio) as f32;
+            let (r, q) = (ratio as f32, (1.0 - ratio) as f32);
+            line[h] = [
+                cl[0] * r + c0[0] * q,
+                cl[1] * r + c0[1] * q,
+                cl[2] * r + c0[2] * q,
+            ];
+            if Z {
+                z[h] = (z[l] as f64 * ratio + z[0] as f64 * (1.0 - ratio)) as f32;
             }
-            line[h] = c;
-            z[h] = (z[l] as f64 * ratio + z[0] as f64 * (1.0 - ratio)) as f32;
-            ncut = 0;
+            0
         }
-        ncut += self.fillsample(line, z, x, y, xlen >> 1, ylen >> 1, (b - 1) / 2);
-        ncut += self.fillsample(
-            &mut line[h..],
-            &mut z[h..],
-            x + (xlen >> 1),
-            y + (ylen >> 1),
-            xlen - (xlen >> 1),
-            ylen - (ylen >> 1),
-            b / 2,
-        );
-        ncut
     }
 
     /// rpict fillscanline(): base samples of row `y` with zig-zag quincunx starts.
-    fn fillscanline(
+    fn fillscanline<const Z: bool>(
         &mut self,
         scan: &mut [Rgbf],
         z: &mut [f32],
@@ -819,7 +947,9 @@ impl Strip<'_, '_> {
         let mut b = xstep;
         let (c, d) = self.pixvalue(0, y);
         scan[0] = c;
-        z[0] = d;
+        if Z {
+            z[0] = d;
+        }
         *nc += 1;
         let odd = *nc & 1 == 1;
         let mut k = 0usize;
@@ -831,15 +961,18 @@ impl Strip<'_, '_> {
             }
             let (c, d) = self.pixvalue(i, y);
             scan[i as usize] = c;
-            z[i as usize] = d;
+            if Z {
+                z[i as usize] = d;
+            }
             if let Some(s) = sd.as_ref() {
                 b = s[k].max(s[k + 1]);
             }
             b = if i <= xstep {
-                self.fillsample(&mut scan[..], &mut z[..], 0, y, i, 0, b / 2)
+                self.fillsample::<Z>(&mut scan[..], &mut z[..], 0, y, i, 0, b / 2)
             } else {
                 let s0 = (i - xstep) as usize;
-                self.fillsample(&mut scan[s0..], &mut z[s0..], i - xstep, y, xstep, 0, b / 2)
+                let zs = if Z { &mut z[s0..] } else { &mut [][..] };
+                self.fillsample::<Z>(&mut scan[s0..], zs, i - xstep, y, xstep, 0, b / 2)
             };
             if let Some(s) = sd.as_mut() {
                 s[k] = if odd { bl } else { b };
@@ -856,20 +989,29 @@ impl Strip<'_, '_> {
     }
 
     /// rpict fillscanbar(): fill the rows between `bar[0]` (row y) and `bar[ysize]`.
-    fn fillscanbar(&mut self, bar: &mut [Vec<Rgbf>], zbar: &mut [Vec<f32>], y: i64, ysize: i64) {
+    fn fillscanbar<const Z: bool>(
+        &mut self,
+        bar: &mut [Vec<Rgbf>],
+        zbar: &mut [Vec<f32>],
+        y: i64,
+        ysize: i64,
+    ) {
         let xres = self.frame.hres as usize;
         let ys = ysize as usize;
         let mut vline = [[0f32; 3]; MAXDIV as usize + 1];
         let mut zline = [0f32; MAXDIV as usize + 1];
+        let zlen = if Z { ys + 1 } else { 0 };
         let mut b = ysize;
         for i in 0..xres {
             vline[0] = bar[0][i];
             vline[ys] = bar[ys][i];
-            zline[0] = zbar[0][i];
-            zline[ys] = zbar[ys][i];
-            b = self.fillsample(
+            if Z {
+                zline[0] = zbar[0][i];
+                zline[ys] = zbar[ys][i];
+            }
+            b = self.fillsample::<Z>(
                 &mut vline[..=ys],
-                &mut zline[..=ys],
+                &mut zline[..zlen],
                 i as i64,
                 y,
                 0,
@@ -878,7 +1020,11 @@ impl Strip<'_, '_> {
             );
             for j in 1..ys {
                 bar[j][i] = vline[j];
-                zbar[j][i] = zline[j];
+            }
+            if Z {
+                for j in 1..ys {
+                    zbar[j][i] = zline[j];
+                }
             }
         }
     }
@@ -902,7 +1048,7 @@ impl Strip<'_, '_> {
         let w = f.hres as usize;
         let (hstep, _) = f.steps();
         let mut row = vec![[0f32; 3]; w];
-        let mut z = vec![0f32; w];
+        let mut z = vec![0f32; if f.use_z { w } else { 0 }];
         // rpict's sampdens has hres/hstep + 2 entries, but fillscanline reads one past
         // them on some rows (-ps 8 at 128 wide); that entry is fresh heap memory in C, a 0
         let mut sd = (hstep > 2).then(|| {
@@ -911,7 +1057,11 @@ impl Strip<'_, '_> {
             v
         });
         let mut nc = index as u64;
-        self.fillscanline(&mut row, &mut z, &mut sd, &mut nc, y, hstep);
+        if f.use_z {
+            self.fillscanline::<true>(&mut row, &mut z, &mut sd, &mut nc, y, hstep);
+        } else {
+            self.fillscanline::<false>(&mut row, &mut z, &mut sd, &mut nc, y, hstep);
+        }
         let mut drawn = vec![row.clone()];
         let mut drawn_z = vec![z.clone()];
         // rpict never draws into the picture's top row (drawsources covers each block
@@ -929,33 +1079,43 @@ impl Strip<'_, '_> {
     }
 
     /// rpict render() between the shared rows `top` (row `y_top`, taken with its sources
-    /// drawn) and `bottom` (row `y_bot`, interpolated from as sampled); `out` gets rows
-    /// `y_top` down to `y_bot + 1`, and `y_bot` (drawn) too when `last`.
+    /// drawn) and `bottom` (row `y_bot`, interpolated from as sampled); `put` gets rows
+    /// `y_top` down to `y_bot + 1`, and `y_bot` (drawn) too when `last`, top first, each
+    /// with its distances (empty unless `Z`).
     #[allow(clippy::too_many_arguments)]
-    fn render_strip(
+    fn render_strip<const Z: bool>(
         &mut self,
         y_top: i64,
         y_bot: i64,
         top: &BoundaryRow,
         bottom: &BoundaryRow,
         last: bool,
-        out: &mut [Rgbf],
-        zout: &mut [f32],
+        put: &mut impl FnMut(&[Rgbf], &[f32]),
     ) {
+        thread_local! {
+            /// The scanline bars of this thread's strips, kept from strip to strip.
+            static BARS: std::cell::RefCell<Bars> =
+                const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+        }
         let f = self.frame;
         let w = f.hres as usize;
+        let zw = if Z { w } else { 0 };
         let (hstep, ystep0) = f.steps();
         let ps = f.psample as usize;
-        let mut bar: Vec<Vec<Rgbf>> = vec![vec![[0f32; 3]; w]; ps + 1];
-        let mut zbar: Vec<Vec<f32>> = vec![vec![0f32; w]; ps + 1];
+        let (mut bar, mut zbar) = BARS.with(|b| std::mem::take(&mut *b.borrow_mut()));
+        // Every pixel of a bar row is written before it is read (fillscanline covers
+        // the whole row, fillscanbar the rows between), so old contents do no harm.
+        bar.resize_with(ps + 1, Vec::new);
+        zbar.resize_with(ps + 1, Vec::new);
+        for r in bar.iter_mut() {
+            r.resize(w, [0f32; 3]);
+        }
+        for r in zbar.iter_mut() {
+            r.resize(zw, 0f32);
+        }
         let mut sd = top.sd.clone();
         // The zig-zag parity continues from the top row's.
         let mut nc = ((f.vres - 1 - y_top) / ystep0 + 1) as u64;
-        let put = |out: &mut [Rgbf], zout: &mut [f32], row: i64, src: &[Rgbf], zsrc: &[f32]| {
-            let k = (y_top - row) as usize * w;
-            out[k..k + w].copy_from_slice(src);
-            zout[k..k + w].copy_from_slice(zsrc);
-        };
         bar[0].copy_from_slice(&top.drawn);
         zbar[0].copy_from_slice(&top.drawn_z);
         let mut ystep = ystep0;
@@ -973,9 +1133,9 @@ impl Strip<'_, '_> {
                 zbar[0].copy_from_slice(&bottom.z);
             } else {
                 let (b0, z0) = (&mut bar[0], &mut zbar[0]);
-                self.fillscanline(b0, z0, &mut sd, &mut nc, ypos, hstep);
+                self.fillscanline::<Z>(b0, z0, &mut sd, &mut nc, ypos, hstep);
             }
-            self.fillscanbar(&mut bar, &mut zbar, ypos, ystep);
+            self.fillscanbar::<Z>(&mut bar, &mut zbar, ypos, ystep);
             if ypos == y_bot {
                 // The shared row gets its sources in its own copy (`drawn`).
                 if ys > 1 {
@@ -985,13 +1145,37 @@ impl Strip<'_, '_> {
                 self.draw_sources(&mut bar[..ys], &mut zbar[..ys], ypos);
             }
             for i in (1..=ys).rev() {
-                put(out, zout, ypos + i as i64, &bar[i], &zbar[i]);
+                put(&bar[i], &zbar[i]);
             }
             ypos -= ystep;
         }
         if last {
-            put(out, zout, y_bot, &bottom.drawn, &bottom.drawn_z);
+            put(&bottom.drawn, &bottom.drawn_z);
         }
+        BARS.with(|b| *b.borrow_mut() = (bar, zbar));
+    }
+}
+
+/// What gathers a strip's finished rows on its rendering thread: `start` makes an
+/// empty strip, `row` adds the next row down with its distances (empty unless the
+/// frame keeps them).
+pub trait StripSink: Sync {
+    type Strip: Send;
+    fn start(&self) -> Self::Strip;
+    fn row(&self, strip: &mut Self::Strip, row: &[Rgbf], z: &[f32]);
+}
+
+/// The rows themselves, copied out (Frame::render).
+struct RowCopies;
+
+impl StripSink for RowCopies {
+    type Strip = (Vec<Rgbf>, Vec<f32>);
+    fn start(&self) -> Self::Strip {
+        (Vec::new(), Vec::new())
+    }
+    fn row(&self, strip: &mut Self::Strip, row: &[Rgbf], z: &[f32]) {
+        strip.0.extend_from_slice(row);
+        strip.1.extend_from_slice(z);
     }
 }
 
@@ -1071,11 +1255,53 @@ fn balanced_bands(costs: &[(i64, u64)], rows_top: i64, units: usize) -> Vec<(i64
 /// The standard primaries line rpict writes (fputprims(stdprims)).
 const PRIMARIES_LINE: &str = "PRIMARIES= 0.6400 0.3300 0.2900 0.6000 0.1500 0.0600 0.3333 0.3333";
 
-/// Encode one row of pixels as RGBE scanline bytes (fwritescan).
-fn encode_row(row: &[Rgbf], colrs: &mut Vec<[u8; 4]>, out: &mut Vec<u8>) {
-    colrs.clear();
-    colrs.extend(row.iter().map(|c| rgbe(*c)));
-    rad_picture::scanline::encode_scanline(colrs, out);
+/// A strip's rows as RGBE scanline bytes (fwritescan) and distances (rpict -z).
+struct EncodedStrip {
+    bytes: Vec<u8>,
+    zbytes: Vec<u8>,
+    colrs: Vec<[u8; 4]>,
+    nrows: usize,
+}
+
+/// Encodes strips on the rendering threads; the buffers of strips already written are
+/// handed back and used again, so that a picture costs a few strips' memory.
+struct Scanlines {
+    use_z: bool,
+    spare: std::sync::Mutex<Vec<EncodedStrip>>,
+}
+
+impl Scanlines {
+    fn give_back(&self, strip: EncodedStrip) {
+        if let Ok(mut s) = self.spare.lock() {
+            s.push(strip);
+        }
+    }
+}
+
+impl StripSink for Scanlines {
+    type Strip = EncodedStrip;
+    fn start(&self) -> EncodedStrip {
+        let spare = self.spare.lock().ok().and_then(|mut s| s.pop());
+        let mut s = spare.unwrap_or(EncodedStrip {
+            bytes: Vec::new(),
+            zbytes: Vec::new(),
+            colrs: Vec::new(),
+            nrows: 0,
+        });
+        s.bytes.clear();
+        s.zbytes.clear();
+        s.nrows = 0;
+        s
+    }
+    fn row(&self, s: &mut EncodedStrip, row: &[Rgbf], z: &[f32]) {
+        s.colrs.clear();
+        s.colrs.extend(row.iter().map(|c| rgbe(*c)));
+        rad_picture::scanline::encode_scanline(&s.colrs, &mut s.bytes);
+        if self.use_z {
+            s.zbytes.extend(z.iter().flat_map(|v| v.to_ne_bytes()));
+        }
+        s.nrows += 1;
+    }
 }
 
 /// Radiance's setcolr() (as rad_picture::float_to_rgbe) without its division: with
@@ -1092,14 +1318,22 @@ fn rgbe(c: Rgbf) -> [u8; 4] {
     if d as f64 <= 1e-32 || d.is_nan() {
         return [0, 0, 0, 0];
     }
-    if d.is_infinite() {
+    // d > 1e-32 is a normal f32 (or infinite): frexp's exponent is the biased exponent
+    // less 126.
+    let biased = (d.to_bits() >> 23) & 0xff;
+    if biased == 0xff {
         return [255, 255, 255, 255];
     }
-    // d > 1e-32 is a normal f32: frexp's exponent is the biased exponent less 126.
-    let e = ((d.to_bits() >> 23) & 0xff) as i32 - 126;
+    let e = biased as i32 - 126;
     let scale = f32::from_bits(((127 + 8 - e) as u32) << 23);
-    let comp = |v: f32| if v > 0.0 { (v * scale) as i32 as u8 } else { 0 };
-    [comp(r), comp(g), comp(b), (e + 128) as u8]
+    // 0 <= v * scale < 256 for 0 < v <= d; the saturating cast makes the negative,
+    // zero and NaN components 0, as setcolr's (v > 0 ? v * scale : 0) does.
+    [
+        (r * scale) as u8,
+        (g * scale) as u8,
+        (b * scale) as u8,
+        (e + 128) as u8,
+    ]
 }
 
 /// Scanlines that survive in a picture left by a killed rpict (rpict salvage()):
@@ -1502,27 +1736,17 @@ fn render_frame(
     let mut last_report = Instant::now();
     let mut rows_done = done_rows;
     let frame_ref = &frame;
-    let w = hres as usize;
-    let use_z = zout.is_some();
-    // Scanlines are encoded on the rendering threads; this thread only writes them.
-    let encode = |c: &[Rgbf], z: &[f32]| {
-        let mut bytes = Vec::with_capacity(c.len() * 4 + 64);
-        let mut colrs = Vec::with_capacity(w);
-        for row in c.chunks(w) {
-            encode_row(row, &mut colrs, &mut bytes);
-        }
-        let zbytes: Vec<u8> = if use_z {
-            z.iter().flat_map(|v| v.to_ne_bytes()).collect()
-        } else {
-            Vec::new()
-        };
-        (bytes, zbytes, c.len() / w.max(1))
+    let sink = Scanlines {
+        use_z: zout.is_some(),
+        spare: std::sync::Mutex::new(Vec::new()),
     };
-    frame_ref.render_strips(vres - 1 - done_rows, encode, |(bytes, zbytes, nrows)| {
-        out.write_all(&bytes).map_err(werr)?;
+    frame_ref.render_strips(vres - 1 - done_rows, &sink, |strip| {
+        out.write_all(&strip.bytes).map_err(werr)?;
         if let Some(z) = zout.as_mut() {
-            z.write_all(&zbytes).map_err(werr)?;
+            z.write_all(&strip.zbytes).map_err(werr)?;
         }
+        let nrows = strip.nrows;
+        sink.give_back(strip);
         rows_done += nrows as i64;
         if o.ralrm > 0 && last_report.elapsed().as_secs() >= o.ralrm {
             out.flush().map_err(werr)?;
