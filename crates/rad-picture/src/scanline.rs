@@ -144,57 +144,113 @@ pub fn encode_scanline(line: &[[u8; 4]], out: &mut Vec<u8>) {
         out.extend_from_slice(line.as_flattened());
         return;
     }
+    thread_local! {
+        static SCRATCH: std::cell::RefCell<RunScratch> =
+            std::cell::RefCell::new(RunScratch::default());
+    }
     // At most one count byte per 128 literal bytes, and runs are shorter than what
     // they stand for, but for the short runs of 2 (2 bytes each) after a literal.
     out.reserve(4 + 4 * (2 * len + 2));
     out.extend_from_slice(&[2, 2, (len >> 8) as u8, (len & 0xff) as u8]);
-    for i in 0..4 {
-        encode_component(line, i, out);
-    }
+    SCRATCH.with(|s| {
+        let s = &mut *s.borrow_mut();
+        for (i, plane) in s.planes.iter_mut().enumerate() {
+            plane.clear();
+            plane.extend(line.iter().map(|px| px[i]));
+        }
+        for i in 0..4 {
+            let plane = std::mem::take(&mut s.planes[i]);
+            s.encode_plane(&plane, out);
+            s.planes[i] = plane;
+        }
+    });
 }
 
-/// One component's run-length record of a scanline (fwritecolrs' loop for component
-/// `i`): runs of at least MIN_RUN equal bytes (at most 127), two or three equal
-/// bytes just before a run as a short run, the rest as literal blocks of up to 128.
-fn encode_component(line: &[[u8; 4]], i: usize, out: &mut Vec<u8>) {
-    let len = line.len();
-    let mut j = 0usize;
-    while j < len {
-        // Find the next run of at least MIN_RUN equal bytes.
-        let mut beg = j;
-        let mut cnt;
-        loop {
-            let v = line[beg][i];
-            let lim = (beg + 127).min(len);
-            let mut e = beg + 1;
-            while e < lim && line[e][i] == v {
-                e += 1;
+/// Scratch of the run-length encoder: the components as planes, and per plane which
+/// bytes equal the next one and which start four equal bytes.
+#[derive(Default)]
+struct RunScratch {
+    planes: [Vec<u8>; 4],
+    /// eq[k] = 1 if plane[k] == plane[k + 1].
+    eq: Vec<u8>,
+    /// run4[k] = 1 if plane[k..k + 4] are equal.
+    run4: Vec<u8>,
+}
+
+/// The first index at or after `from` where `flags` (bytes 0 or 1) is 1 (`want`) or
+/// 0 (!`want`), or flags.len(); 8 flags at a time.
+#[inline]
+fn find_flag(flags: &[u8], from: usize, want: bool) -> usize {
+    let flip = if want { 0 } else { 0x0101_0101_0101_0101u64 };
+    let mut k = from;
+    while k + 8 <= flags.len() {
+        let w = u64::from_le_bytes([
+            flags[k],
+            flags[k + 1],
+            flags[k + 2],
+            flags[k + 3],
+            flags[k + 4],
+            flags[k + 5],
+            flags[k + 6],
+            flags[k + 7],
+        ]) ^ flip;
+        if w != 0 {
+            return k + (w.trailing_zeros() / 8) as usize;
+        }
+        k += 8;
+    }
+    while k < flags.len() && (flags[k] == 1) != want {
+        k += 1;
+    }
+    k
+}
+
+impl RunScratch {
+    /// One component's run-length record (fwritecolrs' loop for one component): runs
+    /// of at least MIN_RUN equal bytes (at most 127), two or three equal bytes just
+    /// before a run as a short run, the rest as literal blocks of up to 128.
+    ///
+    /// fwritecolrs steps from the current byte over maximal runs of equal bytes until
+    /// one is at least MIN_RUN long; that is the first position from which four bytes
+    /// are equal (a position inside an earlier maximal run would make that run long
+    /// enough already), which `run4` finds directly.
+    fn encode_plane(&mut self, plane: &[u8], out: &mut Vec<u8>) {
+        let len = plane.len();
+        self.eq.clear();
+        self.eq
+            .extend(plane.windows(2).map(|w| (w[0] == w[1]) as u8));
+        self.eq.push(0);
+        self.run4.clear();
+        self.run4
+            .extend(self.eq.windows(3).map(|w| w[0] & w[1] & w[2]));
+        self.run4.extend_from_slice(&[0, 0]);
+        let (eq, run4) = (&self.eq, &self.run4);
+        let mut j = 0usize;
+        while j < len {
+            let beg = find_flag(run4, j, true);
+            // The run's length: the byte at beg and the equal ones after it.
+            let cnt = if beg < len {
+                (find_flag(eq, beg, false) - beg + 1).min(127)
+            } else {
+                0
+            };
+            // Two or three equal bytes just before the run are written as a short run.
+            if beg - j > 1 && beg - j < MIN_RUN && eq[j..beg - 1].iter().all(|&e| e == 1) {
+                out.push((128 + beg - j) as u8);
+                out.push(plane[j]);
+                j = beg;
             }
-            cnt = e - beg;
+            while j < beg {
+                let n = (beg - j).min(128);
+                out.push(n as u8);
+                out.extend_from_slice(&plane[j..j + n]);
+                j += n;
+            }
             if cnt >= MIN_RUN {
-                break;
+                out.push((128 + cnt) as u8);
+                out.push(plane[beg]);
+                j += cnt;
             }
-            beg = e;
-            if beg >= len {
-                break;
-            }
-        }
-        // Two or three equal bytes just before the run are written as a short run.
-        if beg - j > 1 && beg - j < MIN_RUN && line[j + 1..beg].iter().all(|p| p[i] == line[j][i]) {
-            out.push((128 + beg - j) as u8);
-            out.push(line[j][i]);
-            j = beg;
-        }
-        while j < beg {
-            let n = (beg - j).min(128);
-            out.push(n as u8);
-            out.extend(line[j..j + n].iter().map(|p| p[i]));
-            j += n;
-        }
-        if cnt >= MIN_RUN {
-            out.push((128 + cnt) as u8);
-            out.push(line[beg][i]);
-            j += cnt;
         }
     }
 }

@@ -257,17 +257,37 @@ impl Ray {
         minweight: f64,
         rng: &mut crate::renderer::Rng,
     ) -> Result<Ray, Ray> {
+        let mut r = parent.clone();
+        if r.respawn(parent, rt, rc, maxdepth, minweight, rng) {
+            Ok(r)
+        } else {
+            Err(r)
+        }
+    }
+
+    /// [`Ray::spawn`] in place: `self` holds a copy of `parent` (a ray record reused for
+    /// one child after another, as direct() does for its shadow rays, saves copying the
+    /// record twice); false for a ray that must not be traced.
+    pub fn respawn(
+        &mut self,
+        parent: &Ray,
+        rt: u8,
+        rc: Option<Color>,
+        maxdepth: i32,
+        minweight: f64,
+        rng: &mut crate::renderer::Rng,
+    ) -> bool {
         let (rw, rcoef) = match rc {
             None => (1.0, Color::ONE),
             Some(c) => (intens(c).min(1.0), c),
         };
-        let mut r = parent.clone();
+        let r = self;
         r.rcoef = rcoef;
         r.rtype = rt;
         if parent.rot >= FHUGE * 0.99 {
             r.rweight = 0.0;
             r.clear();
-            return Err(r);
+            return false;
         }
         r.rlvl = parent.rlvl;
         if rt & rtype::RAYREFL != 0 {
@@ -303,31 +323,27 @@ impl Ray {
         }
         r.clear();
         if r.rweight <= 0.0 {
-            return Err(r);
+            return false;
         }
         if r.crtype & rtype::SHADOW != 0 {
-            return Ok(r);
+            return true;
         }
         if maxdepth <= 0 && rc.is_some() {
             if (maxdepth < 0) && (r.rlvl > -maxdepth) {
-                return Err(r);
+                return false;
             }
             if r.rweight >= minweight {
-                return Ok(r);
+                return true;
             }
             if rng.next_f64() > r.rweight / minweight {
-                return Err(r);
+                return false;
             }
             let promote = minweight / r.rweight;
             r.rcoef *= promote;
             r.rweight = minweight;
-            return Ok(r);
+            return true;
         }
-        if r.rweight >= minweight && r.rlvl <= maxdepth.abs() {
-            Ok(r)
-        } else {
-            Err(r)
-        }
+        r.rweight >= minweight && r.rlvl <= maxdepth.abs()
     }
 
     /// Radiance flipsurface().

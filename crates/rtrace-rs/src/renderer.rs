@@ -215,23 +215,37 @@ impl<'r> Tracer<'r> {
 
     /// Spawn a child ray of `parent` (Radiance rayorigin()); Err if it must not be traced.
     pub fn spawn(&mut self, parent: &Ray, rt: u8, rc: Option<Color>) -> Result<Ray, Ray> {
+        let mut r = parent.clone();
+        if self.respawn(&mut r, parent, rt, rc) {
+            Ok(r)
+        } else {
+            Err(r)
+        }
+    }
+
+    /// [`Tracer::spawn`] into the ray record `r`, which is made a copy of `parent` first
+    /// (records reused ray after ray are copied once, not twice); false if it must not
+    /// be traced.
+    pub fn spawn_into(&mut self, r: &mut Ray, parent: &Ray, rt: u8, rc: Option<Color>) -> bool {
+        r.clone_from(parent);
+        self.respawn(r, parent, rt, rc)
+    }
+
+    /// The rest of spawn, on `x`, a copy of `parent`.
+    fn respawn(&mut self, x: &mut Ray, parent: &Ray, rt: u8, rc: Option<Color>) -> bool {
         let o = self.opts();
-        let mut r = Ray::spawn(parent, rt, rc, o.maxdepth, o.minweight, &mut self.rng);
-        match &mut r {
-            Ok(x) | Err(x) => {
-                x.rno = self.nrays;
-                // what antimatter caps count: rays that go on through a surface (the
-                // reference 6.0a counts every link that is not a reflection)
-                if self.ren.track_ancestry && rt & rtype::RAYREFL == 0 {
-                    if let HitObj::Obj(o) = parent.ro {
-                        let m = self.scene().objects[o as usize].modifier;
-                        x.ancestry.push(m, parent.rod > 0.0);
-                    }
-                }
+        let ok = x.respawn(parent, rt, rc, o.maxdepth, o.minweight, &mut self.rng);
+        x.rno = self.nrays;
+        // what antimatter caps count: rays that go on through a surface (the
+        // reference 6.0a counts every link that is not a reflection)
+        if self.ren.track_ancestry && rt & rtype::RAYREFL == 0 {
+            if let HitObj::Obj(o) = parent.ro {
+                let m = self.scene().objects[o as usize].modifier;
+                x.ancestry.push(m, parent.rod > 0.0);
             }
         }
         self.nrays += 1;
-        r
+        ok
     }
 
     /// Evaluate a ray according to its kind (Radiance rayvalue()).
@@ -542,9 +556,7 @@ impl<'r> Tracer<'r> {
 
     /// Radiance srcray(): the next shadow ray from `r`'s hit towards a source sample.
     fn srcray(&mut self, sr: &mut Ray, r: &Ray, si: &mut SrcIndex) -> bool {
-        *sr = match self.spawn(r, rtype::SHADOW, None) {
-            Ok(x) | Err(x) => x,
-        };
+        self.spawn_into(sr, r, rtype::SHADOW, None);
         self.next_source_ray(sr, si)
     }
 
@@ -659,9 +671,9 @@ impl<'r> Tracer<'r> {
                 }
                 let ci = order[sn] as usize;
                 let c = cnt[ci];
-                let mut shadow = match self.spawn(r, rtype::SHADOW, None) {
-                    Ok(x) | Err(x) => x,
-                };
+                // The source ray record is free by now: the shadow ray reuses it.
+                let shadow = &mut sr;
+                self.spawn_into(shadow, r, rtype::SHADOW, None);
                 shadow.rcoef = c.coef;
                 shadow.dir = c.dir;
                 shadow.rsrc = c.sno as i32;
@@ -675,12 +687,12 @@ impl<'r> Tracer<'r> {
                 let mut val = c.val;
                 let mut blocked = false;
                 let follow = self.srcs[c.sno].sflags & source::SFOLLOW != 0;
-                if scene.intersect(&mut shadow) && (shadow.ro != HitObj::Obj(so) || follow) {
-                    self.raycont(&mut shadow);
+                if scene.intersect(shadow) && (shadow.ro != HitObj::Obj(so) || follow) {
+                    self.raycont(shadow);
                     if bright(shadow.rcol) <= FTINY {
                         blocked = true;
                     } else {
-                        self.rayparticipate(&mut shadow);
+                        self.rayparticipate(shadow);
                         val = shadow.rcol * shadow.rcoef;
                         cnt[ci].val = val;
                     }

@@ -397,13 +397,15 @@ type Rgbf = [f32; 3];
 /// A strip's scanline bar (rpict's scanbar) and its distances (zbar).
 type Bars = (Vec<Vec<Rgbf>>, Vec<Vec<f32>>);
 
-/// rpict's bigdiff(): some component differs by more than `md` relatively.
+/// rpict's bigdiff(): some component differs by more than `md` relatively (all six
+/// tests made, without branches: the same answer as stopping at the first).
 #[inline]
 fn bigdiff(c1: &Rgbf, c2: &Rgbf, md: f64) -> bool {
-    (0..3).any(|i| {
+    let test = |i: usize| {
         let (a, b) = (c1[i] as f64, c2[i] as f64);
-        a - b > md * b || b - a > md * a
-    })
+        (a - b > md * b) | (b - a > md * a)
+    };
+    test(0) | test(1) | test(2)
 }
 
 /// One strip's rendering state: its tracer and its rows.
@@ -1314,26 +1316,28 @@ fn rgbe(c: Rgbf) -> [u8; 4] {
     if b > d {
         d = b;
     }
-    // float_to_rgbe makes NaN black too.
-    if d as f64 <= 1e-32 || d.is_nan() {
-        return [0, 0, 0, 0];
-    }
-    // d > 1e-32 is a normal f32 (or infinite): frexp's exponent is the biased exponent
-    // less 126.
+    // d > 1e-32 is a normal f32 (or infinite): frexp's exponent e is the biased
+    // exponent less 126, and the scale 2^(8 - e) has the biased exponent 261 - biased.
+    // Computed for every pixel and chosen from at the end (no branches to mispredict).
     let biased = (d.to_bits() >> 23) & 0xff;
-    if biased == 0xff {
-        return [255, 255, 255, 255];
-    }
-    let e = biased as i32 - 126;
-    let scale = f32::from_bits(((127 + 8 - e) as u32) << 23);
+    let scale = f32::from_bits((261u32.wrapping_sub(biased) & 0xff) << 23);
     // 0 <= v * scale < 256 for 0 < v <= d; the saturating cast makes the negative,
     // zero and NaN components 0, as setcolr's (v > 0 ? v * scale : 0) does.
-    [
+    let px = [
         (r * scale) as u8,
         (g * scale) as u8,
         (b * scale) as u8,
-        (e + 128) as u8,
-    ]
+        (biased + 2) as u8,
+    ];
+    // float_to_rgbe makes NaN black too.
+    let black = d as f64 <= 1e-32 || d.is_nan();
+    if black {
+        [0, 0, 0, 0]
+    } else if biased == 0xff {
+        [255, 255, 255, 255]
+    } else {
+        px
+    }
 }
 
 /// Scanlines that survive in a picture left by a killed rpict (rpict salvage()):
