@@ -610,41 +610,39 @@ impl<'a> Frame<'a> {
         }
         // The shared rows first, in units of a few rows.
         let idx: Vec<usize> = (0..bounds.len()).collect();
-        let rows: Vec<Vec<BoundaryRow>> = self.run_pass_collect(
-            &idx.chunks(BOUNDARY_ROWS_PER_UNIT).collect::<Vec<_>>(),
-            |ks| {
-                let mut st = self.strip();
-                let out = ks
-                    .iter()
-                    .map(|&k| st.boundary_row(bounds[k], (k as i64) * (sr / self.steps().1)))
-                    .collect();
-                self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
-                out
-            },
-        )?;
+        let units: Vec<&[usize]> = idx.chunks(BOUNDARY_ROWS_PER_UNIT).collect();
+        let boundary_unit = |ks: &[usize]| -> Vec<BoundaryRow> {
+            let mut st = self.strip();
+            let out = ks
+                .iter()
+                .map(|&k| st.boundary_row(bounds[k], (k as i64) * (sr / self.steps().1)))
+                .collect();
+            self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
+            out
+        };
+        if !caching && bounds.len() > 1 && rayon::current_thread_index().is_none() {
+            // Without the cache the strips are independent: the pool renders the shared
+            // rows and then the strips in order while this thread writes each strip out
+            // as soon as it is the next one.
+            return self.stream_picture(&bounds, &units, &boundary_unit, sink, emit);
+        }
+        let rows: Vec<Vec<BoundaryRow>> = self.run_pass_collect(&units, |ks| boundary_unit(ks))?;
         let rows: Vec<BoundaryRow> = rows.into_iter().flatten().collect();
         if rows.len() == 1 {
             let mut acc = sink.start();
             sink.row(&mut acc, &rows[0].drawn, &rows[0].drawn_z);
             return emit(acc);
         }
-        let nstrips = rows.len() - 1;
-        let strip = |k: usize| {
-            let last = k + 2 == rows.len();
-            self.render_rows(bounds[k], bounds[k + 1], &rows[k], &rows[k + 1], last, sink)
-        };
-        if !caching && rayon::current_thread_index().is_none() {
-            // Without the cache the strips are independent: the pool renders them in
-            // order while this thread writes each out as soon as it is the next one.
-            return self.stream_strips(nstrips, &strip, emit);
-        }
         // With the cache the groups are the passes (each merges its values before the
         // next starts); inside the pool (a caller's own parallel loop) this thread must
         // not wait on work it cannot help with, so groups there too.
         let group = if caching { 8 } else { 32 };
-        let strips: Vec<usize> = (0..nstrips).collect();
+        let strips: Vec<usize> = (0..rows.len() - 1).collect();
         for chunk in strips.chunks(group) {
-            let results = self.run_pass_collect(chunk, |&k| strip(k))?;
+            let results = self.run_pass_collect(chunk, |&k| {
+                let last = k + 2 == rows.len();
+                self.render_rows(bounds[k], bounds[k + 1], &rows[k], &rows[k + 1], last, sink)
+            })?;
             for u in results {
                 emit(u)?;
             }
@@ -652,39 +650,86 @@ impl<'a> Frame<'a> {
         Ok(())
     }
 
-    /// Render strips `0 .. n` on the pool, handing each to `emit` on this thread in
-    /// order as soon as it and all before it are done. Work units keep the ambient
-    /// protocol (without a cache their values are none, so merging in arrival order
-    /// changes nothing).
-    fn stream_strips<U: Send>(
+    /// The picture without the ambient cache, on the pool: the shared rows `bounds` (in
+    /// work units `units`, made by `boundary_unit`) first, then the strips between them
+    /// in order, each starting as soon as its two shared rows are done; `emit` gets the
+    /// strips on this thread in order as soon as each is the next. Work units keep the
+    /// ambient protocol (without a cache their values are none, so merging them in
+    /// arrival order changes nothing).
+    fn stream_picture<S: StripSink>(
         &self,
-        n: usize,
-        strip: &(impl Fn(usize) -> U + Sync),
-        mut emit: impl FnMut(U) -> Result<(), RpictError>,
+        bounds: &[i64],
+        units: &[&[usize]],
+        boundary_unit: &(impl Fn(&[usize]) -> Vec<BoundaryRow> + Sync),
+        sink: &S,
+        mut emit: impl FnMut(S::Strip) -> Result<(), RpictError>,
     ) -> Result<(), RpictError> {
+        use crate::ambient::AmbientLocal;
+        use std::sync::OnceLock;
         let engine = self.engine;
         let failed = std::sync::atomic::AtomicBool::new(false);
+        // A unit's rows, or None if making them failed (a panic: the strips waiting for
+        // them give up, and the scope passes the panic on).
+        let cells: Vec<OnceLock<Option<Vec<BoundaryRow>>>> =
+            units.iter().map(|_| OnceLock::new()).collect();
+        let row = |k: usize| -> Option<&BoundaryRow> {
+            cells[k / BOUNDARY_ROWS_PER_UNIT]
+                .wait()
+                .as_ref()
+                .map(|rows| &rows[k % BOUNDARY_ROWS_PER_UNIT])
+        };
+        let boundary_locals = std::sync::Mutex::new(Vec::<AmbientLocal>::new());
+        let nstrips = bounds.len() - 1;
         let mut result = Ok(());
         rayon::in_place_scope(|s| {
+            for (u, &ks) in units.iter().enumerate() {
+                let (cells, boundary_locals) = (&cells, &boundary_locals);
+                s.spawn(move |_| {
+                    /// Marks the unit failed if making it unwinds.
+                    struct Unset<'c>(&'c OnceLock<Option<Vec<BoundaryRow>>>);
+                    impl Drop for Unset<'_> {
+                        fn drop(&mut self) {
+                            let _ = self.0.set(None);
+                        }
+                    }
+                    let guard = Unset(&cells[u]);
+                    if let Some(e) = engine {
+                        e.begin_unit();
+                    }
+                    let rows = boundary_unit(ks);
+                    if let Some(l) = engine.map(|e| e.end_unit()) {
+                        if let Ok(mut v) = boundary_locals.lock() {
+                            v.push(l);
+                        }
+                    }
+                    let _ = cells[u].set(Some(rows));
+                    drop(guard);
+                });
+            }
             let (tx, rx) = std::sync::mpsc::channel();
-            for k in 0..n {
+            for k in 0..nstrips {
                 let tx = tx.clone();
-                let failed = &failed;
+                let (failed, row) = (&failed, &row);
                 s.spawn(move |_| {
                     if failed.load(Ordering::Relaxed) {
                         return;
                     }
+                    let (Some(top), Some(bottom)) = (row(k), row(k + 1)) else {
+                        failed.store(true, Ordering::Relaxed);
+                        return;
+                    };
                     if let Some(e) = engine {
                         e.begin_unit();
                     }
-                    let u = strip(k);
+                    let last = k + 1 == nstrips;
+                    let u = self.render_rows(bounds[k], bounds[k + 1], top, bottom, last, sink);
                     let local = engine.map(|e| e.end_unit());
                     let _ = tx.send((k, u, local));
                 });
             }
             drop(tx);
-            let mut pending: Vec<Option<(U, Option<crate::ambient::AmbientLocal>)>> =
-                (0..n).map(|_| None).collect();
+            let mut pending: Vec<Option<(S::Strip, Option<AmbientLocal>)>> =
+                (0..nstrips).map(|_| None).collect();
             let mut next = 0;
             for (k, u, local) in rx {
                 pending[k] = Some((u, local));
@@ -703,7 +748,14 @@ impl<'a> Frame<'a> {
                 }
             }
         });
-        result
+        result?;
+        if let Some(e) = engine {
+            let locals = boundary_locals
+                .into_inner()
+                .unwrap_or_else(|p| p.into_inner());
+            e.merge(locals).map_err(|e| err(e.to_string()))?;
+        }
+        Ok(())
     }
 
     /// Run work units in parallel with the ambient protocol, merging their new cache
