@@ -653,7 +653,12 @@ impl<'r> Tracer<'r> {
             // accumulate the tail (brightness sums from the dimmest)
             let mut acc = vec_tail(&cnt, &order[..ncnts]);
             let o = self.opts();
-            let nshadcheck = ((ncnts as f64).powf(o.shadcert) + 0.5) as usize;
+            // pow(1, y) is 1: the usual single source needs no pow() per shading.
+            let nshadcheck = if ncnts == 1 {
+                1
+            } else {
+                ((ncnts as f64).powf(o.shadcert) + 0.5) as usize
+            };
             let ourthresh = o.shadthresh / r.rweight;
             let mut nhits = 0usize;
             let mut hwt = 0.0f64;

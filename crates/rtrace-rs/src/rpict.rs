@@ -401,6 +401,11 @@ type Bars = (Vec<Vec<Rgbf>>, Vec<Vec<f32>>);
 /// tests made, without branches: the same answer as stopping at the first).
 #[inline]
 fn bigdiff(c1: &Rgbf, c2: &Rgbf, md: f64) -> bool {
+    // Equal colours of no negative component never differ (0 > md * b fails for
+    // b >= 0): the common case of a uniform surface or the black outside a fisheye.
+    if c1 == c2 && c1.iter().all(|&v| v >= 0.0) {
+        return false;
+    }
     let test = |i: usize| {
         let (a, b) = (c1[i] as f64, c2[i] as f64);
         (a - b > md * b) | (b - a > md * a)
