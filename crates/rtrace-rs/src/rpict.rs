@@ -487,6 +487,9 @@ impl<'a> Frame<'a> {
     /// shared rows `top` (at `y_top`) and `bottom` (at `y_bot`), gathered by `sink`
     /// (top first, with their distances when the frame keeps them).
     #[allow(clippy::too_many_arguments)]
+    /// `interior`: the strip's sampled rows between the two, if already made (else
+    /// sampled here, continuing from `top`).
+    #[allow(clippy::too_many_arguments)]
     fn render_rows<S: StripSink>(
         &self,
         y_top: i64,
@@ -494,16 +497,17 @@ impl<'a> Frame<'a> {
         top: &BoundaryRow,
         bottom: &BoundaryRow,
         last: bool,
+        interior: &[&BoundaryRow],
         sink: &S,
     ) -> S::Strip {
         let mut s = self.strip();
         let mut acc = sink.start();
         if self.use_z {
-            s.render_strip::<true>(y_top, y_bot, top, bottom, last, &mut |r, z| {
+            s.render_strip::<true>(y_top, y_bot, top, bottom, last, interior, &mut |r, z| {
                 sink.row(&mut acc, r, z)
             });
         } else {
-            s.render_strip::<false>(y_top, y_bot, top, bottom, last, &mut |r, z| {
+            s.render_strip::<false>(y_top, y_bot, top, bottom, last, interior, &mut |r, z| {
                 sink.row(&mut acc, r, z)
             });
         }
@@ -646,7 +650,7 @@ impl<'a> Frame<'a> {
         for chunk in strips.chunks(group) {
             let results = self.run_pass_collect(chunk, |&k| {
                 let last = k + 2 == rows.len();
-                self.render_rows(bounds[k], bounds[k + 1], &rows[k], &rows[k + 1], last, sink)
+                self.render_rows(bounds[k], bounds[k + 1], &rows[k], &rows[k + 1], last, &[], sink)
             })?;
             for u in results {
                 emit(u)?;
@@ -727,7 +731,7 @@ impl<'a> Frame<'a> {
                         e.begin_unit();
                     }
                     let last = k + 1 == nstrips;
-                    let u = self.render_rows(bounds[k], bounds[k + 1], top, bottom, last, sink);
+                    let u = self.render_rows(bounds[k], bounds[k + 1], top, bottom, last, &[], sink);
                     let local = engine.map(|e| e.end_unit());
                     let _ = tx.send((k, u, local));
                 });
@@ -991,6 +995,8 @@ impl Strip<'_, '_> {
     }
 
     /// rpict fillscanline(): base samples of row `y` with zig-zag quincunx starts.
+    /// `base`: the base samples already traced ([`Strip::base_samples`]), else traced here.
+    #[allow(clippy::too_many_arguments)]
     fn fillscanline<const Z: bool>(
         &mut self,
         scan: &mut [Rgbf],
@@ -999,12 +1005,21 @@ impl Strip<'_, '_> {
         nc: &mut u64,
         y: i64,
         xstep0: i64,
+        base: Option<&[(Rgbf, f32)]>,
     ) {
         let xres = self.frame.hres;
         let mut xstep = xstep0;
         let mut bl = xstep;
         let mut b = xstep;
-        let (c, d) = self.pixvalue(0, y);
+        let mut nbase = 0usize;
+        let mut base_value = |st: &mut Self, x: i64| match base {
+            Some(v) => {
+                nbase += 1;
+                v[nbase - 1]
+            }
+            None => st.pixvalue(x, y),
+        };
+        let (c, d) = base_value(self, 0);
         scan[0] = c;
         if Z {
             z[0] = d;
@@ -1018,7 +1033,7 @@ impl Strip<'_, '_> {
                 xstep += xres - 1 - i;
                 i = xres - 1;
             }
-            let (c, d) = self.pixvalue(i, y);
+            let (c, d) = base_value(self, i);
             scan[i as usize] = c;
             if Z {
                 z[i as usize] = d;
@@ -1117,9 +1132,9 @@ impl Strip<'_, '_> {
         });
         let mut nc = index as u64;
         if f.use_z {
-            self.fillscanline::<true>(&mut row, &mut z, &mut sd, &mut nc, y, hstep);
+            self.fillscanline::<true>(&mut row, &mut z, &mut sd, &mut nc, y, hstep, None);
         } else {
-            self.fillscanline::<false>(&mut row, &mut z, &mut sd, &mut nc, y, hstep);
+            self.fillscanline::<false>(&mut row, &mut z, &mut sd, &mut nc, y, hstep, None);
         }
         let mut drawn = vec![row.clone()];
         let mut drawn_z = vec![z.clone()];
@@ -1149,6 +1164,7 @@ impl Strip<'_, '_> {
         top: &BoundaryRow,
         bottom: &BoundaryRow,
         last: bool,
+        interior: &[&BoundaryRow],
         put: &mut impl FnMut(&[Rgbf], &[f32]),
     ) {
         thread_local! {
@@ -1172,6 +1188,7 @@ impl Strip<'_, '_> {
         for r in zbar.iter_mut() {
             r.resize(zw, 0f32);
         }
+        let mut interior = interior;
         let mut sd = top.sd.clone();
         // The zig-zag parity continues from the top row's.
         let mut nc = ((f.vres - 1 - y_top) / ystep0 + 1) as u64;
@@ -1190,9 +1207,14 @@ impl Strip<'_, '_> {
             if ypos == y_bot {
                 bar[0].copy_from_slice(&bottom.row);
                 zbar[0].copy_from_slice(&bottom.z);
+            } else if let Some((row, rest)) = interior.split_first() {
+                // A sampled row of the picture's one chain (Frame::render_chained).
+                bar[0].copy_from_slice(&row.row);
+                zbar[0].copy_from_slice(&row.z);
+                interior = rest;
             } else {
                 let (b0, z0) = (&mut bar[0], &mut zbar[0]);
-                self.fillscanline::<Z>(b0, z0, &mut sd, &mut nc, ypos, hstep);
+                self.fillscanline::<Z>(b0, z0, &mut sd, &mut nc, ypos, hstep, None);
             }
             self.fillscanbar::<Z>(&mut bar, &mut zbar, ypos, ystep);
             if ypos == y_bot {
