@@ -650,7 +650,15 @@ impl<'a> Frame<'a> {
         for chunk in strips.chunks(group) {
             let results = self.run_pass_collect(chunk, |&k| {
                 let last = k + 2 == rows.len();
-                self.render_rows(bounds[k], bounds[k + 1], &rows[k], &rows[k + 1], last, &[], sink)
+                self.render_rows(
+                    bounds[k],
+                    bounds[k + 1],
+                    &rows[k],
+                    &rows[k + 1],
+                    last,
+                    &[],
+                    sink,
+                )
             })?;
             for u in results {
                 emit(u)?;
@@ -731,7 +739,8 @@ impl<'a> Frame<'a> {
                         e.begin_unit();
                     }
                     let last = k + 1 == nstrips;
-                    let u = self.render_rows(bounds[k], bounds[k + 1], top, bottom, last, &[], sink);
+                    let u =
+                        self.render_rows(bounds[k], bounds[k + 1], top, bottom, last, &[], sink);
                     let local = engine.map(|e| e.end_unit());
                     let _ = tx.send((k, u, local));
                 });
