@@ -3,17 +3,21 @@
 //! -vf, -x -y -pa -pj -ps -pt -pm -pd, -t progress reports, -o output, -r/-ro recovery,
 //! -S view sequences from the standard input, -z distance files.
 //!
-//! Pixels are rendered in horizontal strips on all cores (rayon). Each strip is sampled
-//! exactly as rpict samples a picture (quincunx base samples every `-ps` pixels, recursive
-//! subdivision where neighbours differ by more than `-pt`, linear interpolation elsewhere),
-//! starting afresh at the strip's top row. Every random number derives from the pixel's
-//! position and the frame seed, and the ambient cache is filled in passes (see
-//! [`crate::ambient`]), so a picture is the same for any number of threads.
+//! Pixels are sampled as rpict samples a picture (quincunx base samples every `-ps`
+//! pixels, recursive subdivision where neighbours differ by more than `-pt`, linear
+//! interpolation elsewhere), on all cores (rayon). Without the ambient cache the sampled
+//! rows form one chain down the picture, each continuing the sample densities of the
+//! row above as rpict's do; the pool traces their base samples ahead of the chain and
+//! fills the strips between them ([`Frame::render_strips`]). With the cache the picture
+//! is rendered in passes of horizontal strips, each sampled afresh from its top row.
+//! Every random number derives from the pixel's position and the frame seed, and the
+//! ambient cache is filled in passes (see [`crate::ambient`]), so a picture is the same
+//! for any number of threads.
 //!
 //! Differences from the reference rpict, on purpose or not yet done: the random numbers
 //! are not Radiance's (pictures agree to the last bit only without random sampling:
-//! `-ps 1 -pj 0` and no source/specular jitter); a strip's adaptive sampling restarts at
-//! its top row; sources narrower than the sample spacing are drawn in afterwards as
+//! `-ps 1 -pj 0` and no source/specular jitter); with the ambient cache a strip's
+//! adaptive sampling restarts at its top row; sources narrower than the sample spacing are drawn in afterwards as
 //! rpict's drawsources does ([`crate::srcdraw`]); `-pm` (motion blur between
 //! sequence frames) is accepted and ignored, as are `-w` and `-e` (messages always go to
 //! stderr); `-P`/`-PP` persist mode is not supported; `-x 0` and a scene without light
@@ -583,6 +587,9 @@ impl<'a> Frame<'a> {
             return Ok(());
         }
         let caching = self.engine.is_some_and(|e| e.caches());
+        if !caching {
+            return self.render_chained(rows_top, sink, emit);
+        }
         // Strips meet on shared sampled rows, as rpict's scanline blocks do: row
         // `bounds[k]` ends strip k - 1 and starts strip k, sampled once (first pass).
         let sr = self.strip_rows();
@@ -629,12 +636,6 @@ impl<'a> Frame<'a> {
             self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
             out
         };
-        if !caching && bounds.len() > 1 && rayon::current_thread_index().is_none() {
-            // Without the cache the strips are independent: the pool renders the shared
-            // rows and then the strips in order while this thread writes each strip out
-            // as soon as it is the next one.
-            return self.stream_picture(&bounds, &units, &boundary_unit, sink, emit);
-        }
         let rows: Vec<Vec<BoundaryRow>> = self.run_pass_collect(&units, |ks| boundary_unit(ks))?;
         let rows: Vec<BoundaryRow> = rows.into_iter().flatten().collect();
         if rows.len() == 1 {
@@ -642,10 +643,8 @@ impl<'a> Frame<'a> {
             sink.row(&mut acc, &rows[0].drawn, &rows[0].drawn_z);
             return emit(acc);
         }
-        // With the cache the groups are the passes (each merges its values before the
-        // next starts); inside the pool (a caller's own parallel loop) this thread must
-        // not wait on work it cannot help with, so groups there too.
-        let group = if caching { 8 } else { 32 };
+        // The groups are the passes: each merges its values before the next starts.
+        let group = 8;
         let strips: Vec<usize> = (0..rows.len() - 1).collect();
         for chunk in strips.chunks(group) {
             let results = self.run_pass_collect(chunk, |&k| {
@@ -667,111 +666,330 @@ impl<'a> Frame<'a> {
         Ok(())
     }
 
-    /// The picture without the ambient cache, on the pool: the shared rows `bounds` (in
-    /// work units `units`, made by `boundary_unit`) first, then the strips between them
-    /// in order, each starting as soon as its two shared rows are done; `emit` gets the
-    /// strips on this thread in order as soon as each is the next. Work units keep the
-    /// ambient protocol (without a cache their values are none, so merging them in
-    /// arrival order changes nothing).
-    fn stream_picture<S: StripSink>(
+    /// The picture without the ambient cache, sampled as rpict samples it: one chain of
+    /// sampled rows down the picture, each continuing the sample densities of the row
+    /// above (rpict render()'s sampdens), so that no row starts afresh. The chain is
+    /// the only sequential part: the pool traces the chain rows' base samples ahead
+    /// of it (they do not depend on the densities), and fills the strips between chain
+    /// rows (fillscanbar, small sources, encoding) as soon as their rows are done; this
+    /// thread hands the strips to `emit` in order. Every unit of work (a row's base
+    /// samples, a chain row, a strip) has its own tracer, so the picture is the same
+    /// for any number of threads.
+    fn render_chained<S: StripSink>(
         &self,
-        bounds: &[i64],
-        units: &[&[usize]],
-        boundary_unit: &(impl Fn(&[usize]) -> Vec<BoundaryRow> + Sync),
+        rows_top: i64,
         sink: &S,
         mut emit: impl FnMut(S::Strip) -> Result<(), RpictError>,
     ) -> Result<(), RpictError> {
         use crate::ambient::AmbientLocal;
-        use std::sync::OnceLock;
+        use std::sync::atomic::{AtomicBool, AtomicUsize};
+        use std::sync::{Condvar, Mutex, OnceLock};
+        let (hstep, ystep0) = self.steps();
+        // The sampled rows, top first, as rpict's render() visits them.
+        let mut ys = vec![rows_top];
+        let (mut ystep, mut ypos) = (ystep0, rows_top - ystep0);
+        while ypos > -ystep {
+            if ypos < 0 {
+                ystep += ypos;
+                ypos = 0;
+            }
+            ys.push(ypos);
+            ypos -= ystep;
+        }
+        let n = ys.len();
+        // Strips of CHAIN_ROWS_PER_STRIP bars: strip s runs from chain row s * m to
+        // the next multiple of m (or the last row).
+        let m = CHAIN_ROWS_PER_STRIP;
+        let nstrips = (n - 1).div_ceil(m);
+        let strip_ends = |s: usize| (s * m, ((s + 1) * m).min(n - 1));
+        // Chain rows whose sources-drawn copy a strip starts from (or ends with).
+        let needs_drawn = |j: usize| j.is_multiple_of(m) || j + 1 == n;
         let engine = self.engine;
-        let failed = std::sync::atomic::AtomicBool::new(false);
-        // A unit's rows, or None if making them failed (a panic: the strips waiting for
-        // them give up, and the scope passes the panic on).
-        let cells: Vec<OnceLock<Option<Vec<BoundaryRow>>>> =
-            units.iter().map(|_| OnceLock::new()).collect();
-        let row = |k: usize| -> Option<&BoundaryRow> {
-            cells[k / BOUNDARY_ROWS_PER_UNIT]
-                .wait()
-                .as_ref()
-                .map(|rows| &rows[k % BOUNDARY_ROWS_PER_UNIT])
+        let locals = Mutex::new(Vec::<AmbientLocal>::new());
+        let unit = |f: &mut dyn FnMut()| {
+            if let Some(e) = engine {
+                e.begin_unit();
+            }
+            f();
+            if let Some(l) = engine.map(|e| e.end_unit()) {
+                if let Ok(mut v) = locals.lock() {
+                    v.push(l);
+                }
+            }
         };
-        let boundary_locals = std::sync::Mutex::new(Vec::<AmbientLocal>::new());
-        let nstrips = bounds.len() - 1;
-        let mut result = Ok(());
-        rayon::in_place_scope(|s| {
-            for (u, &ks) in units.iter().enumerate() {
-                let (cells, boundary_locals) = (&cells, &boundary_locals);
-                s.spawn(move |_| {
-                    /// Marks the unit failed if making it unwinds.
-                    struct Unset<'c>(&'c OnceLock<Option<Vec<BoundaryRow>>>);
-                    impl Drop for Unset<'_> {
-                        fn drop(&mut self) {
-                            let _ = self.0.set(None);
-                        }
-                    }
-                    let guard = Unset(&cells[u]);
-                    if let Some(e) = engine {
-                        e.begin_unit();
-                    }
-                    let rows = boundary_unit(ks);
-                    if let Some(l) = engine.map(|e| e.end_unit()) {
-                        if let Ok(mut v) = boundary_locals.lock() {
-                            v.push(l);
-                        }
-                    }
-                    let _ = cells[u].set(Some(rows));
-                    drop(guard);
-                });
+        let sd0 = (hstep > 2).then(|| {
+            // rpict's sampdens, and the one entry past it fillscanline may read.
+            let mut v = vec![hstep; (self.hres / hstep + 2) as usize];
+            v.push(0);
+            v
+        });
+        let base: Vec<OnceLock<Vec<(Rgbf, f32)>>> = (0..n).map(|_| OnceLock::new()).collect();
+        let base_claimed: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
+        // The chain rows, each freed when the last strip using it is done (so that
+        // their memory serves the rows further down).
+        let rows: Vec<Mutex<Option<Arc<BoundaryRow>>>> = (0..n).map(|_| Mutex::new(None)).collect();
+        let uses: Vec<std::sync::atomic::AtomicU8> = (0..n)
+            .map(|j| {
+                let ends = |s: usize| strip_ends(s);
+                let n_uses = (0..nstrips)
+                    .filter(|&s| (ends(s).0..=ends(s).1).contains(&j))
+                    .count();
+                std::sync::atomic::AtomicU8::new(n_uses as u8)
+            })
+            .collect();
+        let lock_row = |j: usize| rows[j].lock().unwrap_or_else(|p| p.into_inner());
+        let published = AtomicUsize::new(0);
+        let next_strip = AtomicUsize::new(0);
+        let failed = AtomicBool::new(false);
+        let signal = (Mutex::new(()), Condvar::new());
+        // Taking the lock before notifying: a waiter that found nothing to do under the
+        // lock is waiting by now, so it wakes (the timeout is only a safety net).
+        let notify = || {
+            drop(signal.0.lock());
+            signal.1.notify_all();
+        };
+        let pause_unless = |ready: &dyn Fn() -> bool| {
+            if let Ok(g) = signal.0.lock() {
+                if !ready() && !failed.load(Ordering::Relaxed) {
+                    let _ = signal
+                        .1
+                        .wait_timeout(g, std::time::Duration::from_millis(1));
+                }
             }
-            let (tx, rx) = std::sync::mpsc::channel();
-            for k in 0..nstrips {
-                let tx = tx.clone();
-                let (failed, row) = (&failed, &row);
-                s.spawn(move |_| {
-                    if failed.load(Ordering::Relaxed) {
-                        return;
-                    }
-                    let (Some(top), Some(bottom)) = (row(k), row(k + 1)) else {
-                        failed.store(true, Ordering::Relaxed);
-                        return;
-                    };
-                    if let Some(e) = engine {
-                        e.begin_unit();
-                    }
-                    let last = k + 1 == nstrips;
-                    let u =
-                        self.render_rows(bounds[k], bounds[k + 1], top, bottom, last, &[], sink);
-                    let local = engine.map(|e| e.end_unit());
-                    let _ = tx.send((k, u, local));
-                });
+        };
+        // The base samples of chain row j (the parity of its zig-zag start is j + 1's,
+        // as the chain's fillscanline counts), if nobody has started them.
+        let make_base = &|j: usize| {
+            if base_claimed[j].load(Ordering::Relaxed)
+                || base_claimed[j].swap(true, Ordering::AcqRel)
+            {
+                return false;
             }
-            drop(tx);
-            let mut pending: Vec<Option<(S::Strip, Option<AmbientLocal>)>> =
-                (0..nstrips).map(|_| None).collect();
-            let mut next = 0;
-            for (k, u, local) in rx {
-                pending[k] = Some((u, local));
-                while let Some((u, local)) = pending.get_mut(next).and_then(Option::take) {
-                    next += 1;
-                    let r = match (engine, local) {
-                        (Some(e), Some(l)) => e.merge(vec![l]).map_err(|e| err(e.to_string())),
-                        _ => Ok(()),
-                    }
-                    .and_then(|()| emit(u));
-                    if let Err(e) = r {
-                        failed.store(true, Ordering::Relaxed);
-                        result = Err(e);
-                        return;
+            let mut v = Vec::new();
+            unit(&mut || {
+                let mut st = self.strip();
+                v = st.base_samples(ys[j], (j + 1) & 1 == 1, hstep);
+                self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
+            });
+            let _ = base[j].set(v);
+            notify();
+            true
+        };
+        // Chain row j's base samples once done; while another thread makes them, the
+        // waiting chain makes those of rows further on.
+        let wait_base = |j: usize| -> Option<&Vec<(Rgbf, f32)>> {
+            loop {
+                if let Some(v) = base[j].get() {
+                    return Some(v);
+                }
+                if failed.load(Ordering::Relaxed) {
+                    return None;
+                }
+                if !(j + 1..n.min(j + BASE_LOOKAHEAD)).any(make_base) {
+                    pause_unless(&|| base[j].get().is_some());
+                }
+            }
+        };
+        let chain = || {
+            /// Stops the helpers if the chain unwinds.
+            struct Fail<'a>(&'a AtomicBool, bool);
+            impl Drop for Fail<'_> {
+                fn drop(&mut self) {
+                    if !self.1 {
+                        self.0.store(true, Ordering::Relaxed);
                     }
                 }
             }
-        });
+            let mut guard = Fail(&failed, false);
+            let mut sd = sd0.clone();
+            let mut nc = 0u64;
+            for j in 0..n {
+                make_base(j);
+                let Some(bv) = wait_base(j) else { return };
+                let y = ys[j];
+                let w = self.hres as usize;
+                let mut row = vec![[0f32; 3]; w];
+                let mut z = vec![0f32; if self.use_z { w } else { 0 }];
+                let mut drawn = Vec::new();
+                let mut drawn_z = Vec::new();
+                unit(&mut || {
+                    let mut st = self.strip();
+                    if self.use_z {
+                        st.fillscanline::<true>(
+                            &mut row,
+                            &mut z,
+                            &mut sd,
+                            &mut nc,
+                            y,
+                            hstep,
+                            Some(bv),
+                        );
+                    } else {
+                        st.fillscanline::<false>(
+                            &mut row,
+                            &mut z,
+                            &mut sd,
+                            &mut nc,
+                            y,
+                            hstep,
+                            Some(bv),
+                        );
+                    }
+                    if needs_drawn(j) {
+                        let mut d = vec![row.clone()];
+                        let mut dz = vec![z.clone()];
+                        // rpict never draws into the picture's top row.
+                        if y < self.vres - 1 {
+                            st.draw_sources(&mut d, &mut dz, y);
+                        }
+                        drawn = d.pop().unwrap_or_default();
+                        drawn_z = dz.pop().unwrap_or_default();
+                    }
+                    self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
+                });
+                *lock_row(j) = Some(Arc::new(BoundaryRow {
+                    row,
+                    z,
+                    sd: None,
+                    drawn,
+                    drawn_z,
+                }));
+                published.store(j + 1, Ordering::Release);
+                notify();
+            }
+            guard.1 = true;
+        };
+        let strip = |s: usize| -> Option<S::Strip> {
+            let (j0, j1) = strip_ends(s);
+            let held: Vec<Arc<BoundaryRow>> =
+                (j0..=j1).filter_map(|j| lock_row(j).clone()).collect();
+            if held.len() != j1 - j0 + 1 {
+                return None;
+            }
+            let (top, bottom) = (&*held[0], &*held[held.len() - 1]);
+            let interior: Vec<&BoundaryRow> =
+                held[1..held.len() - 1].iter().map(|r| &**r).collect();
+            let mut out = None;
+            unit(&mut || {
+                out = Some(self.render_rows(
+                    ys[j0],
+                    ys[j1],
+                    top,
+                    bottom,
+                    j1 + 1 == n,
+                    &interior,
+                    sink,
+                ));
+            });
+            drop(interior);
+            drop(held);
+            for j in j0..=j1 {
+                if uses[j].fetch_sub(1, Ordering::AcqRel) == 1 {
+                    lock_row(j).take();
+                }
+            }
+            out
+        };
+        if n == 1 {
+            // A single row (rpict writes it as sampled).
+            chain();
+            let mut acc = sink.start();
+            if let Some(r) = lock_row(0).as_ref() {
+                sink.row(&mut acc, &r.drawn, &r.drawn_z);
+            }
+            return emit(acc);
+        }
+        let mut result = Ok(());
+        if rayon::current_thread_index().is_some() {
+            // Inside the pool (a caller's own parallel loop): the same work in order
+            // on this thread, since waiting on the pool could wait on this very thread.
+            chain();
+            for s in 0..nstrips {
+                match strip(s) {
+                    Some(u) => emit(u)?,
+                    None => return Err(err("render failed")),
+                }
+            }
+        } else {
+            rayon::in_place_scope(|sc| {
+                let (failed, next_strip, published) = (&failed, &next_strip, &published);
+                let (strip, make_base, chain, pause_unless) =
+                    (&strip, &make_base, &chain, &pause_unless);
+                let (tx, rx) = std::sync::mpsc::channel();
+                // A worker's loop: the next strip if its rows are done, else base samples
+                // ahead of the chain, else a short wait for the chain.
+                let helper = {
+                    let tx = tx.clone();
+                    move || loop {
+                        if failed.load(Ordering::Relaxed) {
+                            return;
+                        }
+                        let s = next_strip.load(Ordering::Acquire);
+                        if s >= nstrips {
+                            return;
+                        }
+                        // Base samples ahead of the chain come first: the chain
+                        // is the one sequential part.
+                        let done = published.load(Ordering::Acquire);
+                        if (done + 1..n.min(done + BASE_LOOKAHEAD)).any(make_base) {
+                            continue;
+                        }
+                        if done > strip_ends(s).1 {
+                            if next_strip
+                                .compare_exchange(s, s + 1, Ordering::AcqRel, Ordering::Relaxed)
+                                .is_ok()
+                            {
+                                match strip(s) {
+                                    Some(u) => {
+                                        let _ = tx.send((s, u));
+                                    }
+                                    None => failed.store(true, Ordering::Relaxed),
+                                }
+                            }
+                            continue;
+                        }
+                        pause_unless(&|| {
+                            published.load(Ordering::Acquire) != done
+                                || next_strip.load(Ordering::Acquire) != s
+                        });
+                    }
+                };
+                let chain_then_help = {
+                    let helper = helper.clone();
+                    move || {
+                        chain();
+                        helper();
+                    }
+                };
+                sc.spawn(move |_| chain_then_help());
+                for _ in 1..rayon::current_num_threads() {
+                    let helper = helper.clone();
+                    sc.spawn(move |_| helper());
+                }
+                drop(helper);
+                drop(tx);
+                let mut pending: Vec<Option<S::Strip>> = (0..nstrips).map(|_| None).collect();
+                let mut next = 0;
+                for (s, u) in rx {
+                    pending[s] = Some(u);
+                    while let Some(u) = pending.get_mut(next).and_then(Option::take) {
+                        next += 1;
+                        if let Err(e) = emit(u) {
+                            failed.store(true, Ordering::Relaxed);
+                            result = Err(e);
+                            return;
+                        }
+                    }
+                }
+                if next < nstrips {
+                    result = Err(err("render failed"));
+                }
+            });
+        }
         result?;
         if let Some(e) = engine {
-            let locals = boundary_locals
-                .into_inner()
-                .unwrap_or_else(|p| p.into_inner());
-            e.merge(locals).map_err(|e| err(e.to_string()))?;
+            let l = locals.into_inner().unwrap_or_else(|p| p.into_inner());
+            e.merge(l).map_err(|e| err(e.to_string()))?;
         }
         Ok(())
     }
@@ -1001,6 +1219,25 @@ impl Strip<'_, '_> {
             }
             0
         }
+    }
+
+    /// The base samples fillscanline takes of row `y` (pixel 0, then every `xstep`
+    /// from the zig-zag start, the last at the row's end), in its order.
+    fn base_samples(&mut self, y: i64, odd: bool, xstep0: i64) -> Vec<(Rgbf, f32)> {
+        let xres = self.frame.hres;
+        let mut xstep = xstep0;
+        let mut out = Vec::with_capacity((xres / xstep0.max(1) + 3) as usize);
+        out.push(self.pixvalue(0, y));
+        let mut i = if odd { xstep } else { xstep / 2 };
+        while i < xres - 1 + xstep {
+            if i >= xres {
+                xstep += xres - 1 - i;
+                i = xres - 1;
+            }
+            out.push(self.pixvalue(i, y));
+            i += xstep;
+        }
+        out
     }
 
     /// rpict fillscanline(): base samples of row `y` with zig-zag quincunx starts.
@@ -1282,6 +1519,13 @@ const SPAN_RATIO: [f64; 64] = {
 
 /// Shared rows per work unit of the first pass.
 const BOUNDARY_ROWS_PER_UNIT: usize = 4;
+
+/// Sampled rows per strip of the chained rendering (Frame::render_chained): about 15
+/// rows at rpict's default -ps 4.
+const CHAIN_ROWS_PER_STRIP: usize = 5;
+
+/// How many chain rows ahead of the chain the pool traces base samples.
+const BASE_LOOKAHEAD: usize = 16;
 
 /// A row that two strips share: as sampled (the strip above interpolates from it) and
 /// with the small sources drawn in (the picture's row, which the strip below starts
@@ -1894,6 +2138,115 @@ pub fn render_picture(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// rpict.c render() transcribed, one row after the other with one tracer: the
+    /// oracle of the chained rendering (rows top first).
+    fn render_sequentially(frame: &Frame) -> Vec<Vec<Rgbf>> {
+        let mut st = frame.strip();
+        let w = frame.hres as usize;
+        let (hstep, mut ystep) = frame.steps();
+        let mut bar: Vec<Vec<Rgbf>> = vec![vec![[0.0; 3]; w]; frame.psample as usize + 1];
+        let mut zbar: Vec<Vec<f32>> = vec![Vec::new(); frame.psample as usize + 1];
+        let mut sd = (hstep > 2).then(|| {
+            let mut v = vec![hstep; (frame.hres / hstep + 2) as usize];
+            v.push(0);
+            v
+        });
+        let mut nc = 0;
+        let mut out = Vec::new();
+        let mut ypos = frame.vres - 1;
+        st.fillscanline::<false>(&mut bar[0], &mut [], &mut sd, &mut nc, ypos, hstep, None);
+        ypos -= ystep;
+        while ypos > -ystep {
+            if ypos < 0 {
+                ystep += ypos;
+                ypos = 0;
+            }
+            let ys = ystep as usize;
+            bar.swap(0, ys);
+            st.fillscanline::<false>(&mut bar[0], &mut [], &mut sd, &mut nc, ypos, hstep, None);
+            st.fillscanbar::<false>(&mut bar, &mut zbar, ypos, ystep);
+            st.draw_sources(&mut bar[..ys], &mut zbar[..ys], ypos);
+            for i in (1..=ys).rev() {
+                out.push(bar[i].clone());
+            }
+            ypos -= ystep;
+        }
+        out.push(bar[0].clone());
+        out
+    }
+
+    /// The chained rendering samples exactly as rpict's render() loop: the same pixels
+    /// bit for bit (tolerance 0: the same computations in another order of work), on
+    /// the pool and inside a caller's pool alike, for the PV scene (its sun drawn in by
+    /// drawsources at -ps 4) in a fisheye and a perspective view with -ps 2, 3, 4, 6
+    /// and heights that end on a partial step.
+    #[test]
+    fn chained_rendering_is_rpict_render_loop() {
+        let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+        std::env::set_var("RADIANCE_RS_LIB", root.join("lib"));
+        let files: Vec<String> = ["sky_jun21_10h.rad", "skyenv.rad", "pv_array.rad"]
+            .iter()
+            .map(|f| {
+                root.join("fixtures/scenes-rpict")
+                    .join(f)
+                    .to_string_lossy()
+                    .into_owned()
+            })
+            .collect();
+        let prims = scene_input::load_files(&files).expect("PV scene");
+        let scene = Scene::build(&prims).expect("PV scene builds");
+        let ren = Renderer::new(scene, rpict_render_defaults());
+        let views = [
+            "-vta -vp -7.8 -0.1 6.6 -vd 0.6527 0.5944 -0.4696 -vu 0 0 1 -vh 180 -vv 180",
+            "-vtv -vp -7.8 -0.1 6.6 -vd 0.6527 0.5944 -0.4696 -vu 0 0 1 -vh 60 -vv 45",
+        ];
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .expect("pool");
+        for (vi, vargs) in views.iter().enumerate() {
+            let mut view = View::default();
+            let words: Vec<String> = vargs.split_whitespace().map(String::from).collect();
+            let mut i = 0;
+            while i < words.len() {
+                i += view
+                    .parse_option(&words[i..])
+                    .expect("view")
+                    .expect("view option");
+            }
+            view.setup().expect("view setup");
+            for (ps, (w, h)) in [
+                (4, (120, 121)),
+                (2, (61, 47)),
+                (3, (90, 64)),
+                (6, (130, 101)),
+            ] {
+                let frame = Frame::new(&ren, None, view.clone(), w, h, ps, 0.05, 0.67, 0.0, 0);
+                let want = render_sequentially(&frame);
+                let mut got = Vec::new();
+                frame
+                    .render(h - 1, |row, _| {
+                        got.push(row.to_vec());
+                        Ok(())
+                    })
+                    .expect("render");
+                assert_eq!(got, want, "view {vi}, -ps {ps}, {w} x {h}");
+                let mut inside = Vec::new();
+                pool.install(|| {
+                    frame.render(h - 1, |row, _| {
+                        inside.push(row.to_vec());
+                        Ok(())
+                    })
+                })
+                .expect("render in a pool");
+                assert_eq!(
+                    inside, want,
+                    "inside a pool: view {vi}, -ps {ps}, {w} x {h}"
+                );
+            }
+        }
+    }
 
     /// rgbe() must give rad_picture::float_to_rgbe's bytes (Radiance setcolr) exactly:
     /// random colours over the whole f32 exponent range, plus the edge cases.
