@@ -928,10 +928,13 @@ impl<'a> Frame<'a> {
                         if s >= nstrips {
                             return;
                         }
-                        // Base samples ahead of the chain come first: the chain
-                        // is the one sequential part.
+                        // Base samples ahead of the chain come first (the chain is
+                        // the one sequential part), unless strips are waiting (their
+                        // rows' memory serves the rows further down once they are done).
                         let done = published.load(Ordering::Acquire);
-                        if (done + 1..n.min(done + BASE_LOOKAHEAD)).any(make_base) {
+                        let waiting = s + STRIPS_WAITING <= nstrips
+                            && strip_ends(s + STRIPS_WAITING - 1).1 < done;
+                        if !waiting && (done + 1..n.min(done + BASE_LOOKAHEAD)).any(make_base) {
                             continue;
                         }
                         if done > strip_ends(s).1 {
@@ -1329,15 +1332,28 @@ impl Strip<'_, '_> {
                 zline[0] = zbar[0][i];
                 zline[ys] = zbar[ys][i];
             }
-            b = self.fillsample::<Z>(
-                &mut vline[..=ys],
-                &mut zline[..zlen],
-                i as i64,
-                y,
-                0,
-                ysize,
-                b / 2,
-            );
+            // rpict's usual bar of 2 or 3 rows (-ps 2 to 4) without a call per column.
+            b = if ys == 2 || ys == 3 {
+                self.fill_short::<Z>(
+                    &mut vline[..=ys],
+                    &mut zline[..zlen],
+                    i as i64,
+                    y,
+                    0,
+                    ysize,
+                    b / 2,
+                )
+            } else {
+                self.fillsample::<Z>(
+                    &mut vline[..=ys],
+                    &mut zline[..zlen],
+                    i as i64,
+                    y,
+                    0,
+                    ysize,
+                    b / 2,
+                )
+            };
             for j in 1..ys {
                 bar[j][i] = vline[j];
             }
@@ -1527,6 +1543,9 @@ const CHAIN_ROWS_PER_STRIP: usize = 5;
 /// How many chain rows ahead of the chain the pool traces base samples.
 const BASE_LOOKAHEAD: usize = 16;
 
+/// How many finished-row strips may wait while the pool traces base samples.
+const STRIPS_WAITING: usize = 2;
+
 /// A row that two strips share: as sampled (the strip above interpolates from it) and
 /// with the small sources drawn in (the picture's row, which the strip below starts
 /// from), with the fillscanline state that the next row down continues.
@@ -1628,8 +1647,10 @@ impl StripSink for Scanlines {
         s
     }
     fn row(&self, s: &mut EncodedStrip, row: &[Rgbf], z: &[f32]) {
-        s.colrs.clear();
-        s.colrs.extend(row.iter().map(|c| rgbe(*c)));
+        s.colrs.resize(row.len(), [0; 4]);
+        for (px, c) in s.colrs.iter_mut().zip(row) {
+            *px = rgbe(*c);
+        }
         rad_picture::scanline::encode_scanline(&s.colrs, &mut s.bytes);
         if self.use_z {
             s.zbytes.extend(z.iter().flat_map(|v| v.to_ne_bytes()));
@@ -1641,6 +1662,17 @@ impl StripSink for Scanlines {
 /// Radiance's setcolr() (as rad_picture::float_to_rgbe) without its division: with
 /// frexp(d) = (m, e), setcolr scales by m * 256 / d, which is exactly 2^(8 - e), and
 /// scaling an f32 by a power of two is exact, so this gives the same bytes.
+/// The largest f32 not above 1e-32 (f64), float_to_rgbe's black limit: `d as f64 <=
+/// 1e-32` exactly when `d <= BLACK_LIMIT` (widening is exact and keeps the order).
+const BLACK_LIMIT: f32 = {
+    let t = 1e-32f64 as f32;
+    if t as f64 <= 1e-32 {
+        t
+    } else {
+        f32::from_bits(t.to_bits() - 1)
+    }
+};
+
 #[inline]
 fn rgbe(c: Rgbf) -> [u8; 4] {
     let [r, g, b] = c;
@@ -1662,7 +1694,7 @@ fn rgbe(c: Rgbf) -> [u8; 4] {
         (biased + 2) as u8,
     ];
     // float_to_rgbe makes NaN black too.
-    let black = d as f64 <= 1e-32 || d.is_nan();
+    let black = d <= BLACK_LIMIT || d.is_nan();
     if black {
         [0, 0, 0, 0]
     } else if biased == 0xff {
@@ -2259,6 +2291,8 @@ mod tests {
         for v in [
             0.0,
             -1.0,
+            BLACK_LIMIT,
+            f32::from_bits(BLACK_LIMIT.to_bits() + 1),
             1e-32,
             1.0001e-32,
             1e-38,
