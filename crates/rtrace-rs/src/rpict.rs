@@ -738,6 +738,18 @@ impl<'a> Frame<'a> {
             })
             .collect();
         let lock_row = |j: usize| rows[j].lock().unwrap_or_else(|p| p.into_inner());
+        // Row buffers of rows no strip needs any more, for the rows further down.
+        let spare_rows = Mutex::new(Vec::<Vec<Rgbf>>::new());
+        let spare_row = || {
+            let w = self.hres as usize;
+            let mut r = spare_rows
+                .lock()
+                .ok()
+                .and_then(|mut s| s.pop())
+                .unwrap_or_default();
+            r.resize(w, [0f32; 3]);
+            r
+        };
         let published = AtomicUsize::new(0);
         let next_strip = AtomicUsize::new(0);
         let failed = AtomicBool::new(false);
@@ -808,7 +820,8 @@ impl<'a> Frame<'a> {
                 let Some(bv) = wait_base(j) else { return };
                 let y = ys[j];
                 let w = self.hres as usize;
-                let mut row = vec![[0f32; 3]; w];
+                // fillscanline writes every pixel: a recycled row needs no clearing.
+                let mut row = spare_row();
                 let mut z = vec![0f32; if self.use_z { w } else { 0 }];
                 let mut drawn = Vec::new();
                 let mut drawn_z = Vec::new();
@@ -836,7 +849,9 @@ impl<'a> Frame<'a> {
                         );
                     }
                     if needs_drawn(j) {
-                        let mut d = vec![row.clone()];
+                        let mut copy = spare_row();
+                        copy.copy_from_slice(&row);
+                        let mut d = vec![copy];
                         let mut dz = vec![z.clone()];
                         // rpict never draws into the picture's top row.
                         if y < self.vres - 1 {
@@ -885,7 +900,13 @@ impl<'a> Frame<'a> {
             drop(held);
             for j in j0..=j1 {
                 if uses[j].fetch_sub(1, Ordering::AcqRel) == 1 {
-                    lock_row(j).take();
+                    let freed = lock_row(j).take().and_then(|r| Arc::try_unwrap(r).ok());
+                    if let (Some(r), Ok(mut spare)) = (freed, spare_rows.lock()) {
+                        spare.push(r.row);
+                        if !r.drawn.is_empty() {
+                            spare.push(r.drawn);
+                        }
+                    }
                 }
             }
             out
