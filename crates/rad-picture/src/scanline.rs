@@ -166,6 +166,33 @@ pub fn encode_scanline(line: &[[u8; 4]], out: &mut Vec<u8>) {
     });
 }
 
+/// [`encode_scanline`] of a scanline given as its four component planes (red, green,
+/// blue, exponent bytes of each pixel, all of one length), as an encoder that makes the
+/// components one by one has them: the same bytes, without interleaving them first.
+pub fn encode_scanline_planes(planes: [&[u8]; 4], out: &mut Vec<u8>) {
+    let len = planes[0].len();
+    debug_assert!(planes.iter().all(|p| p.len() == len));
+    if !(MIN_ENCODED_LEN..=MAX_ENCODED_LEN).contains(&len) {
+        out.reserve(4 * len);
+        for k in 0..len {
+            out.extend_from_slice(&[planes[0][k], planes[1][k], planes[2][k], planes[3][k]]);
+        }
+        return;
+    }
+    thread_local! {
+        static SCRATCH: std::cell::RefCell<RunScratch> =
+            std::cell::RefCell::new(RunScratch::default());
+    }
+    out.reserve(4 + 4 * (2 * len + 2));
+    out.extend_from_slice(&[2, 2, (len >> 8) as u8, (len & 0xff) as u8]);
+    SCRATCH.with(|s| {
+        let s = &mut *s.borrow_mut();
+        for plane in planes {
+            s.encode_plane(plane, out);
+        }
+    });
+}
+
 /// Scratch of the run-length encoder: the components as planes, and per plane which
 /// bytes equal the next one and which start four equal bytes.
 #[derive(Default)]
@@ -349,10 +376,15 @@ mod tests {
                 }
                 line.push(px);
             }
-            let (mut a, mut b) = (Vec::new(), Vec::new());
+            let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
             encode_scanline(&line, &mut a);
             encode_scanline_transcribed(&line, &mut b);
             assert_eq!(a, b, "scanline of {len} pixels, round {round}");
+            let planes: Vec<Vec<u8>> = (0..4)
+                .map(|i| line.iter().map(|px| px[i]).collect())
+                .collect();
+            encode_scanline_planes([&planes[0], &planes[1], &planes[2], &planes[3]], &mut c);
+            assert_eq!(c, b, "planes of a scanline of {len} pixels, round {round}");
         }
     }
 

@@ -1633,7 +1633,8 @@ const PRIMARIES_LINE: &str = "PRIMARIES= 0.6400 0.3300 0.2900 0.6000 0.1500 0.06
 struct EncodedStrip {
     bytes: Vec<u8>,
     zbytes: Vec<u8>,
-    colrs: Vec<[u8; 4]>,
+    /// The row's RGBE bytes, component by component (red, green, blue, exponent).
+    planes: [Vec<u8>; 4],
     nrows: usize,
 }
 
@@ -1659,7 +1660,7 @@ impl StripSink for Scanlines {
         let mut s = spare.unwrap_or(EncodedStrip {
             bytes: Vec::new(),
             zbytes: Vec::new(),
-            colrs: Vec::new(),
+            planes: Default::default(),
             nrows: 0,
         });
         s.bytes.clear();
@@ -1668,11 +1669,15 @@ impl StripSink for Scanlines {
         s
     }
     fn row(&self, s: &mut EncodedStrip, row: &[Rgbf], z: &[f32]) {
-        s.colrs.resize(row.len(), [0; 4]);
-        for (px, c) in s.colrs.iter_mut().zip(row) {
-            *px = rgbe(*c);
+        let [r, g, b, e] = &mut s.planes;
+        for p in [&mut *r, &mut *g, &mut *b, &mut *e] {
+            p.resize(row.len(), 0);
         }
-        rad_picture::scanline::encode_scanline(&s.colrs, &mut s.bytes);
+        for (k, c) in row.iter().enumerate() {
+            let [pr, pg, pb, pe] = rgbe(*c);
+            (r[k], g[k], b[k], e[k]) = (pr, pg, pb, pe);
+        }
+        rad_picture::scanline::encode_scanline_planes([r, g, b, e], &mut s.bytes);
         if self.use_z {
             s.zbytes.extend(z.iter().flat_map(|v| v.to_ne_bytes()));
         }
