@@ -174,8 +174,9 @@ pub fn encode_scanline_planes(planes: [&[u8]; 4], out: &mut Vec<u8>) {
     debug_assert!(planes.iter().all(|p| p.len() == len));
     if !(MIN_ENCODED_LEN..=MAX_ENCODED_LEN).contains(&len) {
         out.reserve(4 * len);
-        for k in 0..len {
-            out.extend_from_slice(&[planes[0][k], planes[1][k], planes[2][k], planes[3][k]]);
+        let [r, g, b, e] = planes;
+        for (((&r, &g), &b), &e) in r.iter().zip(g).zip(b).zip(e) {
+            out.extend_from_slice(&[r, g, b, e]);
         }
         return;
     }
