@@ -141,60 +141,144 @@ fn decode_old(
 pub fn encode_scanline(line: &[[u8; 4]], out: &mut Vec<u8>) {
     let len = line.len();
     if !(MIN_ENCODED_LEN..=MAX_ENCODED_LEN).contains(&len) {
-        for px in line {
-            out.extend_from_slice(px);
+        out.extend_from_slice(line.as_flattened());
+        return;
+    }
+    thread_local! {
+        static SCRATCH: std::cell::RefCell<RunScratch> =
+            std::cell::RefCell::new(RunScratch::default());
+    }
+    // At most one count byte per 128 literal bytes, and runs are shorter than what
+    // they stand for, but for the short runs of 2 (2 bytes each) after a literal.
+    out.reserve(4 + 4 * (2 * len + 2));
+    out.extend_from_slice(&[2, 2, (len >> 8) as u8, (len & 0xff) as u8]);
+    SCRATCH.with(|s| {
+        let s = &mut *s.borrow_mut();
+        for (i, plane) in s.planes.iter_mut().enumerate() {
+            plane.clear();
+            plane.extend(line.iter().map(|px| px[i]));
+        }
+        for i in 0..4 {
+            let plane = std::mem::take(&mut s.planes[i]);
+            s.encode_plane(&plane, out);
+            s.planes[i] = plane;
+        }
+    });
+}
+
+/// [`encode_scanline`] of a scanline given as its four component planes (red, green,
+/// blue, exponent bytes of each pixel, all of one length), as an encoder that makes the
+/// components one by one has them: the same bytes, without interleaving them first.
+pub fn encode_scanline_planes(planes: [&[u8]; 4], out: &mut Vec<u8>) {
+    let len = planes[0].len();
+    debug_assert!(planes.iter().all(|p| p.len() == len));
+    if !(MIN_ENCODED_LEN..=MAX_ENCODED_LEN).contains(&len) {
+        out.reserve(4 * len);
+        let [r, g, b, e] = planes;
+        for (((&r, &g), &b), &e) in r.iter().zip(g).zip(b).zip(e) {
+            out.extend_from_slice(&[r, g, b, e]);
         }
         return;
     }
+    thread_local! {
+        static SCRATCH: std::cell::RefCell<RunScratch> =
+            std::cell::RefCell::new(RunScratch::default());
+    }
+    out.reserve(4 + 4 * (2 * len + 2));
     out.extend_from_slice(&[2, 2, (len >> 8) as u8, (len & 0xff) as u8]);
-    let mut cnt = 1usize;
-    for i in 0..4 {
+    SCRATCH.with(|s| {
+        let s = &mut *s.borrow_mut();
+        for plane in planes {
+            s.encode_plane(plane, out);
+        }
+    });
+}
+
+/// Scratch of the run-length encoder: the components as planes, and per plane which
+/// bytes equal the next one and which start four equal bytes.
+#[derive(Default)]
+struct RunScratch {
+    planes: [Vec<u8>; 4],
+    /// eq[k] = 1 if plane[k] == plane[k + 1].
+    eq: Vec<u8>,
+    /// run4[k] = 1 if plane[k..k + 4] are equal.
+    run4: Vec<u8>,
+}
+
+/// The first index at or after `from` where `flags` (bytes 0 or 1) is 1 (`want`) or
+/// 0 (!`want`), or flags.len(); 8 flags at a time.
+#[inline]
+fn find_flag(flags: &[u8], from: usize, want: bool) -> usize {
+    let flip = if want { 0 } else { 0x0101_0101_0101_0101u64 };
+    let mut k = from;
+    while k + 8 <= flags.len() {
+        let w = u64::from_le_bytes([
+            flags[k],
+            flags[k + 1],
+            flags[k + 2],
+            flags[k + 3],
+            flags[k + 4],
+            flags[k + 5],
+            flags[k + 6],
+            flags[k + 7],
+        ]) ^ flip;
+        if w != 0 {
+            return k + (w.trailing_zeros() / 8) as usize;
+        }
+        k += 8;
+    }
+    while k < flags.len() && (flags[k] == 1) != want {
+        k += 1;
+    }
+    k
+}
+
+impl RunScratch {
+    /// One component's run-length record (fwritecolrs' loop for one component): runs
+    /// of at least MIN_RUN equal bytes (at most 127), two or three equal bytes just
+    /// before a run as a short run, the rest as literal blocks of up to 128.
+    ///
+    /// fwritecolrs steps from the current byte over maximal runs of equal bytes until
+    /// one is at least MIN_RUN long; that is the first position from which four bytes
+    /// are equal (a position inside an earlier maximal run would make that run long
+    /// enough already), which `run4` finds directly.
+    fn encode_plane(&mut self, plane: &[u8], out: &mut Vec<u8>) {
+        let len = plane.len();
+        self.eq.clear();
+        self.eq
+            .extend(plane.windows(2).map(|w| (w[0] == w[1]) as u8));
+        self.eq.push(0);
+        self.run4.clear();
+        self.run4
+            .extend(self.eq.windows(3).map(|w| w[0] & w[1] & w[2]));
+        self.run4.extend_from_slice(&[0, 0]);
+        let (eq, run4) = (&self.eq, &self.run4);
         let mut j = 0usize;
         while j < len {
-            // Find the next run of at least MIN_RUN equal bytes.
-            let mut beg = j;
-            while beg < len {
-                cnt = 1;
-                while cnt < 127 && beg + cnt < len && line[beg + cnt][i] == line[beg][i] {
-                    cnt += 1;
-                }
-                if cnt >= MIN_RUN {
-                    break;
-                }
-                beg += cnt;
-            }
+            let beg = find_flag(run4, j, true);
+            // The run's length: the byte at beg and the equal ones after it.
+            let cnt = if beg < len {
+                (find_flag(eq, beg, false) - beg + 1).min(127)
+            } else {
+                0
+            };
             // Two or three equal bytes just before the run are written as a short run.
-            if beg - j > 1 && beg - j < MIN_RUN {
-                let mut c2 = j + 1;
-                loop {
-                    let same = line[c2][i] == line[j][i];
-                    c2 += 1;
-                    if !same {
-                        break;
-                    }
-                    if c2 == beg {
-                        out.push((128 + beg - j) as u8);
-                        out.push(line[j][i]);
-                        j = beg;
-                        break;
-                    }
-                }
+            if beg - j > 1 && beg - j < MIN_RUN && eq[j..beg - 1].iter().all(|&e| e == 1) {
+                out.push((128 + beg - j) as u8);
+                out.push(plane[j]);
+                j = beg;
             }
             while j < beg {
                 let n = (beg - j).min(128);
                 out.push(n as u8);
-                for px in &line[j..j + n] {
-                    out.push(px[i]);
-                }
+                out.extend_from_slice(&plane[j..j + n]);
                 j += n;
             }
             if cnt >= MIN_RUN {
                 out.push((128 + cnt) as u8);
-                out.push(line[beg][i]);
-            } else {
-                cnt = 0;
+                out.push(plane[beg]);
+                j += cnt;
             }
-            j += cnt;
         }
     }
 }
@@ -202,6 +286,108 @@ pub fn encode_scanline(line: &[[u8; 4]], out: &mut Vec<u8>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The encoder as first written, a line-by-line transcription of fwritecolrs'
+    /// loop: the oracle of the faster encoder above.
+    fn encode_scanline_transcribed(line: &[[u8; 4]], out: &mut Vec<u8>) {
+        let len = line.len();
+        if !(MIN_ENCODED_LEN..=MAX_ENCODED_LEN).contains(&len) {
+            for px in line {
+                out.extend_from_slice(px);
+            }
+            return;
+        }
+        out.extend_from_slice(&[2, 2, (len >> 8) as u8, (len & 0xff) as u8]);
+        let mut cnt = 1usize;
+        for i in 0..4 {
+            let mut j = 0usize;
+            while j < len {
+                let mut beg = j;
+                while beg < len {
+                    cnt = 1;
+                    while cnt < 127 && beg + cnt < len && line[beg + cnt][i] == line[beg][i] {
+                        cnt += 1;
+                    }
+                    if cnt >= MIN_RUN {
+                        break;
+                    }
+                    beg += cnt;
+                }
+                if beg - j > 1 && beg - j < MIN_RUN {
+                    let mut c2 = j + 1;
+                    loop {
+                        let same = line[c2][i] == line[j][i];
+                        c2 += 1;
+                        if !same {
+                            break;
+                        }
+                        if c2 == beg {
+                            out.push((128 + beg - j) as u8);
+                            out.push(line[j][i]);
+                            j = beg;
+                            break;
+                        }
+                    }
+                }
+                while j < beg {
+                    let n = (beg - j).min(128);
+                    out.push(n as u8);
+                    for px in &line[j..j + n] {
+                        out.push(px[i]);
+                    }
+                    j += n;
+                }
+                if cnt >= MIN_RUN {
+                    out.push((128 + cnt) as u8);
+                    out.push(line[beg][i]);
+                } else {
+                    cnt = 0;
+                }
+                j += cnt;
+            }
+        }
+    }
+
+    /// The encoder gives the transcription's bytes exactly: random scanlines of every
+    /// length class (flat, encoded, near the limits) whose bytes come from a few
+    /// values, so that runs of every length (1 to past 127) and short runs occur.
+    #[test]
+    fn encoder_matches_fwritecolrs_transcription() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let lens = [
+            1usize, 5, 16, 17, 18, 31, 127, 128, 129, 255, 256, 300, 1024, 4000,
+        ];
+        for round in 0..3000 {
+            let len = lens[round % lens.len()];
+            let alphabet = 1 + (next() % 5) as u8;
+            let stick = next() % 100;
+            let mut line = Vec::with_capacity(len);
+            let mut px = [0u8; 4];
+            for _ in 0..len {
+                for c in px.iter_mut() {
+                    if next() % 100 >= stick {
+                        *c = (next() % alphabet as u64) as u8;
+                    }
+                }
+                line.push(px);
+            }
+            let (mut a, mut b, mut c) = (Vec::new(), Vec::new(), Vec::new());
+            encode_scanline(&line, &mut a);
+            encode_scanline_transcribed(&line, &mut b);
+            assert_eq!(a, b, "scanline of {len} pixels, round {round}");
+            let planes: Vec<Vec<u8>> = (0..4)
+                .map(|i| line.iter().map(|px| px[i]).collect())
+                .collect();
+            encode_scanline_planes([&planes[0], &planes[1], &planes[2], &planes[3]], &mut c);
+            assert_eq!(c, b, "planes of a scanline of {len} pixels, round {round}");
+        }
+    }
 
     fn roundtrip(line: &[[u8; 4]]) {
         let mut enc = Vec::new();

@@ -3,17 +3,21 @@
 //! -vf, -x -y -pa -pj -ps -pt -pm -pd, -t progress reports, -o output, -r/-ro recovery,
 //! -S view sequences from the standard input, -z distance files.
 //!
-//! Pixels are rendered in horizontal strips on all cores (rayon). Each strip is sampled
-//! exactly as rpict samples a picture (quincunx base samples every `-ps` pixels, recursive
-//! subdivision where neighbours differ by more than `-pt`, linear interpolation elsewhere),
-//! starting afresh at the strip's top row. Every random number derives from the pixel's
-//! position and the frame seed, and the ambient cache is filled in passes (see
-//! [`crate::ambient`]), so a picture is the same for any number of threads.
+//! Pixels are sampled as rpict samples a picture (quincunx base samples every `-ps`
+//! pixels, recursive subdivision where neighbours differ by more than `-pt`, linear
+//! interpolation elsewhere), on all cores (rayon). Without the ambient cache the sampled
+//! rows form one chain down the picture, each continuing the sample densities of the
+//! row above as rpict's do; the pool traces their base samples ahead of the chain and
+//! fills the strips between them ([`Frame::render_strips`]). With the cache the picture
+//! is rendered in passes of horizontal strips, each sampled afresh from its top row.
+//! Every random number derives from the pixel's position and the frame seed, and the
+//! ambient cache is filled in passes (see [`crate::ambient`]), so a picture is the same
+//! for any number of threads.
 //!
 //! Differences from the reference rpict, on purpose or not yet done: the random numbers
 //! are not Radiance's (pictures agree to the last bit only without random sampling:
-//! `-ps 1 -pj 0` and no source/specular jitter); a strip's adaptive sampling restarts at
-//! its top row; sources narrower than the sample spacing are drawn in afterwards as
+//! `-ps 1 -pj 0` and no source/specular jitter); with the ambient cache a strip's
+//! adaptive sampling restarts at its top row; sources narrower than the sample spacing are drawn in afterwards as
 //! rpict's drawsources does ([`crate::srcdraw`]); `-pm` (motion blur between
 //! sequence frames) is accepted and ignored, as are `-w` and `-e` (messages always go to
 //! stderr); `-P`/`-PP` persist mode is not supported; `-x 0` and a scene without light
@@ -394,14 +398,23 @@ pub struct Frame<'a> {
 }
 
 type Rgbf = [f32; 3];
+/// A strip's scanline bar (rpict's scanbar) and its distances (zbar).
+type Bars = (Vec<Vec<Rgbf>>, Vec<Vec<f32>>);
 
-/// rpict's bigdiff(): some component differs by more than `md` relatively.
+/// rpict's bigdiff(): some component differs by more than `md` relatively (all six
+/// tests made, without branches: the same answer as stopping at the first).
 #[inline]
 fn bigdiff(c1: &Rgbf, c2: &Rgbf, md: f64) -> bool {
-    (0..3).any(|i| {
+    // Equal colours of no negative component never differ (0 > md * b fails for
+    // b >= 0): the common case of a uniform surface or the black outside a fisheye.
+    if c1 == c2 && c1.iter().all(|&v| v >= 0.0) {
+        return false;
+    }
+    let test = |i: usize| {
         let (a, b) = (c1[i] as f64, c2[i] as f64);
-        a - b > md * b || b - a > md * a
-    })
+        (a - b > md * b) | (b - a > md * a)
+    };
+    test(0) | test(1) | test(2)
 }
 
 /// One strip's rendering state: its tracer and its rows.
@@ -474,37 +487,36 @@ impl<'a> Frame<'a> {
         }
     }
 
-    /// Render rows `y_top` down to `y_bot` (Radiance row numbers, 0 = bottom), returning
-    /// them top first, with their distances.
     /// Rows `y_top` down to `y_bot + 1` (and `y_bot` too when `last`), between the
-    /// shared rows `top` (at `y_top`) and `bottom` (at `y_bot`), handed to `finish`
-    /// (top first, with their distances) in buffers this thread reuses strip after strip.
-    fn render_rows<U>(
+    /// shared rows `top` (at `y_top`) and `bottom` (at `y_bot`), gathered by `sink`
+    /// (top first, with their distances when the frame keeps them).
+    #[allow(clippy::too_many_arguments)]
+    /// `interior`: the strip's sampled rows between the two, if already made (else
+    /// sampled here, continuing from `top`).
+    #[allow(clippy::too_many_arguments)]
+    fn render_rows<S: StripSink>(
         &self,
         y_top: i64,
         y_bot: i64,
         top: &BoundaryRow,
         bottom: &BoundaryRow,
         last: bool,
-        finish: &impl Fn(&[Rgbf], &[f32]) -> U,
-    ) -> U {
-        thread_local! {
-            static BUFFERS: std::cell::RefCell<(Vec<Rgbf>, Vec<f32>)> =
-                const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
-        }
+        interior: &[&BoundaryRow],
+        sink: &S,
+    ) -> S::Strip {
         let mut s = self.strip();
-        let w = self.hres as usize;
-        let n = (y_top - y_bot + last as i64) as usize;
-        let (mut out, mut zout) = BUFFERS.with(|b| std::mem::take(&mut *b.borrow_mut()));
-        out.clear();
-        out.resize(w * n, [0f32; 3]);
-        zout.clear();
-        zout.resize(w * n, 0f32);
-        s.render_strip(y_top, y_bot, top, bottom, last, &mut out, &mut zout);
+        let mut acc = sink.start();
+        if self.use_z {
+            s.render_strip::<true>(y_top, y_bot, top, bottom, last, interior, &mut |r, z| {
+                sink.row(&mut acc, r, z)
+            });
+        } else {
+            s.render_strip::<false>(y_top, y_bot, top, bottom, last, interior, &mut |r, z| {
+                sink.row(&mut acc, r, z)
+            });
+        }
         self.rays.fetch_add(s.t.nrays, Ordering::Relaxed);
-        let u = finish(&out, &zout);
-        BUFFERS.with(|b| *b.borrow_mut() = (out, zout));
-        u
+        acc
     }
 
     /// Render pixels on a coarse grid, columns `x0 .. x1` of rows `y_top` down to
@@ -545,38 +557,39 @@ impl<'a> Frame<'a> {
     }
 
     /// Render the rows of `rows` (top first) on all cores, in passes when the ambient
-    /// cache is on; `emit` receives each finished row (top first), with distances.
+    /// cache is on; `emit` receives each finished row (top first), with distances when
+    /// the frame keeps them (`use_z`; otherwise the distance row is empty).
     pub fn render(
         &self,
         rows_top: i64,
         mut emit: impl FnMut(&[Rgbf], &[f32]) -> Result<(), RpictError>,
     ) -> Result<(), RpictError> {
         let w = self.hres as usize;
-        self.render_strips(
-            rows_top,
-            |c, z| (c.to_vec(), z.to_vec()),
-            |(c, z)| {
-                for (row, zrow) in c.chunks(w).zip(z.chunks(w)) {
-                    emit(row, zrow)?;
-                }
-                Ok(())
-            },
-        )
+        self.render_strips(rows_top, &RowCopies, |(c, z)| {
+            let zw = if z.is_empty() { 0 } else { w };
+            for (k, row) in c.chunks(w).enumerate() {
+                emit(row, &z[k * zw..(k + 1) * zw])?;
+            }
+            Ok(())
+        })
     }
 
-    /// Render the rows from `rows_top` down in strips on all cores; `finish` turns each
-    /// strip's rows (top first) and distances into `U` on the rendering thread (e.g. the
-    /// encoded scanlines), and `emit` receives the strips in order, top first.
-    pub fn render_strips<U: Send>(
+    /// Render the rows from `rows_top` down in strips on all cores; `sink` gathers each
+    /// strip's rows (top first) on the rendering thread (e.g. encoding the scanlines),
+    /// and `emit` receives the strips in order, top first, as soon as each is next.
+    pub fn render_strips<S: StripSink>(
         &self,
         rows_top: i64,
-        finish: impl Fn(&[Rgbf], &[f32]) -> U + Sync,
-        mut emit: impl FnMut(U) -> Result<(), RpictError>,
+        sink: &S,
+        mut emit: impl FnMut(S::Strip) -> Result<(), RpictError>,
     ) -> Result<(), RpictError> {
         if rows_top < 0 {
             return Ok(());
         }
         let caching = self.engine.is_some_and(|e| e.caches());
+        if !caching {
+            return self.render_chained(rows_top, sink, emit);
+        }
         // Strips meet on shared sampled rows, as rpict's scanline blocks do: row
         // `bounds[k]` ends strip k - 1 and starts strip k, sampled once (first pass).
         let sr = self.strip_rows();
@@ -611,30 +624,28 @@ impl<'a> Frame<'a> {
                 costs = merge_row_costs(measured);
             }
         }
-        // Without the cache grouping changes nothing but how often rows are written out
-        // and progress reported; with it, the groups are the passes.
         // The shared rows first, in units of a few rows.
         let idx: Vec<usize> = (0..bounds.len()).collect();
-        let rows: Vec<Vec<BoundaryRow>> = self.run_pass_collect(
-            &idx.chunks(BOUNDARY_ROWS_PER_UNIT).collect::<Vec<_>>(),
-            |ks| {
-                let mut st = self.strip();
-                let out = ks
-                    .iter()
-                    .map(|&k| st.boundary_row(bounds[k], (k as i64) * (sr / self.steps().1)))
-                    .collect();
-                self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
-                out
-            },
-        )?;
+        let units: Vec<&[usize]> = idx.chunks(BOUNDARY_ROWS_PER_UNIT).collect();
+        let boundary_unit = |ks: &[usize]| -> Vec<BoundaryRow> {
+            let mut st = self.strip();
+            let out = ks
+                .iter()
+                .map(|&k| st.boundary_row(bounds[k], (k as i64) * (sr / self.steps().1)))
+                .collect();
+            self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
+            out
+        };
+        let rows: Vec<Vec<BoundaryRow>> = self.run_pass_collect(&units, |ks| boundary_unit(ks))?;
         let rows: Vec<BoundaryRow> = rows.into_iter().flatten().collect();
         if rows.len() == 1 {
-            return emit(finish(&rows[0].drawn, &rows[0].drawn_z));
+            let mut acc = sink.start();
+            sink.row(&mut acc, &rows[0].drawn, &rows[0].drawn_z);
+            return emit(acc);
         }
-        // Without the cache grouping changes nothing but how often rows are written out
-        // and progress reported; with it, the groups are the passes.
+        // The groups are the passes: each merges its values before the next starts.
+        let group = 8;
         let strips: Vec<usize> = (0..rows.len() - 1).collect();
-        let group = if caching { 8 } else { 32 };
         for chunk in strips.chunks(group) {
             let results = self.run_pass_collect(chunk, |&k| {
                 let last = k + 2 == rows.len();
@@ -644,12 +655,365 @@ impl<'a> Frame<'a> {
                     &rows[k],
                     &rows[k + 1],
                     last,
-                    &finish,
+                    &[],
+                    sink,
                 )
             })?;
             for u in results {
                 emit(u)?;
             }
+        }
+        Ok(())
+    }
+
+    /// The picture without the ambient cache, sampled as rpict samples it: one chain of
+    /// sampled rows down the picture, each continuing the sample densities of the row
+    /// above (rpict render()'s sampdens), so that no row starts afresh. The chain is
+    /// the only sequential part: the pool traces the chain rows' base samples ahead
+    /// of it (they do not depend on the densities), and fills the strips between chain
+    /// rows (fillscanbar, small sources, encoding) as soon as their rows are done; this
+    /// thread hands the strips to `emit` in order. Every unit of work (a row's base
+    /// samples, a chain row, a strip) has its own tracer, so the picture is the same
+    /// for any number of threads.
+    fn render_chained<S: StripSink>(
+        &self,
+        rows_top: i64,
+        sink: &S,
+        mut emit: impl FnMut(S::Strip) -> Result<(), RpictError>,
+    ) -> Result<(), RpictError> {
+        use crate::ambient::AmbientLocal;
+        use std::sync::atomic::{AtomicBool, AtomicUsize};
+        use std::sync::{Condvar, Mutex, OnceLock};
+        let (hstep, ystep0) = self.steps();
+        // The sampled rows, top first, as rpict's render() visits them.
+        let mut ys = vec![rows_top];
+        let (mut ystep, mut ypos) = (ystep0, rows_top - ystep0);
+        while ypos > -ystep {
+            if ypos < 0 {
+                ystep += ypos;
+                ypos = 0;
+            }
+            ys.push(ypos);
+            ypos -= ystep;
+        }
+        let n = ys.len();
+        // Strips of CHAIN_ROWS_PER_STRIP bars: strip s runs from chain row s * m to
+        // the next multiple of m (or the last row).
+        let m = CHAIN_ROWS_PER_STRIP;
+        let nstrips = (n - 1).div_ceil(m);
+        let strip_ends = |s: usize| (s * m, ((s + 1) * m).min(n - 1));
+        // Chain rows whose sources-drawn copy a strip starts from (or ends with).
+        let needs_drawn = |j: usize| j.is_multiple_of(m) || j + 1 == n;
+        let engine = self.engine;
+        let locals = Mutex::new(Vec::<AmbientLocal>::new());
+        let unit = |f: &mut dyn FnMut()| {
+            if let Some(e) = engine {
+                e.begin_unit();
+            }
+            f();
+            if let Some(l) = engine.map(|e| e.end_unit()) {
+                if let Ok(mut v) = locals.lock() {
+                    v.push(l);
+                }
+            }
+        };
+        let sd0 = (hstep > 2).then(|| {
+            // rpict's sampdens, and the one entry past it fillscanline may read.
+            let mut v = vec![hstep; (self.hres / hstep + 2) as usize];
+            v.push(0);
+            v
+        });
+        let base: Vec<OnceLock<Vec<(Rgbf, f32)>>> = (0..n).map(|_| OnceLock::new()).collect();
+        let base_claimed: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
+        // The chain rows, each freed when the last strip using it is done (so that
+        // their memory serves the rows further down).
+        let rows: Vec<Mutex<Option<Arc<BoundaryRow>>>> = (0..n).map(|_| Mutex::new(None)).collect();
+        let uses: Vec<std::sync::atomic::AtomicU8> = (0..n)
+            .map(|j| {
+                let ends = |s: usize| strip_ends(s);
+                let n_uses = (0..nstrips)
+                    .filter(|&s| (ends(s).0..=ends(s).1).contains(&j))
+                    .count();
+                std::sync::atomic::AtomicU8::new(n_uses as u8)
+            })
+            .collect();
+        let lock_row = |j: usize| rows[j].lock().unwrap_or_else(|p| p.into_inner());
+        // Row buffers of rows no strip needs any more, for the rows further down.
+        let spare_rows = Mutex::new(Vec::<Vec<Rgbf>>::new());
+        let spare_row = || {
+            let w = self.hres as usize;
+            let mut r = spare_rows
+                .lock()
+                .ok()
+                .and_then(|mut s| s.pop())
+                .unwrap_or_default();
+            r.resize(w, [0f32; 3]);
+            r
+        };
+        let published = AtomicUsize::new(0);
+        let next_strip = AtomicUsize::new(0);
+        let failed = AtomicBool::new(false);
+        let signal = (Mutex::new(()), Condvar::new());
+        // Taking the lock before notifying: a waiter that found nothing to do under the
+        // lock is waiting by now, so it wakes (the timeout is only a safety net).
+        let notify = || {
+            drop(signal.0.lock());
+            signal.1.notify_all();
+        };
+        let pause_unless = |ready: &dyn Fn() -> bool| {
+            if let Ok(g) = signal.0.lock() {
+                if !ready() && !failed.load(Ordering::Relaxed) {
+                    let _ = signal
+                        .1
+                        .wait_timeout(g, std::time::Duration::from_millis(1));
+                }
+            }
+        };
+        // The base samples of chain row j (the parity of its zig-zag start is j + 1's,
+        // as the chain's fillscanline counts), if nobody has started them.
+        let make_base = &|j: usize| {
+            if base_claimed[j].load(Ordering::Relaxed)
+                || base_claimed[j].swap(true, Ordering::AcqRel)
+            {
+                return false;
+            }
+            let mut v = Vec::new();
+            unit(&mut || {
+                let mut st = self.strip();
+                v = st.base_samples(ys[j], (j + 1) & 1 == 1, hstep);
+                self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
+            });
+            let _ = base[j].set(v);
+            notify();
+            true
+        };
+        // Chain row j's base samples once done; while another thread makes them, the
+        // waiting chain makes those of rows further on.
+        let wait_base = |j: usize| -> Option<&Vec<(Rgbf, f32)>> {
+            loop {
+                if let Some(v) = base[j].get() {
+                    return Some(v);
+                }
+                if failed.load(Ordering::Relaxed) {
+                    return None;
+                }
+                if !(j + 1..n.min(j + BASE_LOOKAHEAD)).any(make_base) {
+                    pause_unless(&|| base[j].get().is_some());
+                }
+            }
+        };
+        let chain = || {
+            /// Stops the helpers if the chain unwinds.
+            struct Fail<'a>(&'a AtomicBool, bool);
+            impl Drop for Fail<'_> {
+                fn drop(&mut self) {
+                    if !self.1 {
+                        self.0.store(true, Ordering::Relaxed);
+                    }
+                }
+            }
+            let mut guard = Fail(&failed, false);
+            let mut sd = sd0.clone();
+            let mut nc = 0u64;
+            for j in 0..n {
+                make_base(j);
+                let Some(bv) = wait_base(j) else { return };
+                let y = ys[j];
+                let w = self.hres as usize;
+                // fillscanline writes every pixel: a recycled row needs no clearing.
+                let mut row = spare_row();
+                let mut z = vec![0f32; if self.use_z { w } else { 0 }];
+                let mut drawn = Vec::new();
+                let mut drawn_z = Vec::new();
+                unit(&mut || {
+                    let mut st = self.strip();
+                    if self.use_z {
+                        st.fillscanline::<true>(
+                            &mut row,
+                            &mut z,
+                            &mut sd,
+                            &mut nc,
+                            y,
+                            hstep,
+                            Some(bv),
+                        );
+                    } else {
+                        st.fillscanline::<false>(
+                            &mut row,
+                            &mut z,
+                            &mut sd,
+                            &mut nc,
+                            y,
+                            hstep,
+                            Some(bv),
+                        );
+                    }
+                    if needs_drawn(j) {
+                        let mut copy = spare_row();
+                        copy.copy_from_slice(&row);
+                        let mut d = vec![copy];
+                        let mut dz = vec![z.clone()];
+                        // rpict never draws into the picture's top row.
+                        if y < self.vres - 1 {
+                            st.draw_sources(&mut d, &mut dz, y);
+                        }
+                        drawn = d.pop().unwrap_or_default();
+                        drawn_z = dz.pop().unwrap_or_default();
+                    }
+                    self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
+                });
+                *lock_row(j) = Some(Arc::new(BoundaryRow {
+                    row,
+                    z,
+                    sd: None,
+                    drawn,
+                    drawn_z,
+                }));
+                published.store(j + 1, Ordering::Release);
+                notify();
+            }
+            guard.1 = true;
+        };
+        let strip = |s: usize| -> Option<S::Strip> {
+            let (j0, j1) = strip_ends(s);
+            let held: Vec<Arc<BoundaryRow>> =
+                (j0..=j1).filter_map(|j| lock_row(j).clone()).collect();
+            if held.len() != j1 - j0 + 1 {
+                return None;
+            }
+            let (top, bottom) = (&*held[0], &*held[held.len() - 1]);
+            let interior: Vec<&BoundaryRow> =
+                held[1..held.len() - 1].iter().map(|r| &**r).collect();
+            let mut out = None;
+            unit(&mut || {
+                out = Some(self.render_rows(
+                    ys[j0],
+                    ys[j1],
+                    top,
+                    bottom,
+                    j1 + 1 == n,
+                    &interior,
+                    sink,
+                ));
+            });
+            drop(interior);
+            drop(held);
+            for j in j0..=j1 {
+                if uses[j].fetch_sub(1, Ordering::AcqRel) == 1 {
+                    let freed = lock_row(j).take().and_then(|r| Arc::try_unwrap(r).ok());
+                    if let (Some(r), Ok(mut spare)) = (freed, spare_rows.lock()) {
+                        spare.push(r.row);
+                        if !r.drawn.is_empty() {
+                            spare.push(r.drawn);
+                        }
+                    }
+                }
+            }
+            out
+        };
+        if n == 1 {
+            // A single row (rpict writes it as sampled).
+            chain();
+            let mut acc = sink.start();
+            if let Some(r) = lock_row(0).as_ref() {
+                sink.row(&mut acc, &r.drawn, &r.drawn_z);
+            }
+            return emit(acc);
+        }
+        let mut result = Ok(());
+        if rayon::current_thread_index().is_some() {
+            // Inside the pool (a caller's own parallel loop): the same work in order
+            // on this thread, since waiting on the pool could wait on this very thread.
+            chain();
+            for s in 0..nstrips {
+                match strip(s) {
+                    Some(u) => emit(u)?,
+                    None => return Err(err("render failed")),
+                }
+            }
+        } else {
+            rayon::in_place_scope(|sc| {
+                let (failed, next_strip, published) = (&failed, &next_strip, &published);
+                let (strip, make_base, chain, pause_unless) =
+                    (&strip, &make_base, &chain, &pause_unless);
+                let (tx, rx) = std::sync::mpsc::channel();
+                // A worker's loop: the next strip if its rows are done, else base samples
+                // ahead of the chain, else a short wait for the chain.
+                let helper = {
+                    let tx = tx.clone();
+                    move || loop {
+                        if failed.load(Ordering::Relaxed) {
+                            return;
+                        }
+                        let s = next_strip.load(Ordering::Acquire);
+                        if s >= nstrips {
+                            return;
+                        }
+                        // Base samples ahead of the chain come first (the chain is
+                        // the one sequential part), unless strips are waiting (their
+                        // rows' memory serves the rows further down once they are done).
+                        let done = published.load(Ordering::Acquire);
+                        let waiting = s + STRIPS_WAITING <= nstrips
+                            && strip_ends(s + STRIPS_WAITING - 1).1 < done;
+                        if !waiting && (done + 1..n.min(done + BASE_LOOKAHEAD)).any(make_base) {
+                            continue;
+                        }
+                        if done > strip_ends(s).1 {
+                            if next_strip
+                                .compare_exchange(s, s + 1, Ordering::AcqRel, Ordering::Relaxed)
+                                .is_ok()
+                            {
+                                match strip(s) {
+                                    Some(u) => {
+                                        let _ = tx.send((s, u));
+                                    }
+                                    None => failed.store(true, Ordering::Relaxed),
+                                }
+                            }
+                            continue;
+                        }
+                        pause_unless(&|| {
+                            published.load(Ordering::Acquire) != done
+                                || next_strip.load(Ordering::Acquire) != s
+                        });
+                    }
+                };
+                let chain_then_help = {
+                    let helper = helper.clone();
+                    move || {
+                        chain();
+                        helper();
+                    }
+                };
+                sc.spawn(move |_| chain_then_help());
+                for _ in 1..rayon::current_num_threads() {
+                    let helper = helper.clone();
+                    sc.spawn(move |_| helper());
+                }
+                drop(helper);
+                drop(tx);
+                let mut pending: Vec<Option<S::Strip>> = (0..nstrips).map(|_| None).collect();
+                let mut next = 0;
+                for (s, u) in rx {
+                    pending[s] = Some(u);
+                    while let Some(u) = pending.get_mut(next).and_then(Option::take) {
+                        next += 1;
+                        if let Err(e) = emit(u) {
+                            failed.store(true, Ordering::Relaxed);
+                            result = Err(e);
+                            return;
+                        }
+                    }
+                }
+                if next < nstrips {
+                    result = Err(err("render failed"));
+                }
+            });
+        }
+        result?;
+        if let Some(e) = engine {
+            let l = locals.into_inner().unwrap_or_else(|p| p.into_inner());
+            e.merge(l).map_err(|e| err(e.to_string()))?;
         }
         Ok(())
     }
@@ -691,6 +1055,7 @@ impl<'a> Frame<'a> {
 
 impl Strip<'_, '_> {
     /// rpict pixvalue(): trace the (jittered) view ray through pixel (x, y).
+    #[inline(never)]
     fn pixvalue(&mut self, x: i64, y: i64) -> (Rgbf, f32) {
         let f = self.frame;
         let seed = mix(f.seed, (y as u64) * (f.hres as u64) + x as u64);
@@ -747,9 +1112,11 @@ impl Strip<'_, '_> {
 
     /// rpict fillsample(): fill the points between `line[0]` and `line[len]` along x
     /// (`xlen` > 0) or y, sampling where they differ and interpolating elsewhere;
-    /// returns the number of samples taken.
+    /// returns the number of samples taken. `Z`: distances are kept in `z` (rpict -z),
+    /// which is otherwise empty and never touched.
     #[allow(clippy::too_many_arguments)]
-    fn fillsample(
+    #[inline]
+    fn fillsample<const Z: bool>(
         &mut self,
         line: &mut [Rgbf],
         z: &mut [f32],
@@ -760,19 +1127,103 @@ impl Strip<'_, '_> {
         b: i64,
     ) -> i64 {
         let len = if xlen > 0 { xlen } else { ylen };
-        if len <= 1 {
-            return 0;
+        match len {
+            ..=1 => 0,
+            2 | 3 => self.fill_short::<Z>(line, z, x, y, xlen, ylen, b),
+            _ => self.fill_span::<Z>(line, z, x, y, xlen, ylen, b),
         }
-        let f = self.frame;
+    }
+
+    /// fillsample over a span longer than 1: its midpoint, then its halves (those
+    /// of length 1 have nothing inside).
+    #[allow(clippy::too_many_arguments)]
+    fn fill_span<const Z: bool>(
+        &mut self,
+        line: &mut [Rgbf],
+        z: &mut [f32],
+        x: i64,
+        y: i64,
+        xlen: i64,
+        ylen: i64,
+        b: i64,
+    ) -> i64 {
+        let len = if xlen > 0 { xlen } else { ylen };
+        let h = (len >> 1) as usize;
+        let mut ncut = self.fill_midpoint::<Z>(line, z, x, y, xlen, ylen, b);
+        let (hx, hy) = (xlen >> 1, ylen >> 1);
+        let zl = if Z { &mut z[..=h] } else { &mut [][..] };
+        ncut += self.fillsample::<Z>(&mut line[..=h], zl, x, y, hx, hy, (b - 1) / 2);
+        let zr = if Z { &mut z[h..] } else { &mut [][..] };
+        ncut += self.fillsample::<Z>(
+            &mut line[h..],
+            zr,
+            x + hx,
+            y + hy,
+            xlen - hx,
+            ylen - hy,
+            b / 2,
+        );
+        ncut
+    }
+
+    /// fill_span for spans of 2 and 3, without calls: the midpoint and, for 3, the
+    /// midpoint of the second half (the first half is of length 1).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn fill_short<const Z: bool>(
+        &mut self,
+        line: &mut [Rgbf],
+        z: &mut [f32],
+        x: i64,
+        y: i64,
+        xlen: i64,
+        ylen: i64,
+        b: i64,
+    ) -> i64 {
+        let mut ncut = self.fill_midpoint::<Z>(line, z, x, y, xlen, ylen, b);
+        if xlen == 3 || ylen == 3 {
+            let zr = if Z { &mut z[1..] } else { &mut [][..] };
+            let (hx, hy) = (xlen >> 1, ylen >> 1);
+            ncut += self.fill_midpoint::<Z>(
+                &mut line[1..],
+                zr,
+                x + hx,
+                y + hy,
+                xlen - hx,
+                ylen - hy,
+                b / 2,
+            );
+        }
+        ncut
+    }
+
+    /// The midpoint of a span (fillsample's own step): sampled when forced (`b` > 0)
+    /// or when the ends differ, else interpolated; 1 if sampled.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn fill_midpoint<const Z: bool>(
+        &mut self,
+        line: &mut [Rgbf],
+        z: &mut [f32],
+        x: i64,
+        y: i64,
+        xlen: i64,
+        ylen: i64,
+        b: i64,
+    ) -> i64 {
+        let len = if xlen > 0 { xlen } else { ylen };
         let l = len as usize;
         let h = l >> 1;
-        let mut ncut;
-        let zdiff = f.use_z && 2.0 * (z[0] - z[l]).abs() as f64 > f.maxdiff * (z[0] + z[l]) as f64;
-        if b > 0 || zdiff || bigdiff(&line[0], &line[l], f.maxdiff) {
+        let maxdiff = self.frame.maxdiff;
+        let zdiff = Z && 2.0 * (z[0] - z[l]).abs() as f64 > maxdiff * (z[0] + z[l]) as f64;
+        let (c0, cl) = (line[0], line[l]);
+        if b > 0 || zdiff || bigdiff(&c0, &cl, maxdiff) {
             let (c, d) = self.pixvalue(x + (xlen >> 1), y + (ylen >> 1));
             line[h] = c;
-            z[h] = d;
-            ncut = 1;
+            if Z {
+                z[h] = d;
+            }
+            1
         } else {
             // h / len, looked up for the short spans rpict's sampling makes (the same
             // f64 quotient, without a division per interpolated pixel).
@@ -781,30 +1232,42 @@ impl Strip<'_, '_> {
             } else {
                 h as f64 / len as f64
             };
-            let mut c = [0f32; 3];
-            for k in 0..3 {
-                let v = line[l][k] * ratio as f32;
-                c[k] = v + line[0][k] * (1.0 - ratio) as f32;
+            let (r, q) = (ratio as f32, (1.0 - ratio) as f32);
+            line[h] = [
+                cl[0] * r + c0[0] * q,
+                cl[1] * r + c0[1] * q,
+                cl[2] * r + c0[2] * q,
+            ];
+            if Z {
+                z[h] = (z[l] as f64 * ratio + z[0] as f64 * (1.0 - ratio)) as f32;
             }
-            line[h] = c;
-            z[h] = (z[l] as f64 * ratio + z[0] as f64 * (1.0 - ratio)) as f32;
-            ncut = 0;
+            0
         }
-        ncut += self.fillsample(line, z, x, y, xlen >> 1, ylen >> 1, (b - 1) / 2);
-        ncut += self.fillsample(
-            &mut line[h..],
-            &mut z[h..],
-            x + (xlen >> 1),
-            y + (ylen >> 1),
-            xlen - (xlen >> 1),
-            ylen - (ylen >> 1),
-            b / 2,
-        );
-        ncut
+    }
+
+    /// The base samples fillscanline takes of row `y` (pixel 0, then every `xstep`
+    /// from the zig-zag start, the last at the row's end), in its order.
+    fn base_samples(&mut self, y: i64, odd: bool, xstep0: i64) -> Vec<(Rgbf, f32)> {
+        let xres = self.frame.hres;
+        let mut xstep = xstep0;
+        let mut out = Vec::with_capacity((xres / xstep0.max(1) + 3) as usize);
+        out.push(self.pixvalue(0, y));
+        let mut i = if odd { xstep } else { xstep / 2 };
+        while i < xres - 1 + xstep {
+            if i >= xres {
+                xstep += xres - 1 - i;
+                i = xres - 1;
+            }
+            out.push(self.pixvalue(i, y));
+            i += xstep;
+        }
+        out
     }
 
     /// rpict fillscanline(): base samples of row `y` with zig-zag quincunx starts.
-    fn fillscanline(
+    /// `base`: the base samples already traced ([`Strip::base_samples`]), else traced here.
+    #[allow(clippy::too_many_arguments)]
+    fn fillscanline<const Z: bool>(
         &mut self,
         scan: &mut [Rgbf],
         z: &mut [f32],
@@ -812,14 +1275,25 @@ impl Strip<'_, '_> {
         nc: &mut u64,
         y: i64,
         xstep0: i64,
+        base: Option<&[(Rgbf, f32)]>,
     ) {
         let xres = self.frame.hres;
         let mut xstep = xstep0;
         let mut bl = xstep;
         let mut b = xstep;
-        let (c, d) = self.pixvalue(0, y);
+        let mut nbase = 0usize;
+        let mut base_value = |st: &mut Self, x: i64| match base {
+            Some(v) => {
+                nbase += 1;
+                v[nbase - 1]
+            }
+            None => st.pixvalue(x, y),
+        };
+        let (c, d) = base_value(self, 0);
         scan[0] = c;
-        z[0] = d;
+        if Z {
+            z[0] = d;
+        }
         *nc += 1;
         let odd = *nc & 1 == 1;
         let mut k = 0usize;
@@ -829,17 +1303,20 @@ impl Strip<'_, '_> {
                 xstep += xres - 1 - i;
                 i = xres - 1;
             }
-            let (c, d) = self.pixvalue(i, y);
+            let (c, d) = base_value(self, i);
             scan[i as usize] = c;
-            z[i as usize] = d;
+            if Z {
+                z[i as usize] = d;
+            }
             if let Some(s) = sd.as_ref() {
                 b = s[k].max(s[k + 1]);
             }
             b = if i <= xstep {
-                self.fillsample(&mut scan[..], &mut z[..], 0, y, i, 0, b / 2)
+                self.fillsample::<Z>(&mut scan[..], &mut z[..], 0, y, i, 0, b / 2)
             } else {
                 let s0 = (i - xstep) as usize;
-                self.fillsample(&mut scan[s0..], &mut z[s0..], i - xstep, y, xstep, 0, b / 2)
+                let zs = if Z { &mut z[s0..] } else { &mut [][..] };
+                self.fillsample::<Z>(&mut scan[s0..], zs, i - xstep, y, xstep, 0, b / 2)
             };
             if let Some(s) = sd.as_mut() {
                 s[k] = if odd { bl } else { b };
@@ -856,29 +1333,55 @@ impl Strip<'_, '_> {
     }
 
     /// rpict fillscanbar(): fill the rows between `bar[0]` (row y) and `bar[ysize]`.
-    fn fillscanbar(&mut self, bar: &mut [Vec<Rgbf>], zbar: &mut [Vec<f32>], y: i64, ysize: i64) {
+    fn fillscanbar<const Z: bool>(
+        &mut self,
+        bar: &mut [Vec<Rgbf>],
+        zbar: &mut [Vec<f32>],
+        y: i64,
+        ysize: i64,
+    ) {
         let xres = self.frame.hres as usize;
         let ys = ysize as usize;
         let mut vline = [[0f32; 3]; MAXDIV as usize + 1];
         let mut zline = [0f32; MAXDIV as usize + 1];
+        let zlen = if Z { ys + 1 } else { 0 };
         let mut b = ysize;
         for i in 0..xres {
             vline[0] = bar[0][i];
             vline[ys] = bar[ys][i];
-            zline[0] = zbar[0][i];
-            zline[ys] = zbar[ys][i];
-            b = self.fillsample(
-                &mut vline[..=ys],
-                &mut zline[..=ys],
-                i as i64,
-                y,
-                0,
-                ysize,
-                b / 2,
-            );
+            if Z {
+                zline[0] = zbar[0][i];
+                zline[ys] = zbar[ys][i];
+            }
+            // rpict's usual bar of 2 or 3 rows (-ps 2 to 4) without a call per column.
+            b = if ys == 2 || ys == 3 {
+                self.fill_short::<Z>(
+                    &mut vline[..=ys],
+                    &mut zline[..zlen],
+                    i as i64,
+                    y,
+                    0,
+                    ysize,
+                    b / 2,
+                )
+            } else {
+                self.fillsample::<Z>(
+                    &mut vline[..=ys],
+                    &mut zline[..zlen],
+                    i as i64,
+                    y,
+                    0,
+                    ysize,
+                    b / 2,
+                )
+            };
             for j in 1..ys {
                 bar[j][i] = vline[j];
-                zbar[j][i] = zline[j];
+            }
+            if Z {
+                for j in 1..ys {
+                    zbar[j][i] = zline[j];
+                }
             }
         }
     }
@@ -902,7 +1405,7 @@ impl Strip<'_, '_> {
         let w = f.hres as usize;
         let (hstep, _) = f.steps();
         let mut row = vec![[0f32; 3]; w];
-        let mut z = vec![0f32; w];
+        let mut z = vec![0f32; if f.use_z { w } else { 0 }];
         // rpict's sampdens has hres/hstep + 2 entries, but fillscanline reads one past
         // them on some rows (-ps 8 at 128 wide); that entry is fresh heap memory in C, a 0
         let mut sd = (hstep > 2).then(|| {
@@ -911,7 +1414,11 @@ impl Strip<'_, '_> {
             v
         });
         let mut nc = index as u64;
-        self.fillscanline(&mut row, &mut z, &mut sd, &mut nc, y, hstep);
+        if f.use_z {
+            self.fillscanline::<true>(&mut row, &mut z, &mut sd, &mut nc, y, hstep, None);
+        } else {
+            self.fillscanline::<false>(&mut row, &mut z, &mut sd, &mut nc, y, hstep, None);
+        }
         let mut drawn = vec![row.clone()];
         let mut drawn_z = vec![z.clone()];
         // rpict never draws into the picture's top row (drawsources covers each block
@@ -929,33 +1436,45 @@ impl Strip<'_, '_> {
     }
 
     /// rpict render() between the shared rows `top` (row `y_top`, taken with its sources
-    /// drawn) and `bottom` (row `y_bot`, interpolated from as sampled); `out` gets rows
-    /// `y_top` down to `y_bot + 1`, and `y_bot` (drawn) too when `last`.
+    /// drawn) and `bottom` (row `y_bot`, interpolated from as sampled); `put` gets rows
+    /// `y_top` down to `y_bot + 1`, and `y_bot` (drawn) too when `last`, top first, each
+    /// with its distances (empty unless `Z`).
     #[allow(clippy::too_many_arguments)]
-    fn render_strip(
+    fn render_strip<const Z: bool>(
         &mut self,
         y_top: i64,
         y_bot: i64,
         top: &BoundaryRow,
         bottom: &BoundaryRow,
         last: bool,
-        out: &mut [Rgbf],
-        zout: &mut [f32],
+        interior: &[&BoundaryRow],
+        put: &mut impl FnMut(&[Rgbf], &[f32]),
     ) {
+        thread_local! {
+            /// The scanline bars of this thread's strips, kept from strip to strip.
+            static BARS: std::cell::RefCell<Bars> =
+                const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+        }
         let f = self.frame;
         let w = f.hres as usize;
+        let zw = if Z { w } else { 0 };
         let (hstep, ystep0) = f.steps();
         let ps = f.psample as usize;
-        let mut bar: Vec<Vec<Rgbf>> = vec![vec![[0f32; 3]; w]; ps + 1];
-        let mut zbar: Vec<Vec<f32>> = vec![vec![0f32; w]; ps + 1];
+        let (mut bar, mut zbar) = BARS.with(|b| std::mem::take(&mut *b.borrow_mut()));
+        // Every pixel of a bar row is written before it is read (fillscanline covers
+        // the whole row, fillscanbar the rows between), so old contents do no harm.
+        bar.resize_with(ps + 1, Vec::new);
+        zbar.resize_with(ps + 1, Vec::new);
+        for r in bar.iter_mut() {
+            r.resize(w, [0f32; 3]);
+        }
+        for r in zbar.iter_mut() {
+            r.resize(zw, 0f32);
+        }
+        let mut interior = interior;
         let mut sd = top.sd.clone();
         // The zig-zag parity continues from the top row's.
         let mut nc = ((f.vres - 1 - y_top) / ystep0 + 1) as u64;
-        let put = |out: &mut [Rgbf], zout: &mut [f32], row: i64, src: &[Rgbf], zsrc: &[f32]| {
-            let k = (y_top - row) as usize * w;
-            out[k..k + w].copy_from_slice(src);
-            zout[k..k + w].copy_from_slice(zsrc);
-        };
         bar[0].copy_from_slice(&top.drawn);
         zbar[0].copy_from_slice(&top.drawn_z);
         let mut ystep = ystep0;
@@ -971,11 +1490,16 @@ impl Strip<'_, '_> {
             if ypos == y_bot {
                 bar[0].copy_from_slice(&bottom.row);
                 zbar[0].copy_from_slice(&bottom.z);
+            } else if let Some((row, rest)) = interior.split_first() {
+                // A sampled row of the picture's one chain (Frame::render_chained).
+                bar[0].copy_from_slice(&row.row);
+                zbar[0].copy_from_slice(&row.z);
+                interior = rest;
             } else {
                 let (b0, z0) = (&mut bar[0], &mut zbar[0]);
-                self.fillscanline(b0, z0, &mut sd, &mut nc, ypos, hstep);
+                self.fillscanline::<Z>(b0, z0, &mut sd, &mut nc, ypos, hstep, None);
             }
-            self.fillscanbar(&mut bar, &mut zbar, ypos, ystep);
+            self.fillscanbar::<Z>(&mut bar, &mut zbar, ypos, ystep);
             if ypos == y_bot {
                 // The shared row gets its sources in its own copy (`drawn`).
                 if ys > 1 {
@@ -985,13 +1509,37 @@ impl Strip<'_, '_> {
                 self.draw_sources(&mut bar[..ys], &mut zbar[..ys], ypos);
             }
             for i in (1..=ys).rev() {
-                put(out, zout, ypos + i as i64, &bar[i], &zbar[i]);
+                put(&bar[i], &zbar[i]);
             }
             ypos -= ystep;
         }
         if last {
-            put(out, zout, y_bot, &bottom.drawn, &bottom.drawn_z);
+            put(&bottom.drawn, &bottom.drawn_z);
         }
+        BARS.with(|b| *b.borrow_mut() = (bar, zbar));
+    }
+}
+
+/// What gathers a strip's finished rows on its rendering thread: `start` makes an
+/// empty strip, `row` adds the next row down with its distances (empty unless the
+/// frame keeps them).
+pub trait StripSink: Sync {
+    type Strip: Send;
+    fn start(&self) -> Self::Strip;
+    fn row(&self, strip: &mut Self::Strip, row: &[Rgbf], z: &[f32]);
+}
+
+/// The rows themselves, copied out (Frame::render).
+struct RowCopies;
+
+impl StripSink for RowCopies {
+    type Strip = (Vec<Rgbf>, Vec<f32>);
+    fn start(&self) -> Self::Strip {
+        (Vec::new(), Vec::new())
+    }
+    fn row(&self, strip: &mut Self::Strip, row: &[Rgbf], z: &[f32]) {
+        strip.0.extend_from_slice(row);
+        strip.1.extend_from_slice(z);
     }
 }
 
@@ -1008,6 +1556,16 @@ const SPAN_RATIO: [f64; 64] = {
 
 /// Shared rows per work unit of the first pass.
 const BOUNDARY_ROWS_PER_UNIT: usize = 4;
+
+/// Sampled rows per strip of the chained rendering (Frame::render_chained): about 15
+/// rows at rpict's default -ps 4.
+const CHAIN_ROWS_PER_STRIP: usize = 5;
+
+/// How many chain rows ahead of the chain the pool traces base samples.
+const BASE_LOOKAHEAD: usize = 16;
+
+/// How many finished-row strips may wait while the pool traces base samples.
+const STRIPS_WAITING: usize = 2;
 
 /// A row that two strips share: as sampled (the strip above interpolates from it) and
 /// with the small sources drawn in (the picture's row, which the strip below starts
@@ -1071,16 +1629,76 @@ fn balanced_bands(costs: &[(i64, u64)], rows_top: i64, units: usize) -> Vec<(i64
 /// The standard primaries line rpict writes (fputprims(stdprims)).
 const PRIMARIES_LINE: &str = "PRIMARIES= 0.6400 0.3300 0.2900 0.6000 0.1500 0.0600 0.3333 0.3333";
 
-/// Encode one row of pixels as RGBE scanline bytes (fwritescan).
-fn encode_row(row: &[Rgbf], colrs: &mut Vec<[u8; 4]>, out: &mut Vec<u8>) {
-    colrs.clear();
-    colrs.extend(row.iter().map(|c| rgbe(*c)));
-    rad_picture::scanline::encode_scanline(colrs, out);
+/// A strip's rows as RGBE scanline bytes (fwritescan) and distances (rpict -z).
+struct EncodedStrip {
+    bytes: Vec<u8>,
+    zbytes: Vec<u8>,
+    /// The row's RGBE bytes, component by component (red, green, blue, exponent).
+    planes: [Vec<u8>; 4],
+    nrows: usize,
+}
+
+/// Encodes strips on the rendering threads; the buffers of strips already written are
+/// handed back and used again, so that a picture costs a few strips' memory.
+struct Scanlines {
+    use_z: bool,
+    spare: std::sync::Mutex<Vec<EncodedStrip>>,
+}
+
+impl Scanlines {
+    fn give_back(&self, strip: EncodedStrip) {
+        if let Ok(mut s) = self.spare.lock() {
+            s.push(strip);
+        }
+    }
+}
+
+impl StripSink for Scanlines {
+    type Strip = EncodedStrip;
+    fn start(&self) -> EncodedStrip {
+        let spare = self.spare.lock().ok().and_then(|mut s| s.pop());
+        let mut s = spare.unwrap_or(EncodedStrip {
+            bytes: Vec::new(),
+            zbytes: Vec::new(),
+            planes: Default::default(),
+            nrows: 0,
+        });
+        s.bytes.clear();
+        s.zbytes.clear();
+        s.nrows = 0;
+        s
+    }
+    fn row(&self, s: &mut EncodedStrip, row: &[Rgbf], z: &[f32]) {
+        let [r, g, b, e] = &mut s.planes;
+        for p in [&mut *r, &mut *g, &mut *b, &mut *e] {
+            p.resize(row.len(), 0);
+        }
+        for (k, c) in row.iter().enumerate() {
+            let [pr, pg, pb, pe] = rgbe(*c);
+            (r[k], g[k], b[k], e[k]) = (pr, pg, pb, pe);
+        }
+        rad_picture::scanline::encode_scanline_planes([r, g, b, e], &mut s.bytes);
+        if self.use_z {
+            s.zbytes.extend(z.iter().flat_map(|v| v.to_ne_bytes()));
+        }
+        s.nrows += 1;
+    }
 }
 
 /// Radiance's setcolr() (as rad_picture::float_to_rgbe) without its division: with
 /// frexp(d) = (m, e), setcolr scales by m * 256 / d, which is exactly 2^(8 - e), and
 /// scaling an f32 by a power of two is exact, so this gives the same bytes.
+/// The largest f32 not above 1e-32 (f64), float_to_rgbe's black limit: `d as f64 <=
+/// 1e-32` exactly when `d <= BLACK_LIMIT` (widening is exact and keeps the order).
+const BLACK_LIMIT: f32 = {
+    let t = 1e-32f64 as f32;
+    if t as f64 <= 1e-32 {
+        t
+    } else {
+        f32::from_bits(t.to_bits() - 1)
+    }
+};
+
 #[inline]
 fn rgbe(c: Rgbf) -> [u8; 4] {
     let [r, g, b] = c;
@@ -1088,18 +1706,28 @@ fn rgbe(c: Rgbf) -> [u8; 4] {
     if b > d {
         d = b;
     }
+    // d > 1e-32 is a normal f32 (or infinite): frexp's exponent e is the biased
+    // exponent less 126, and the scale 2^(8 - e) has the biased exponent 261 - biased.
+    // Computed for every pixel and chosen from at the end (no branches to mispredict).
+    let biased = (d.to_bits() >> 23) & 0xff;
+    let scale = f32::from_bits((261u32.wrapping_sub(biased) & 0xff) << 23);
+    // 0 <= v * scale < 256 for 0 < v <= d; the saturating cast makes the negative,
+    // zero and NaN components 0, as setcolr's (v > 0 ? v * scale : 0) does.
+    let px = [
+        (r * scale) as u8,
+        (g * scale) as u8,
+        (b * scale) as u8,
+        (biased + 2) as u8,
+    ];
     // float_to_rgbe makes NaN black too.
-    if d as f64 <= 1e-32 || d.is_nan() {
-        return [0, 0, 0, 0];
+    let black = d <= BLACK_LIMIT || d.is_nan();
+    if black {
+        [0, 0, 0, 0]
+    } else if biased == 0xff {
+        [255, 255, 255, 255]
+    } else {
+        px
     }
-    if d.is_infinite() {
-        return [255, 255, 255, 255];
-    }
-    // d > 1e-32 is a normal f32: frexp's exponent is the biased exponent less 126.
-    let e = ((d.to_bits() >> 23) & 0xff) as i32 - 126;
-    let scale = f32::from_bits(((127 + 8 - e) as u32) << 23);
-    let comp = |v: f32| if v > 0.0 { (v * scale) as i32 as u8 } else { 0 };
-    [comp(r), comp(g), comp(b), (e + 128) as u8]
 }
 
 /// Scanlines that survive in a picture left by a killed rpict (rpict salvage()):
@@ -1502,27 +2130,17 @@ fn render_frame(
     let mut last_report = Instant::now();
     let mut rows_done = done_rows;
     let frame_ref = &frame;
-    let w = hres as usize;
-    let use_z = zout.is_some();
-    // Scanlines are encoded on the rendering threads; this thread only writes them.
-    let encode = |c: &[Rgbf], z: &[f32]| {
-        let mut bytes = Vec::with_capacity(c.len() * 4 + 64);
-        let mut colrs = Vec::with_capacity(w);
-        for row in c.chunks(w) {
-            encode_row(row, &mut colrs, &mut bytes);
-        }
-        let zbytes: Vec<u8> = if use_z {
-            z.iter().flat_map(|v| v.to_ne_bytes()).collect()
-        } else {
-            Vec::new()
-        };
-        (bytes, zbytes, c.len() / w.max(1))
+    let sink = Scanlines {
+        use_z: zout.is_some(),
+        spare: std::sync::Mutex::new(Vec::new()),
     };
-    frame_ref.render_strips(vres - 1 - done_rows, encode, |(bytes, zbytes, nrows)| {
-        out.write_all(&bytes).map_err(werr)?;
+    frame_ref.render_strips(vres - 1 - done_rows, &sink, |strip| {
+        out.write_all(&strip.bytes).map_err(werr)?;
         if let Some(z) = zout.as_mut() {
-            z.write_all(&zbytes).map_err(werr)?;
+            z.write_all(&strip.zbytes).map_err(werr)?;
         }
+        let nrows = strip.nrows;
+        sink.give_back(strip);
         rows_done += nrows as i64;
         if o.ralrm > 0 && last_report.elapsed().as_secs() >= o.ralrm {
             out.flush().map_err(werr)?;
@@ -1579,6 +2197,115 @@ pub fn render_picture(
 mod tests {
     use super::*;
 
+    /// rpict.c render() transcribed, one row after the other with one tracer: the
+    /// oracle of the chained rendering (rows top first).
+    fn render_sequentially(frame: &Frame) -> Vec<Vec<Rgbf>> {
+        let mut st = frame.strip();
+        let w = frame.hres as usize;
+        let (hstep, mut ystep) = frame.steps();
+        let mut bar: Vec<Vec<Rgbf>> = vec![vec![[0.0; 3]; w]; frame.psample as usize + 1];
+        let mut zbar: Vec<Vec<f32>> = vec![Vec::new(); frame.psample as usize + 1];
+        let mut sd = (hstep > 2).then(|| {
+            let mut v = vec![hstep; (frame.hres / hstep + 2) as usize];
+            v.push(0);
+            v
+        });
+        let mut nc = 0;
+        let mut out = Vec::new();
+        let mut ypos = frame.vres - 1;
+        st.fillscanline::<false>(&mut bar[0], &mut [], &mut sd, &mut nc, ypos, hstep, None);
+        ypos -= ystep;
+        while ypos > -ystep {
+            if ypos < 0 {
+                ystep += ypos;
+                ypos = 0;
+            }
+            let ys = ystep as usize;
+            bar.swap(0, ys);
+            st.fillscanline::<false>(&mut bar[0], &mut [], &mut sd, &mut nc, ypos, hstep, None);
+            st.fillscanbar::<false>(&mut bar, &mut zbar, ypos, ystep);
+            st.draw_sources(&mut bar[..ys], &mut zbar[..ys], ypos);
+            for i in (1..=ys).rev() {
+                out.push(bar[i].clone());
+            }
+            ypos -= ystep;
+        }
+        out.push(bar[0].clone());
+        out
+    }
+
+    /// The chained rendering samples exactly as rpict's render() loop: the same pixels
+    /// bit for bit (tolerance 0: the same computations in another order of work), on
+    /// the pool and inside a caller's pool alike, for the PV scene (its sun drawn in by
+    /// drawsources at -ps 4) in a fisheye and a perspective view with -ps 2, 3, 4, 6
+    /// and heights that end on a partial step.
+    #[test]
+    fn chained_rendering_is_rpict_render_loop() {
+        let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+        std::env::set_var("RADIANCE_RS_LIB", root.join("lib"));
+        let files: Vec<String> = ["sky_jun21_10h.rad", "skyenv.rad", "pv_array.rad"]
+            .iter()
+            .map(|f| {
+                root.join("fixtures/scenes-rpict")
+                    .join(f)
+                    .to_string_lossy()
+                    .into_owned()
+            })
+            .collect();
+        let prims = scene_input::load_files(&files).expect("PV scene");
+        let scene = Scene::build(&prims).expect("PV scene builds");
+        let ren = Renderer::new(scene, rpict_render_defaults());
+        let views = [
+            "-vta -vp -7.8 -0.1 6.6 -vd 0.6527 0.5944 -0.4696 -vu 0 0 1 -vh 180 -vv 180",
+            "-vtv -vp -7.8 -0.1 6.6 -vd 0.6527 0.5944 -0.4696 -vu 0 0 1 -vh 60 -vv 45",
+        ];
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .expect("pool");
+        for (vi, vargs) in views.iter().enumerate() {
+            let mut view = View::default();
+            let words: Vec<String> = vargs.split_whitespace().map(String::from).collect();
+            let mut i = 0;
+            while i < words.len() {
+                i += view
+                    .parse_option(&words[i..])
+                    .expect("view")
+                    .expect("view option");
+            }
+            view.setup().expect("view setup");
+            for (ps, (w, h)) in [
+                (4, (120, 121)),
+                (2, (61, 47)),
+                (3, (90, 64)),
+                (6, (130, 101)),
+            ] {
+                let frame = Frame::new(&ren, None, view.clone(), w, h, ps, 0.05, 0.67, 0.0, 0);
+                let want = render_sequentially(&frame);
+                let mut got = Vec::new();
+                frame
+                    .render(h - 1, |row, _| {
+                        got.push(row.to_vec());
+                        Ok(())
+                    })
+                    .expect("render");
+                assert_eq!(got, want, "view {vi}, -ps {ps}, {w} x {h}");
+                let mut inside = Vec::new();
+                pool.install(|| {
+                    frame.render(h - 1, |row, _| {
+                        inside.push(row.to_vec());
+                        Ok(())
+                    })
+                })
+                .expect("render in a pool");
+                assert_eq!(
+                    inside, want,
+                    "inside a pool: view {vi}, -ps {ps}, {w} x {h}"
+                );
+            }
+        }
+    }
+
     /// rgbe() must give rad_picture::float_to_rgbe's bytes (Radiance setcolr) exactly:
     /// random colours over the whole f32 exponent range, plus the edge cases.
     #[test]
@@ -1590,6 +2317,8 @@ mod tests {
         for v in [
             0.0,
             -1.0,
+            BLACK_LIMIT,
+            f32::from_bits(BLACK_LIMIT.to_bits() + 1),
             1e-32,
             1.0001e-32,
             1e-38,
