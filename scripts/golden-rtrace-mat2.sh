@@ -30,3 +30,18 @@ rtrace_golden mist_det "$S/mist.rad" $S/mist.rays "$DET -av 0.05 0.05 0.05 -ov"
 rtrace_golden mist_refl "$S/mist.rad" $S/mist.rays "$DET -av 0.05 0.05 0.05 -me .02 .02 .03 -ma .5 .5 .5 -mg .3 -orxRX"
 rtrace_golden anti_det "$S/anti.rad" $S/anti.rays "$DET -av 0.05 0.05 0.05 -ovrx"
 rtrace_golden anti_first_det "$S/anti_first.rad" $S/anti.rays "$DET -av 0.05 0.05 0.05 -ovrx"
+
+# 6.0a's (1 - -dj) share of the source's solid angle in the flat-surface highlight of
+# rough plastic, metal and plastic2 (normal.c, aniso.c): 9 rays at the lamp's mirror
+# points, each repeated 800 times since the reference's source jitter is random.
+python3 - > $S/srcblur.rays <<'PY'
+for xc in (-2.0, 0.0, 2.0):
+    for dx in (0.0, 0.05, 0.15):
+        o = (2 * xc + 0.1, -1.4, 3.0)
+        h = (xc + dx, 0.0, 0.0)
+        d = [h[i] - o[i] for i in range(3)]
+        n = sum(v * v for v in d) ** 0.5
+        for _ in range(800):
+            print("%g %g %g %.6f %.6f %.6f" % (o + tuple(v / n for v in d)))
+PY
+rtrace_golden srcblur_jitter "$S/srcblur.rad" $S/srcblur.rays "-ab 0 -dj 0.5 -ds 0 -dt 0 -dc 1 -ss 0 -lr 8 -av 0 0 0 -ov"

@@ -377,6 +377,9 @@ struct NormDat {
     pnorm: DVec3,
     pdot: f64,
     rdir: DVec3,
+    /// 1 - -dj: the share of a source's solid angle that widens the highlight on flat
+    /// surfaces (6.0a's normal.c; jittered shadow rays already spread the rest).
+    srcblur: f64,
 }
 
 impl NormDat {
@@ -411,7 +414,7 @@ impl NormDat {
         if ldot > FTINY && self.specfl & (SP_REFL | SP_PURE) == SP_REFL {
             let mut dtmp = self.alpha2;
             if self.specfl & SP_FLAT != 0 {
-                dtmp += omega * (0.25 / PI);
+                dtmp += self.srcblur * omega * (0.25 / PI);
             }
             let vtmp = ldir - self.rdir;
             let mut d2 = vtmp.dot(self.pnorm);
@@ -517,6 +520,7 @@ impl NormalMat {
             pnorm: r.ron,
             pdot: r.rod,
             rdir: r.dir,
+            srcblur: 1.0 - opts.dstrsrc,
         };
         if nd.alpha2 <= FTINY {
             nd.specfl |= SP_PURE;
@@ -848,6 +852,8 @@ struct AnisoDat {
     pnorm: DVec3,
     pdot: f64,
     rdir: DVec3,
+    /// 1 - -dj, as in [`NormDat`] (6.0a's aniso.c).
+    srcblur: f64,
 }
 
 impl AnisoDat {
@@ -870,7 +876,8 @@ impl AnisoDat {
         }
         if ldot > FTINY && self.specfl & SP_REFL != 0 {
             let (mut au2, mut av2) = if self.specfl & SP_FLAT != 0 {
-                (omega * 0.25 / PI, omega * 0.25 / PI)
+                let a = self.srcblur * omega * 0.25 / PI;
+                (a, a)
             } else {
                 (0.0, 0.0)
             };
@@ -946,6 +953,7 @@ impl Modifier for AnisoMat {
             pnorm,
             pdot,
             rdir: r.dir,
+            srcblur: 1.0 - opts.dstrsrc,
         };
         let rspec = self.spec;
         if rspec > FTINY {

@@ -255,3 +255,34 @@ fn random_rays_match_live_reference_rtrace() {
         assert_eq!(bad, 0, "{scene}");
     }
 }
+
+/// Per-ray means of the luminance-weighted values of `out`, in groups of `n` records.
+fn group_means(out: &str, n: usize) -> Vec<f64> {
+    let v: Vec<f64> = out
+        .lines()
+        .map(|l| {
+            let c: Vec<f64> = l.split('\t').filter_map(|x| x.parse().ok()).collect();
+            0.265 * c[0] + 0.670 * c[1] + 0.065 * c[2]
+        })
+        .collect();
+    v.chunks(n)
+        .map(|c| c.iter().sum::<f64>() / c.len() as f64)
+        .collect()
+}
+
+#[test]
+fn jittered_source_highlight_follows_reference_mean() {
+    // -dj 0.5 on flat rough plastic, metal and plastic2: 6.0a widens the highlight by only
+    // (1 - dj) of the source's solid angle. 9 rays repeated 800 times; the reference's
+    // standard error of the mean is <= 1.3 % here (measured with 2000 repeats: <= 0.8 %),
+    // so 4 % per ray, while the full-solid-angle widening of older Radiance is 21-32 % low.
+    let (o, r) = run_golden("srcblur_jitter");
+    let (a, b) = (group_means(&r, 800), group_means(&o, 800));
+    assert_eq!(a.len(), 9);
+    for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+        assert!(
+            (x - y).abs() <= 0.04 * x.abs(),
+            "ray {i}: reference mean {x}, ours {y}"
+        );
+    }
+}
