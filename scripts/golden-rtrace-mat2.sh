@@ -45,3 +45,22 @@ for xc in (-2.0, 0.0, 2.0):
             print("%g %g %g %.6f %.6f %.6f" % (o + tuple(v / n for v in d)))
 PY
 rtrace_golden srcblur_jitter "$S/srcblur.rad" $S/srcblur.rays "-ab 0 -dj 0.5 -ds 0 -dt 0 -dc 1 -ss 0 -lr 8 -av 0 0 0 -ov"
+
+# 6.0a's usesPhongSmoothing() (trans, trans2, glass, BRTDfunc under a texture named
+# "Phong" vs one named otherwise: 16 rays each) and no SP_FLAT for perturbed flat
+# surfaces (rough plastic and plastic2 under a slight tilt, 9 rays each at the highlight)
+python3 - > $S/phong.rays <<'PY'
+for x0 in (-6, -4.5, -3, -1.5, 0, 1.5, 3, 4.5):
+    for fx in (0.15, 0.4, 0.7, 0.9):
+        for fy in (-0.7, -0.2, 0.3, 0.8):
+            print("%g %g 3 0.1 -0.05 -1" % (x0 + fx - 0.2, fy + 0.1))
+for xc in (-2.0, 2.0):
+    for dx in (-0.3, 0.0, 0.2):
+        for dy in (-0.3, 0.0, 0.25):
+            o = (2 * xc, 0.0, 3.0)
+            h = (xc + dx, 3.0 + dy, 0.5)
+            d = [h[i] - o[i] for i in range(3)]
+            n = sum(v * v for v in d) ** 0.5
+            print("%g %g %g %.6f %.6f %.6f" % (o + tuple(v / n for v in d)))
+PY
+rtrace_golden phong_det "$S/phong.rad" $S/phong.rays "$DET -av 0.05 0.05 0.05 -ov"

@@ -299,7 +299,10 @@ impl Modifier for BrtdFunc {
         if let Some(coef) = self.colour(t, r, brdf, 3) {
             if let Ok(mut sr) = t.spawn(r, rtype::TRANS, Some(coef)) {
                 sr.dir = r.dir;
-                if hastexture && r.crtype & (rtype::SHADOW | rtype::AMBIENT) == 0 {
+                if hastexture
+                    && r.crtype & (rtype::SHADOW | rtype::AMBIENT) == 0
+                    && !crate::material::uses_phong_smoothing(t, r)
+                {
                     let d = r.dir - r.pert;
                     if d.length() > 0.0 {
                         sr.dir = d.normalize();

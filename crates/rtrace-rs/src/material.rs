@@ -447,6 +447,20 @@ pub(crate) fn is_flat_hit(t: &Tracer, r: &Ray) -> bool {
     }
 }
 
+/// Whether the hit surface's own modifier is named "Phong": 6.0a's usesPhongSmoothing(),
+/// the texfunc that gensurf -s, genrev, obj2rad and mgf2rad write for normal smoothing;
+/// such a perturbation does not bend transmitted rays (normal.c, aniso.c, glass.c, m_brdf.c).
+pub(crate) fn uses_phong_smoothing(t: &Tracer, r: &Ray) -> bool {
+    match r.ro {
+        HitObj::Obj(o) => {
+            let objs = &t.scene().objects;
+            let m = objs[o as usize].modifier;
+            m >= 0 && objs[m as usize].name == "Phong"
+        }
+        _ => false,
+    }
+}
+
 /// The common start of the opaque materials (normal.c, aniso.c, ashikhmin.c, m_brdf.c's
 /// m_brdf2): a back-side hit without -bv passes the ray on and returns false; otherwise
 /// the textures are applied and a back-side hit is turned to face the ray.
@@ -531,7 +545,8 @@ impl NormalMat {
             nd.pnorm = n;
             nd.pdot = d;
         }
-        if is_flat_hit(t, r) {
+        // 6.0a's normal.c: a perturbed flat surface is not flat for the highlight
+        if !hastexture && is_flat_hit(t, r) {
             nd.specfl |= SP_FLAT;
         }
         if nd.pdot < 0.001 {
@@ -554,7 +569,10 @@ impl NormalMat {
                 if nd.specfl & SP_PURE == 0 && opts.specthresh >= nd.tspec - FTINY {
                     nd.specfl |= SP_TBLT;
                 }
-                if !hastexture || r.crtype & (rtype::SHADOW | rtype::AMBIENT) != 0 {
+                if !hastexture
+                    || r.crtype & (rtype::SHADOW | rtype::AMBIENT) != 0
+                    || uses_phong_smoothing(t, r)
+                {
                     nd.prdir = r.dir;
                 } else {
                     let pr = r.dir - r.pert;
@@ -613,10 +631,10 @@ impl NormalMat {
                 r.mcol = lr.rcol;
                 r.rcol += lr.rcol;
                 r.rmt = r.rot;
-                // The reference rtrace 6.0a reports rmt = rot for plastic/metal/trans on
-                // flat surfaces (checked with -oR); normal.c's source adds the mirror
-                // distance, the binary does not.
-                let _ = hastexture;
+                // 6.0a adds the mirror distance only for ambient rays on flat surfaces
+                if nd.specfl & SP_FLAT != 0 && r.crtype & rtype::AMBIENT != 0 {
+                    r.rmt += lr.distance();
+                }
             }
         }
         if nd.specfl & SP_PURE != 0 && nd.rdiff <= FTINY && nd.tdiff <= FTINY {
@@ -976,7 +994,7 @@ impl Modifier for AnisoMat {
                 if opts.specthresh >= nd.tspec - FTINY {
                     nd.specfl |= SP_TBLT;
                 }
-                if r.pert.dot(r.pert) <= FTINY * FTINY {
+                if r.pert.dot(r.pert) <= FTINY * FTINY || uses_phong_smoothing(t, r) {
                     nd.prdir = r.dir;
                 } else {
                     let pr = r.dir - r.pert;
@@ -989,7 +1007,8 @@ impl Modifier for AnisoMat {
             }
         }
         nd.rdiff = 1.0 - nd.trans - rspec;
-        if is_flat_hit(t, r) {
+        // 6.0a's aniso.c: a perturbed flat surface is not flat for the highlight
+        if is_flat_hit(t, r) && r.pert.dot(r.pert) <= FTINY * FTINY {
             nd.specfl |= SP_FLAT;
         }
         // getacoords()
@@ -1382,7 +1401,10 @@ impl Modifier for Glass {
             };
             let trans = Color::new(tr(mcolor.x), tr(mcolor.y), tr(mcolor.z)) * r.pcol;
             if let Ok(mut p) = t.spawn(r, rtype::TRANS, Some(trans)) {
-                if r.crtype & (rtype::SHADOW | rtype::AMBIENT) == 0 && hastexture {
+                if r.crtype & (rtype::SHADOW | rtype::AMBIENT) == 0
+                    && hastexture
+                    && !uses_phong_smoothing(t, r)
+                {
                     let d = r.dir + r.pert * (2.0 * (1.0 - n));
                     p.dir = if d.length() == 0.0 {
                         r.dir
