@@ -64,3 +64,10 @@ for xc in (-2.0, 2.0):
             print("%g %g %g %.6f %.6f %.6f" % (o + tuple(v / n for v in d)))
 PY
 rtrace_golden phong_det "$S/phong.rad" $S/phong.rays "$DET -av 0.05 0.05 0.05 -ov"
+
+# 6.0a's m_light: -bv- lets rays through the back of light, glow and spotlight (black
+# before); rays at the backs (from above) and the fronts (from below)
+printf '%s\n' "-2.5 0 2 0 0 -1" "-1 0 2 0 0 -1" ".5 0 2 0 0 -1" "2 0 2 0 0 -1" \
+    "-2.5 0 -0.5 0 0 1" "-1 0 -0.5 0 0 1" ".5 0 -0.5 0 0 1" "2 0 -0.5 0 0 1" > $S/backlight.rays
+rtrace_golden backlight_bvoff "$S/backlight.rad" $S/backlight.rays "$DET -bv- -ov"
+rtrace_golden backlight_bvon "$S/backlight.rad" $S/backlight.rays "$DET -bv+ -ov"

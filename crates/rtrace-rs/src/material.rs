@@ -1654,6 +1654,10 @@ impl Modifier for Light {
             return true;
         }
         if r.rod < 0.0 {
+            // 6.0a: with -bv- the back of a source lets the ray through (it was black)
+            if !t.opts().backvis {
+                t.raytrans(r);
+            }
             return true;
         }
         if let Some(sp) = &self.spot {

@@ -295,3 +295,13 @@ fn phong_named_textures_and_perturbed_flat_highlights_match_reference_radiance()
     let (ours, reference) = run_golden("phong_det");
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
 }
+
+#[test]
+fn backs_of_light_sources_match_reference_radiance() {
+    // Deterministic (-ab 0, no sampling): DET_TOL. With -bv- 6.0a passes rays through the
+    // backs of light, glow and spotlight (they were black); with -bv+ they stay black.
+    for name in ["backlight_bvoff", "backlight_bvon"] {
+        let (ours, reference) = run_golden(name);
+        assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0, "{name}");
+    }
+}
