@@ -71,3 +71,12 @@ printf '%s\n' "-2.5 0 2 0 0 -1" "-1 0 2 0 0 -1" ".5 0 2 0 0 -1" "2 0 2 0 0 -1" \
     "-2.5 0 -0.5 0 0 1" "-1 0 -0.5 0 0 1" ".5 0 -0.5 0 0 1" "2 0 -0.5 0 0 1" > $S/backlight.rays
 rtrace_golden backlight_bvoff "$S/backlight.rad" $S/backlight.rays "$DET -bv- -ov"
 rtrace_golden backlight_bvon "$S/backlight.rad" $S/backlight.rays "$DET -bv+ -ov"
+
+# 6.0a's m_mirror: ambient rays at the front of a mirror whose alternate material is
+# transparent (trans, glass) shade with the alternate, not the mirror; plastic stays mirror
+python3 - > $S/mirralt.rays <<'PY'
+for x in (-3, 0, 3):
+    for y in (1.0, 2.0):
+        print("%g %g 2 0 0 -1" % (x, y))
+PY
+rtrace_golden mirralt_amb "$S/mirralt.rad" $S/mirralt.rays "-ab 1 -aa 0 -ad 4000 -as 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0 -lr 8 -av 0 0 0 -ov"

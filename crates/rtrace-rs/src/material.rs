@@ -1289,6 +1289,23 @@ impl Mirror {
     }
 }
 
+/// Whether the material found along the modifier chain from `m` lets light through
+/// (Radiance istransp(findmaterial())): textures and patterns on the way never do.
+fn chain_is_transparent(t: &Tracer, m: i32) -> bool {
+    let scene = t.scene();
+    let mut k = m;
+    for _ in 0..=scene.objects.len() {
+        if k < 0 {
+            break;
+        }
+        if scene.modifier(k).is_some_and(|x| x.is_transparent()) {
+            return true;
+        }
+        k = scene.objects[k as usize].modifier;
+    }
+    false
+}
+
 impl Modifier for Mirror {
     fn shade(&self, t: &mut Tracer, this: i32, r: &mut Ray) -> bool {
         // the tracer's sources (the annual study's differ from the scene's)
@@ -1296,14 +1313,18 @@ impl Modifier for Mirror {
             .then(|| t.srcs.get(r.rsrc as usize).map(|s| HitObj::Obj(s.so)))
             .flatten();
         if let Some(alt) = self.alt {
-            if (r.rsrc < 0 || rsrc_so != Some(r.ro))
-                && !(r.crtype & (rtype::AMBIENT | rtype::SPECULAR) != 0 && r.rod > 0.0)
-            {
+            if r.rsrc < 0 || rsrc_so != Some(r.ro) {
+                // Ambient and specular rays at the front would count the relayed sources
+                // twice; 6.0a's m_mirror.c still hands them to a transparent alternate.
+                let pass_ok = r.rod < 0.0 || r.crtype & (rtype::AMBIENT | rtype::SPECULAR) == 0;
                 if alt == OVOID {
-                    t.raytrans(r);
-                    return true;
+                    if pass_ok {
+                        t.raytrans(r);
+                        return true;
+                    }
+                } else if pass_ok || chain_is_transparent(t, alt) {
+                    return t.rayshade(r, alt);
                 }
-                return t.rayshade(r, alt);
             }
         }
         if r.rsrc >= 0 && rsrc_so != Some(r.ro) {

@@ -305,3 +305,12 @@ fn backs_of_light_sources_match_reference_radiance() {
         assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0, "{name}");
     }
 }
+
+#[test]
+fn mirror_with_transparent_alternate_matches_reference_radiance() {
+    // -ab 1 -ad 4000 -aa 0: the reference's values vary by ~1e-4 between runs (its random
+    // ambient sampling), so 0.1 %; treating ambient rays at the front as a mirror, as
+    // before 6.0a, makes the floor before the trans-alternate mirror 1.0-1.3 % dark.
+    let (ours, reference) = run_golden("mirralt_amb");
+    assert_eq!(count_mismatches(&ours, &reference, 1e-3), 0);
+}
