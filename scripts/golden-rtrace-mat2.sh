@@ -80,3 +80,12 @@ for x in (-3, 0, 3):
         print("%g %g 2 0 0 -1" % (x, y))
 PY
 rtrace_golden mirralt_amb "$S/mirralt.rad" $S/mirralt.rays "-ab 1 -aa 0 -ad 4000 -as 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0 -lr 8 -av 0 0 0 -ov"
+
+# the back-side ambient of a textured trans slab at -ab 1 (6.0a's multambient with the
+# negated perturbed normal): 3 rays repeated 300 times (random ambient sampling)
+python3 - > $S/textrans.rays <<'PY'
+for x in (-1, 0.5, 2):
+    for _ in range(300):
+        print(x, 0.3, 2, 0.05, 0, -1)
+PY
+rtrace_golden textrans_amb "$S/textrans.rad" $S/textrans.rays "-ab 1 -aa 0 -ad 256 -as 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0 -lr 8 -av 0 0 0 -ov"

@@ -1119,7 +1119,7 @@ impl AshikDat {
     /// Radiance dirashik().
     pub fn dir(&self, ldir: DVec3, omega: f64) -> Color {
         let ldot = self.pnorm.dot(ldir);
-        if ldot < 0.0 {
+        if ldot <= FTINY {
             return Color::ZERO;
         }
         let mut cval = self.mcolor * (ldot * omega * (1.0 / PI) * (1.0 - schlick_fres(ldot)));

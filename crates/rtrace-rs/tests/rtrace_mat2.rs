@@ -314,3 +314,18 @@ fn mirror_with_transparent_alternate_matches_reference_radiance() {
     let (ours, reference) = run_golden("mirralt_amb");
     assert_eq!(count_mismatches(&ours, &reference, 1e-3), 0);
 }
+
+#[test]
+fn textured_trans_back_ambient_follows_reference_mean() {
+    // -ab 1 -ad 256 on a rippled trans slab, 3 rays repeated 300 times: the standard
+    // error of the reference's mean is <= 0.04 % here, so 0.5 % per ray.
+    let (o, r) = run_golden("textrans_amb");
+    let (a, b) = (group_means(&r, 300), group_means(&o, 300));
+    assert_eq!(a.len(), 3);
+    for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+        assert!(
+            (x - y).abs() <= 0.005 * x.abs(),
+            "ray {i}: reference mean {x}, ours {y}"
+        );
+    }
+}
