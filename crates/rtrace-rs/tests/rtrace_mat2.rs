@@ -290,7 +290,7 @@ fn jittered_source_highlight_follows_reference_mean() {
 #[test]
 fn phong_named_textures_and_perturbed_flat_highlights_match_reference_radiance() {
     // Deterministic options (-dj 0 -ss 0): DET_TOL as the other goldens. Before 6.0a's
-X
+    // rules the Phong squares' transmitted rays were bent (up to 11 % off) and the tilted
     // flat highlights were widened by the source (up to 4x off).
     let (ours, reference) = run_golden("phong_det");
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
