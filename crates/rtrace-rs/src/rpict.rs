@@ -1673,10 +1673,7 @@ impl StripSink for Scanlines {
         for p in [&mut *r, &mut *g, &mut *b, &mut *e] {
             p.resize(row.len(), 0);
         }
-        for (k, c) in row.iter().enumerate() {
-            let [pr, pg, pb, pe] = rgbe(*c);
-            (r[k], g[k], b[k], e[k]) = (pr, pg, pb, pe);
-        }
+        rgbe_planes(row, [r, g, b, e]);
         rad_picture::scanline::encode_scanline_planes([r, g, b, e], &mut s.bytes);
         if self.use_z {
             s.zbytes.extend(z.iter().flat_map(|v| v.to_ne_bytes()));
@@ -1727,6 +1724,76 @@ fn rgbe(c: Rgbf) -> [u8; 4] {
         [255, 255, 255, 255]
     } else {
         px
+    }
+}
+
+/// [`rgbe`] of every pixel of `row` into the four planes (each `row.len()` long), in
+/// blocks of 8 pixels taken apart into components first, so that the compiler makes
+/// vector code of the arithmetic (the same bytes as `rgbe`, pixel by pixel).
+fn rgbe_planes(row: &[Rgbf], planes: [&mut [u8]; 4]) {
+    const N: usize = 8;
+    let [pr, pg, pb, pe] = planes;
+    let (pr, pg, pb, pe) = (
+        &mut pr[..row.len()],
+        &mut pg[..row.len()],
+        &mut pb[..row.len()],
+        &mut pe[..row.len()],
+    );
+    let blocks = row.len() / N * N;
+    let chunks = row[..blocks]
+        .chunks_exact(N)
+        .zip(pr.chunks_exact_mut(N))
+        .zip(pg.chunks_exact_mut(N))
+        .zip(pb.chunks_exact_mut(N))
+        .zip(pe.chunks_exact_mut(N));
+    for ((((px, r8), g8), b8), e8) in chunks {
+        let mut c = [[0f32; N]; 3];
+        for (k, p) in px.iter().enumerate() {
+            c[0][k] = p[0];
+            c[1][k] = p[1];
+            c[2][k] = p[2];
+        }
+        let mut out = [[0u8; N]; 4];
+        for k in 0..N {
+            let (r, g, b) = (c[0][k], c[1][k], c[2][k]);
+            let mut d = if r > g { r } else { g };
+            if b > d {
+                d = b;
+            }
+            let biased = (d.to_bits() >> 23) & 0xff;
+            let scale = f32::from_bits((261u32.wrapping_sub(biased) & 0xff) << 23);
+            // In [0, 255] whatever the inputs (NaN and negatives to 0, as rgbe's
+            // saturating cast), so the conversion needs no range fix-ups.
+            // floor(v) for 0 <= v <= 255 with float adds only (no float-to-int
+            // conversion, whose NaN and range fix-ups keep the loop scalar): adding 2^23
+            // rounds to the nearest integer, one less when that rounded up; the low bits
+            // of 2^23 + n are n.
+            let comp = |v: f32| {
+                const BIG: f32 = 8_388_608.0;
+                let v = v * scale;
+                let v = if v > 0.0 { v } else { 0.0 };
+                let v = if v < 255.0 { v } else { 255.0 };
+                let w = v + BIG;
+                let w = if w - BIG > v { w - 1.0 } else { w };
+                w.to_bits() as u8
+            };
+            let black = d <= BLACK_LIMIT || d.is_nan();
+            let inf = biased == 0xff;
+            // All ones where the pixel is infinite, all zeros where black.
+            let keep = if black { 0u8 } else { 0xff };
+            let force = if inf && !black { 0xffu8 } else { 0 };
+            out[0][k] = (comp(r) & keep) | force;
+            out[1][k] = (comp(g) & keep) | force;
+            out[2][k] = (comp(b) & keep) | force;
+            out[3][k] = ((biased + 2) as u8 & keep) | force;
+        }
+        r8.copy_from_slice(&out[0]);
+        g8.copy_from_slice(&out[1]);
+        b8.copy_from_slice(&out[2]);
+        e8.copy_from_slice(&out[3]);
+    }
+    for k in blocks..row.len() {
+        [pr[k], pg[k], pb[k], pe[k]] = rgbe(row[k]);
     }
 }
 
@@ -2311,8 +2378,10 @@ mod tests {
     #[test]
     fn rgbe_matches_setcolr_bytes() {
         let mut rng = SampleRng::new(7);
-        let check = |c: Rgbf| {
+        let mut all = Vec::new();
+        let mut check = |c: Rgbf| {
             assert_eq!(rgbe(c), rad_picture::float_to_rgbe(c), "colour {c:?}");
+            all.push(c);
         };
         for v in [
             0.0,
@@ -2342,6 +2411,16 @@ mod tests {
                 *x = (m * 2f64.powi(e)) as f32;
             }
             check(c);
+        }
+        // The blocked conversion of whole rows gives rgbe's bytes, the special values
+        // in every position of a block and in the tail (an odd length).
+        all.push([1.0, 2.0, 3.0]);
+        let mut planes = [(); 4].map(|_| vec![0u8; all.len()]);
+        let [r, g, b, e] = &mut planes;
+        rgbe_planes(&all, [r, g, b, e]);
+        for (k, c) in all.iter().enumerate() {
+            let got = [planes[0][k], planes[1][k], planes[2][k], planes[3][k]];
+            assert_eq!(got, rgbe(*c), "pixel {k} colour {c:?}");
         }
     }
 }
