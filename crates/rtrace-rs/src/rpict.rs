@@ -754,19 +754,30 @@ impl<'a> Frame<'a> {
         let next_strip = AtomicUsize::new(0);
         let failed = AtomicBool::new(false);
         let signal = (Mutex::new(()), Condvar::new());
+        // Threads about to wait (or waiting) on `signal`: a notice costs a lock and a
+        // system call, so it is skipped when nobody waits, the usual case.
+        let waiters = AtomicUsize::new(0);
         // Taking the lock before notifying: a waiter that found nothing to do under the
-        // lock is waiting by now, so it wakes (the timeout is only a safety net).
+        // lock is waiting by now, so it wakes (the timeout is only a safety net). The
+        // fences pair a change with a waiter's count: either the waiter, counted, sees
+        // the change when it checks, or the change's notice sees the waiter counted.
         let notify = || {
-            drop(signal.0.lock());
-            signal.1.notify_all();
+            std::sync::atomic::fence(Ordering::SeqCst);
+            if waiters.load(Ordering::SeqCst) > 0 {
+                drop(signal.0.lock());
+                signal.1.notify_all();
+            }
         };
         let pause_unless = |ready: &dyn Fn() -> bool| {
             if let Ok(g) = signal.0.lock() {
+                waiters.fetch_add(1, Ordering::SeqCst);
+                std::sync::atomic::fence(Ordering::SeqCst);
                 if !ready() && !failed.load(Ordering::Relaxed) {
                     let _ = signal
                         .1
                         .wait_timeout(g, std::time::Duration::from_millis(1));
                 }
+                waiters.fetch_sub(1, Ordering::SeqCst);
             }
         };
         // The base samples of chain row j (the parity of its zig-zag start is j + 1's,
