@@ -211,17 +211,25 @@ struct RunScratch {
 fn find_flag(flags: &[u8], from: usize, want: bool) -> usize {
     let flip = if want { 0 } else { 0x0101_0101_0101_0101u64 };
     let mut k = from;
+    // 16 flags a step: their OR tells whether any of them is wanted.
+    while k + 16 <= flags.len() {
+        let mut b = [0u8; 16];
+        b.copy_from_slice(&flags[k..k + 16]);
+        let lo = u64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]]) ^ flip;
+        let hi = u64::from_le_bytes([b[8], b[9], b[10], b[11], b[12], b[13], b[14], b[15]]) ^ flip;
+        if lo | hi != 0 {
+            return if lo != 0 {
+                k + (lo.trailing_zeros() / 8) as usize
+            } else {
+                k + 8 + (hi.trailing_zeros() / 8) as usize
+            };
+        }
+        k += 16;
+    }
     while k + 8 <= flags.len() {
-        let w = u64::from_le_bytes([
-            flags[k],
-            flags[k + 1],
-            flags[k + 2],
-            flags[k + 3],
-            flags[k + 4],
-            flags[k + 5],
-            flags[k + 6],
-            flags[k + 7],
-        ]) ^ flip;
+        let mut b = [0u8; 8];
+        b.copy_from_slice(&flags[k..k + 8]);
+        let w = u64::from_le_bytes(b) ^ flip;
         if w != 0 {
             return k + (w.trailing_zeros() / 8) as usize;
         }
@@ -244,13 +252,20 @@ impl RunScratch {
     /// enough already), which `run4` finds directly.
     fn encode_plane(&mut self, plane: &[u8], out: &mut Vec<u8>) {
         let len = plane.len();
+        // Zipped shifted slices rather than windows: the compiler makes vector code.
         self.eq.clear();
+        let next = plane.get(1..).unwrap_or_default();
         self.eq
-            .extend(plane.windows(2).map(|w| (w[0] == w[1]) as u8));
+            .extend(plane.iter().zip(next).map(|(a, b)| (a == b) as u8));
         self.eq.push(0);
         self.run4.clear();
+        let eq = &self.eq;
+        let (e1, e2) = (
+            eq.get(1..).unwrap_or_default(),
+            eq.get(2..).unwrap_or_default(),
+        );
         self.run4
-            .extend(self.eq.windows(3).map(|w| w[0] & w[1] & w[2]));
+            .extend(eq.iter().zip(e1).zip(e2).map(|((a, b), c)| a & b & c));
         self.run4.extend_from_slice(&[0, 0]);
         let (eq, run4) = (&self.eq, &self.run4);
         let mut j = 0usize;
