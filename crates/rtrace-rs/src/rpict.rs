@@ -1357,6 +1357,20 @@ impl Strip<'_, '_> {
         let mut zline = [0f32; MAXDIV as usize + 1];
         let zlen = if Z { ys + 1 } else { 0 };
         let mut b = ysize;
+        if !Z && ys == 3 {
+            // rpict's default -ps 4 (bars of 3 rows), without distances: the same
+            // steps over the bar's rows as slices (no row lookups per pixel).
+            if let [r0, r1, r2, r3, ..] = bar {
+                let (r0, r1, r2, r3) = (&r0[..xres], &mut r1[..xres], &mut r2[..xres], &r3[..xres]);
+                for i in 0..xres {
+                    let mut v = [r0[i], [0f32; 3], [0f32; 3], r3[i]];
+                    b = self.fill_short::<false>(&mut v, &mut [], i as i64, y, 0, ysize, b / 2);
+                    r1[i] = v[1];
+                    r2[i] = v[2];
+                }
+                return;
+            }
+        }
         for i in 0..xres {
             vline[0] = bar[0][i];
             vline[ys] = bar[ys][i];
