@@ -717,11 +717,17 @@ impl<'r> Tracer<'r> {
                     nhits += 1;
                     self.src_stats[c.sno].1 += 1;
                 }
-                let st = self.src_stats[c.sno];
-                hwt += st.1 as f64 / st.0 as f64;
+                // The hit rate weighs only the sources left untested; a single source
+                // is always tested, so it needs no division.
+                if ncnts > 1 {
+                    let st = self.src_stats[c.sno];
+                    hwt += st.1 as f64 / st.0 as f64;
+                }
                 sn += 1;
             }
-            let hwt = if hwt > FTINY { nhits as f64 / hwt } else { 0.5 };
+            if sn < ncnts {
+                hwt = if hwt > FTINY { nhits as f64 / hwt } else { 0.5 };
+            }
             for &ci in &order[sn..ncnts] {
                 let c = cnt[ci as usize];
                 let st = self.src_stats[c.sno];
