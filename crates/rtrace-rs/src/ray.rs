@@ -279,6 +279,65 @@ impl Ray {
         }
     }
 
+    /// Copy into `self` the fields of `parent` that [`Ray::respawn`] keeps: with
+    /// `respawn` after it, the same ray as `clone_from(parent)` then `respawn`, without
+    /// copying the half of the record (hit, result, colours) that `respawn` and its
+    /// rayclear set anyway. `rno` is left for the caller (the tracer numbers its rays).
+    /// Every field is named, so that a new one has to be placed here.
+    pub fn copy_for_respawn(&mut self, parent: &Ray) {
+        let Ray {
+            org,
+            dir,
+            rmax,
+            rot: _,
+            rop: _,
+            ron: _,
+            rod: _,
+            uv: _,
+            pert: _,
+            rmt: _,
+            rxt: _,
+            ro: _,
+            rsrc,
+            rweight,
+            rcoef: _,
+            pcol: _,
+            mcol: _,
+            rcol: _,
+            cext,
+            albedo,
+            gecc,
+            rflips: _,
+            rlvl,
+            rtype: _,
+            crtype,
+            eval,
+            clipset,
+            newcset: _,
+            ancestry,
+            parent_primary_dist,
+            depth,
+            refraction_entry,
+            rno: _,
+        } = parent;
+        self.org = *org;
+        self.dir = *dir;
+        self.rmax = *rmax;
+        self.rsrc = *rsrc;
+        self.rweight = *rweight;
+        self.cext = *cext;
+        self.albedo = *albedo;
+        self.gecc = *gecc;
+        self.rlvl = *rlvl;
+        self.crtype = *crtype;
+        self.eval = *eval;
+        self.clipset = *clipset;
+        self.ancestry = *ancestry;
+        self.parent_primary_dist = *parent_primary_dist;
+        self.depth = *depth;
+        self.refraction_entry = *refraction_entry;
+    }
+
     /// [`Ray::spawn`] in place: `self` holds a copy of `parent` (a ray record reused for
     /// one child after another, as direct() does for its shadow rays, saves copying the
     /// record twice); false for a ray that must not be traced.
@@ -407,6 +466,84 @@ impl Ray {
             self.parent_primary_dist + self.rot
         } else {
             0.0
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::renderer::Rng;
+
+    /// A ray with every field set to something of its own (no two alike).
+    fn odd_ray(k: f64) -> Ray {
+        let v = |a: f64| DVec3::new(0.1 * a + k, -0.2 * a + k, 0.3 * a - k);
+        let mut r = Ray::primary(v(1.0), v(2.0).normalize(), 7.0 + k, v(3.0), v(4.0), 0.2);
+        r.rot = 3.5 + k;
+        r.rop = v(5.0);
+        r.ron = v(6.0);
+        r.rod = 0.4;
+        r.uv = [0.6, 0.7 + k];
+        r.pert = v(7.0);
+        r.rmt = 8.0;
+        r.rxt = 9.0;
+        r.ro = HitObj::Obj(3);
+        r.rsrc = 2;
+        r.rweight = 0.5;
+        r.rcoef = v(8.0);
+        r.pcol = v(9.0);
+        r.mcol = v(10.0);
+        r.rcol = v(11.0);
+        r.rflips = 1;
+        r.rlvl = 2;
+        r.crtype = rtype::PRIMARY | rtype::TRANS;
+        r.clipset.n = 1;
+        r.clipset.mods[0] = 4;
+        r.newcset.n = 2;
+        r.ancestry.push(5, true);
+        r.parent_primary_dist = 1.25;
+        r.depth = 3;
+        r.refraction_entry = Some(RefractionEntry {
+            dir: v(12.0),
+            normal: v(13.0),
+            nested: false,
+        });
+        r.rno = 17;
+        r
+    }
+
+    #[test]
+    fn copy_for_respawn_then_respawn_is_clone_then_respawn() {
+        // Every spawned type, through the early exit of a parent that hit nothing too:
+        // the records must agree field for field (compared as their Debug text).
+        for rt in [
+            rtype::SHADOW,
+            rtype::REFLECTED,
+            rtype::REFRACTED,
+            rtype::TRANS,
+            rtype::AMBIENT,
+            rtype::SPECULAR,
+        ] {
+            for missed in [false, true] {
+                let mut parent = odd_ray(0.0);
+                if missed {
+                    parent.rot = FHUGE;
+                }
+                let rc = Some(DVec3::new(0.3, 0.2, 0.1));
+                let mut a = odd_ray(1.0);
+                a.clone_from(&parent);
+                let ok_a = a.respawn(&parent, rt, rc, 6, 0.01, &mut Rng::new(1));
+                let mut b = odd_ray(2.0);
+                b.copy_for_respawn(&parent);
+                let ok_b = b.respawn(&parent, rt, rc, 6, 0.01, &mut Rng::new(1));
+                b.rno = a.rno;
+                assert_eq!(ok_a, ok_b, "type {rt} missed {missed}");
+                assert_eq!(
+                    format!("{a:?}"),
+                    format!("{b:?}"),
+                    "type {rt} missed {missed}"
+                );
+            }
         }
     }
 }

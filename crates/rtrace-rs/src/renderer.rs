@@ -230,7 +230,8 @@ impl<'r> Tracer<'r> {
     /// (records reused ray after ray are copied once, not twice); false if it must not
     /// be traced.
     pub fn spawn_into(&mut self, r: &mut Ray, parent: &Ray, rt: u8, rc: Option<Color>) -> bool {
-        r.clone_from(parent);
+        // (respawn sets the rest of the record, as after r.clone_from(parent))
+        r.copy_for_respawn(parent);
         self.respawn(r, parent, rt, rc)
     }
 
