@@ -1787,12 +1787,11 @@ fn rgbe_planes(row: &[Rgbf], planes: [&mut [u8]; 4]) {
             }
             let biased = (d.to_bits() >> 23) & 0xff;
             let scale = f32::from_bits((261u32.wrapping_sub(biased) & 0xff) << 23);
-            // In [0, 255] whatever the inputs (NaN and negatives to 0, as rgbe's
-            // saturating cast), so the conversion needs no range fix-ups.
-            // floor(v) for 0 <= v <= 255 with float adds only (no float-to-int
-            // conversion, whose NaN and range fix-ups keep the loop scalar): adding 2^23
-            // rounds to the nearest integer, one less when that rounded up; the low bits
-            // of 2^23 + n are n.
+            // v * scale clamped to [0, 255] (NaN and negatives to 0, as rgbe's
+            // saturating cast; a pixel's largest component scales below 256), then
+            // floored with float adds only (a float-to-int conversion's NaN and range
+            // fix-ups keep the loop scalar): adding 2^23 rounds to the nearest integer,
+            // one less when that rounded up; the low bits of 2^23 + n are n.
             let comp = |v: f32| {
                 const BIG: f32 = 8_388_608.0;
                 let v = v * scale;
