@@ -116,6 +116,10 @@ pub struct Tracer<'r> {
     pub(crate) sky: Option<std::sync::Arc<dyn Fn(DVec3) -> Color + Send + Sync>>,
     /// Replaces the -av ambient value (the annual-study sky's ambient) if set.
     pub(crate) ambient_override: Option<Color>,
+    /// The ray record direct() aims at the sources, kept from call to call: every use
+    /// starts with spawn_into, which sets the whole record, so it needs no copy of the
+    /// shaded ray first (None while a direct() holds it).
+    source_ray: Option<Box<Ray>>,
 }
 
 impl Renderer {
@@ -181,6 +185,7 @@ impl Renderer {
             light_override: None,
             sky: None,
             ambient_override: None,
+            source_ray: None,
         }
     }
 
@@ -629,7 +634,11 @@ impl<'r> Tracer<'r> {
         cnt.clear();
         order.clear();
         let mut si = SrcIndex::new();
-        let mut sr = r.clone();
+        // (a nested direct(), while this one holds the record, makes its own)
+        let mut sr = match self.source_ray.take() {
+            Some(b) => b,
+            None => Box::new(r.clone()),
+        };
         while self.srcray(&mut sr, r, &mut si) {
             let mut c = Contrib {
                 sno: sr.rsrc as usize,
@@ -743,6 +752,7 @@ impl<'r> Tracer<'r> {
         }
         self.contribs = cnt;
         self.order = order;
+        self.source_ray = Some(sr);
     }
 
     /// Radiance raymixture(): shade with `fore` and `back` mixed by `coef`; true if the
