@@ -116,6 +116,10 @@ pub struct Tracer<'r> {
     pub(crate) sky: Option<std::sync::Arc<dyn Fn(DVec3) -> Color + Send + Sync>>,
     /// Replaces the -av ambient value (the annual-study sky's ambient) if set.
     pub(crate) ambient_override: Option<Color>,
+    /// The ray record direct() aims at the sources, kept from call to call: every use
+    /// starts with spawn_into, which sets the whole record, so it needs no copy of the
+    /// shaded ray first (None while a direct() holds it).
+    source_ray: Option<Box<Ray>>,
 }
 
 impl Renderer {
@@ -181,6 +185,7 @@ impl Renderer {
             light_override: None,
             sky: None,
             ambient_override: None,
+            source_ray: None,
         }
     }
 
@@ -230,7 +235,8 @@ impl<'r> Tracer<'r> {
     /// (records reused ray after ray are copied once, not twice); false if it must not
     /// be traced.
     pub fn spawn_into(&mut self, r: &mut Ray, parent: &Ray, rt: u8, rc: Option<Color>) -> bool {
-        r.clone_from(parent);
+        // (respawn sets the rest of the record, as after r.clone_from(parent))
+        r.copy_for_respawn(parent);
         self.respawn(r, parent, rt, rc)
     }
 
@@ -628,7 +634,11 @@ impl<'r> Tracer<'r> {
         cnt.clear();
         order.clear();
         let mut si = SrcIndex::new();
-        let mut sr = r.clone();
+        // (a nested direct(), while this one holds the record, makes its own)
+        let mut sr = match self.source_ray.take() {
+            Some(b) => b,
+            None => Box::new(r.clone()),
+        };
         while self.srcray(&mut sr, r, &mut si) {
             let mut c = Contrib {
                 sno: sr.rsrc as usize,
@@ -717,11 +727,17 @@ impl<'r> Tracer<'r> {
                     nhits += 1;
                     self.src_stats[c.sno].1 += 1;
                 }
-                let st = self.src_stats[c.sno];
-                hwt += st.1 as f64 / st.0 as f64;
+                // The hit rate weighs only the sources left untested; a single source
+                // is always tested, so it needs no division.
+                if ncnts > 1 {
+                    let st = self.src_stats[c.sno];
+                    hwt += st.1 as f64 / st.0 as f64;
+                }
                 sn += 1;
             }
-            let hwt = if hwt > FTINY { nhits as f64 / hwt } else { 0.5 };
+            if sn < ncnts {
+                hwt = if hwt > FTINY { nhits as f64 / hwt } else { 0.5 };
+            }
             for &ci in &order[sn..ncnts] {
                 let c = cnt[ci as usize];
                 let st = self.src_stats[c.sno];
@@ -736,6 +752,7 @@ impl<'r> Tracer<'r> {
         }
         self.contribs = cnt;
         self.order = order;
+        self.source_ray = Some(sr);
     }
 
     /// Radiance raymixture(): shade with `fore` and `back` mixed by `coef`; true if the

@@ -754,19 +754,30 @@ impl<'a> Frame<'a> {
         let next_strip = AtomicUsize::new(0);
         let failed = AtomicBool::new(false);
         let signal = (Mutex::new(()), Condvar::new());
+        // Threads about to wait (or waiting) on `signal`: a notice costs a lock and a
+        // system call, so it is skipped when nobody waits, the usual case.
+        let waiters = AtomicUsize::new(0);
         // Taking the lock before notifying: a waiter that found nothing to do under the
-        // lock is waiting by now, so it wakes (the timeout is only a safety net).
+        // lock is waiting by now, so it wakes (the timeout is only a safety net). The
+        // fences pair a change with a waiter's count: either the waiter, counted, sees
+        // the change when it checks, or the change's notice sees the waiter counted.
         let notify = || {
-            drop(signal.0.lock());
-            signal.1.notify_all();
+            std::sync::atomic::fence(Ordering::SeqCst);
+            if waiters.load(Ordering::SeqCst) > 0 {
+                drop(signal.0.lock());
+                signal.1.notify_all();
+            }
         };
         let pause_unless = |ready: &dyn Fn() -> bool| {
             if let Ok(g) = signal.0.lock() {
+                waiters.fetch_add(1, Ordering::SeqCst);
+                std::sync::atomic::fence(Ordering::SeqCst);
                 if !ready() && !failed.load(Ordering::Relaxed) {
                     let _ = signal
                         .1
                         .wait_timeout(g, std::time::Duration::from_millis(1));
                 }
+                waiters.fetch_sub(1, Ordering::SeqCst);
             }
         };
         // The base samples of chain row j (the parity of its zig-zag start is j + 1's,
@@ -1346,6 +1357,20 @@ impl Strip<'_, '_> {
         let mut zline = [0f32; MAXDIV as usize + 1];
         let zlen = if Z { ys + 1 } else { 0 };
         let mut b = ysize;
+        if !Z && ys == 3 {
+            // rpict's default -ps 4 (bars of 3 rows), without distances: the same
+            // steps over the bar's rows as slices (no row lookups per pixel).
+            if let [r0, r1, r2, r3, ..] = bar {
+                let (r0, r1, r2, r3) = (&r0[..xres], &mut r1[..xres], &mut r2[..xres], &r3[..xres]);
+                for i in 0..xres {
+                    let mut v = [r0[i], [0f32; 3], [0f32; 3], r3[i]];
+                    b = self.fill_short::<false>(&mut v, &mut [], i as i64, y, 0, ysize, b / 2);
+                    r1[i] = v[1];
+                    r2[i] = v[2];
+                }
+                return;
+            }
+        }
         for i in 0..xres {
             vline[0] = bar[0][i];
             vline[ys] = bar[ys][i];
@@ -1673,10 +1698,7 @@ impl StripSink for Scanlines {
         for p in [&mut *r, &mut *g, &mut *b, &mut *e] {
             p.resize(row.len(), 0);
         }
-        for (k, c) in row.iter().enumerate() {
-            let [pr, pg, pb, pe] = rgbe(*c);
-            (r[k], g[k], b[k], e[k]) = (pr, pg, pb, pe);
-        }
+        rgbe_planes(row, [r, g, b, e]);
         rad_picture::scanline::encode_scanline_planes([r, g, b, e], &mut s.bytes);
         if self.use_z {
             s.zbytes.extend(z.iter().flat_map(|v| v.to_ne_bytes()));
@@ -1727,6 +1749,75 @@ fn rgbe(c: Rgbf) -> [u8; 4] {
         [255, 255, 255, 255]
     } else {
         px
+    }
+}
+
+/// [`rgbe`] of every pixel of `row` into the four planes (each `row.len()` long), in
+/// blocks of 8 pixels taken apart into components first, so that the compiler makes
+/// vector code of the arithmetic (the same bytes as `rgbe`, pixel by pixel).
+fn rgbe_planes(row: &[Rgbf], planes: [&mut [u8]; 4]) {
+    const N: usize = 8;
+    let [pr, pg, pb, pe] = planes;
+    let (pr, pg, pb, pe) = (
+        &mut pr[..row.len()],
+        &mut pg[..row.len()],
+        &mut pb[..row.len()],
+        &mut pe[..row.len()],
+    );
+    let blocks = row.len() / N * N;
+    let chunks = row[..blocks]
+        .chunks_exact(N)
+        .zip(pr.chunks_exact_mut(N))
+        .zip(pg.chunks_exact_mut(N))
+        .zip(pb.chunks_exact_mut(N))
+        .zip(pe.chunks_exact_mut(N));
+    for ((((px, r8), g8), b8), e8) in chunks {
+        let mut c = [[0f32; N]; 3];
+        for (k, p) in px.iter().enumerate() {
+            c[0][k] = p[0];
+            c[1][k] = p[1];
+            c[2][k] = p[2];
+        }
+        let mut out = [[0u8; N]; 4];
+        for k in 0..N {
+            let (r, g, b) = (c[0][k], c[1][k], c[2][k]);
+            let mut d = if r > g { r } else { g };
+            if b > d {
+                d = b;
+            }
+            let biased = (d.to_bits() >> 23) & 0xff;
+            let scale = f32::from_bits((261u32.wrapping_sub(biased) & 0xff) << 23);
+            // v * scale clamped to [0, 255] (NaN and negatives to 0, as rgbe's
+            // saturating cast; a pixel's largest component scales below 256), then
+            // floored with float adds only (a float-to-int conversion's NaN and range
+            // fix-ups keep the loop scalar): adding 2^23 rounds to the nearest integer,
+            // one less when that rounded up; the low bits of 2^23 + n are n.
+            let comp = |v: f32| {
+                const BIG: f32 = 8_388_608.0;
+                let v = v * scale;
+                let v = if v > 0.0 { v } else { 0.0 };
+                let v = if v < 255.0 { v } else { 255.0 };
+                let w = v + BIG;
+                let w = if w - BIG > v { w - 1.0 } else { w };
+                w.to_bits() as u8
+            };
+            let black = d <= BLACK_LIMIT || d.is_nan();
+            let inf = biased == 0xff;
+            // All ones where the pixel is infinite, all zeros where black.
+            let keep = if black { 0u8 } else { 0xff };
+            let force = if inf && !black { 0xffu8 } else { 0 };
+            out[0][k] = (comp(r) & keep) | force;
+            out[1][k] = (comp(g) & keep) | force;
+            out[2][k] = (comp(b) & keep) | force;
+            out[3][k] = ((biased + 2) as u8 & keep) | force;
+        }
+        r8.copy_from_slice(&out[0]);
+        g8.copy_from_slice(&out[1]);
+        b8.copy_from_slice(&out[2]);
+        e8.copy_from_slice(&out[3]);
+    }
+    for k in blocks..row.len() {
+        [pr[k], pg[k], pb[k], pe[k]] = rgbe(row[k]);
     }
 }
 
@@ -2311,8 +2402,10 @@ mod tests {
     #[test]
     fn rgbe_matches_setcolr_bytes() {
         let mut rng = SampleRng::new(7);
-        let check = |c: Rgbf| {
+        let mut all = Vec::new();
+        let mut check = |c: Rgbf| {
             assert_eq!(rgbe(c), rad_picture::float_to_rgbe(c), "colour {c:?}");
+            all.push(c);
         };
         for v in [
             0.0,
@@ -2342,6 +2435,16 @@ mod tests {
                 *x = (m * 2f64.powi(e)) as f32;
             }
             check(c);
+        }
+        // The blocked conversion of whole rows gives rgbe's bytes, the special values
+        // in every position of a block and in the tail (an odd length).
+        all.push([1.0, 2.0, 3.0]);
+        let mut planes = [(); 4].map(|_| vec![0u8; all.len()]);
+        let [r, g, b, e] = &mut planes;
+        rgbe_planes(&all, [r, g, b, e]);
+        for (k, c) in all.iter().enumerate() {
+            let got = [planes[0][k], planes[1][k], planes[2][k], planes[3][k]];
+            assert_eq!(got, rgbe(*c), "pixel {k} colour {c:?}");
         }
     }
 }
