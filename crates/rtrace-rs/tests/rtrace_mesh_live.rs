@@ -98,45 +98,7 @@ fn random_rays_through_meshes_and_instances_match_reference_live() {
         "-ovnNcLsmM",
     ];
     let octs = oct.to_string_lossy().into_owned();
-    let mut ref_args: Vec<&str> = opts.to_vec();
-    ref_args.push(&octs);
-    let reference = String::from_utf8(pipe(
-        &bin.join("rtrace"),
-        &ref_lib,
-        &ref_args,
-        rays.as_bytes(),
-    ))
-    .unwrap();
-    let mut our_args: Vec<&str> = opts.to_vec();
-    our_args.push(&rads);
-    let ours = String::from_utf8(pipe(
-        Path::new(env!("CARGO_BIN_EXE_rtrace")),
-        &our_lib,
-        &our_args,
-        rays.as_bytes(),
-    ))
-    .unwrap();
-    let (a, b): (Vec<&str>, Vec<&str>) = (reference.lines().collect(), ours.lines().collect());
-    assert_eq!(a.len(), 3000);
-    assert_eq!(b.len(), 3000);
-    // Tolerance: the 0.5 % or 1e-6 absolute at deterministic settings
-    let mut bad = 0;
-    let mut hits = 0;
-    for (x, y) in a.iter().zip(&b) {
-        hits += !x.ends_with("*\t*\t*\t") as usize;
-        let ok = x.split('\t').zip(y.split('\t')).all(|(u, v)| {
-            match (u.parse::<f64>(), v.parse::<f64>()) {
-                (Ok(p), Ok(q)) => (p - q).abs() <= 1e-6 || (p - q).abs() <= 0.005 * p.abs(),
-                _ => u == v,
-            }
-        });
-        if !ok {
-            bad += 1;
-            if bad <= 5 {
-                eprintln!("reference {x}\nours      {y}");
-            }
-        }
-    }
+    let (hits, bad) = differing_records(&bin, &ref_lib, &our_lib, (&rads, &octs), &opts, &rays);
     // the objects cover about a fifth of the area the rays start over
     assert!(hits > 500, "only {hits} rays hit something");
     assert_eq!(bad, 0, "{bad} of 3000 records differ");
@@ -213,48 +175,7 @@ fn random_rays_through_nested_instances_and_instanced_text_match_reference_live(
             "-ovnNcLsmM",
         ];
         let octs = oct.to_string_lossy().into_owned();
-        let mut ref_args: Vec<&str> = opts.to_vec();
-        ref_args.push(&octs);
-        let reference = String::from_utf8(pipe(
-            &bin.join("rtrace"),
-            &ref_lib,
-            &ref_args,
-            rays.as_bytes(),
-        ))
-        .unwrap();
-        let mut our_args: Vec<&str> = opts.to_vec();
-        our_args.push(&rad);
-        let ours = String::from_utf8(pipe(
-            Path::new(env!("CARGO_BIN_EXE_rtrace")),
-            &our_lib,
-            &our_args,
-            rays.as_bytes(),
-        ))
-        .unwrap();
-        let (a, b): (Vec<&str>, Vec<&str>) = (reference.lines().collect(), ours.lines().collect());
-        assert_eq!(a.len(), 2000, "{scene}: reference records");
-        assert_eq!(b.len(), 2000, "{scene}: our records");
-        // Tolerance: the 0.5 % or 1e-6 absolute at deterministic settings
-        let mut bad = 0;
-        let mut hits = 0;
-        for (x, y) in a.iter().zip(&b) {
-            hits += !x.ends_with("*\t*\t*\t") as usize;
-            let ok = x.split('\t').zip(y.split('\t')).all(|(u, v)| {
-                match (u.parse::<f64>(), v.parse::<f64>()) {
-                    (Ok(p), Ok(q)) => (p - q).abs() <= 1e-6 || (p - q).abs() <= 0.005 * p.abs(),
-                    _ => u == v,
-                }
-            });
-            if !ok {
-                bad += 1;
-                if bad <= 5 {
-                    eprintln!("{scene}: reference {x}\nours      {y}");
-                }
-            }
-        }
-        // the placed objects cover a tenth (nested) to a third (text) of the area the
-        // rays start over: enough hits that the check is not empty
-        eprintln!("{scene}: {hits} of 2000 rays hit, {bad} records differ");
+        let (hits, bad) = differing_records(&bin, &ref_lib, &our_lib, (&rad, &octs), &opts, &rays);
         assert!(hits > 150, "{scene}: only {hits} rays hit something");
         assert_eq!(bad, 0, "{scene}: {bad} of 2000 records differ");
     }
