@@ -72,6 +72,11 @@ printf '%s\n' "-2.5 0 2 0 0 -1" "-1 0 2 0 0 -1" ".5 0 2 0 0 -1" "2 0 2 0 0 -1" \
 rtrace_golden backlight_bvoff "$S/backlight.rad" $S/backlight.rays "$DET -bv- -ov"
 rtrace_golden backlight_bvon "$S/backlight.rad" $S/backlight.rays "$DET -bv+ -ov"
 
+# 6.0a's TSPECULAR: transmitted specular rays do not count towards -lr (eight stacked
+# trans panes; at -lr 3 the older counting stops every ray early)
+rtrace_golden panes_lr3 "$S/panes.rad" $S/panes.rays "-ab 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0 -lr 3 -ov"
+rtrace_golden panes_lrneg5 "$S/panes.rad" $S/panes.rays "-ab 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0 -lr -5 -ov"
+
 # 6.0a's m_mirror: ambient rays at the front of a mirror whose alternate material is
 # transparent (trans, glass) shade with the alternate, not the mirror; plastic stays mirror
 python3 - > $S/mirralt.rays <<'PY'

@@ -725,7 +725,7 @@ fn gauss_sample(
 ) {
     let specjitter = t.opts().specjitter;
     if let Some(scolor) = refl {
-        if let Ok(mut sr) = t.spawn(r, rtype::SPECULAR, Some(scolor)) {
+        if let Ok(mut sr) = t.spawn(r, rtype::RSPECULAR, Some(scolor)) {
             let (nstarget, mut scol) = multi_target(t, r, &mut sr, specjitter);
             let mut nstaken = 0;
             let mut ntrials = 0;
@@ -759,7 +759,7 @@ fn gauss_sample(
         }
     }
     if let Some((coef, prdir)) = trans {
-        if let Ok(mut sr) = t.spawn(r, rtype::SPECULAR, Some(coef)) {
+        if let Ok(mut sr) = t.spawn(r, rtype::TSPECULAR, Some(coef)) {
             let (nstarget, _) = multi_target(t, r, &mut sr, specjitter);
             let mut nstaken = 0;
             let mut ntrials = 0;
@@ -1227,7 +1227,7 @@ impl Modifier for Ashik2 {
 
 /// Radiance ashiksamp(): sample the Ashikhmin-Shirley lobe.
 fn ashiksamp(t: &mut Tracer, r: &mut Ray, nd: &AshikDat) {
-    let Ok(mut sr) = t.spawn(r, rtype::SPECULAR, Some(nd.scolor)) else {
+    let Ok(mut sr) = t.spawn(r, rtype::RSPECULAR, Some(nd.scolor)) else {
         return;
     };
     let specjitter = t.opts().specjitter;

@@ -29,9 +29,17 @@ pub mod rtype {
     pub const REFRACTED: u8 = 0o10;
     pub const TRANS: u8 = 0o20;
     pub const AMBIENT: u8 = 0o40;
-    pub const SPECULAR: u8 = 0o100;
+    /// Reflected specular (Radiance 6.0a's RSPECULAR).
+    pub const RSPECULAR: u8 = 0o100;
+    /// Transmitted specular (6.0a's TSPECULAR): not a reflected type, so, like TRANS,
+    /// it does not count towards -lr, keeps its parent's source index and remaining
+    /// distance, and sees its parent's new antimatter clip set. (6.0a's value is 0o1000;
+    /// only the bit's meaning matters here, so it takes the free bit of this u8.)
+    pub const TSPECULAR: u8 = 0o200;
+    /// Either specular kind, for tests of a ray's history (6.0a's SPECULAR).
+    pub const SPECULAR: u8 = RSPECULAR | TSPECULAR;
     /// Reflected ray types (RAYREFL).
-    pub const RAYREFL: u8 = SHADOW | REFLECTED | AMBIENT | SPECULAR;
+    pub const RAYREFL: u8 = SHADOW | REFLECTED | AMBIENT | RSPECULAR;
 }
 
 /// What evaluating a ray means (Radiance's `revf`), inherited by its children.
@@ -522,7 +530,8 @@ mod tests {
             rtype::REFRACTED,
             rtype::TRANS,
             rtype::AMBIENT,
-            rtype::SPECULAR,
+            rtype::RSPECULAR,
+            rtype::TSPECULAR,
         ] {
             for missed in [false, true] {
                 let mut parent = odd_ray(0.0);

@@ -329,3 +329,14 @@ fn textured_trans_back_ambient_follows_reference_mean() {
         );
     }
 }
+
+/// 6.0a's transmitted specular rays (TSPECULAR) do not count towards -lr: through eight
+/// stacked trans panes at -lr 3 and -lr -5 (goldens panes_lr3, panes_lrneg5 by the reference
+/// rtrace; the older counting, which took them for reflections, differed on every ray).
+#[test]
+fn transmitted_specular_rays_do_not_count_towards_the_reflection_limit() {
+    for name in ["panes_lr3", "panes_lrneg5"] {
+        let (ours, reference) = run_golden(name);
+        assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0, "{name}");
+    }
+}
