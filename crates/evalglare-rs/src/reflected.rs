@@ -153,7 +153,8 @@ impl ReflectedGeometry {
 
 /// The reflected-glare metric of one picture: `pixels` in rad-picture's order (row 0 = top,
 /// values as in the file), `exposure` the header's, `mask` (same size, non-zero luminance
-/// = counted, like evalglare's -A) optional. Pure function; parallel over rows.
+/// = counted, like evalglare's -A) optional. Pure function; parallel over rows, with the
+/// same result for any thread count and run.
 pub fn reflected_glare(
     geom: &ReflectedGeometry,
     pixels: &[[f32; 3]],
@@ -189,10 +190,13 @@ pub fn reflected_glare(
             }
             acc
         })
-        .reduce(
-            || (0, 0.0, 0.0, 0.0),
-            |a, b| (a.0 + b.0, a.1 + b.1, a.2 + b.2, a.3 + b.3),
-        );
+        // Rows summed in order after the parallel pass: rayon's reduce() would add in
+        // whatever order work was stolen, and the last bit would change from run to run.
+        .collect::<Vec<_>>()
+        .into_iter()
+        .fold((0, 0.0, 0.0, 0.0), |a, b| {
+            (a.0 + b.0, a.1 + b.1, a.2 + b.2, a.3 + b.3)
+        });
     let e_c = ec / crate::frame::WHTEFFICACY;
     let (omega, d_r, e_r) = ho_retinal(om, e_c);
     ReflectedGlare {
