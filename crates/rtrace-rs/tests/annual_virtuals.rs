@@ -4,15 +4,15 @@
 //! sun, as markvirtuals() makes them with -dr/-dp), also for a mirror that sees only some
 //! of the suns; and, live, the same values as the reference rtrace for two suns.
 
+mod common;
+
 use glam::DVec3;
 use rtrace_rs::annual::{self, SunSky, ViewRecords};
 use rtrace_rs::options::RenderOptions;
 use rtrace_rs::renderer::Renderer;
 use rtrace_rs::scene::Scene;
 use rtrace_rs::scene_input::{self, Primitive};
-use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 
 fn scenes_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/scenes")
@@ -214,23 +214,7 @@ fn reshading_for_any_sun_gives_the_virtual_sources_of_a_scene_built_with_it() {
 /// Run `prog` in fixtures/scenes with RAYPATH `.` and the reference library.
 fn pipe(prog: &Path, args: &[&str], input: &[u8]) -> Vec<u8> {
     let lib = std::env::var("RADIANCE_REF_LIB").unwrap_or_default();
-    let mut c = Command::new(prog)
-        .current_dir(scenes_dir())
-        .env("RAYPATH", format!(".:{lib}"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut stdin = c.stdin.take().unwrap();
-    let input = input.to_vec();
-    let feeder = std::thread::spawn(move || {
-        let _ = stdin.write_all(&input);
-    });
-    let out = c.wait_with_output().unwrap().stdout;
-    let _ = feeder.join();
-    out
+    common::pipe_in(&scenes_dir(), Some(&format!(".:{lib}")), prog, args, input)
 }
 
 #[test]

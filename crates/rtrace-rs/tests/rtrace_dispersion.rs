@@ -16,9 +16,7 @@ mod support;
 use common::{count_mismatches, golden_out, repo, run_golden_in, run_rtrace, DET_TOL};
 use rad_picture::Picture;
 use rtrace_rs::rpict::{parse_args, Command};
-use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Stdio;
 
 const RAYPATH: &str = ".:fixtures/scenes";
 const DIR: &str = "rtrace-disp";
@@ -286,23 +284,13 @@ fn rpict_dispersed_spectra_match_radiance_disperse_build_up_to_the_cie_table() {
 // live
 
 fn pipe(prog: &Path, args: &[&str], input: &[u8]) -> String {
-    let mut c = std::process::Command::new(prog)
-        .current_dir(repo())
-        .env("RAYPATH", RAYPATH)
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let _ = c.stdin.take().unwrap().write_all(input);
-    String::from_utf8(c.wait_with_output().unwrap().stdout).unwrap()
+    String::from_utf8(common::pipe_in(&repo(), Some(RAYPATH), prog, args, input)).unwrap()
 }
 
 /// Seeded random rays (seed from RTRACE_DISP_SEED, else the clock): fans through the
 /// prisms around the directions of the sources and random rays over the scene.
 fn random_rays() -> String {
-    let mut seed = std::env::var("RTRACE_DISP_SEED")
+    let seed: u64 = std::env::var("RTRACE_DISP_SEED")
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| {
@@ -312,12 +300,8 @@ fn random_rays() -> String {
                 .unwrap_or(1)
         });
     eprintln!("dispersion live check: RTRACE_DISP_SEED={seed}");
-    let mut rnd = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut lcg = common::Lcg(seed);
+    let mut rnd = || lcg.unit();
     let mut rays = String::new();
     for i in 0..1500 {
         let (o, d) = if i < 1000 {

@@ -2,25 +2,13 @@
 //! RADIANCE_REF_BIN is set, see ../shared/tools/radiance-ref; otherwise it prints a notice
 //! and returns).
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+mod common;
+use common::repo;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use std::path::{Path, PathBuf};
 
 fn pipe(prog: &Path, args: &[&str], input: &[u8]) -> Vec<u8> {
-    let mut c = Command::new(prog)
-        .current_dir(repo())
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let _ = c.stdin.take().unwrap().write_all(input);
-    c.wait_with_output().unwrap().stdout
+    common::pipe_in(&repo(), None, prog, args, input)
 }
 
 #[test]
@@ -35,13 +23,8 @@ fn random_rays_match_reference_rtrace_live() {
     let o = pipe(&bin.join("oconv"), &["fixtures/scenes/prims.rad"], b"");
     std::fs::write(&oct, o).unwrap();
     // 2000 rays from random points above the floor in random downward-ish directions
-    let mut seed = 12345u64;
-    let mut rnd = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut lcg = common::Lcg(12345u64);
+    let mut rnd = || lcg.unit();
     let mut rays = String::new();
     for _ in 0..2000 {
         let o = [rnd() * 16.0 - 8.0, rnd() * 16.0 - 8.0, rnd() * 5.0 + 0.2];

@@ -3,34 +3,14 @@
 //! prints a notice and returns): the mesh fixtures, transformed, with per-triangle
 //! materials and as octree instances.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+mod common;
+use common::repo;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use std::path::{Path, PathBuf};
 
 /// Run `prog` from the repository root with RAYPATH `.` and `lib` (its .cal library).
 fn pipe(prog: &Path, lib: &str, args: &[&str], input: &[u8]) -> Vec<u8> {
-    let mut c = Command::new(prog)
-        .current_dir(repo())
-        .env("RAYPATH", format!(".:{lib}"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    // feed the rays from a thread: the output is bigger than a pipe buffer
-    let mut stdin = c.stdin.take().unwrap();
-    let input = input.to_vec();
-    let feeder = std::thread::spawn(move || {
-        let _ = stdin.write_all(&input);
-    });
-    let out = c.wait_with_output().unwrap().stdout;
-    let _ = feeder.join();
-    out
+    common::pipe_in(&repo(), Some(&format!(".:{lib}")), prog, args, input)
 }
 
 #[test]
@@ -66,13 +46,8 @@ fn random_rays_through_meshes_and_instances_match_reference_live() {
     let rads = rad.to_string_lossy().into_owned();
     let oct = dir.path().join("all.oct");
     std::fs::write(&oct, pipe(&bin.join("oconv"), &ref_lib, &[&rads], b"")).unwrap();
-    let mut seed = 977u64;
-    let mut rnd = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut lcg = common::Lcg(977u64);
+    let mut rnd = || lcg.unit();
     let mut rays = String::new();
     for _ in 0..3000 {
         let o = [rnd() * 12.0 - 5.0, rnd() * 9.0 - 2.5, rnd() * 3.0 + 1.5];
@@ -106,13 +81,8 @@ fn random_rays_through_meshes_and_instances_match_reference_live() {
 
 /// `n` random rays from above over the box `x0..x1`, `y0..y1` (LCG seeded with `seed`).
 fn random_rays_from_above(n: usize, seed: u64, x: (f64, f64), y: (f64, f64)) -> String {
-    let mut seed = seed;
-    let mut rnd = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut lcg = common::Lcg(seed);
+    let mut rnd = || lcg.unit();
     let mut rays = String::new();
     for _ in 0..n {
         let o = [

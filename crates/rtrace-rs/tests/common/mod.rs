@@ -115,3 +115,48 @@ pub fn count_mismatches(ours: &str, reference: &str, rel: f64) -> usize {
     }
     bad
 }
+
+/// Run `prog` in `dir` (with RAYPATH set to `raypath` if given, else inherited) on
+/// `input`, fed from a thread since the output can outgrow a pipe buffer; its standard
+/// output. For the live cross-checks that run the reference and ours on the same rays.
+pub fn pipe_in(
+    dir: &Path,
+    raypath: Option<&str>,
+    prog: &Path,
+    args: &[&str],
+    input: &[u8],
+) -> Vec<u8> {
+    let mut cmd = Command::new(prog);
+    cmd.current_dir(dir)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null());
+    if let Some(rp) = raypath {
+        cmd.env("RAYPATH", rp);
+    }
+    let mut c = cmd.spawn().unwrap();
+    let mut stdin = c.stdin.take().unwrap();
+    let input = input.to_vec();
+    let feeder = std::thread::spawn(move || {
+        let _ = stdin.write_all(&input);
+    });
+    let out = c.wait_with_output().unwrap().stdout;
+    let _ = feeder.join();
+    out
+}
+
+/// The 64-bit LCG (Knuth's MMIX constants) the live checks draw random rays from: a
+/// fixed seed gives the same rays on every run.
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    /// The next value in [0, 1), from the top 53 bits.
+    pub fn unit(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
