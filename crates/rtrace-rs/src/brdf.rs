@@ -38,6 +38,9 @@ pub struct BrtdFunc {
     tdiff: Color,
     /// m_brdf calls direct() when the first BRTD function argument does not start with '0'.
     brtd_direct: bool,
+    /// 6.0a's istransp(): a BRTDfunc is transparent when any of its specular
+    /// transmission expressions (string arguments 4 to 6) is not "0".
+    transparent: bool,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -154,6 +157,7 @@ fn build_brtd(p: &Primitive, env: &mut FuncEnv) -> Result<Box<dyn Modifier>, Str
         back: Color::new(a[3], a[4], a[5]),
         tdiff: Color::new(a[6], a[7], a[8]),
         brtd_direct: !s[6].starts_with('0'),
+        transparent: s[3..6].iter().any(|e| e != "0"),
     }))
 }
 
@@ -371,6 +375,9 @@ impl Modifier for BrtdFunc {
             });
         }
         true
+    }
+    fn is_transparent(&self) -> bool {
+        self.transparent
     }
     fn diffuse_reflectance(&self) -> Color {
         self.front

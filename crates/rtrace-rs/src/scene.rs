@@ -867,9 +867,10 @@ impl Scene {
         self.modifier(m).is_some_and(|x| x.is_transparent())
     }
 
-    /// Radiance rayreject(): should a candidate hit of `obj` at `t` be refused?
+    /// Radiance rayreject(): should a candidate hit of `obj` at `t` be refused? `rod`
+    /// is the candidate's side (> 0 the front), as 6.0a passes it for the side rule.
     #[inline]
-    fn reject(&self, obj: u32, r: &Ray, t: f64) -> bool {
+    fn reject(&self, obj: u32, r: &Ray, t: f64, rod: f64) -> bool {
         if t <= FTINY || t > r.rot + FTINY {
             return true;
         }
@@ -897,6 +898,15 @@ impl Scene {
         } else if self.is_transparent_mat(mray) {
             return false;
         }
+        // 6.0a: then a hit on the front side beats one on the back (coincident surfaces
+        // facing opposite ways), and only then does the later modifier win
+        if rod <= 0.0 {
+            if r.rod > 0.0 {
+                return true;
+            }
+        } else if r.rod <= 0.0 {
+            return false;
+        }
         self.objects[old as usize].modifier >= self.objects[obj as usize].modifier
     }
 
@@ -916,7 +926,7 @@ impl Scene {
                 let Some((t, rdot)) = f.plane_hit(r.org, r.dir) else {
                     return false;
                 };
-                if self.reject(code, r, t) {
+                if self.reject(code, r, t, rdot) {
                     return false;
                 }
                 let p = r.org + r.dir * t;
@@ -929,21 +939,23 @@ impl Scene {
                 let Some(t) = sp.hit_t(r.org, r.dir) else {
                     return false;
                 };
-                if self.reject(code, r, t) {
-                    return false;
-                }
                 let hit_p = r.org + r.dir * t;
                 let hit_n = sp.normal_at(hit_p);
-                r.record_hit(code, t, hit_p, hit_n, -r.dir.dot(hit_n));
+                let rod = -r.dir.dot(hit_n);
+                if self.reject(code, r, t, rod) {
+                    return false;
+                }
+                r.record_hit(code, t, hit_p, hit_n, rod);
             }
             Shape::Cone(c) => {
                 let Some((t, n)) = c.hit(r.org, r.dir, r.rot) else {
                     return false;
                 };
-                if self.reject(code, r, t) {
+                let rod = -r.dir.dot(n);
+                if self.reject(code, r, t, rod) {
                     return false;
                 }
-                r.record_hit(code, t, r.org + r.dir * t, n, -r.dir.dot(n));
+                r.record_hit(code, t, r.org + r.dir * t, n, rod);
             }
             _ => return false,
         }

@@ -1,0 +1,116 @@
+//! rtrace against the reference Radiance 6.0a rtrace on the scenes of fixtures/scenes-audit
+//! (the goldens of scripts/golden-rtrace-audit.sh, each with its exact command in a .cmd
+//! file): coincident surfaces (rayreject()), BRTDfunc with specular transmission as a
+//! transparent material (istransp()), mesh vertex normals under transmitting materials
+//! (usesPhongSmoothing()).
+
+mod common;
+
+use common::{count_mismatches, repo, run_golden_in, DET_TOL};
+
+/// RAYPATH for our rtrace: the audit scenes (stripes.cal), the mat2 scenes (the mist
+/// scene's files), fixtures/scenes for Radiance's rayinit.cal, then the repository's lib.
+fn raypath() -> String {
+    format!(
+        ".:fixtures/scenes-audit:fixtures/scenes-mat2:fixtures/scenes:{}",
+        repo().join("lib").display()
+    )
+}
+
+fn run_golden(name: &str) -> (String, String) {
+    run_golden_in("rtrace-audit", name, &[], &raypath())
+}
+
+/// Mean and standard error of each colour component over consecutive groups of `n`
+/// records.
+fn group_stats(out: &str, n: usize) -> Vec<[(f64, f64); 3]> {
+    let rows: Vec<[f64; 3]> = out
+        .lines()
+        .map(|l| {
+            let v: Vec<f64> = l
+                .split('\t')
+                .filter(|w| !w.is_empty())
+                .map(|w| w.parse().unwrap())
+                .collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect();
+    assert_eq!(rows.len() % n, 0, "records in whole groups of {n}");
+    rows.chunks(n)
+        .map(|g| {
+            std::array::from_fn(|c| {
+                let mean = g.iter().map(|r| r[c]).sum::<f64>() / n as f64;
+                let var = g.iter().map(|r| (r[c] - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+                (mean, (var / n as f64).sqrt())
+            })
+        })
+        .collect()
+}
+
+/// Groups of `n` repeated rays whose mean values differ by more than `rel` of the
+/// reference's (or 1e-6) and by more than `nse` combined standard errors (the two
+/// estimates are independent random samples; `nse` 0 leaves only the relative test).
+fn count_group_mismatches(ours: &str, reference: &str, n: usize, rel: f64, nse: f64) -> usize {
+    let (a, b) = (group_stats(reference, n), group_stats(ours, n));
+    assert_eq!(a.len(), b.len(), "group count");
+    let mut bad = 0;
+    for (g, (x, y)) in a.iter().zip(&b).enumerate() {
+        let off = (0..3).any(|c| {
+            let ((p, sp), (q, sq)) = (x[c], y[c]);
+            let d = (p - q).abs();
+            d > 1e-6 && d > rel * p.abs() && d > nse * (sp * sp + sq * sq).sqrt()
+        });
+        if off {
+            bad += 1;
+            eprintln!("group {g}: reference {x:?}\n         ours      {y:?}");
+        }
+    }
+    bad
+}
+
+/// Coincident polygons, a ring, sphere and bubble, cylinder and tube, cone and cup with
+/// different materials, from both sides: 6.0a's rayreject() lets an opaque surface beat
+/// a transparent one, then a front-side hit beat a back-side one, then the later
+/// modifier win (27 of the 60 records differed while only the last rule was applied).
+/// Deterministic settings: issue 7's 0.5 % tolerance, the modifier names equal.
+#[test]
+fn coincident_surfaces_tie_break_matches_reference_radiance() {
+    let (ours, reference) = run_golden("coincide_det");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}
+
+/// rtrace -i through BRTDfunc panes: one with specular transmission is transparent to
+/// 6.0a's irradiance hack (raytirrad()) and passes the ray on to the floor, as does one
+/// with only its green transmission expression non-zero; only the one whose three are
+/// all "0" is opaque (6 of 15 records differed before). Deterministic: 0.5 %.
+#[test]
+fn transmitting_brtdfunc_is_transparent_to_irradiance_as_in_reference_radiance() {
+    let (ours, reference) = run_golden("brtd_irrad");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+    let (ours, reference) = run_golden("brtd_det");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}
+
+/// Ambient rays (-ab 1, random directions) at mirrors whose alternate material is a
+/// BRTDfunc: 6.0a's m_mirror hands them to the alternate only when it is transparent.
+/// The means of 200 repeats of each of 8 floor points: the four groups in front of the
+/// transmitting alternate were 1.4 to 2.1 % low before; the four in front of the opaque
+/// one agree within 0.02 %, so 0.5 % (25 times that) separates the two.
+#[test]
+fn mirror_with_transmitting_brtdfunc_alternate_matches_reference_radiance() {
+    let (ours, reference) = run_golden("brtd_mirralt");
+    assert_eq!(
+        count_group_mismatches(&ours, &reference, 200, 0.005, 0.0),
+        0
+    );
+}
+
+/// A mesh with vertex normals (smooth.rtm) under trans, trans2, glass and BRTDfunc over a
+/// striped floor: the interpolated-normal perturbation bends the transmitted rays, as
+/// 6.0a's usesPhongSmoothing() is false for a modifier not named "Phong"; the copy under
+/// a texfunc named "Phong" sees straight through. Deterministic: 0.5 %.
+#[test]
+fn mesh_normals_under_transmitting_materials_match_reference_radiance() {
+    let (ours, reference) = run_golden("meshphong_det");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}
