@@ -1,7 +1,8 @@
 #!/bin/bash
 # Regenerate the rtrace-rs goldens of fixtures/scenes-audit (the last differences
 # checked between our renderer and the reference 6.0a rtrace: coincident surfaces,
-# transparent BRTDfunc, mesh normals under transmitting materials). Each fixtures/golden/rtrace-audit/<name>.out
+# transparent BRTDfunc, mesh normals under transmitting materials, mist with light
+# sources, ray contributions in a medium). Each fixtures/golden/rtrace-audit/<name>.out
 # has a <name>.cmd with the exact command.
 source "$(dirname "$0")/lib/golden-env.sh"
 S=fixtures/scenes-audit
@@ -15,6 +16,8 @@ python3 $S/make_rays.py coincide > $S/coincide.rays
 python3 $S/make_rays.py brtd > $S/brtd.rays
 python3 $S/make_rays.py mirralt > $S/mirralt.rays
 python3 $S/make_rays.py mesh > $S/mesh.rays
+# each mist ray 300 times (srcscatter() samples its positions along the ray at random)
+python3 $S/make_rays.py mistsrc 300 > $S/mistsrc.rays
 
 # 6.0a's rayreject(): transparency, then the side hit, then the later modifier
 rtrace_golden coincide_det "$S/coincide.rad" $S/coincide.rays "$DET -av .05 .05 .05 -ovm"
@@ -27,3 +30,11 @@ rtrace_golden brtd_mirralt "$S/brtdtrans.rad" $S/mirralt.rays "-ab 1 -aa 0 -ad 5
 # usesPhongSmoothing() on mesh hits: vertex normals bend transmitted rays unless the
 # mesh's modifier is named "Phong"
 rtrace_golden meshphong_det "$S/meshphong.rad" $S/mesh.rays "$DET -av .05 .05 .05 -ov"
+# raycontrib(): -oV and -oW carry the primary ray's extinction by the medium (-me)
+rtrace_golden mist_contrib "fixtures/scenes-mat2/mist.rad" fixtures/scenes-mat2/mist.rays "$DET -av .05 .05 .05 -me .02 .02 .03 -ma .5 .5 .5 -mg .3 -ovVW"
+# srcscatter(): in-scattering of the sources a mist names (random sample positions:
+# compared as means of the 300 repeats), one sample per ray (-ms 0) and up to 16 (-ms .1)
+rtrace_golden mistsrc_ms0 "$S/mistsrc.rad" $S/mistsrc.rays "$DET -av .02 .02 .02 -ov"
+rtrace_golden mistsrc_ms01 "$S/mistsrc.rad" $S/mistsrc.rays "$DET -av .02 .02 .02 -ms .1 -me .01 .01 .01 -ma .4 .4 .4 -ov"
+# its distinct warnings (the unknown source of mist nofog)
+sort -u "$tmp/err" > "$G/mistsrc_ms01.err"

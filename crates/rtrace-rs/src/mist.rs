@@ -1,15 +1,29 @@
 //! mist (Radiance m_mist.c): a boundary of a participating medium. A ray entering it
 //! adds the mist's extinction (times the pattern colour) and sets its scattering albedo
 //! and eccentricity; a ray leaving it takes them off again (never below the global `-me`,
-//! with `-ma`/`-mg` restored). The medium's effect along the ray is the renderer's
-//! rayparticipate(). In-scattering from light sources named in the string arguments needs
-//! a per-ray source list (Radiance RAY slights) the ray record does not have, so a mist
-//! naming sources is refused rather than rendered without it.
+//! with `-ma`/`-mg` restored). The light sources the mist names scatter into the rays
+//! inside it (Radiance srcscatter()): each ray carries the set of such sources, as
+//! Radiance's RAY carries its `slights` list. The medium's effect along the ray is the
+//! renderer's rayparticipate(), which calls [`Tracer::srcscatter`].
 
+use crate::geometry::{FHUGE, FTINY};
 use crate::material::{modifier_of, Modifier};
-use crate::ray::{rtype, Color, Ray};
+use crate::ray::{bright, intens, rtype, Color, Ray};
 use crate::renderer::Tracer;
+use crate::scene::Scene;
 use crate::scene_input::Primitive;
+use crate::source::{self, SrcIndex, SrcRec, SVIRTUAL};
+use std::f64::consts::PI;
+
+/// Radiance's MAXSLIST: at most this many sources in one mist's list.
+const MAXSLIST: usize = 32;
+
+/// Radiance's MAXSSAMP: at most this many in-scattering samples along a ray per source.
+const MAXSSAMP: i64 = 16;
+
+/// The relay delimiter of a mist's source names ("mirror>lamp": the lamp seen in the
+/// mirror).
+const RELAYDELIM: char = '>';
 
 /// mist.
 pub struct Mist {
@@ -28,10 +42,10 @@ impl Mist {
                 a.len()
             ));
         }
-        if !p.sargs.is_empty() {
+        if p.sargs.len() > MAXSLIST {
             return Err(format!(
-                "mist with light sources ({}) is not supported yet by this rtrace (their in-scattering needs per-ray source lists)",
-                p.sargs.join(" ")
+                "too many sources in list ({}, at most {MAXSLIST})",
+                p.sargs.len()
             ));
         }
         let c = |i: usize| Color::new(a[i], a[i + 1], a[i + 2]);
@@ -43,8 +57,100 @@ impl Mist {
     }
 }
 
+/// The light sources named by the scene's mists, as ray source sets: bit `k` of a ray's
+/// `slights` stands for source `slots[k]`. A mist's own list is a mask of the same bits.
+#[derive(Debug, Clone, Default)]
+pub struct ScatterSources {
+    /// Source index of each bit.
+    slots: Vec<usize>,
+    /// (mist modifier, its source mask), sorted by modifier.
+    lists: Vec<(i32, u64)>,
+    /// Radiance's warnings for unknown and duplicate source names.
+    pub warnings: Vec<String>,
+}
+
+/// Radiance srcmatch(): does source `sn` answer to `id` ("name", or "relay>...>name"
+/// for a source seen through relay surfaces)?
+fn source_matches(scene: &Scene, srcs: &[SrcRec], mut sn: usize, id: &str) -> bool {
+    let name = |s: &SrcRec| scene.objects[s.so as usize].name.as_str();
+    let mut id = id;
+    while let Some((relay, rest)) = id.split_once(RELAYDELIM) {
+        let sp = &srcs[sn];
+        if sp.sflags & SVIRTUAL == 0 || name(sp) != relay {
+            return false;
+        }
+        match sp.relayed {
+            Some(b) => sn = b,
+            None => return false,
+        }
+        id = rest;
+    }
+    let sp = &srcs[sn];
+    sp.sflags & SVIRTUAL == 0 && name(sp) == id
+}
+
+impl ScatterSources {
+    /// Look up the sources each mist names among `srcs` (the last match of a name, as
+    /// m_mist.c does), with its warnings for unknown and duplicate names. 6.0a warns
+    /// when a ray first meets the mist; this warns when the scene is set up.
+    pub fn resolve(scene: &Scene, srcs: &[SrcRec]) -> ScatterSources {
+        let mut sc = ScatterSources::default();
+        let mut warnings = Vec::new();
+        for (mi, o) in scene.objects.iter().enumerate() {
+            let Some(p) = o.src.as_ref().filter(|p| p.kind == "mist") else {
+                continue;
+            };
+            let mut mask = 0u64;
+            let mut mine: Vec<usize> = Vec::new();
+            for id in &p.sargs {
+                let Some(sn) = (0..srcs.len())
+                    .rev()
+                    .find(|&i| source_matches(scene, srcs, i, id))
+                else {
+                    warnings.push(format!("unknown source \"{id}\" for mist \"{}\"", o.name));
+                    continue;
+                };
+                if mine.contains(&sn) {
+                    warnings.push(format!("duplicate source \"{id}\" for mist \"{}\"", o.name));
+                    continue;
+                }
+                mine.push(sn);
+                let k = match sc.slots.iter().position(|&s| s == sn) {
+                    Some(k) => k,
+                    None if sc.slots.len() < 64 => {
+                        sc.slots.push(sn);
+                        sc.slots.len() - 1
+                    }
+                    None => {
+                        warnings.push(format!(
+                            "more than 64 light sources named by mists: \"{id}\" ignored for mist \"{}\"",
+                            o.name
+                        ));
+                        continue;
+                    }
+                };
+                mask |= 1 << k;
+            }
+            if !p.sargs.is_empty() {
+                sc.lists.push((mi as i32, mask));
+            }
+        }
+        sc.warnings = warnings;
+        sc
+    }
+
+    /// The source mask of mist modifier `m`, None for a mist that names no sources.
+    fn list_of(&self, m: i32) -> Option<u64> {
+        self.lists
+            .binary_search_by_key(&m, |&(k, _)| k)
+            .ok()
+            .map(|i| self.lists[i].1)
+    }
+}
+
 impl Modifier for Mist {
     fn shade(&self, t: &mut Tracer, this: i32, r: &mut Ray) -> bool {
+        let myslist = t.ren.scatter.list_of(this);
         let mext = match self.ext {
             Some(e) => {
                 let omod = modifier_of(t, this);
@@ -65,7 +171,23 @@ impl Modifier for Mist {
             if let Some(g) = self.gecc {
                 p.gecc = g;
             }
+            p.slights |= myslist.unwrap_or(0);
         } else {
+            if let Some(mine) = myslist {
+                p.slights = r.slights & !mine;
+                // m_mist.c: a ray leaving a mist it never entered (it started inside)
+                // takes the mist on for its own length first
+                if (r.slights & mine).count_ones() < mine.count_ones() {
+                    r.cext += mext;
+                    if let Some(al) = self.albedo {
+                        r.albedo = al;
+                    }
+                    if let Some(g) = self.gecc {
+                        r.gecc = g;
+                    }
+                    r.slights |= mine;
+                }
+            }
             let o = t.opts();
             p.cext = (r.cext - mext).max(Color::from_array(o.cextinction));
             if self.albedo.is_some() {
@@ -84,5 +206,74 @@ impl Modifier for Mist {
     }
     fn is_transparent(&self) -> bool {
         true
+    }
+}
+
+impl Tracer<'_> {
+    /// Radiance srcscatter(): the light of the ray's mist sources scattered into it along
+    /// its length, sampled at random positions (`-ms` apart, at most 16 per source),
+    /// each seen by a shadow ray traced from there (a new ray, not a child: no clipping
+    /// set, weight 1) and weighed by the Henyey-Greenstein phase function.
+    pub(crate) fn srcscatter(&mut self, r: &mut Ray) {
+        if r.rot >= FHUGE * 0.99 || r.gecc >= 1.0 - FTINY || r.slights == 0 {
+            return;
+        }
+        let ssampdist = self.opts().ssampdist;
+        let nsamps = if ssampdist <= FTINY {
+            1
+        } else {
+            ((r.rot / ssampdist + 0.5) as i64).clamp(1, MAXSSAMP)
+        };
+        let ext = |x: f64| if x > 92.0 { 0.0 } else { (-x).exp() };
+        // Radiance's list runs from the last source added; the bits from the highest
+        let mut bits = r.slights;
+        while bits != 0 {
+            let k = 63 - bits.leading_zeros() as usize;
+            bits &= !(1u64 << k);
+            let Some(&sn) = self.ren.scatter.slots.get(k) else {
+                continue;
+            };
+            if sn >= self.srcs.len() {
+                continue;
+            }
+            for j in 0..nsamps {
+                let t = r.rot * (j as f64 + self.rng.next_f64()) / nsamps as f64;
+                let re = r.cext * t;
+                let cvext = Color::new(ext(re.x), ext(re.y), ext(re.z));
+                if intens(cvext) <= FTINY * FTINY {
+                    break; // too far along for anything to come back
+                }
+                let org = r.org + r.dir * t;
+                if source::srcskip(&self.srcs[sn], org) {
+                    continue;
+                }
+                let mut sr = self.ren.primary_ray(org, r.dir, 0.0);
+                sr.rtype = rtype::SHADOW;
+                sr.crtype = rtype::SHADOW;
+                let mut si = SrcIndex::single(sn as i32);
+                if !self.next_source_ray(&mut sr, &mut si) || sr.rsrc != sn as i32 {
+                    continue;
+                }
+                sr.cext = r.cext;
+                sr.albedo = r.albedo;
+                sr.gecc = r.gecc;
+                sr.slights = r.slights;
+                sr.clear();
+                self.nrays += 1;
+                self.rayvalue(&mut sr);
+                if bright(sr.rcol) <= FTINY {
+                    continue;
+                }
+                let mut d = if r.gecc <= FTINY {
+                    1.0
+                } else {
+                    let g = r.gecc;
+                    let c = 1.0 + g * g - 2.0 * g * r.dir.dot(sr.dir);
+                    (1.0 - g * g) / (c * c.sqrt())
+                };
+                d *= si.dom * r.rot / (4.0 * PI * nsamps as f64);
+                r.rcol += sr.rcol * d * r.cext * r.albedo * cvext;
+            }
+        }
     }
 }

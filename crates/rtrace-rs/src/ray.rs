@@ -171,6 +171,9 @@ pub struct Ray {
     pub cext: Color,
     pub albedo: Color,
     pub gecc: f64,
+    /// The light sources whose in-scattering the medium around the ray carries (Radiance
+    /// RAY slights, set by mist): bits of [`crate::mist::ScatterSources`]' slots.
+    pub slights: u64,
     pub rflips: u32,
     pub rlvl: i32,
     pub rtype: u8,
@@ -233,6 +236,7 @@ impl Ray {
             cext: opts_cext,
             albedo: opts_albedo,
             gecc,
+            slights: 0,
             rflips: 0,
             rlvl: 0,
             rtype: rtype::PRIMARY,
@@ -315,6 +319,7 @@ impl Ray {
             cext,
             albedo,
             gecc,
+            slights,
             rflips: _,
             rlvl,
             rtype: _,
@@ -336,6 +341,7 @@ impl Ray {
         self.cext = *cext;
         self.albedo = *albedo;
         self.gecc = *gecc;
+        self.slights = *slights;
         self.rlvl = *rlvl;
         self.crtype = *crtype;
         self.eval = *eval;
@@ -516,6 +522,7 @@ mod tests {
             normal: v(13.0),
             nested: false,
         });
+        r.slights = 0b101;
         r.rno = 17;
         r
     }

@@ -83,6 +83,8 @@ pub struct Renderer {
     /// Rays carry their transmission ancestry only if some antimatter has a material
     /// first (the caps of m_clip.c are its one use).
     track_ancestry: bool,
+    /// The light sources named by mists, whose in-scattering rays carry.
+    pub(crate) scatter: crate::mist::ScatterSources,
 }
 
 /// One contribution candidate in direct().
@@ -164,10 +166,13 @@ impl Renderer {
             src_shape,
             relays: Vec::new(),
             track_ancestry,
+            scatter: Default::default(),
         };
         // sources seen in mirrors (Radiance markvirtuals() after marksources())
         let warnings = crate::virtuals::mark_virtuals(&mut ren);
         ren.scene.warnings.extend(warnings);
+        // mists look their sources up among all of them, virtual ones included
+        ren.scatter = crate::mist::ScatterSources::resolve(&ren.scene, &ren.scene.sources);
         ren
     }
 
@@ -430,6 +435,7 @@ impl<'r> Tracer<'r> {
         }
         let amb = DVec3::from_array(self.opts().ambval);
         r.rcol += r.albedo * amb * (Color::ONE - ce);
+        self.srcscatter(r);
     }
 
     /// Radiance sourcehit(): does the ray (which hit no surface) see a distant source?

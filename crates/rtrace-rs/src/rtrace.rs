@@ -6,8 +6,9 @@ pub mod diagnostics;
 
 use crate::ambient::engine::{AmbientEngine, AmbientHook};
 use crate::ambient::mix;
+use crate::geometry::FTINY;
 use crate::options::RenderOptions;
-use crate::ray::{Eval, HitObj, Ray};
+use crate::ray::{Color, Eval, HitObj, Ray};
 use crate::renderer::Renderer;
 use crate::scene::{Scene, OVOID};
 use crate::scene_input;
@@ -627,12 +628,27 @@ pub fn main(argv: &[String]) -> Result<(), String> {
         return Err("color format only with -ov, -or, -ox".into());
     }
     let (outs, castonly, ncomp) = parse_outvals(&st.outvals)?;
-    if st.warnings && outs.iter().any(|o| matches!(o, Out::Contrib | Out::Coef)) {
-        // rtrace's setrtoutput() warns so: V and W are only meaningful in trace mode
-        crate::rtrace::diagnostics::warning("-oVW options require trace mode");
+    let irrad = ro.do_irrad || st.imm_irrad;
+    if outs.contains(&Out::Contrib) && ro.ambounce > 0 && (ro.ambacc > FTINY || ro.ambssamp > 0) {
+        diagnostics::warning("-otV accuracy depends on -aa 0 -as 0");
     }
-    if (ro.do_irrad || st.imm_irrad) && castonly {
+    if irrad && castonly {
         return Err("-I+ and -i+ options require some value output".into());
+    }
+    // rtrace's setrtoutput() warns so, once per output letter concerned: V and W are
+    // only meaningful in trace mode, r R x X not with irradiance
+    for o in &outs {
+        if matches!(o, Out::Contrib | Out::Coef) {
+            diagnostics::warning("-oVW options require trace mode");
+        }
+        if irrad
+            && matches!(
+                o,
+                Out::Mirrored | Out::MirDist | Out::Unmirrored | Out::UnmirDist
+            )
+        {
+            diagnostics::warning("-orRxX options incompatible with -I+ and -i+");
+        }
     }
     let (prims, oct_header) = if octname.contains('\u{1}') {
         let files: Vec<String> = octname.split('\u{1}').map(String::from).collect();
@@ -665,6 +681,9 @@ pub fn main(argv: &[String]) -> Result<(), String> {
         Some(e) => Renderer::with_ambient(scene, ro, Box::new(AmbientHook(e.clone()))),
         None => Renderer::new(scene, ro),
     };
+    for w in &ren.scatter.warnings {
+        diagnostics::warning(w);
+    }
     let stdout = std::io::stdout();
     let mut out = BufWriter::with_capacity(1 << 16, stdout.lock());
     let werr = |e: std::io::Error| format!("write error: {e}");
@@ -1008,6 +1027,29 @@ fn put_name(line: &mut String, bin: &mut Vec<u8>, fmt: u8, s: &str) {
     }
 }
 
+/// Radiance raycontrib(r, PRIMARY) for a primary ray (rtrace -oV, -oW): its coefficient
+/// times the extinction of the medium along it (`-me`, or a mist the ray started in), so
+/// that with a medium -oW is not 1. Like 6.0a it warns once when the medium scatters.
+fn ray_contrib(r: &Ray) -> Color {
+    static WARNED_PM: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    if crate::ray::bright(r.albedo) > FTINY
+        && !WARNED_PM.swap(true, std::sync::atomic::Ordering::Relaxed)
+    {
+        diagnostics::warning("ray contribution calculation does not support participating media");
+    }
+    let ext = |x: f64| {
+        if x <= FTINY {
+            1.0
+        } else if x > 92.0 {
+            0.0
+        } else {
+            (-x).exp()
+        }
+    };
+    let re = r.cext * r.rot;
+    r.rcoef * Color::new(ext(re.x), ext(re.y), ext(re.z))
+}
+
 fn print_record(
     out: &mut impl Write,
     line: &mut String,
@@ -1028,9 +1070,10 @@ fn print_record(
         match o {
             Out::Org => put_reals(line, bin, fmt, &r.org.to_array()),
             Out::Dir => put_reals(line, bin, fmt, &r.dir.to_array()),
-            Out::Value | Out::Contrib => put_reals(line, bin, fmt, &r.rcol.to_array()),
+            Out::Value => put_reals(line, bin, fmt, &r.rcol.to_array()),
+            Out::Contrib => put_reals(line, bin, fmt, &(ray_contrib(r) * r.rcol).to_array()),
             Out::Weight => put_reals(line, bin, fmt, &[r.rweight]),
-            Out::Coef => put_reals(line, bin, fmt, &r.rcoef.to_array()),
+            Out::Coef => put_reals(line, bin, fmt, &ray_contrib(r).to_array()),
             Out::Dist => put_reals(line, bin, fmt, &[r.distance()]),
             Out::Len => put_reals(line, bin, fmt, &[r.rot]),
             Out::Coords => put_reals(line, bin, fmt, &r.uv),

@@ -278,6 +278,14 @@ impl SrcIndex {
             spt: [0; MAXSPART / 2],
         }
     }
+    /// The index of one sample of source `sn`, unpartitioned (Radiance initsrcindex(),
+    /// then `sn` set and nopart(), as srcscatter() aims at a mist's sources).
+    pub(crate) fn single(sn: i32) -> SrcIndex {
+        let mut si = SrcIndex::new();
+        si.sn = sn;
+        nopart(&mut si);
+        si
+    }
     fn setpart(&mut self, i: usize, v: u8) {
         self.spt[i >> 2] |= v << ((i & 3) << 1);
     }
@@ -431,7 +439,7 @@ fn cylpart(si: &mut SrcIndex, r: &Ray, sp: &SrcRec, srcsizerat: f64) {
     si.np = cyl_partit(r.org, si, &mut pi, MAXSPART, sp.sloc, sp.ss[0], safedist2);
 }
 
-fn srcskip(sp: &SrcRec, org: DVec3) -> bool {
+pub(crate) fn srcskip(sp: &SrcRec, org: DVec3) -> bool {
     if sp.sflags & SSKIP != 0 {
         return true;
     }

@@ -2,7 +2,8 @@
 //! (the goldens of scripts/golden-rtrace-audit.sh, each with its exact command in a .cmd
 //! file): coincident surfaces (rayreject()), BRTDfunc with specular transmission as a
 //! transparent material (istransp()), mesh vertex normals under transmitting materials
-//! (usesPhongSmoothing()).
+//! (usesPhongSmoothing()), ray contributions in a medium (raycontrib()) and mist that
+//! names light sources (srcscatter()).
 
 mod common;
 
@@ -113,4 +114,56 @@ fn mirror_with_transmitting_brtdfunc_alternate_matches_reference_radiance() {
 fn mesh_normals_under_transmitting_materials_match_reference_radiance() {
     let (ours, reference) = run_golden("meshphong_det");
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}
+
+/// -oV and -oW with a medium (-me): 6.0a's raycontrib() includes the extinction along the
+/// primary ray (all 80 records differed when -oW printed the bare coefficient 1).
+/// Deterministic: 0.5 %.
+#[test]
+fn ray_contributions_in_a_medium_match_reference_radiance() {
+    let (ours, reference) = run_golden("mist_contrib");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}
+
+/// Mist naming a light, a glow (whose samples beyond its radius srcskip() drops) and the
+/// sun, seen through, from inside and into the lamp, with up to 16 in-scattering samples
+/// per ray (-ms .1) and a global medium: the means of 300 repeats of each of 10 rays
+/// within issue 7's 2 % for random sampling (the reference's own standard errors are at
+/// most 0.6 %). Before, rtrace refused a mist with light sources.
+#[test]
+fn mist_source_in_scattering_matches_reference_radiance() {
+    let (ours, reference) = run_golden("mistsrc_ms01");
+    assert_eq!(count_group_mismatches(&ours, &reference, 300, 0.02, 0.0), 0);
+}
+
+/// The same with one random sample per ray (-ms 0): the group means scatter by up to 9 %
+/// (standard error of the reference's mean), so a group counts as off only beyond 2 %
+/// and 4 combined standard errors.
+#[test]
+fn mist_source_in_scattering_one_sample_matches_reference_radiance() {
+    let (ours, reference) = run_golden("mistsrc_ms0");
+    assert_eq!(count_group_mismatches(&ours, &reference, 300, 0.02, 4.0), 0);
+}
+
+/// The reference's warning for a mist source name that matches no light source, word for
+/// word (its distinct warnings are in the golden's .err file).
+#[test]
+fn mist_with_unknown_source_warns_as_reference_radiance() {
+    let g = common::golden_cmd("rtrace-audit", "mistsrc_ms01");
+    let mut args = g.opts.clone();
+    args.extend(g.scenes.iter().cloned());
+    // one ray is enough for the warnings
+    let out = common::run_rtrace(&args, b"0 0 -5 0 0 1\n", &raypath());
+    assert!(out.status.success());
+    let mut ours: Vec<String> = String::from_utf8_lossy(&out.stderr)
+        .lines()
+        .map(String::from)
+        .collect();
+    ours.sort();
+    ours.dedup();
+    let reference =
+        std::fs::read_to_string(repo().join("fixtures/golden/rtrace-audit/mistsrc_ms01.err"))
+            .unwrap();
+    let reference: Vec<String> = reference.lines().map(String::from).collect();
+    assert_eq!(ours, reference);
 }
