@@ -30,6 +30,35 @@ rtrace_golden brtd_mirralt "$S/brtdtrans.rad" $S/mirralt.rays "-ab 1 -aa 0 -ad 5
 # usesPhongSmoothing() on mesh hits: vertex normals bend transmitted rays unless the
 # mesh's modifier is named "Phong"
 rtrace_golden meshphong_det "$S/meshphong.rad" $S/mesh.rays "$DET -av .05 .05 .05 -ov"
+# ... and on a mesh whose triangles take their materials from the mesh (obj2mesh -a):
+# the half under a trans named "Phong" sees straight through, the other half does not
+python3 - > $S/phongmat.obj <<'PY'
+import math
+n = 5
+def z(x, y): return 0.15 * math.sin(2.1 * x + 0.3) * math.cos(1.7 * y)
+def nrm(x, y):
+    h = 1e-4
+    dx = (z(x + h, y) - z(x - h, y)) / (2 * h); dy = (z(x, y + h) - z(x, y - h)) / (2 * h)
+    l = math.sqrt(dx * dx + dy * dy + 1); return (-dx / l, -dy / l, 1 / l)
+print("# bumpy 2 m x 2 m grid, vertex normals, materials Phong and clear (written by scripts/golden-rtrace-audit.sh)")
+for j in range(n):
+    for i in range(n):
+        print("v %.6f %.6f %.6f" % (i * 0.5, j * 0.5, z(i * 0.5, j * 0.5)))
+for j in range(n):
+    for i in range(n):
+        print("vn %.6f %.6f %.6f" % nrm(i * 0.5, j * 0.5))
+cur = None
+for j in range(n - 1):
+    for i in range(n - 1):
+        m = "Phong" if i < 2 else "clear"
+        if m != cur:
+            print("usemtl " + m); cur = m
+        a = j * n + i + 1
+        print("f %d//%d %d//%d %d//%d" % (a, a, a + 1, a + 1, a + n + 1, a + n + 1))
+        print("f %d//%d %d//%d %d//%d" % (a, a, a + n + 1, a + n + 1, a + n, a + n))
+PY
+"$RADIANCE_REF_BIN/obj2mesh" -a $S/phongmats.rad $S/phongmat.obj $S/phongmat.rtm
+rtrace_golden meshpseudo_det "$S/meshpseudo.rad" $S/mesh.rays "$DET -av .05 .05 .05 -ovm"
 # raycontrib(): -oV and -oW carry the primary ray's extinction by the medium (-me)
 rtrace_golden mist_contrib "fixtures/scenes-mat2/mist.rad" fixtures/scenes-mat2/mist.rays "$DET -av .05 .05 .05 -me .02 .02 .03 -ma .5 .5 .5 -mg .3 -ovVW"
 # srcscatter(): in-scattering of the sources a mist names (random sample positions:

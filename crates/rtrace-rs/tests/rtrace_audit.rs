@@ -116,6 +116,17 @@ fn mesh_normals_under_transmitting_materials_match_reference_radiance() {
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
 }
 
+/// A void mesh whose triangles take the mesh's own materials (obj2mesh -a): 6.0a's
+/// usesPhongSmoothing() looks at the name of that material, so the half under a trans
+/// named "Phong" sees straight through and the other half (the same trans under another
+/// name) bends its transmitted rays (renaming the first changes its records by up to
+/// 15 %). Deterministic: 0.5 %, the material names equal.
+#[test]
+fn mesh_materials_named_phong_match_reference_radiance() {
+    let (ours, reference) = run_golden("meshpseudo_det");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}
+
 /// -oV and -oW with a medium (-me): 6.0a's raycontrib() includes the extinction along the
 /// primary ray (all 80 records differed when -oW printed the bare coefficient 1).
 /// Deterministic: 0.5 %.
