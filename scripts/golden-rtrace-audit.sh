@@ -18,6 +18,7 @@ python3 $S/make_rays.py mirralt > $S/mirralt.rays
 python3 $S/make_rays.py mesh > $S/mesh.rays
 # each mist ray 300 times (srcscatter() samples its positions along the ray at random)
 python3 $S/make_rays.py mistsrc 300 > $S/mistsrc.rays
+python3 $S/make_rays.py mistrelay 300 > $S/mistrelay.rays
 
 # 6.0a's rayreject(): transparency, then the side hit, then the later modifier
 rtrace_golden coincide_det "$S/coincide.rad" $S/coincide.rays "$DET -av .05 .05 .05 -ovm"
@@ -67,3 +68,10 @@ rtrace_golden mistsrc_ms0 "$S/mistsrc.rad" $S/mistsrc.rays "$DET -av .02 .02 .02
 rtrace_golden mistsrc_ms01 "$S/mistsrc.rad" $S/mistsrc.rays "$DET -av .02 .02 .02 -ms .1 -me .01 .01 .01 -ma .4 .4 .4 -ov"
 # its distinct warnings (the unknown source of mist nofog)
 sort -u "$tmp/err" > "$G/mistsrc_ms01.err"
+# a mist naming a source seen in a mirror ("mir>lamp"): 6.0a looks the names up when a
+# ray first meets the mist, which the virtual source pretest (-dp) does before it has
+# made the virtual source (unknown then); without the pretest the name is found
+rtrace_golden mistrelay_dp512 "$S/mistrelay.rad" $S/mistrelay.rays "$DET -av .02 .02 .02 -ms .1 -dp 512 -ov"
+sort -u "$tmp/err" > "$G/mistrelay_dp512.err"
+rtrace_golden mistrelay_dp0 "$S/mistrelay.rad" $S/mistrelay.rays "$DET -av .02 .02 .02 -ms .1 -dp 0 -ov"
+sort -u "$tmp/err" > "$G/mistrelay_dp0.err"

@@ -14,6 +14,8 @@ use crate::scene::Scene;
 use crate::scene_input::Primitive;
 use crate::source::{self, SrcIndex, SrcRec, SVIRTUAL};
 use std::f64::consts::PI;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, OnceLock};
 
 /// Radiance's MAXSLIST: at most this many sources in one mist's list.
 const MAXSLIST: usize = 32;
@@ -58,15 +60,29 @@ impl Mist {
 }
 
 /// The light sources named by the scene's mists, as ray source sets: bit `k` of a ray's
-/// `slights` stands for source `slots[k]`. A mist's own list is a mask of the same bits.
-#[derive(Debug, Clone, Default)]
+/// `slights` stands for the source in slot `k`. A mist's own list is a mask of the same
+/// bits, found when a ray first meets the mist (m_mist.c looks its names up then, among
+/// the sources that exist at that moment: a mist crossed by the rays of the virtual
+/// source pretests, rtrace -dp, finds none of the virtual sources made after).
 pub struct ScatterSources {
-    /// Source index of each bit.
-    slots: Vec<usize>,
-    /// (mist modifier, its source mask), sorted by modifier.
-    lists: Vec<(i32, u64)>,
-    /// Radiance's warnings for unknown and duplicate source names.
-    pub warnings: Vec<String>,
+    /// Source index in each slot (`usize::MAX`: free), written once under `nslots`.
+    slots: [AtomicUsize; MAXSLOTS],
+    nslots: Mutex<usize>,
+    /// (mist modifier, its source mask once looked up), sorted by modifier.
+    lists: Vec<(i32, OnceLock<u64>)>,
+}
+
+/// At most this many distinct sources named by mists (the bits of a ray's set).
+const MAXSLOTS: usize = 64;
+
+impl Default for ScatterSources {
+    fn default() -> Self {
+        ScatterSources {
+            slots: std::array::from_fn(|_| AtomicUsize::new(usize::MAX)),
+            nslots: Mutex::new(0),
+            lists: Vec::new(),
+        }
+    }
 }
 
 /// Radiance srcmatch(): does source `sn` answer to `id` ("name", or "relay>...>name"
@@ -80,8 +96,8 @@ fn source_matches(scene: &Scene, srcs: &[SrcRec], mut sn: usize, id: &str) -> bo
             return false;
         }
         match sp.relayed {
-            Some(b) => sn = b,
-            None => return false,
+            Some(b) if b < srcs.len() => sn = b,
+            _ => return false,
         }
         id = rest;
     }
@@ -90,67 +106,84 @@ fn source_matches(scene: &Scene, srcs: &[SrcRec], mut sn: usize, id: &str) -> bo
 }
 
 impl ScatterSources {
-    /// Look up the sources each mist names among `srcs` (the last match of a name, as
-    /// m_mist.c does), with its warnings for unknown and duplicate names. 6.0a warns
-    /// when a ray first meets the mist; this warns when the scene is set up.
-    pub fn resolve(scene: &Scene, srcs: &[SrcRec]) -> ScatterSources {
-        let mut sc = ScatterSources::default();
-        let mut warnings = Vec::new();
-        for (mi, o) in scene.objects.iter().enumerate() {
-            let Some(p) = o.src.as_ref().filter(|p| p.kind == "mist") else {
-                continue;
+    /// The mists of `scene` that name light sources, their lists not looked up yet.
+    pub fn new(scene: &Scene) -> ScatterSources {
+        let lists = (scene.objects.iter().enumerate())
+            .filter(|(_, o)| {
+                o.src
+                    .as_ref()
+                    .is_some_and(|p| p.kind == "mist" && !p.sargs.is_empty())
+            })
+            .map(|(i, _)| (i as i32, OnceLock::new()))
+            .collect();
+        ScatterSources {
+            lists,
+            ..Default::default()
+        }
+    }
+
+    /// The source mask of mist modifier `m` (None for a mist that names no sources),
+    /// looked up among `srcs` on the first call, with m_mist.c's warnings for unknown and
+    /// duplicate names (the last source of a name is the one used).
+    fn list_of(&self, scene: &Scene, srcs: &[SrcRec], m: i32) -> Option<u64> {
+        let i = self.lists.binary_search_by_key(&m, |(k, _)| *k).ok()?;
+        Some(*self.lists[i].1.get_or_init(|| {
+            let o = &scene.objects[m as usize];
+            let names = o.src.as_ref().map(|p| p.sargs.as_slice()).unwrap_or(&[]);
+            let warn = |what: &str, id: &str| {
+                crate::rtrace::diagnostics::warning(format!(
+                    "{what} source \"{id}\" for mist \"{}\"",
+                    o.name
+                ))
             };
             let mut mask = 0u64;
             let mut mine: Vec<usize> = Vec::new();
-            for id in &p.sargs {
+            for id in names {
                 let Some(sn) = (0..srcs.len())
                     .rev()
                     .find(|&i| source_matches(scene, srcs, i, id))
                 else {
-                    warnings.push(format!("unknown source \"{id}\" for mist \"{}\"", o.name));
+                    warn("unknown", id);
                     continue;
                 };
                 if mine.contains(&sn) {
-                    warnings.push(format!("duplicate source \"{id}\" for mist \"{}\"", o.name));
+                    warn("duplicate", id);
                     continue;
                 }
                 mine.push(sn);
-                let k = match sc.slots.iter().position(|&s| s == sn) {
-                    Some(k) => k,
-                    None if sc.slots.len() < 64 => {
-                        sc.slots.push(sn);
-                        sc.slots.len() - 1
-                    }
-                    None => {
-                        warnings.push(format!(
-                            "more than 64 light sources named by mists: \"{id}\" ignored for mist \"{}\"",
-                            o.name
-                        ));
-                        continue;
-                    }
-                };
-                mask |= 1 << k;
+                match self.slot_of(sn) {
+                    Some(k) => mask |= 1 << k,
+                    None => warn("more than 64 mist light sources: ignored", id),
+                }
             }
-            if !p.sargs.is_empty() {
-                sc.lists.push((mi as i32, mask));
-            }
-        }
-        sc.warnings = warnings;
-        sc
+            mask
+        }))
     }
 
-    /// The source mask of mist modifier `m`, None for a mist that names no sources.
-    fn list_of(&self, m: i32) -> Option<u64> {
-        self.lists
-            .binary_search_by_key(&m, |&(k, _)| k)
-            .ok()
-            .map(|i| self.lists[i].1)
+    /// The slot of source `sn`, given one if it has none yet.
+    fn slot_of(&self, sn: usize) -> Option<usize> {
+        let mut n = self.nslots.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(k) = (0..*n).find(|&k| self.slots[k].load(Ordering::Relaxed) == sn) {
+            return Some(k);
+        }
+        if *n >= MAXSLOTS {
+            return None;
+        }
+        self.slots[*n].store(sn, Ordering::Relaxed);
+        *n += 1;
+        Some(*n - 1)
+    }
+
+    /// The source in slot `k`.
+    fn source(&self, k: usize) -> Option<usize> {
+        let sn = self.slots.get(k)?.load(Ordering::Relaxed);
+        (sn != usize::MAX).then_some(sn)
     }
 }
 
 impl Modifier for Mist {
     fn shade(&self, t: &mut Tracer, this: i32, r: &mut Ray) -> bool {
-        let myslist = t.ren.scatter.list_of(this);
+        let myslist = t.ren.scatter.list_of(t.scene(), &t.srcs, this);
         let mext = match self.ext {
             Some(e) => {
                 let omod = modifier_of(t, this);
@@ -230,7 +263,7 @@ impl Tracer<'_> {
         while bits != 0 {
             let k = 63 - bits.leading_zeros() as usize;
             bits &= !(1u64 << k);
-            let Some(&sn) = self.ren.scatter.slots.get(k) else {
+            let Some(sn) = self.ren.scatter.source(k) else {
                 continue;
             };
             if sn >= self.srcs.len() {

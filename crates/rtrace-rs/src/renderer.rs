@@ -158,6 +158,8 @@ impl Renderer {
                     .as_ref()
                     .is_some_and(|p| p.sargs.first().is_some_and(|f| f != "void"))
         });
+        // before the virtual source pretests, whose rays may cross a mist already
+        let scatter = crate::mist::ScatterSources::new(&scene);
         let mut ren = Renderer {
             scene,
             opts,
@@ -166,13 +168,11 @@ impl Renderer {
             src_shape,
             relays: Vec::new(),
             track_ancestry,
-            scatter: Default::default(),
+            scatter,
         };
         // sources seen in mirrors (Radiance markvirtuals() after marksources())
         let warnings = crate::virtuals::mark_virtuals(&mut ren);
         ren.scene.warnings.extend(warnings);
-        // mists look their sources up among all of them, virtual ones included
-        ren.scatter = crate::mist::ScatterSources::resolve(&ren.scene, &ren.scene.sources);
         ren
     }
 

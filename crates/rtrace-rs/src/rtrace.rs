@@ -681,9 +681,6 @@ pub fn main(argv: &[String]) -> Result<(), String> {
         Some(e) => Renderer::with_ambient(scene, ro, Box::new(AmbientHook(e.clone()))),
         None => Renderer::new(scene, ro),
     };
-    for w in &ren.scatter.warnings {
-        diagnostics::warning(w);
-    }
     let stdout = std::io::stdout();
     let mut out = BufWriter::with_capacity(1 << 16, stdout.lock());
     let werr = |e: std::io::Error| format!("write error: {e}");

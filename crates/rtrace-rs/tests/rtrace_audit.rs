@@ -156,15 +156,13 @@ fn mist_source_in_scattering_one_sample_matches_reference_radiance() {
     assert_eq!(count_group_mismatches(&ours, &reference, 300, 0.02, 4.0), 0);
 }
 
-/// The reference's warning for a mist source name that matches no light source, word for
-/// word (its distinct warnings are in the golden's .err file).
-#[test]
-fn mist_with_unknown_source_warns_as_reference_radiance() {
-    let g = common::golden_cmd("rtrace-audit", "mistsrc_ms01");
+/// Our distinct warnings on golden `name`'s scene and options (for `rays`) against the
+/// reference's, kept in the golden's .err file, word for word.
+fn assert_warnings_match(name: &str, rays: &[u8]) {
+    let g = common::golden_cmd("rtrace-audit", name);
     let mut args = g.opts.clone();
     args.extend(g.scenes.iter().cloned());
-    // one ray is enough for the warnings
-    let out = common::run_rtrace(&args, b"0 0 -5 0 0 1\n", &raypath());
+    let out = common::run_rtrace(&args, rays, &raypath());
     assert!(out.status.success());
     let mut ours: Vec<String> = String::from_utf8_lossy(&out.stderr)
         .lines()
@@ -172,9 +170,36 @@ fn mist_with_unknown_source_warns_as_reference_radiance() {
         .collect();
     ours.sort();
     ours.dedup();
-    let reference =
-        std::fs::read_to_string(repo().join("fixtures/golden/rtrace-audit/mistsrc_ms01.err"))
-            .unwrap();
+    let path = repo().join(format!("fixtures/golden/rtrace-audit/{name}.err"));
+    let reference = std::fs::read_to_string(path).unwrap();
     let reference: Vec<String> = reference.lines().map(String::from).collect();
-    assert_eq!(ours, reference);
+    assert_eq!(ours, reference, "{name}");
+}
+
+/// The reference's warning for a mist source name that matches no light source.
+#[test]
+fn mist_with_unknown_source_warns_as_reference_radiance() {
+    // one ray is enough for the warnings
+    assert_warnings_match("mistsrc_ms01", b"0 0 -5 0 0 1\n");
+}
+
+/// A mist naming a light seen in a mirror ("mir>lamp"): with the virtual source
+/// pretest (-dp 512) a pretest ray meets the mist before the virtual source exists, so
+/// 6.0a finds no such source (and says so) and the mist scatters no light; without it
+/// (-dp 0) the relayed light scatters. The means of 300 repeats of each of 4 rays within
+/// 2 % (the reference's standard errors are below 0.1 %); with -dp 512 the relayed
+/// light would have added 35 % and 390 % to the first two.
+#[test]
+fn mist_naming_a_relayed_source_matches_reference_radiance() {
+    for name in ["mistrelay_dp512", "mistrelay_dp0"] {
+        let (ours, reference) = run_golden(name);
+        assert_eq!(
+            count_group_mismatches(&ours, &reference, 300, 0.02, 0.0),
+            0,
+            "{name}"
+        );
+        let g = common::golden_cmd("rtrace-audit", name);
+        let rays = std::fs::read(repo().join(&g.rays)).unwrap();
+        assert_warnings_match(name, &rays);
+    }
 }
