@@ -60,6 +60,18 @@ for j in range(n - 1):
 PY
 "$RADIANCE_REF_BIN/obj2mesh" -a $S/phongmats.rad $S/phongmat.obj $S/phongmat.rtm
 rtrace_golden meshpseudo_det "$S/meshpseudo.rad" $S/mesh.rays "$DET -av .05 .05 .05 -ovm"
+# ... and with the vertex normals of smooth.obj reversed (pointing against the triangles'
+# own normals: raynormal()'s orientation fix)
+python3 -c '
+import sys
+print("# fixtures/scenes-mesh/smooth.obj with its vertex normals reversed (written by scripts/golden-rtrace-audit.sh)")
+for l in open(sys.argv[1]).read().splitlines()[1:]:
+    w = l.split()
+    print("vn %.6f %.6f %.6f" % tuple(-float(x) for x in w[1:]) if w and w[0] == "vn" else l)
+' fixtures/scenes-mesh/smooth.obj > $S/flipnormals.obj
+"$RADIANCE_REF_BIN/obj2mesh" $S/flipnormals.obj $S/flipnormals.rtm
+sed 's|fixtures/scenes-mesh/smooth.rtm|fixtures/scenes-audit/flipnormals.rtm|' $S/meshphong.rad > $S/meshflip.rad
+rtrace_golden meshflip_det "$S/meshflip.rad" $S/mesh.rays "$DET -av .05 .05 .05 -ovn"
 # raycontrib(): -oV and -oW carry the primary ray's extinction by the medium (-me)
 rtrace_golden mist_contrib "fixtures/scenes-mat2/mist.rad" fixtures/scenes-mat2/mist.rays "$DET -av .05 .05 .05 -me .02 .02 .03 -ma .5 .5 .5 -mg .3 -ovVW"
 # srcscatter(): in-scattering of the sources a mist names (random sample positions:

@@ -116,6 +116,15 @@ fn mesh_normals_under_transmitting_materials_match_reference_radiance() {
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
 }
 
+/// The same copies of smooth.rtm with its vertex normals reversed (against the
+/// triangles' own normals, which 6.0a's raynormal() then mirrors about the surface):
+/// values and perturbed normals (-ovn). Deterministic: 0.5 %.
+#[test]
+fn reversed_mesh_normals_match_reference_radiance() {
+    let (ours, reference) = run_golden("meshflip_det");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}
+
 /// A void mesh whose triangles take the mesh's own materials (obj2mesh -a): 6.0a's
 /// usesPhongSmoothing() looks at the name of that material, so the half under a trans
 /// named "Phong" sees straight through and the other half (the same trans under another
@@ -188,7 +197,7 @@ fn mist_with_unknown_source_warns_as_reference_radiance() {
 /// 6.0a finds no such source (and says so) and the mist scatters no light; without it
 /// (-dp 0) the relayed light scatters. The means of 300 repeats of each of 4 rays within
 /// 2 % (the reference's standard errors are below 0.1 %); with -dp 512 the relayed
-/// light would have added 35 % and 390 % to the first two.
+/// light would have added 245 % and 390 % to the first two.
 #[test]
 fn mist_naming_a_relayed_source_matches_reference_radiance() {
     for name in ["mistrelay_dp512", "mistrelay_dp0"] {
