@@ -19,6 +19,7 @@ python3 $S/make_rays.py mesh > $S/mesh.rays
 # each mist ray 300 times (srcscatter() samples its positions along the ray at random)
 python3 $S/make_rays.py mistsrc 300 > $S/mistsrc.rays
 python3 $S/make_rays.py mistrelay 300 > $S/mistrelay.rays
+python3 $S/make_rays.py mistspot 300 > $S/mistspot.rays
 
 # 6.0a's rayreject(): transparency, then the side hit, then the later modifier
 rtrace_golden coincide_det "$S/coincide.rad" $S/coincide.rays "$DET -av .05 .05 .05 -ovm"
@@ -87,3 +88,5 @@ rtrace_golden mistrelay_dp512 "$S/mistrelay.rad" $S/mistrelay.rays "$DET -av .02
 sort -u "$tmp/err" > "$G/mistrelay_dp512.err"
 rtrace_golden mistrelay_dp0 "$S/mistrelay.rad" $S/mistrelay.rays "$DET -av .02 .02 .02 -ms .1 -dp 0 -ov"
 sort -u "$tmp/err" > "$G/mistrelay_dp0.err"
+# a mist naming a spotlight and an illum
+rtrace_golden mistspot "$S/mistspot.rad" $S/mistspot.rays "$DET -av .02 .02 .02 -ms .1 -ov"

@@ -212,3 +212,12 @@ fn mist_naming_a_relayed_source_matches_reference_radiance() {
         assert_warnings_match(name, &rays);
     }
 }
+
+/// A mist naming a spotlight (whose cone srcray() tests) and an illum window, through,
+/// beside and outside the beam: the means of 300 repeats of each of 5 rays within 2 %
+/// (the reference's standard errors are at most 0.35 %).
+#[test]
+fn mist_naming_a_spotlight_and_an_illum_matches_reference_radiance() {
+    let (ours, reference) = run_golden("mistspot");
+    assert_eq!(count_group_mismatches(&ours, &reference, 300, 0.02, 0.0), 0);
+}
