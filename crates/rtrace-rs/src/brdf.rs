@@ -339,27 +339,18 @@ impl Modifier for BrtdFunc {
                 }
             }
         }
+        // (6.0a's m_brdf.c turns no surface over: a normal against the surface's, as
+        // the reflection's of a back-side hit, asks the ambient code for the hemisphere
+        // behind, with transmitted ambient rays)
         if hasrefl {
-            if !hitfront {
-                r.flip_surface();
-            }
             let mut ctmp = nd.rdiff;
             t.mult_ambient(&mut ctmp, r, nd.pnorm);
             r.rcol += ctmp;
-            if !hitfront {
-                r.flip_surface();
-            }
         }
         if hastrans {
-            if hitfront {
-                r.flip_surface();
-            }
             let mut ctmp = nd.tdiff;
             t.mult_ambient(&mut ctmp, r, -nd.pnorm);
             r.rcol += ctmp;
-            if hitfront {
-                r.flip_surface();
-            }
         }
         if hasrefl || hastrans || self.brtd_direct {
             self.ctx.with_spare_context(t, r, brdf, |t, r, ev| {
@@ -425,11 +416,9 @@ impl Modifier for FuncMat {
             r.rcol += ctmp;
         }
         if nd.trans > FTINY {
-            r.flip_surface();
             let mut ctmp = mcolor * nd.trans;
             t.mult_ambient(&mut ctmp, r, -pnorm);
             r.rcol += ctmp;
-            r.flip_surface();
         }
         self.ctx
             .with_spare_context(t, r, Some((pnorm, pdot, mcolor)), |t, r, ev| {

@@ -219,12 +219,16 @@ pub fn build(
             if p.rargs.len() != 3 || p.sargs.len() > 1 {
                 return Err("bad number of arguments".into());
             }
+            // 6.0a's m_mirror.c looks the alternate up when shading (lastmod()): a name
+            // that is no earlier modifier is no error, the mirror just goes unshaded
+            let alt = p.sargs.first().map(|s| match alt(s) {
+                Ok(OVOID) => MirrorAlt::Void,
+                Ok(m) => MirrorAlt::Modifier(m),
+                Err(_) => MirrorAlt::Missing,
+            });
             Box::new(Mirror {
                 color: col(&p.rargs),
-                alt: match p.sargs.first() {
-                    Some(s) => Some(alt(s)?),
-                    None => None,
-                },
+                alt,
             })
         }
         "glass" => {
@@ -659,11 +663,10 @@ impl NormalMat {
                 } else {
                     nd.tdiff
                 };
-            r.flip_surface();
-            let n = if hastexture { -nd.pnorm } else { r.ron };
-            t.mult_ambient(&mut ctmp, r, n);
+            // (6.0a's normal.c: the hemisphere behind, by the reversed normal; the
+            // ambient code sends transmitted ambient rays there)
+            t.mult_ambient(&mut ctmp, r, -nd.pnorm);
             r.rcol += ctmp;
-            r.flip_surface();
         }
         t.direct(r, &|l, om| nd.dir(l, om));
         true
@@ -1035,7 +1038,6 @@ impl Modifier for AnisoMat {
             r.rcol += ctmp;
         }
         if nd.tdiff > FTINY {
-            r.flip_surface();
             let mut ctmp = nd.mcolor
                 * if nd.specfl & SP_TBLT != 0 {
                     nd.trans
@@ -1044,7 +1046,6 @@ impl Modifier for AnisoMat {
                 };
             t.mult_ambient(&mut ctmp, r, -nd.pnorm);
             r.rcol += ctmp;
-            r.flip_surface();
         }
         t.direct(r, &|l, om| nd.dir(l, om));
         true
@@ -1271,7 +1272,21 @@ fn ashiksamp(t: &mut Tracer, r: &mut Ray, nd: &AshikDat) {
 #[derive(Debug, Clone)]
 pub struct Mirror {
     pub color: Color,
-    pub alt: Option<i32>,
+    /// The material used instead for rays outside the direct calculation (the string
+    /// argument), if any.
+    pub alt: Option<MirrorAlt>,
+}
+
+/// A mirror's alternate material.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MirrorAlt {
+    /// `void`: pass the ray on.
+    Void,
+    /// A modifier defined before the mirror.
+    Modifier(i32),
+    /// A name that is no modifier defined before the mirror (Radiance lastmod() finds
+    /// none).
+    Missing,
 }
 
 impl Mirror {
@@ -1289,21 +1304,25 @@ impl Mirror {
     }
 }
 
-/// Whether the material found along the modifier chain from `m` lets light through
-/// (Radiance istransp(findmaterial())): textures and patterns on the way never do.
-fn chain_is_transparent(t: &Tracer, m: i32) -> bool {
+/// Radiance findmaterial() from modifier `m`: whether the first material along its
+/// modifier chain lets light through (istransp()), or None if the chain has no material
+/// (textures and patterns only; a mixture that ends the chain counts as its material).
+fn chain_material_transparent(t: &Tracer, m: i32) -> Option<bool> {
     let scene = t.scene();
     let mut k = m;
     for _ in 0..=scene.objects.len() {
         if k < 0 {
             break;
         }
-        if scene.modifier(k).is_some_and(|x| x.is_transparent()) {
-            return true;
+        let next = scene.objects[k as usize].modifier;
+        if let Some(x) = scene.modifier(k) {
+            if x.is_material() || (x.is_mixture() && next < 0) {
+                return Some(x.is_transparent());
+            }
         }
-        k = scene.objects[k as usize].modifier;
+        k = next;
     }
-    false
+    None
 }
 
 impl Modifier for Mirror {
@@ -1317,13 +1336,27 @@ impl Modifier for Mirror {
                 // Ambient and specular rays at the front would count the relayed sources
                 // twice; 6.0a's m_mirror.c still hands them to a transparent alternate.
                 let pass_ok = r.rod < 0.0 || r.crtype & (rtype::AMBIENT | rtype::SPECULAR) == 0;
-                if alt == OVOID {
-                    if pass_ok {
-                        t.raytrans(r);
-                        return true;
+                match alt {
+                    MirrorAlt::Void => {
+                        if pass_ok {
+                            t.raytrans(r);
+                            return true;
+                        }
                     }
-                } else if pass_ok || chain_is_transparent(t, alt) {
-                    return t.rayshade(r, alt);
+                    // 6.0a: no alternate found, or none with a material, leaves the ray
+                    // unshaded by the mirror (the rest of its modifier chain, then
+                    // raytrans() as if the surface were not there)
+                    MirrorAlt::Missing => return false,
+                    MirrorAlt::Modifier(m) => {
+                        if pass_ok {
+                            return t.rayshade(r, m);
+                        }
+                        match chain_material_transparent(t, m) {
+                            None => return false,
+                            Some(true) => return t.rayshade(r, m),
+                            Some(false) => {}
+                        }
+                    }
                 }
             }
         }

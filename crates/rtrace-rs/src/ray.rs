@@ -21,25 +21,38 @@ pub fn intens(c: Color) -> f64 {
     c.x.max(c.y).max(c.z)
 }
 
-/// Ray type flags (ray.h).
+/// Ray type flags, with the values of Radiance 6.0a's ray.h. 6.0a splits shadow, ambient
+/// and specular rays into a reflected (R*) and a transmitted (T*) kind: only the reflected
+/// kinds are reflections (RAYREFL), which count towards -lr and start afresh in
+/// rayorigin(); a transmitted one, like TRANS, keeps its parent's source index, remaining
+/// -ld distance and new antimatter clip set.
 pub mod rtype {
-    pub const PRIMARY: u8 = 0o1;
-    pub const SHADOW: u8 = 0o2;
-    pub const REFLECTED: u8 = 0o4;
-    pub const REFRACTED: u8 = 0o10;
-    pub const TRANS: u8 = 0o20;
-    pub const AMBIENT: u8 = 0o40;
-    /// Reflected specular (Radiance 6.0a's RSPECULAR).
-    pub const RSPECULAR: u8 = 0o100;
-    /// Transmitted specular (6.0a's TSPECULAR): not a reflected type, so, like TRANS,
-    /// it does not count towards -lr, keeps its parent's source index and remaining
-    /// distance, and sees its parent's new antimatter clip set. (6.0a's value is 0o1000;
-    /// only the bit's meaning matters here, so it takes the free bit of this u8.)
-    pub const TSPECULAR: u8 = 0o200;
-    /// Either specular kind, for tests of a ray's history (6.0a's SPECULAR).
-    pub const SPECULAR: u8 = RSPECULAR | TSPECULAR;
+    pub const PRIMARY: u16 = 0o1;
+    /// Shadow ray reflected off the surface (6.0a's RSHADOW): the source lies on the
+    /// side the ray came from.
+    pub const RSHADOW: u16 = 0o2;
+    pub const REFLECTED: u16 = 0o4;
+    pub const REFRACTED: u16 = 0o10;
+    pub const TRANS: u16 = 0o20;
+    /// Diffuse interreflection on the side the ray came from (6.0a's RAMBIENT).
+    pub const RAMBIENT: u16 = 0o40;
+    /// Reflected specular (6.0a's RSPECULAR).
+    pub const RSPECULAR: u16 = 0o100;
+    /// Shadow ray through the surface (6.0a's TSHADOW): the source lies behind it.
+    pub const TSHADOW: u16 = 0o200;
+    /// Diffuse interreflection from behind the surface (6.0a's TAMBIENT).
+    pub const TAMBIENT: u16 = 0o400;
+    /// Transmitted specular (6.0a's TSPECULAR).
+    pub const TSPECULAR: u16 = 0o1000;
+    /// Either shadow kind, for tests of a ray's history (6.0a's SHADOW); spawning a ray
+    /// of this type, as srcray() does, makes a reflected one.
+    pub const SHADOW: u16 = RSHADOW | TSHADOW;
+    /// Either ambient kind (6.0a's AMBIENT).
+    pub const AMBIENT: u16 = RAMBIENT | TAMBIENT;
+    /// Either specular kind (6.0a's SPECULAR).
+    pub const SPECULAR: u16 = RSPECULAR | TSPECULAR;
     /// Reflected ray types (RAYREFL).
-    pub const RAYREFL: u8 = SHADOW | REFLECTED | AMBIENT | RSPECULAR;
+    pub const RAYREFL: u16 = RSHADOW | REFLECTED | RAMBIENT | RSPECULAR;
 }
 
 /// What evaluating a ray means (Radiance's `revf`), inherited by its children.
@@ -171,10 +184,12 @@ pub struct Ray {
     pub cext: Color,
     pub albedo: Color,
     pub gecc: f64,
-    pub rflips: u32,
+    /// Times the surface orientation was reversed (a short in Radiance; only its
+    /// parity is used).
+    pub rflips: u16,
     pub rlvl: i32,
-    pub rtype: u8,
-    pub crtype: u8,
+    pub rtype: u16,
+    pub crtype: u16,
     pub eval: Eval,
     pub clipset: ClipSet,
     pub newcset: ClipSet,
@@ -273,7 +288,7 @@ impl Ray {
     /// continuation); its fields are valid but its value stays zero.
     pub fn spawn(
         parent: &Ray,
-        rt: u8,
+        rt: u16,
         rc: Option<Color>,
         maxdepth: i32,
         minweight: f64,
@@ -352,7 +367,7 @@ impl Ray {
     pub fn respawn(
         &mut self,
         parent: &Ray,
-        rt: u8,
+        rt: u16,
         rc: Option<Color>,
         maxdepth: i32,
         minweight: f64,
@@ -439,7 +454,7 @@ impl Ray {
         self.rod = -self.rod;
         self.ron = -self.ron;
         self.pert = -self.pert;
-        self.rflips += 1;
+        self.rflips = self.rflips.wrapping_add(1);
     }
 
     /// Radiance raynormal(): the perturbed normal and its dot product with -dir.
@@ -521,15 +536,49 @@ mod tests {
     }
 
     #[test]
+    fn transmitted_kinds_inherit_what_reflected_kinds_reset() {
+        // Radiance 6.0a's rayorigin(): a reflected child (RAYREFL) counts one more
+        // reflection and starts with no source, no distance limit and the parent's clip
+        // set; a transmitted one keeps the parent's level and source, the distance it has
+        // left (rmax 7 - rot 3.5 here) and the new clip set.
+        let mut parent = odd_ray(0.0);
+        parent.newcset.mods[..2].copy_from_slice(&[6, 7]);
+        for (rt, reflected) in [
+            (rtype::RSHADOW, true),
+            (rtype::SHADOW, true),
+            (rtype::RAMBIENT, true),
+            (rtype::RSPECULAR, true),
+            (rtype::TSHADOW, false),
+            (rtype::TAMBIENT, false),
+            (rtype::TSPECULAR, false),
+        ] {
+            let mut r = parent.clone();
+            r.respawn(&parent, rt, None, 6, 0.01, &mut Rng::new(1));
+            assert_eq!(r.crtype, parent.crtype | rt, "type {rt:o}");
+            if reflected {
+                assert_eq!((r.rlvl, r.rsrc, r.rmax), (3, -1, 0.0), "type {rt:o}");
+                assert_eq!(r.clipset, parent.clipset, "type {rt:o}");
+            } else {
+                assert_eq!((r.rlvl, r.rsrc, r.rmax), (2, 2, 3.5), "type {rt:o}");
+                assert_eq!(r.clipset, parent.newcset, "type {rt:o}");
+            }
+        }
+        assert_eq!(rtype::RAYREFL & (rtype::TSHADOW | rtype::TAMBIENT), 0);
+    }
+
+    #[test]
     fn copy_for_respawn_then_respawn_is_clone_then_respawn() {
         // Every spawned type, through the early exit of a parent that hit nothing too:
         // the records must agree field for field (compared as their Debug text).
         for rt in [
             rtype::SHADOW,
+            rtype::RSHADOW,
+            rtype::TSHADOW,
             rtype::REFLECTED,
             rtype::REFRACTED,
             rtype::TRANS,
-            rtype::AMBIENT,
+            rtype::RAMBIENT,
+            rtype::TAMBIENT,
             rtype::RSPECULAR,
             rtype::TSPECULAR,
         ] {

@@ -222,7 +222,7 @@ impl<'r> Tracer<'r> {
     }
 
     /// Spawn a child ray of `parent` (Radiance rayorigin()); Err if it must not be traced.
-    pub fn spawn(&mut self, parent: &Ray, rt: u8, rc: Option<Color>) -> Result<Ray, Ray> {
+    pub fn spawn(&mut self, parent: &Ray, rt: u16, rc: Option<Color>) -> Result<Ray, Ray> {
         let mut r = parent.clone();
         if self.respawn(&mut r, parent, rt, rc) {
             Ok(r)
@@ -234,14 +234,14 @@ impl<'r> Tracer<'r> {
     /// [`Tracer::spawn`] into the ray record `r`, which is made a copy of `parent` first
     /// (records reused ray after ray are copied once, not twice); false if it must not
     /// be traced.
-    pub fn spawn_into(&mut self, r: &mut Ray, parent: &Ray, rt: u8, rc: Option<Color>) -> bool {
+    pub fn spawn_into(&mut self, r: &mut Ray, parent: &Ray, rt: u16, rc: Option<Color>) -> bool {
         // (respawn sets the rest of the record, as after r.clone_from(parent))
         r.copy_for_respawn(parent);
         self.respawn(r, parent, rt, rc)
     }
 
     /// The rest of spawn, on `x`, a copy of `parent`.
-    fn respawn(&mut self, x: &mut Ray, parent: &Ray, rt: u8, rc: Option<Color>) -> bool {
+    fn respawn(&mut self, x: &mut Ray, parent: &Ray, rt: u16, rc: Option<Color>) -> bool {
         let o = self.opts();
         let ok = x.respawn(parent, rt, rc, o.maxdepth, o.minweight, &mut self.rng);
         x.rno = self.nrays;
@@ -698,7 +698,16 @@ impl<'r> Tracer<'r> {
                 let c = cnt[ci];
                 // The source ray record is free by now: the shadow ray reuses it.
                 let shadow = &mut sr;
-                self.spawn_into(shadow, r, rtype::SHADOW, None);
+                // 6.0a's direct(): a source behind the surface (thrudir) is tested with a
+                // transmitted shadow ray, which keeps the new antimatter clip set and is a
+                // link that antimatter counts; one on the ray's side with a reflected one
+                let thru = (r.rod > 0.0) != (r.ron.dot(c.dir) > 0.0);
+                let st = if thru { rtype::TSHADOW } else { rtype::RSHADOW };
+                self.spawn_into(shadow, r, st, None);
+                // The reference 6.0a rtrace does not stop its transmitted shadow rays at
+                // the -ld distance left (its transmitted ambient and specular rays it
+                // does): an occluder beyond it still shadows (golden tshadow_ld).
+                shadow.rmax = 0.0;
                 shadow.rcoef = c.coef;
                 shadow.dir = c.dir;
                 shadow.rsrc = c.sno as i32;

@@ -202,6 +202,9 @@ fn unique(this: &mut Arc<Ambient>) -> &mut Ambient {
 struct Bridge<'a, 'b, 'r> {
     t: &'a mut Tracer<'r>,
     ray: &'b Ray,
+    /// The ambient ray type: 6.0a's TAMBIENT for the hemisphere behind the surface,
+    /// RAMBIENT for the one on the ray's side.
+    atyp: u16,
     local: Box<AmbientLocal>,
 }
 
@@ -214,11 +217,10 @@ impl AmbientTracer for Bridge<'_, '_, '_> {
         child_level: u32,
         _child_seed: u64,
     ) -> Option<AmbientSample> {
-        let Ok(mut ar) = self.t.spawn(
-            self.ray,
-            rtype::AMBIENT,
-            Some(Color::from_array(weight_coef)),
-        ) else {
+        let Ok(mut ar) = self
+            .t
+            .spawn(self.ray, self.atyp, Some(Color::from_array(weight_coef)))
+        else {
             return None;
         };
         ar.dir = dir;
@@ -309,15 +311,28 @@ impl AmbientCalc for AmbientHook {
             }
             _ => None,
         };
+        // 6.0a's multambient(): a normal against the surface's asks for the hemisphere
+        // behind it (samp_hemi's backside), sampled around the reversed normal with
+        // transmitted ambient rays
+        let backside = nrm.dot(r.ron) < 0.0;
         let hit = AmbientHit {
             point: r.rop,
-            normal: r.ron,
+            normal: if backside { -r.ron } else { r.ron },
             weight: r.rweight,
             ambient_level: level,
             seed,
             modifier,
         };
-        let mut bridge = Bridge { t, ray: r, local };
+        let mut bridge = Bridge {
+            t,
+            ray: r,
+            atyp: if backside {
+                rtype::TAMBIENT
+            } else {
+                rtype::RAMBIENT
+            },
+            local,
+        };
         let mut a = aval.to_array();
         shared.multambient(&mut bridge, &mut a, &hit, nrm);
         let local = bridge.local;
