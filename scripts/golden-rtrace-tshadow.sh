@@ -61,6 +61,23 @@ while n < 300:
 PY
 rtrace_golden tshadow_ld "$S/tshadow_ld.rad" $S/tshadow_ld.rays "$DET -ld+ -av .02 .02 .02 -ov"
 
+# -ld under a spotlight and a proximity source, which the shadow cache leaves out: 300 rays
+# as above with no edge filter (seed 13)
+python3 - > $S/tshadow_ld_spot.rays <<'PY'
+import random
+random.seed(13)
+for i in range(300):
+    x = random.uniform(-3.8, 3.8); y = random.uniform(-2.8, 2.8)
+    if i % 3 == 2:
+        o = (x + random.uniform(-.5, .5), y + random.uniform(-.5, .5), 0.8)
+    else:
+        o = (x + random.uniform(-.5, .5), y + random.uniform(-.5, .5), -2.0)
+    f = random.choice([1.2, 1.6, 2.2, 3.5, 6.0])
+    d = [x - o[0], y - o[1], 0 - o[2]]
+    print("%.6f %.6f %.6f %.6f %.6f %.6f" % (o + tuple(v * f for v in d)))
+PY
+rtrace_golden tshadow_ld_spot "$S/tshadow_ld_spot.rad" $S/tshadow_ld_spot.rays "$DET -ld+ -av .02 .02 .02 -ov"
+
 # Transmitted ambient: 6 panel points (trans, trans2 from below; BRTDfunc from above),
 # each ray repeated 200 times (the reference's ambient sampling is random), direction
 # lengths for -ld: 1 (or 0.8) beyond the panel.

@@ -93,6 +93,8 @@ struct Contrib {
     coef: Color,
     val: Color,
     brt: f32,
+    /// The reference would first ask its shadow cache for this sample (see direct()).
+    cached: bool,
 }
 
 /// One thread's tracing state: random numbers, source statistics, scratch buffers. Create
@@ -642,6 +644,10 @@ impl<'r> Tracer<'r> {
         while self.srcray(&mut sr, r, &mut si) {
             let mut c = Contrib {
                 sno: sr.rsrc as usize,
+                cached: si.np == 1
+                    && self.srcs[sr.rsrc as usize].sflags
+                        & (SSKIP | source::SPROX | source::SSPOT | SVIRTUAL)
+                        == 0,
                 ..Default::default()
             };
             c.coef = f(sr.dir, si.dom);
@@ -704,10 +710,17 @@ impl<'r> Tracer<'r> {
                 let thru = (r.rod > 0.0) != (r.ron.dot(c.dir) > 0.0);
                 let st = if thru { rtype::TSHADOW } else { rtype::RSHADOW };
                 self.spawn_into(shadow, r, st, None);
-                // The reference 6.0a rtrace does not stop its transmitted shadow rays at
-                // the -ld distance left (its transmitted ambient and specular rays it
-                // does): an occluder beyond it still shadows (golden tshadow_ld).
-                shadow.rmax = 0.0;
+                // The reference 6.0a rtrace asks its shadow cache (srcobstr.c, SHADCACHE)
+                // before it traces a shadow ray to an unsubdivided source that is no
+                // spotlight, virtual or proximity source: the opaque blocker recorded for
+                // the ray's cell blocks it at any distance, so such a transmitted shadow
+                // ray is in effect not cut short by the -ld distance left (goldens
+                // tshadow_ld, tshadow_ld_spot). We keep no cache and leave those rays
+                // unlimited, which differs only where a cell at a shadow's edge has no
+                // blocker recorded.
+                if c.cached {
+                    shadow.rmax = 0.0;
+                }
                 shadow.rcoef = c.coef;
                 shadow.dir = c.dir;
                 shadow.rsrc = c.sno as i32;

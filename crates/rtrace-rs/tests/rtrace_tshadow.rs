@@ -69,17 +69,28 @@ fn transmitted_shadow_rays_carry_the_new_clip_set_through_antimatter() {
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
 }
 
-/// -ld with transmitted shadow rays: the reference does not stop them at the distance
-/// the primary ray has left, although 6.0a's rayorigin() hands it on: direct() first
-/// asks its shadow cache (srcobstr.c, SHADCACHE), which blocks a source when the cell's
-/// recorded blocker lies across the unlimited ray. We keep no such cache and leave the
-/// shadow rays unlimited, which is the same away from the cache cells at a shadow's edge
-/// (there the cell may have recorded no blocker and the limited ray gets through): the
-/// golden's 300 rays keep 0.5 from every blocker edge. Limited as rayorigin() has it,
-/// 120 of them differ.
+/// -ld with transmitted shadow rays to a distant source and a sphere lamp: the reference
+/// does not stop them at the distance the primary ray has left, although 6.0a's
+/// rayorigin() hands it on: direct() first asks its shadow cache (srcobstr.c,
+/// SHADCACHE), which blocks a source when the cell's recorded blocker lies across the
+/// unlimited ray. We keep no such cache and leave these shadow rays unlimited, which is
+/// the same away from the cache cells at a shadow's edge (there a cell may have no
+/// blocker recorded and the limited ray gets through; 6 of 300 unfiltered random rays):
+/// the golden's 300 rays keep 0.5 from every blocker edge. Limited as rayorigin() has
+/// it, 120 of them differ.
 #[test]
-fn transmitted_shadow_rays_are_not_cut_short_by_the_distance_limit() {
+fn transmitted_shadow_rays_to_cached_sources_ignore_the_distance_limit() {
     let (ours, reference) = run_golden("tshadow_ld");
+    assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
+}
+
+/// -ld with transmitted shadow rays to a spotlight and a proximity source (a glow with a
+/// radius), which the shadow cache leaves out: they stop at the distance left, so a
+/// blocker beyond it casts no shadow (300 rays; as reflections, which start unlimited,
+/// 97 differed).
+#[test]
+fn transmitted_shadow_rays_to_uncached_sources_keep_the_distance_limit() {
+    let (ours, reference) = run_golden("tshadow_ld_spot");
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
 }
 
@@ -138,6 +149,7 @@ fn random_rays_through_transmitting_surfaces_match_reference_rtrace_live() {
     for (scene, extra, n) in [
         ("fixtures/scenes/tshadow_anti.rad", "-ld-", 2000),
         ("fixtures/scenes/tshadow_ld.rad", "-ld-", 1000),
+        ("fixtures/scenes/tshadow_ld_spot.rad", "-ld+", 1000),
     ] {
         let oct = dir.path().join("scene.oct");
         std::fs::write(&oct, pipe(&bin.join("oconv"), &[scene], b"")).unwrap();
