@@ -95,13 +95,17 @@ rtrace_golden tambient_lrneg1 "$S/tambient.rad" $S/tambient.rays "$AMB -lr -1 -o
 rtrace_golden tambient_ld "$S/tambient.rad" $S/tambient.rays "$AMB -lr 8 -ld+ -ov"
 
 # m_mirror's alternate not found: 24 deterministic rays at the three mirrors from below
-# (their fronts) and above, then floor points under each mirror at -ab 1 (200 each),
-# whose ambient rays meet the mirror fronts.
+# (their fronts) and above, and 9 at floor points under them, lit by the second lamp's
+# virtual sources in the mirrors; then floor points under each mirror at -ab 1 (200
+# each), whose ambient rays meet the mirror fronts.
 python3 - > $S/mirror_alt.rays <<'PY'
 for x in (-3, -2, 0, 0.7, 2.2, 3.5):
     for y in (-0.5, 0.6):
         print(x, y, 0.5, 0.05, 0.02, 1)
         print(x, y, 2.5, 0.05, -0.02, -1)
+for x in (-2.75, 0, 2.75):
+    for y in (-0.4, 0.1, 0.7):
+        print(x, y, 0.5, 0, 0, -1)
 PY
 python3 - > $S/mirror_alt_amb.rays <<'PY'
 for x in (-2.75, 0, 2.75):

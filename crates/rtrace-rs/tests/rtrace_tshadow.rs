@@ -111,8 +111,9 @@ fn transmitted_ambient_rays_keep_the_distance_limit() {
 }
 
 /// 6.0a's m_mirror: an alternate material defined only after the mirror, defined nowhere,
-/// or a texture without a material leaves the mirror unshaded, so rays pass through it
-/// (before: a fatal "unknown modifier" for the first two).
+/// or a texture without a material leaves the mirror unshaded, so rays pass through it,
+/// while the shadow rays aimed at the mirrors' virtual sources are still reflected
+/// (33 rays; before: a fatal "unknown modifier" for the first two).
 #[test]
 fn mirror_with_unfound_alternate_lets_rays_through() {
     let (ours, reference) = run_golden("mirror_alt");
