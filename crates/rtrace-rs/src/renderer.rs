@@ -95,6 +95,8 @@ struct Contrib {
     coef: Color,
     val: Color,
     brt: f32,
+    /// The reference would first ask its shadow cache for this sample (see direct()).
+    cached: bool,
 }
 
 /// One thread's tracing state: random numbers, source statistics, scratch buffers. Create
@@ -227,7 +229,7 @@ impl<'r> Tracer<'r> {
     }
 
     /// Spawn a child ray of `parent` (Radiance rayorigin()); Err if it must not be traced.
-    pub fn spawn(&mut self, parent: &Ray, rt: u8, rc: Option<Color>) -> Result<Ray, Ray> {
+    pub fn spawn(&mut self, parent: &Ray, rt: u16, rc: Option<Color>) -> Result<Ray, Ray> {
         let mut r = parent.clone();
         if self.respawn(&mut r, parent, rt, rc) {
             Ok(r)
@@ -239,14 +241,14 @@ impl<'r> Tracer<'r> {
     /// [`Tracer::spawn`] into the ray record `r`, which is made a copy of `parent` first
     /// (records reused ray after ray are copied once, not twice); false if it must not
     /// be traced.
-    pub fn spawn_into(&mut self, r: &mut Ray, parent: &Ray, rt: u8, rc: Option<Color>) -> bool {
+    pub fn spawn_into(&mut self, r: &mut Ray, parent: &Ray, rt: u16, rc: Option<Color>) -> bool {
         // (respawn sets the rest of the record, as after r.clone_from(parent))
         r.copy_for_respawn(parent);
         self.respawn(r, parent, rt, rc)
     }
 
     /// The rest of spawn, on `x`, a copy of `parent`.
-    fn respawn(&mut self, x: &mut Ray, parent: &Ray, rt: u8, rc: Option<Color>) -> bool {
+    fn respawn(&mut self, x: &mut Ray, parent: &Ray, rt: u16, rc: Option<Color>) -> bool {
         let o = self.opts();
         let ok = x.respawn(parent, rt, rc, o.maxdepth, o.minweight, &mut self.rng);
         x.rno = self.nrays;
@@ -648,6 +650,10 @@ impl<'r> Tracer<'r> {
         while self.srcray(&mut sr, r, &mut si) {
             let mut c = Contrib {
                 sno: sr.rsrc as usize,
+                cached: si.np == 1
+                    && self.srcs[sr.rsrc as usize].sflags
+                        & (SSKIP | source::SPROX | source::SSPOT | SVIRTUAL)
+                        == 0,
                 ..Default::default()
             };
             c.coef = f(sr.dir, si.dom);
@@ -704,7 +710,23 @@ impl<'r> Tracer<'r> {
                 let c = cnt[ci];
                 // The source ray record is free by now: the shadow ray reuses it.
                 let shadow = &mut sr;
-                self.spawn_into(shadow, r, rtype::SHADOW, None);
+                // 6.0a's direct(): a source behind the surface (thrudir) is tested with a
+                // transmitted shadow ray, which keeps the new antimatter clip set and is a
+                // link that antimatter counts; one on the ray's side with a reflected one
+                let thru = (r.rod > 0.0) != (r.ron.dot(c.dir) > 0.0);
+                let st = if thru { rtype::TSHADOW } else { rtype::RSHADOW };
+                self.spawn_into(shadow, r, st, None);
+                // The reference 6.0a rtrace asks its shadow cache (srcobstr.c, SHADCACHE)
+                // before it traces a shadow ray to an unsubdivided source that is no
+                // spotlight, virtual or proximity source: the opaque blocker recorded for
+                // the ray's cell blocks it at any distance, so such a transmitted shadow
+                // ray is in effect not cut short by the -ld distance left (goldens
+                // tshadow_ld, tshadow_ld_spot). We keep no cache and leave those rays
+                // unlimited, which differs only where a cell at a shadow's edge has no
+                // blocker recorded.
+                if c.cached {
+                    shadow.rmax = 0.0;
+                }
                 shadow.rcoef = c.coef;
                 shadow.dir = c.dir;
                 shadow.rsrc = c.sno as i32;
