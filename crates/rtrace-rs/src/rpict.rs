@@ -398,6 +398,8 @@ pub struct Frame<'a> {
 }
 
 type Rgbf = [f32; 3];
+/// A row's base samples (colour and distance), in fillscanline's order.
+type BaseSamples = Vec<(Rgbf, f32)>;
 /// A strip's scanline bar (rpict's scanbar) and its distances (zbar).
 type Bars = (Vec<Vec<Rgbf>>, Vec<Vec<f32>>);
 
@@ -415,6 +417,143 @@ fn bigdiff(c1: &Rgbf, c2: &Rgbf, md: f64) -> bool {
         (a - b > md * b) | (b - a > md * a)
     };
     test(0) | test(1) | test(2)
+}
+
+/// A conservative single-precision form of [`bigdiff`] for four columns at once:
+/// where it finds two colours close, bigdiff finds them close too, so the pixels
+/// interpolated on its word are rpict's. Two components are close when the smaller
+/// lies in [2^-100, 2^99] and |a - b| (rounded to f32) is at most md' * min(a, b),
+/// md' = md (1 - 2^-18) rounded to f32, for 2^-20 <= md <= 1 (so the larger is at
+/// most twice the smaller: no overflow, and every product is a normal number). The
+/// f32 roundings (each under 2^-24 relative) then leave |a - b| < md min(a, b)
+/// (1 - 2^-19), which bigdiff's double-precision tests (2^-53) cannot turn into a
+/// difference. Colours it cannot judge (zeros, negatives, NaN) go to bigdiff itself.
+#[derive(Clone, Copy)]
+struct QuietTest {
+    mdp: Option<f32>,
+}
+
+impl QuietTest {
+    fn new(md: f64) -> QuietTest {
+        let ok = (2f64.powi(-20)..=1.0).contains(&md);
+        QuietTest {
+            mdp: ok.then(|| (md * (1.0 - 2f64.powi(-18))) as f32),
+        }
+    }
+
+    /// A bar of three rows over four columns (fillscanbar at -ps 4), its bottom `c0`
+    /// and top `c3` rows given, without forced samples: the number of leading columns
+    /// whose two midpoints fill_short would interpolate, their interpolations (as
+    /// fill_midpoint makes them) in `v1` and `v2`; the other columns of `v1` and `v2`
+    /// are left to be overwritten. 0 where the test is not available.
+    #[inline]
+    fn bar3_columns(&self, c0: &[Rgbf], c3: &[Rgbf], v1: &mut [Rgbf], v2: &mut [Rgbf]) -> usize {
+        let Some(mdp) = self.mdp else { return 0 };
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: SSE2 is part of every x86_64 target (its baseline).
+            unsafe { bar3_columns_sse2(mdp, c0, c3, v1, v2) }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            let _ = (mdp, c0, c3, v1, v2);
+            0
+        }
+    }
+}
+
+/// [`QuietTest::bar3_columns`] with SSE2: the components of four pixels taken apart
+/// into lanes, the interpolations in the same single-precision operations as
+/// fill_midpoint (a product each, then the sum: no fused multiply-add).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "sse2")]
+fn bar3_columns_sse2(
+    mdp: f32,
+    c0: &[Rgbf],
+    c3: &[Rgbf],
+    v1: &mut [Rgbf],
+    v2: &mut [Rgbf],
+) -> usize {
+    use std::arch::x86_64::*;
+    let (Ok(c0), Ok(c3), Ok(v1), Ok(v2)) = (
+        <&[Rgbf; 4]>::try_from(c0),
+        <&[Rgbf; 4]>::try_from(c3),
+        <&mut [Rgbf; 4]>::try_from(v1),
+        <&mut [Rgbf; 4]>::try_from(v2),
+    ) else {
+        return 0;
+    };
+    let lanes = |p: &[Rgbf; 4]| -> [__m128; 3] {
+        let f = p.as_flattened();
+        // SAFETY: `f` holds 12 floats, read as three groups of four.
+        let (a, b, c) = unsafe {
+            (
+                _mm_loadu_ps(f.as_ptr()),
+                _mm_loadu_ps(f.as_ptr().add(4)),
+                _mm_loadu_ps(f.as_ptr().add(8)),
+            )
+        };
+        // a = r0 g0 b0 r1, b = g1 b1 r2 g2, c = b2 r3 g3 b3
+        let t1 = _mm_shuffle_ps::<0b00_01_00_10>(b, c);
+        let r = _mm_shuffle_ps::<0b10_00_11_00>(a, t1);
+        let t2 = _mm_shuffle_ps::<0b00_00_00_01>(a, b);
+        let t3 = _mm_shuffle_ps::<0b00_10_00_11>(b, c);
+        let g = _mm_shuffle_ps::<0b10_00_10_00>(t2, t3);
+        let t4 = _mm_shuffle_ps::<0b00_01_00_10>(a, b);
+        let t5 = _mm_shuffle_ps::<0b00_11_00_00>(c, c);
+        let bl = _mm_shuffle_ps::<0b10_00_10_00>(t4, t5);
+        [r, g, bl]
+    };
+    let lo = _mm_set1_ps(2f32.powi(-100));
+    let hi = _mm_set1_ps(2f32.powi(99));
+    let md = _mm_set1_ps(mdp);
+    let abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fff_ffff));
+    // One bit a lane: every component of `a` close to `b`'s.
+    let close = |a: &[__m128; 3], b: &[__m128; 3]| {
+        let mut all = _mm_castsi128_ps(_mm_set1_epi32(-1));
+        for k in 0..3 {
+            let (x, y) = (a[k], b[k]);
+            let mn = _mm_min_ps(x, y);
+            let in_range = _mm_and_ps(_mm_cmpge_ps(mn, lo), _mm_cmple_ps(mn, hi));
+            let diff = _mm_and_ps(_mm_sub_ps(x, y), abs_mask);
+            let near = _mm_cmple_ps(diff, _mm_mul_ps(md, mn));
+            all = _mm_and_ps(all, _mm_and_ps(in_range, near));
+        }
+        _mm_movemask_ps(all) as u32
+    };
+    let lerp = |end: &[__m128; 3], start: &[__m128; 3], len: usize| {
+        let ratio = SPAN_RATIO[len];
+        let (r, q) = (_mm_set1_ps(ratio as f32), _mm_set1_ps((1.0 - ratio) as f32));
+        [0, 1, 2].map(|k| _mm_add_ps(_mm_mul_ps(end[k], r), _mm_mul_ps(start[k], q)))
+    };
+    let (a0, a3) = (lanes(c0), lanes(c3));
+    let m1 = close(&a0, &a3);
+    let a1 = lerp(&a3, &a0, 3);
+    let m2 = close(&a1, &a3);
+    let a2 = lerp(&a3, &a1, 2);
+    // The lanes put back together as four pixels.
+    let store = |v: &[__m128; 3], out: &mut [Rgbf; 4]| {
+        let [r, g, bl] = *v;
+        let rg01 = _mm_unpacklo_ps(r, g); // r0 g0 r1 g1
+        let rg23 = _mm_unpackhi_ps(r, g); // r2 g2 r3 g3
+        let t = _mm_shuffle_ps::<0b00_10_00_00>(bl, rg01); // b0 . r1 .
+        let a = _mm_shuffle_ps::<0b10_00_01_00>(rg01, t); // r0 g0 b0 r1
+        let t1 = _mm_shuffle_ps::<0b01_01_11_11>(rg01, bl); // g1 . b1 .
+        let b = _mm_shuffle_ps::<0b01_00_10_00>(t1, rg23); // g1 b1 r2 g2
+        let t2 = _mm_shuffle_ps::<0b10_10_10_10>(bl, rg23); // b2 . r3 .
+        let t3 = _mm_shuffle_ps::<0b11_11_11_11>(rg23, bl); // g3 . b3 .
+        let c = _mm_shuffle_ps::<0b10_00_10_00>(t2, t3); // b2 r3 g3 b3
+        let f = out.as_flattened_mut();
+        // SAFETY: `f` holds 12 floats, written as three groups of four.
+        unsafe {
+            _mm_storeu_ps(f.as_mut_ptr(), a);
+            _mm_storeu_ps(f.as_mut_ptr().add(4), b);
+            _mm_storeu_ps(f.as_mut_ptr().add(8), c);
+        }
+    };
+    store(&a1, v1);
+    store(&a2, v2);
+    (m1 & m2).trailing_ones().min(4) as usize
 }
 
 /// One strip's rendering state: its tracer and its rows.
@@ -683,7 +822,7 @@ impl<'a> Frame<'a> {
     ) -> Result<(), RpictError> {
         use crate::ambient::AmbientLocal;
         use std::sync::atomic::{AtomicBool, AtomicUsize};
-        use std::sync::{Condvar, Mutex, OnceLock};
+        use std::sync::{Condvar, Mutex};
         let (hstep, ystep0) = self.steps();
         // The sampled rows, top first, as rpict's render() visits them.
         let mut ys = vec![rows_top];
@@ -723,8 +862,13 @@ impl<'a> Frame<'a> {
             v.push(0);
             v
         });
-        let base: Vec<OnceLock<Vec<(Rgbf, f32)>>> = (0..n).map(|_| OnceLock::new()).collect();
+        // Chain row j's base samples, taken by the chain once `base_ready[j]`; their
+        // buffers go back to `spare_base` for the rows further down (fresh memory costs
+        // a page fault per page).
+        let base: Vec<Mutex<Option<BaseSamples>>> = (0..n).map(|_| Mutex::new(None)).collect();
+        let base_ready: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
         let base_claimed: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
+        let spare_base = Mutex::new(Vec::<BaseSamples>::new());
         // The chain rows, each freed when the last strip using it is done (so that
         // their memory serves the rows further down).
         let rows: Vec<Mutex<Option<Arc<BoundaryRow>>>> = (0..n).map(|_| Mutex::new(None)).collect();
@@ -788,28 +932,35 @@ impl<'a> Frame<'a> {
             {
                 return false;
             }
-            let mut v = Vec::new();
+            let mut v = spare_base
+                .lock()
+                .ok()
+                .and_then(|mut s| s.pop())
+                .unwrap_or_default();
             unit(&mut || {
                 let mut st = self.strip();
-                v = st.base_samples(ys[j], (j + 1) & 1 == 1, hstep);
+                st.base_samples(&mut v, ys[j], (j + 1) & 1 == 1, hstep);
                 self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
             });
-            let _ = base[j].set(v);
+            if let Ok(mut b) = base[j].lock() {
+                *b = Some(v);
+            }
+            base_ready[j].store(true, Ordering::Release);
             notify();
             true
         };
         // Chain row j's base samples once done; while another thread makes them, the
         // waiting chain makes those of rows further on.
-        let wait_base = |j: usize| -> Option<&Vec<(Rgbf, f32)>> {
+        let wait_base = |j: usize| -> Option<BaseSamples> {
             loop {
-                if let Some(v) = base[j].get() {
-                    return Some(v);
+                if base_ready[j].load(Ordering::Acquire) {
+                    return base[j].lock().ok().and_then(|mut b| b.take());
                 }
                 if failed.load(Ordering::Relaxed) {
                     return None;
                 }
                 if !(j + 1..n.min(j + BASE_LOOKAHEAD)).any(make_base) {
-                    pause_unless(&|| base[j].get().is_some());
+                    pause_unless(&|| base_ready[j].load(Ordering::Acquire));
                 }
             }
         };
@@ -846,7 +997,7 @@ impl<'a> Frame<'a> {
                             &mut nc,
                             y,
                             hstep,
-                            Some(bv),
+                            Some(&bv),
                         );
                     } else {
                         st.fillscanline::<false>(
@@ -856,7 +1007,7 @@ impl<'a> Frame<'a> {
                             &mut nc,
                             y,
                             hstep,
-                            Some(bv),
+                            Some(&bv),
                         );
                     }
                     if needs_drawn(j) {
@@ -873,6 +1024,9 @@ impl<'a> Frame<'a> {
                     }
                     self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
                 });
+                if let Ok(mut s) = spare_base.lock() {
+                    s.push(bv);
+                }
                 *lock_row(j) = Some(Arc::new(BoundaryRow {
                     row,
                     z,
@@ -1257,11 +1411,12 @@ impl Strip<'_, '_> {
     }
 
     /// The base samples fillscanline takes of row `y` (pixel 0, then every `xstep`
-    /// from the zig-zag start, the last at the row's end), in its order.
-    fn base_samples(&mut self, y: i64, odd: bool, xstep0: i64) -> Vec<(Rgbf, f32)> {
+    /// from the zig-zag start, the last at the row's end), in its order, into `out`.
+    fn base_samples(&mut self, out: &mut BaseSamples, y: i64, odd: bool, xstep0: i64) {
         let xres = self.frame.hres;
         let mut xstep = xstep0;
-        let mut out = Vec::with_capacity((xres / xstep0.max(1) + 3) as usize);
+        out.clear();
+        out.reserve((xres / xstep0.max(1) + 3) as usize);
         out.push(self.pixvalue(0, y));
         let mut i = if odd { xstep } else { xstep / 2 };
         while i < xres - 1 + xstep {
@@ -1272,7 +1427,6 @@ impl Strip<'_, '_> {
             out.push(self.pixvalue(i, y));
             i += xstep;
         }
-        out
     }
 
     /// rpict fillscanline(): base samples of row `y` with zig-zag quincunx starts.
@@ -1362,11 +1516,26 @@ impl Strip<'_, '_> {
             // steps over the bar's rows as slices (no row lookups per pixel).
             if let [r0, r1, r2, r3, ..] = bar {
                 let (r0, r1, r2, r3) = (&r0[..xres], &mut r1[..xres], &mut r2[..xres], &r3[..xres]);
-                for i in 0..xres {
+                let quiet = QuietTest::new(self.frame.maxdiff);
+                let mut i = 0;
+                while i < xres {
+                    if b / 2 == 0 && i + 4 <= xres {
+                        // Four columns at once where neither midpoint is forced: those
+                        // whose midpoints certainly do not differ are interpolated.
+                        let (c0, c3) = (&r0[i..i + 4], &r3[i..i + 4]);
+                        let (v1, v2) = (&mut r1[i..i + 4], &mut r2[i..i + 4]);
+                        let n = quiet.bar3_columns(c0, c3, v1, v2);
+                        if n > 0 {
+                            b = 0;
+                            i += n;
+                            continue;
+                        }
+                    }
                     let mut v = [r0[i], [0f32; 3], [0f32; 3], r3[i]];
                     b = self.fill_short::<false>(&mut v, &mut [], i as i64, y, 0, ysize, b / 2);
                     r1[i] = v[1];
                     r2[i] = v[2];
+                    i += 1;
                 }
                 return;
             }
@@ -1764,6 +1933,19 @@ fn rgbe_planes(row: &[Rgbf], planes: [&mut [u8]; 4]) {
         &mut pb[..row.len()],
         &mut pe[..row.len()],
     );
+    // SAFETY: SSE2 is part of every x86_64 target (its baseline), so the function's
+    // target features are always there.
+    #[cfg(target_arch = "x86_64")]
+    let done = unsafe { rgbe_planes_sse2(row, [&mut *pr, &mut *pg, &mut *pb, &mut *pe]) };
+    #[cfg(not(target_arch = "x86_64"))]
+    let done = 0;
+    let (row, pr, pg, pb, pe) = (
+        &row[done..],
+        &mut pr[done..],
+        &mut pg[done..],
+        &mut pb[done..],
+        &mut pe[done..],
+    );
     let blocks = row.len() / N * N;
     let chunks = row[..blocks]
         .chunks_exact(N)
@@ -1819,6 +2001,78 @@ fn rgbe_planes(row: &[Rgbf], planes: [&mut [u8]; 4]) {
     for k in blocks..row.len() {
         [pr[k], pg[k], pb[k], pe[k]] = rgbe(row[k]);
     }
+}
+
+/// The 8-pixel blocks of [`rgbe_planes`] with SSE2 (every x86_64 has it): the
+/// components taken apart by shuffles rather than one by one, the same operations
+/// as `rgbe` in four lanes (maxps picks as `if a > b { a } else { b }` does, NaN
+/// included; the clamped products are floored by truncation, exact for 0..=255);
+/// returns the number of pixels done (a multiple of 8).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "sse2")]
+fn rgbe_planes_sse2(row: &[Rgbf], planes: [&mut [u8]; 4]) -> usize {
+    use std::arch::x86_64::*;
+    const N: usize = 8;
+    let [pr, pg, pb, pe] = planes;
+    let blocks = row.len() / N * N;
+    let flat = row[..blocks].as_flattened();
+    let zero = _mm_setzero_ps();
+    let top = _mm_set1_ps(255.0);
+    let black = _mm_set1_ps(BLACK_LIMIT);
+    let ff = _mm_set1_epi32(0xff);
+    let c261 = _mm_set1_epi32(261);
+    let two = _mm_set1_epi32(2);
+    // Four pixels: their (red, green, blue, exponent) bytes as four lanes of i32 each.
+    let four = |p: &[f32]| -> [__m128i; 4] {
+        let a = _mm_set_ps(p[3], p[2], p[1], p[0]);
+        let b = _mm_set_ps(p[7], p[6], p[5], p[4]);
+        let c = _mm_set_ps(p[11], p[10], p[9], p[8]);
+        // a = r0 g0 b0 r1, b = g1 b1 r2 g2, c = b2 r3 g3 b3
+        let t1 = _mm_shuffle_ps::<0b00_01_00_10>(b, c); // b2 . c1 .
+        let r = _mm_shuffle_ps::<0b10_00_11_00>(a, t1); // a0 a3 b2 c1
+        let t2 = _mm_shuffle_ps::<0b00_00_00_01>(a, b); // a1 . b0 .
+        let t3 = _mm_shuffle_ps::<0b00_10_00_11>(b, c); // b3 . c2 .
+        let g = _mm_shuffle_ps::<0b10_00_10_00>(t2, t3); // a1 b0 b3 c2
+        let t4 = _mm_shuffle_ps::<0b00_01_00_10>(a, b); // a2 . b1 .
+        let t5 = _mm_shuffle_ps::<0b00_11_00_00>(c, c); // c0 . c3 .
+        let bl = _mm_shuffle_ps::<0b10_00_10_00>(t4, t5); // a2 b1 c0 c3
+        let d = _mm_max_ps(bl, _mm_max_ps(r, g));
+        let biased = _mm_and_si128(_mm_srli_epi32::<23>(_mm_castps_si128(d)), ff);
+        let scale = _mm_castsi128_ps(_mm_slli_epi32::<23>(_mm_and_si128(
+            _mm_sub_epi32(c261, biased),
+            ff,
+        )));
+        // All ones where the pixel is kept (d > the black limit, NaN not); 255 where
+        // it is kept and infinite.
+        let keep = _mm_castps_si128(_mm_cmpgt_ps(d, black));
+        let force = _mm_and_si128(_mm_and_si128(keep, _mm_cmpeq_epi32(biased, ff)), ff);
+        let comp = |v: __m128| {
+            let v = _mm_min_ps(_mm_max_ps(_mm_mul_ps(v, scale), zero), top);
+            _mm_or_si128(_mm_and_si128(_mm_cvttps_epi32(v), keep), force)
+        };
+        let e = _mm_and_si128(_mm_add_epi32(biased, two), ff);
+        [
+            comp(r),
+            comp(g),
+            comp(bl),
+            _mm_or_si128(_mm_and_si128(e, keep), force),
+        ]
+    };
+    for (k, px) in flat.chunks_exact(3 * N).enumerate() {
+        let [r0, g0, b0, e0] = four(&px[..12]);
+        let [r1, g1, b1, e1] = four(&px[12..]);
+        // Lanes of 0..=255 (0xff for the forced ones) pack exactly into bytes.
+        let rg = _mm_packus_epi16(_mm_packs_epi32(r0, r1), _mm_packs_epi32(g0, g1));
+        let be = _mm_packus_epi16(_mm_packs_epi32(b0, b1), _mm_packs_epi32(e0, e1));
+        let lo = |v: __m128i| (_mm_cvtsi128_si64(v) as u64).to_le_bytes();
+        let hi = |v: __m128i| lo(_mm_srli_si128::<8>(v));
+        let o = k * N;
+        pr[o..o + N].copy_from_slice(&lo(rg));
+        pg[o..o + N].copy_from_slice(&hi(rg));
+        pb[o..o + N].copy_from_slice(&lo(be));
+        pe[o..o + N].copy_from_slice(&hi(be));
+    }
+    blocks
 }
 
 /// Scanlines that survive in a picture left by a killed rpict (rpict salvage()):
@@ -2162,7 +2416,7 @@ fn render_frame(
                 .map_err(|_| err(format!("cannot open output file \"{p}\"")))?;
             Box::new(std::io::BufWriter::new(f))
         }
-        None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
+        None => stdout_writer(),
     };
     let werr = |_| err("write error in render");
     out.write_all(head.as_bytes()).map_err(werr)?;
@@ -2252,6 +2506,23 @@ fn render_frame(
         report(frame.rays(), 100.0, start);
     }
     Ok(())
+}
+
+/// The standard output for the picture: on Unix its file descriptor written directly
+/// (the standard library's stdout is line-buffered, which searches the binary
+/// scanlines for newlines and copies them).
+fn stdout_writer() -> Box<dyn Write> {
+    #[cfg(unix)]
+    {
+        use std::os::fd::AsFd;
+        if let Ok(fd) = std::io::stdout().as_fd().try_clone_to_owned() {
+            return Box::new(std::io::BufWriter::with_capacity(
+                1 << 16,
+                std::fs::File::from(fd),
+            ));
+        }
+    }
+    Box::new(std::io::BufWriter::new(std::io::stdout().lock()))
 }
 
 /// Render a picture into memory (rows top first) — the library entry for other crates
@@ -2395,6 +2666,81 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The quiet test of the -ps 4 bars never calls close what bigdiff calls
+    /// different, and interpolates as fill_midpoint does: random colour pairs around
+    /// the -pt thresholds (ratios within a few ulps of 1 + md, where the single and
+    /// double precision tests part), over exponents near the ends of its range, and
+    /// the special values; every pair is checked exactly (no tolerance).
+    #[test]
+    fn quiet_bar_columns_agree_with_bigdiff() {
+        let mut rng = SampleRng::new(13);
+        let mut quiet_columns = 0usize;
+        for &md in &[0.05, 0.1, 1.0, 2f64.powi(-20), 0.3] {
+            let qt = QuietTest::new(md);
+            let ratio1 = SPAN_RATIO[3];
+            let (r1, q1) = (ratio1 as f32, (1.0 - ratio1) as f32);
+            let special = [
+                0.0,
+                -0.0,
+                -1.0,
+                f32::NAN,
+                f32::INFINITY,
+                1e-38,
+                1e-30,
+                2e29,
+                7e29,
+            ];
+            for _ in 0..40_000 {
+                let mut c0 = [[0f32; 3]; 4];
+                let mut c3 = [[0f32; 3]; 4];
+                for j in 0..4 {
+                    for k in 0..3 {
+                        let e = (rng.next() * 220.0 - 110.0) as i32;
+                        let a = (rng.next() + 0.5) * 2f64.powi(e);
+                        // mostly within the threshold, some at it to a few ulps
+                        let f = match (rng.next() * 4.0) as u32 {
+                            0 => 1.0 + md * (rng.next() * 0.98),
+                            1 => 1.0 + md * (1.0 + (rng.next() - 0.5) * 1e-6),
+                            2 => 1.0 / (1.0 + md * (1.0 + (rng.next() - 0.5) * 1e-6)),
+                            _ => 1.0 - md * rng.next() * 0.5,
+                        };
+                        c0[j][k] = a as f32;
+                        c3[j][k] = (a * f) as f32;
+                        if rng.next() < 0.01 {
+                            c0[j][k] = special[(rng.next() * special.len() as f64) as usize];
+                        }
+                        if rng.next() < 0.01 {
+                            c3[j][k] = special[(rng.next() * special.len() as f64) as usize];
+                        }
+                    }
+                }
+                let (mut v1, mut v2) = ([[0f32; 3]; 4], [[0f32; 3]; 4]);
+                let n = qt.bar3_columns(&c0, &c3, &mut v1, &mut v2);
+                for j in 0..n {
+                    // fill_midpoint's first and second midpoints of the bar column
+                    let (a, b) = (c0[j], c3[j]);
+                    assert!(!bigdiff(&a, &b, md), "{a:?} {b:?} md {md}");
+                    let w1 = [0, 1, 2].map(|k| b[k] * r1 + a[k] * q1);
+                    assert_eq!(v1[j], w1);
+                    assert!(!bigdiff(&w1, &b, md), "{w1:?} {b:?} md {md}");
+                    let w2 = [0, 1, 2].map(|k| b[k] * 0.5f32 + w1[k] * 0.5f32);
+                    assert_eq!(v2[j], w2);
+                }
+                quiet_columns += n;
+            }
+        }
+        // the test must see quiet columns (about half of them are by construction)
+        assert!(quiet_columns > 10_000, "{quiet_columns}");
+        // outside 2^-20 <= md <= 1 the test stands aside
+        let (c, mut v) = ([[1f32; 3]; 4], [[0f32; 3]; 4]);
+        let mut w = v;
+        assert_eq!(QuietTest::new(1.5).bar3_columns(&c, &c, &mut v, &mut w), 0);
+        assert_eq!(
+            QuietTest::new(-0.05).bar3_columns(&c, &c, &mut v, &mut w),
+            0
+        );
     }
 
     /// rgbe() must give rad_picture::float_to_rgbe's bytes (Radiance setcolr) exactly:
