@@ -640,7 +640,7 @@ impl<'a> Frame<'a> {
         top: &BoundaryRow,
         bottom: &BoundaryRow,
         last: bool,
-        interior: &[&BoundaryRow],
+        interior: &mut [BoundaryRow],
         sink: &S,
     ) -> S::Strip {
         let mut s = self.strip();
@@ -794,7 +794,7 @@ impl<'a> Frame<'a> {
                     &rows[k],
                     &rows[k + 1],
                     last,
-                    &[],
+                    &mut [],
                     sink,
                 )
             })?;
@@ -1041,28 +1041,35 @@ impl<'a> Frame<'a> {
         };
         let strip = |s: usize| -> Option<S::Strip> {
             let (j0, j1) = strip_ends(s);
-            let held: Vec<Arc<BoundaryRow>> =
-                (j0..=j1).filter_map(|j| lock_row(j).clone()).collect();
-            if held.len() != j1 - j0 + 1 {
+            let (Some(top), Some(bottom)) = (lock_row(j0).clone(), lock_row(j1).clone()) else {
+                return None;
+            };
+            // The rows between are this strip's alone: taken, so that their buffers
+            // become the strip's rows rather than being copied into them.
+            let mut interior: Vec<BoundaryRow> = (j0 + 1..j1)
+                .filter_map(|j| lock_row(j).take())
+                .map(|r| Arc::try_unwrap(r).unwrap_or_else(|r| (*r).clone()))
+                .collect();
+            if interior.len() != j1 - j0 - 1 {
                 return None;
             }
-            let (top, bottom) = (&*held[0], &*held[held.len() - 1]);
-            let interior: Vec<&BoundaryRow> =
-                held[1..held.len() - 1].iter().map(|r| &**r).collect();
             let mut out = None;
             unit(&mut || {
                 out = Some(self.render_rows(
                     ys[j0],
                     ys[j1],
-                    top,
-                    bottom,
+                    &top,
+                    &bottom,
                     j1 + 1 == n,
-                    &interior,
+                    &mut interior,
                     sink,
                 ));
             });
-            drop(interior);
-            drop(held);
+            drop((top, bottom));
+            if let Ok(mut spare) = spare_rows.lock() {
+                // The strip's old row buffers, swapped into the rows taken.
+                spare.extend(interior.into_iter().map(|r| r.row));
+            }
             for j in j0..=j1 {
                 if uses[j].fetch_sub(1, Ordering::AcqRel) == 1 {
                     let freed = lock_row(j).take().and_then(|r| Arc::try_unwrap(r).ok());
@@ -1641,7 +1648,7 @@ impl Strip<'_, '_> {
         top: &BoundaryRow,
         bottom: &BoundaryRow,
         last: bool,
-        interior: &[&BoundaryRow],
+        interior: &mut [BoundaryRow],
         put: &mut impl FnMut(&[Rgbf], &[f32]),
     ) {
         thread_local! {
@@ -1684,10 +1691,11 @@ impl Strip<'_, '_> {
             if ypos == y_bot {
                 bar[0].copy_from_slice(&bottom.row);
                 zbar[0].copy_from_slice(&bottom.z);
-            } else if let Some((row, rest)) = interior.split_first() {
-                // A sampled row of the picture's one chain (Frame::render_chained).
-                bar[0].copy_from_slice(&row.row);
-                zbar[0].copy_from_slice(&row.z);
+            } else if let Some((row, rest)) = std::mem::take(&mut interior).split_first_mut() {
+                // A sampled row of the picture's one chain (Frame::render_chained),
+                // its buffers swapped in (the caller keeps the strip's old ones).
+                std::mem::swap(&mut bar[0], &mut row.row);
+                std::mem::swap(&mut zbar[0], &mut row.z);
                 interior = rest;
             } else {
                 let (b0, z0) = (&mut bar[0], &mut zbar[0]);
@@ -1764,6 +1772,7 @@ const STRIPS_WAITING: usize = 2;
 /// A row that two strips share: as sampled (the strip above interpolates from it) and
 /// with the small sources drawn in (the picture's row, which the strip below starts
 /// from), with the fillscanline state that the next row down continues.
+#[derive(Clone)]
 struct BoundaryRow {
     row: Vec<Rgbf>,
     z: Vec<f32>,
@@ -2182,6 +2191,8 @@ fn frame_name(pattern: &str, n: i64) -> String {
 /// Load the scene and render as rpict does; the whole program behind src/bin/rpict.rs.
 pub fn run(o: RpictOptions) -> Result<(), RpictError> {
     let start = Instant::now();
+    // Start the thread pool now: its threads come up while the scene loads.
+    rayon::spawn(|| ());
     crate::rtrace::diagnostics::set_warnings(o.warnings);
     if let Some(f) = &o.errfile {
         let argv: Vec<String> = std::env::args().collect();
