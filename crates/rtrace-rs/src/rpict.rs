@@ -441,6 +441,18 @@ impl QuietTest {
         }
     }
 
+    /// Whether the colours `a` and `b` are certainly close (bigdiff false); false
+    /// where the test cannot tell or is not available.
+    #[inline(always)]
+    fn pair(&self, a: &Rgbf, b: &Rgbf) -> bool {
+        match self.mdp {
+            // SAFETY: SSE2 is part of every x86_64 target (its baseline).
+            #[cfg(target_arch = "x86_64")]
+            Some(mdp) => unsafe { quiet_pair_sse2(mdp, a, b) },
+            _ => false,
+        }
+    }
+
     /// A bar of three rows over four columns (fillscanbar at -ps 4), its bottom `c0`
     /// and top `c3` rows given, without forced samples: the number of leading columns
     /// whose two midpoints fill_short would interpolate, their interpolations (as
@@ -460,6 +472,28 @@ impl QuietTest {
             0
         }
     }
+}
+
+/// [`QuietTest::pair`] with SSE2: the three components in three lanes (the fourth
+/// holds 1 in both, which is close).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "sse2")]
+#[inline]
+fn quiet_pair_sse2(mdp: f32, a: &Rgbf, b: &Rgbf) -> bool {
+    use std::arch::x86_64::*;
+    let x = _mm_set_ps(1.0, a[2], a[1], a[0]);
+    let y = _mm_set_ps(1.0, b[2], b[1], b[0]);
+    let mn = _mm_min_ps(x, y);
+    let in_range = _mm_and_ps(
+        _mm_cmpge_ps(mn, _mm_set1_ps(2f32.powi(-100))),
+        _mm_cmple_ps(mn, _mm_set1_ps(2f32.powi(99))),
+    );
+    let diff = _mm_and_ps(
+        _mm_sub_ps(x, y),
+        _mm_castsi128_ps(_mm_set1_epi32(0x7fff_ffff)),
+    );
+    let near = _mm_cmple_ps(diff, _mm_mul_ps(_mm_set1_ps(mdp), mn));
+    _mm_movemask_ps(_mm_and_ps(in_range, near)) == 0xf
 }
 
 /// [`QuietTest::bar3_columns`] with SSE2: the components of four pixels taken apart
@@ -560,6 +594,8 @@ fn bar3_columns_sse2(
 struct Strip<'f, 'r> {
     frame: &'f Frame<'r>,
     t: Tracer<'r>,
+    /// The frame's -pt as a quick test of colours certainly not different.
+    quiet: QuietTest,
 }
 
 impl<'a> Frame<'a> {
@@ -623,6 +659,7 @@ impl<'a> Frame<'a> {
         Strip {
             frame: self,
             t: self.ren.tracer(self.seed),
+            quiet: QuietTest::new(self.maxdiff),
         }
     }
 
@@ -1389,7 +1426,7 @@ impl Strip<'_, '_> {
         let maxdiff = self.frame.maxdiff;
         let zdiff = Z && 2.0 * (z[0] - z[l]).abs() as f64 > maxdiff * (z[0] + z[l]) as f64;
         let (c0, cl) = (line[0], line[l]);
-        if b > 0 || zdiff || bigdiff(&c0, &cl, maxdiff) {
+        if b > 0 || zdiff || (!self.quiet.pair(&c0, &cl) && bigdiff(&c0, &cl, maxdiff)) {
             let (c, d) = self.pixvalue(x + (xlen >> 1), y + (ylen >> 1));
             line[h] = c;
             if Z {
@@ -1523,7 +1560,7 @@ impl Strip<'_, '_> {
             // steps over the bar's rows as slices (no row lookups per pixel).
             if let [r0, r1, r2, r3, ..] = bar {
                 let (r0, r1, r2, r3) = (&r0[..xres], &mut r1[..xres], &mut r2[..xres], &r3[..xres]);
-                let quiet = QuietTest::new(self.frame.maxdiff);
+                let quiet = self.quiet;
                 let mut i = 0;
                 while i < xres {
                     if b / 2 == 0 && i + 4 <= xres {
