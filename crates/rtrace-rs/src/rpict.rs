@@ -2716,15 +2716,15 @@ mod tests {
         }
     }
 
-    /// The quiet test of the -ps 4 bars never calls close what bigdiff calls
-    /// different, and interpolates as fill_midpoint does: random colour pairs around
+    /// The quiet tests (of a pair, and of the -ps 4 bars) never call close what
+    /// bigdiff calls different, and the bars interpolate as fill_midpoint does: random colour pairs around
     /// the -pt thresholds (ratios within a few ulps of 1 + md, where the single and
     /// double precision tests part), over exponents near the ends of its range, and
     /// the special values; every pair is checked exactly (no tolerance).
     #[test]
     fn quiet_bar_columns_agree_with_bigdiff() {
         let mut rng = SampleRng::new(13);
-        let mut quiet_columns = 0usize;
+        let (mut quiet_columns, mut quiet_pairs) = (0usize, 0usize);
         for &md in &[0.05, 0.1, 1.0, 2f64.powi(-20), 0.3] {
             let qt = QuietTest::new(md);
             let ratio1 = SPAN_RATIO[3];
@@ -2764,6 +2764,12 @@ mod tests {
                         }
                     }
                 }
+                for (a, b) in c0.iter().zip(&c3) {
+                    if qt.pair(a, b) {
+                        assert!(!bigdiff(a, b, md), "pair {a:?} {b:?} md {md}");
+                        quiet_pairs += 1;
+                    }
+                }
                 let (mut v1, mut v2) = ([[0f32; 3]; 4], [[0f32; 3]; 4]);
                 let n = qt.bar3_columns(&c0, &c3, &mut v1, &mut v2);
                 for j in 0..n {
@@ -2781,6 +2787,7 @@ mod tests {
         }
         // the test must see quiet columns (about half of them are by construction)
         assert!(quiet_columns > 10_000, "{quiet_columns}");
+        assert!(quiet_pairs > 40_000, "{quiet_pairs}");
         // outside 2^-20 <= md <= 1 the test stands aside
         let (c, mut v) = ([[1f32; 3]; 4], [[0f32; 3]; 4]);
         let mut w = v;
