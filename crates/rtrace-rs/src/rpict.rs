@@ -1141,50 +1141,59 @@ impl<'a> Frame<'a> {
                 }
             }
         } else {
-            rayon::in_place_scope(|sc| {
+            // Threads of their own rather than the pool's: a new thread starts on the
+            // idlest core, where a pool thread woken from here may be put on this
+            // thread's core and share it for milliseconds before Linux moves it.
+            std::thread::scope(|sc| {
                 let (failed, next_strip, published) = (&failed, &next_strip, &published);
                 let (strip, make_base, chain, pause_unless) =
                     (&strip, &make_base, &chain, &pause_unless);
-                let (tx, rx) = std::sync::mpsc::channel();
-                // A worker's loop: the next strip if its rows are done, else base samples
-                // ahead of the chain, else a short wait for the chain.
+                let (tx, rx) = std::sync::mpsc::channel::<(usize, S::Strip)>();
+                // A worker's step: the next strip if its rows are done (handed to
+                // `deliver`), else base samples ahead of the chain, else a short wait
+                // for the chain; false once every strip is taken (or the render failed).
+                let work = move |deliver: &mut dyn FnMut(usize, S::Strip)| -> bool {
+                    if failed.load(Ordering::Relaxed) {
+                        return false;
+                    }
+                    let s = next_strip.load(Ordering::Acquire);
+                    if s >= nstrips {
+                        return false;
+                    }
+                    // Base samples ahead of the chain come first (the chain is
+                    // the one sequential part), unless strips are waiting (their
+                    // rows' memory serves the rows further down once they are done).
+                    let done = published.load(Ordering::Acquire);
+                    let waiting = s + STRIPS_WAITING <= nstrips
+                        && strip_ends(s + STRIPS_WAITING - 1).1 < done;
+                    if !waiting && (done + 1..n.min(done + BASE_LOOKAHEAD)).any(make_base) {
+                        return true;
+                    }
+                    if done > strip_ends(s).1 {
+                        if next_strip
+                            .compare_exchange(s, s + 1, Ordering::AcqRel, Ordering::Relaxed)
+                            .is_ok()
+                        {
+                            match strip(s) {
+                                Some(u) => deliver(s, u),
+                                None => failed.store(true, Ordering::Relaxed),
+                            }
+                        }
+                        return true;
+                    }
+                    pause_unless(&|| {
+                        published.load(Ordering::Acquire) != done
+                            || next_strip.load(Ordering::Acquire) != s
+                    });
+                    true
+                };
                 let helper = {
                     let tx = tx.clone();
-                    move || loop {
-                        if failed.load(Ordering::Relaxed) {
-                            return;
-                        }
-                        let s = next_strip.load(Ordering::Acquire);
-                        if s >= nstrips {
-                            return;
-                        }
-                        // Base samples ahead of the chain come first (the chain is
-                        // the one sequential part), unless strips are waiting (their
-                        // rows' memory serves the rows further down once they are done).
-                        let done = published.load(Ordering::Acquire);
-                        let waiting = s + STRIPS_WAITING <= nstrips
-                            && strip_ends(s + STRIPS_WAITING - 1).1 < done;
-                        if !waiting && (done + 1..n.min(done + BASE_LOOKAHEAD)).any(make_base) {
-                            continue;
-                        }
-                        if done > strip_ends(s).1 {
-                            if next_strip
-                                .compare_exchange(s, s + 1, Ordering::AcqRel, Ordering::Relaxed)
-                                .is_ok()
-                            {
-                                match strip(s) {
-                                    Some(u) => {
-                                        let _ = tx.send((s, u));
-                                    }
-                                    None => failed.store(true, Ordering::Relaxed),
-                                }
-                            }
-                            continue;
-                        }
-                        pause_unless(&|| {
-                            published.load(Ordering::Acquire) != done
-                                || next_strip.load(Ordering::Acquire) != s
-                        });
+                    move || {
+                        let mut send = |s: usize, u: S::Strip| {
+                            let _ = tx.send((s, u));
+                        };
+                        while work(&mut send) {}
                     }
                 };
                 let chain_then_help = {
@@ -1194,24 +1203,49 @@ impl<'a> Frame<'a> {
                         helper();
                     }
                 };
-                sc.spawn(move |_| chain_then_help());
-                for _ in 1..rayon::current_num_threads() {
-                    let helper = helper.clone();
-                    sc.spawn(move |_| helper());
+                // As many threads as the pool has: the chain on a new one; with more
+                // than one, this thread is one of the helpers (writing the strips out
+                // in order between its steps, so that nobody wakes it for each strip),
+                // new threads the others.
+                let threads = rayon::current_num_threads();
+                sc.spawn(chain_then_help);
+                for _ in 2..threads {
+                    sc.spawn(helper.clone());
                 }
                 drop(helper);
                 drop(tx);
                 let mut pending: Vec<Option<S::Strip>> = (0..nstrips).map(|_| None).collect();
                 let mut next = 0;
-                for (s, u) in rx {
-                    pending[s] = Some(u);
-                    while let Some(u) = pending.get_mut(next).and_then(Option::take) {
-                        next += 1;
+                // Strips in order from `next` on while they are there; false on a write error.
+                let mut write_out = |pending: &mut Vec<Option<S::Strip>>, next: &mut usize| {
+                    while let Some(u) = pending.get_mut(*next).and_then(Option::take) {
+                        *next += 1;
                         if let Err(e) = emit(u) {
                             failed.store(true, Ordering::Relaxed);
                             result = Err(e);
+                            return false;
+                        }
+                    }
+                    true
+                };
+                if threads > 1 {
+                    loop {
+                        let more = work(&mut |s, u| pending[s] = Some(u));
+                        for (s, u) in rx.try_iter() {
+                            pending[s] = Some(u);
+                        }
+                        if !write_out(&mut pending, &mut next) {
                             return;
                         }
+                        if !more {
+                            break;
+                        }
+                    }
+                }
+                for (s, u) in rx {
+                    pending[s] = Some(u);
+                    if !write_out(&mut pending, &mut next) {
+                        return;
                     }
                 }
                 if next < nstrips {
@@ -2228,8 +2262,6 @@ fn frame_name(pattern: &str, n: i64) -> String {
 /// Load the scene and render as rpict does; the whole program behind src/bin/rpict.rs.
 pub fn run(o: RpictOptions) -> Result<(), RpictError> {
     let start = Instant::now();
-    // Start the thread pool now: its threads come up while the scene loads.
-    rayon::spawn(|| ());
     crate::rtrace::diagnostics::set_warnings(o.warnings);
     if let Some(f) = &o.errfile {
         let argv: Vec<String> = std::env::args().collect();
@@ -2717,10 +2749,11 @@ mod tests {
     }
 
     /// The quiet tests (of a pair, and of the -ps 4 bars) never call close what
-    /// bigdiff calls different, and the bars interpolate as fill_midpoint does: random colour pairs around
-    /// the -pt thresholds (ratios within a few ulps of 1 + md, where the single and
-    /// double precision tests part), over exponents near the ends of its range, and
-    /// the special values; every pair is checked exactly (no tolerance).
+    /// bigdiff calls different, and the bars interpolate as fill_midpoint does:
+    /// random colour pairs around the -pt thresholds (ratios within a few ulps of
+    /// 1 + md, where the single and double precision tests part), over exponents
+    /// near the ends of its range, and the special values; every pair is checked
+    /// exactly (no tolerance).
     #[test]
     fn quiet_bar_columns_agree_with_bigdiff() {
         let mut rng = SampleRng::new(13);
