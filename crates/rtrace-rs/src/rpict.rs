@@ -5,11 +5,12 @@
 //!
 //! Pixels are sampled as rpict samples a picture (quincunx base samples every `-ps`
 //! pixels, recursive subdivision where neighbours differ by more than `-pt`, linear
-//! interpolation elsewhere), on all cores (rayon). Without the ambient cache the sampled
-//! rows form one chain down the picture, each continuing the sample densities of the
-//! row above as rpict's do; the pool traces their base samples ahead of the chain and
-//! fills the strips between them ([`Frame::render_strips`]). With the cache the picture
-//! is rendered in passes of horizontal strips, each sampled afresh from its top row.
+//! interpolation elsewhere), on all cores (as many threads as rayon's pool has). Without
+//! the ambient cache the sampled rows form one chain down the picture, each continuing
+//! the sample densities of the row above as rpict's do; the other threads trace their
+//! base samples ahead of the chain and fill the strips between them
+//! ([`Frame::render_strips`]). With the cache the picture is rendered in passes of
+//! horizontal strips (rayon), each sampled afresh from its top row.
 //! Every random number derives from the pixel's position and the frame seed, and the
 //! ambient cache is filled in passes (see [`crate::ambient`]), so a picture is the same
 //! for any number of threads.
@@ -17,10 +18,10 @@
 //! Differences from the reference rpict, on purpose or not yet done: the random numbers
 //! are not Radiance's (pictures agree to the last bit only without random sampling:
 //! `-ps 1 -pj 0` and no source/specular jitter); with the ambient cache a strip's
-//! adaptive sampling restarts at its top row; sources narrower than the sample spacing are drawn in afterwards as
-//! rpict's drawsources does ([`crate::srcdraw`]); `-pm` (motion blur between
-//! sequence frames) is accepted and ignored, as are `-w` and `-e` (messages always go to
-//! stderr); `-P`/`-PP` persist mode is not supported; `-x 0` and a scene without light
+//! adaptive sampling restarts at its top row; sources narrower than the sample spacing
+//! are drawn in afterwards as rpict's drawsources does ([`crate::srcdraw`]); `-pm`
+//! (motion blur between sequence frames) is accepted and ignored, as are `-w` and `-e`
+//! (messages always go to stderr); `-P`/`-PP` persist mode is not supported; `-x 0` and a scene without light
 //! sources that only `-ab 0 -av 0` would render are errors, where the reference warns.
 
 use crate::ambient::engine::{AmbientEngine, AmbientHook};
@@ -845,10 +846,10 @@ impl<'a> Frame<'a> {
     /// The picture without the ambient cache, sampled as rpict samples it: one chain of
     /// sampled rows down the picture, each continuing the sample densities of the row
     /// above (rpict render()'s sampdens), so that no row starts afresh. The chain is
-    /// the only sequential part: the pool traces the chain rows' base samples ahead
-    /// of it (they do not depend on the densities), and fills the strips between chain
-    /// rows (fillscanbar, small sources, encoding) as soon as their rows are done; this
-    /// thread hands the strips to `emit` in order. Every unit of work (a row's base
+    /// the only sequential part: the other threads (this one among them) trace the
+    /// chain rows' base samples ahead of it (they do not depend on the densities), and
+    /// fill the strips between chain rows (fillscanbar, small sources, encoding) as
+    /// soon as their rows are done; this thread hands the strips to `emit` in order. Every unit of work (a row's base
     /// samples, a chain row, a strip) has its own tracer, so the picture is the same
     /// for any number of threads.
     fn render_chained<S: StripSink>(
