@@ -21,8 +21,9 @@
 //! adaptive sampling restarts at its top row; sources narrower than the sample spacing
 //! are drawn in afterwards as rpict's drawsources does ([`crate::srcdraw`]); `-pm`
 //! (motion blur between sequence frames) is accepted and ignored, as are `-w` and `-e`
-//! (messages always go to stderr); `-P`/`-PP` persist mode is not supported; `-x 0` and a scene without light
-//! sources that only `-ab 0 -av 0` would render are errors, where the reference warns.
+//! (messages always go to stderr); `-P`/`-PP` persist mode is not supported; `-x 0`
+//! and a scene without light sources that only `-ab 0 -av 0` would render are errors,
+//! where the reference warns.
 
 use crate::ambient::engine::{AmbientEngine, AmbientHook};
 use crate::ambient::{mix, SampleRng};
@@ -849,9 +850,9 @@ impl<'a> Frame<'a> {
     /// the only sequential part: the other threads (this one among them) trace the
     /// chain rows' base samples ahead of it (they do not depend on the densities), and
     /// fill the strips between chain rows (fillscanbar, small sources, encoding) as
-    /// soon as their rows are done; this thread hands the strips to `emit` in order. Every unit of work (a row's base
-    /// samples, a chain row, a strip) has its own tracer, so the picture is the same
-    /// for any number of threads.
+    /// soon as their rows are done; this thread hands the strips to `emit` in order.
+    /// Every unit of work (a row's base samples, a chain row, a strip) has its own
+    /// tracer, so the picture is the same for any number of threads.
     fn render_chained<S: StripSink>(
         &self,
         rows_top: i64,
