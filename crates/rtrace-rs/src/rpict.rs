@@ -498,8 +498,8 @@ fn quiet_pair_sse2(mdp: f32, a: &Rgbf, b: &Rgbf) -> bool {
     _mm_movemask_ps(_mm_and_ps(in_range, near)) == 0xf
 }
 
-/// [`QuietTest::bar3_columns`] with SSE2: the components of four pixels taken apart
-/// into lanes, the interpolations in the same single-precision operations as
+/// [`QuietTest::bar3_columns`] with SSE2: four pixels' components in the lanes of
+/// three vectors, the interpolations in the same single-precision operations as
 /// fill_midpoint (a product each, then the sum: no fused multiply-add).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "sse2")]
@@ -519,72 +519,56 @@ fn bar3_columns_sse2(
     ) else {
         return 0;
     };
-    let lanes = |p: &[Rgbf; 4]| -> [__m128; 3] {
+    // The tests and interpolations go component by component, so the pixels stay as
+    // they lie in memory: 12 floats in three vectors (r0 g0 b0 r1 | g1 b1 r2 g2 |
+    // b2 r3 g3 b3), only the verdict gathered per pixel.
+    let load = |p: &[Rgbf; 4]| -> [__m128; 3] {
         let f = p.as_flattened();
         // SAFETY: `f` holds 12 floats, read as three groups of four.
-        let (a, b, c) = unsafe {
-            (
+        unsafe {
+            [
                 _mm_loadu_ps(f.as_ptr()),
                 _mm_loadu_ps(f.as_ptr().add(4)),
                 _mm_loadu_ps(f.as_ptr().add(8)),
-            )
-        };
-        // a = r0 g0 b0 r1, b = g1 b1 r2 g2, c = b2 r3 g3 b3
-        let t1 = _mm_shuffle_ps::<0b00_01_00_10>(b, c);
-        let r = _mm_shuffle_ps::<0b10_00_11_00>(a, t1);
-        let t2 = _mm_shuffle_ps::<0b00_00_00_01>(a, b);
-        let t3 = _mm_shuffle_ps::<0b00_10_00_11>(b, c);
-        let g = _mm_shuffle_ps::<0b10_00_10_00>(t2, t3);
-        let t4 = _mm_shuffle_ps::<0b00_01_00_10>(a, b);
-        let t5 = _mm_shuffle_ps::<0b00_11_00_00>(c, c);
-        let bl = _mm_shuffle_ps::<0b10_00_10_00>(t4, t5);
-        [r, g, bl]
+            ]
+        }
     };
     let lo = _mm_set1_ps(2f32.powi(-100));
     let hi = _mm_set1_ps(2f32.powi(99));
     let md = _mm_set1_ps(mdp);
     let abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fff_ffff));
-    // One bit a lane: every component of `a` close to `b`'s.
+    // Bit k: pixel k's components all close to `b`'s.
     let close = |a: &[__m128; 3], b: &[__m128; 3]| {
-        let mut all = _mm_castsi128_ps(_mm_set1_epi32(-1));
+        let mut bits = 0u32;
         for k in 0..3 {
             let (x, y) = (a[k], b[k]);
             let mn = _mm_min_ps(x, y);
             let in_range = _mm_and_ps(_mm_cmpge_ps(mn, lo), _mm_cmple_ps(mn, hi));
             let diff = _mm_and_ps(_mm_sub_ps(x, y), abs_mask);
             let near = _mm_cmple_ps(diff, _mm_mul_ps(md, mn));
-            all = _mm_and_ps(all, _mm_and_ps(in_range, near));
+            bits |= (_mm_movemask_ps(_mm_and_ps(in_range, near)) as u32) << (4 * k);
         }
-        _mm_movemask_ps(all) as u32
+        // Component bits 3k, 3k + 1, 3k + 2 are pixel k's.
+        let all = bits & (bits >> 1) & (bits >> 2);
+        (all & 1) | ((all >> 2) & 2) | ((all >> 4) & 4) | ((all >> 6) & 8)
     };
     let lerp = |end: &[__m128; 3], start: &[__m128; 3], len: usize| {
         let ratio = SPAN_RATIO[len];
         let (r, q) = (_mm_set1_ps(ratio as f32), _mm_set1_ps((1.0 - ratio) as f32));
         [0, 1, 2].map(|k| _mm_add_ps(_mm_mul_ps(end[k], r), _mm_mul_ps(start[k], q)))
     };
-    let (a0, a3) = (lanes(c0), lanes(c3));
+    let (a0, a3) = (load(c0), load(c3));
     let m1 = close(&a0, &a3);
     let a1 = lerp(&a3, &a0, 3);
     let m2 = close(&a1, &a3);
     let a2 = lerp(&a3, &a1, 2);
-    // The lanes put back together as four pixels.
     let store = |v: &[__m128; 3], out: &mut [Rgbf; 4]| {
-        let [r, g, bl] = *v;
-        let rg01 = _mm_unpacklo_ps(r, g); // r0 g0 r1 g1
-        let rg23 = _mm_unpackhi_ps(r, g); // r2 g2 r3 g3
-        let t = _mm_shuffle_ps::<0b00_10_00_00>(bl, rg01); // b0 . r1 .
-        let a = _mm_shuffle_ps::<0b10_00_01_00>(rg01, t); // r0 g0 b0 r1
-        let t1 = _mm_shuffle_ps::<0b01_01_11_11>(rg01, bl); // g1 . b1 .
-        let b = _mm_shuffle_ps::<0b01_00_10_00>(t1, rg23); // g1 b1 r2 g2
-        let t2 = _mm_shuffle_ps::<0b10_10_10_10>(bl, rg23); // b2 . r3 .
-        let t3 = _mm_shuffle_ps::<0b11_11_11_11>(rg23, bl); // g3 . b3 .
-        let c = _mm_shuffle_ps::<0b10_00_10_00>(t2, t3); // b2 r3 g3 b3
         let f = out.as_flattened_mut();
         // SAFETY: `f` holds 12 floats, written as three groups of four.
         unsafe {
-            _mm_storeu_ps(f.as_mut_ptr(), a);
-            _mm_storeu_ps(f.as_mut_ptr().add(4), b);
-            _mm_storeu_ps(f.as_mut_ptr().add(8), c);
+            _mm_storeu_ps(f.as_mut_ptr(), v[0]);
+            _mm_storeu_ps(f.as_mut_ptr().add(4), v[1]);
+            _mm_storeu_ps(f.as_mut_ptr().add(8), v[2]);
         }
     };
     store(&a1, v1);
