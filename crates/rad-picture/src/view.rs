@@ -432,6 +432,7 @@ impl View {
     /// Radiance's `viewray` for image position (x, y) in [0,1]^2, (0,0) bottom-left:
     /// ray origin, unit direction and the maximum distance (0 = unlimited).
     /// None where the position lies outside a fisheye's image circle.
+    #[inline]
     pub fn ray_with_limit(&self, x: f64, y: f64) -> Option<(DVec3, DVec3, f64)> {
         let mut x = x + self.hoff - 0.5;
         let mut y = y + self.voff - 0.5;
