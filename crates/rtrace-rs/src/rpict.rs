@@ -1194,12 +1194,20 @@ impl<'a> Frame<'a> {
                 // in order between its steps, so that nobody wakes it for each strip),
                 // new threads the others.
                 let threads = rayon::current_num_threads();
-                sc.spawn(chain_then_help);
+                let spawn = |f| std::thread::Builder::new().spawn_scoped(sc, f).is_ok();
+                // Without a thread for it (the system refused one), the chain goes
+                // first on this thread (and the helpers, if any, do the rest).
+                let chain_here = chain_then_help.clone();
+                let chain_spawned = spawn(Box::new(chain_then_help) as Box<dyn FnOnce() + Send>);
                 for _ in 2..threads {
-                    sc.spawn(helper.clone());
+                    spawn(Box::new(helper.clone()));
                 }
                 drop(helper);
                 drop(tx);
+                if !chain_spawned {
+                    chain_here();
+                }
+                drop(chain_here);
                 let mut pending: Vec<Option<S::Strip>> = (0..nstrips).map(|_| None).collect();
                 let mut next = 0;
                 // Strips in order from `next` on while they are there; false on a write error.
