@@ -2097,10 +2097,15 @@ fn rgbe_planes_sse2(row: &[Rgbf], planes: [&mut [u8]; 4]) -> usize {
     let c261 = _mm_set1_epi32(261);
     let two = _mm_set1_epi32(2);
     // Four pixels: their (red, green, blue, exponent) bytes as four lanes of i32 each.
-    let four = |p: &[f32]| -> [__m128i; 4] {
-        let a = _mm_set_ps(p[3], p[2], p[1], p[0]);
-        let b = _mm_set_ps(p[7], p[6], p[5], p[4]);
-        let c = _mm_set_ps(p[11], p[10], p[9], p[8]);
+    let four = |p: &[f32; 12]| -> [__m128i; 4] {
+        // SAFETY: `p` holds 12 floats, read as three groups of four.
+        let (a, b, c) = unsafe {
+            (
+                _mm_loadu_ps(p.as_ptr()),
+                _mm_loadu_ps(p.as_ptr().add(4)),
+                _mm_loadu_ps(p.as_ptr().add(8)),
+            )
+        };
         // a = r0 g0 b0 r1, b = g1 b1 r2 g2, c = b2 r3 g3 b3
         let t1 = _mm_shuffle_ps::<0b00_01_00_10>(b, c); // b2 . c1 .
         let r = _mm_shuffle_ps::<0b10_00_11_00>(a, t1); // a0 a3 b2 c1
@@ -2133,8 +2138,14 @@ fn rgbe_planes_sse2(row: &[Rgbf], planes: [&mut [u8]; 4]) -> usize {
         ]
     };
     for (k, px) in flat.chunks_exact(3 * N).enumerate() {
-        let [r0, g0, b0, e0] = four(&px[..12]);
-        let [r1, g1, b1, e1] = four(&px[12..]);
+        let (Ok(p0), Ok(p1)) = (
+            <&[f32; 12]>::try_from(&px[..12]),
+            <&[f32; 12]>::try_from(&px[12..]),
+        ) else {
+            return k * N;
+        };
+        let [r0, g0, b0, e0] = four(p0);
+        let [r1, g1, b1, e1] = four(p1);
         // Lanes of 0..=255 (0xff for the forced ones) pack exactly into bytes.
         let rg = _mm_packus_epi16(_mm_packs_epi32(r0, r1), _mm_packs_epi32(g0, g1));
         let be = _mm_packus_epi16(_mm_packs_epi32(b0, b1), _mm_packs_epi32(e0, e1));
