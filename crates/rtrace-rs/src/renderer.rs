@@ -54,6 +54,13 @@ pub trait AmbientCalc: Send + Sync {
     /// Multiply `aval` (on entry: the material's diffuse coefficient) by the indirect
     /// irradiance/pi at the hit of `r`, for surface normal `nrm`.
     fn mult_ambient(&self, t: &mut Tracer, aval: &mut Color, r: &Ray, nrm: DVec3);
+
+    /// Whether it keeps per-path state that a primary ray's path must start
+    /// ([`crate::ambient::engine::AmbientEngine::begin_path`]); the constant ambient
+    /// keeps none.
+    fn keeps_path_state(&self) -> bool {
+        true
+    }
 }
 
 /// `-ab 0` ambient: `aval *= -av` (Radiance's "dumbamb" branch with no computed values).
@@ -65,6 +72,10 @@ pub struct ConstantAmbient {
 impl AmbientCalc for ConstantAmbient {
     fn mult_ambient(&self, _t: &mut Tracer, aval: &mut Color, _r: &Ray, _nrm: DVec3) {
         *aval *= self.ambval;
+    }
+
+    fn keeps_path_state(&self) -> bool {
+        false
     }
 }
 

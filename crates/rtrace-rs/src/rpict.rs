@@ -1341,7 +1341,11 @@ impl Strip<'_, '_> {
             }
             dir = d / l;
         }
-        AmbientEngine::begin_path(&mut self.t, seed);
+        if f.ren.ambient.keeps_path_state() {
+            AmbientEngine::begin_path(&mut self.t, seed);
+        } else {
+            AmbientEngine::seed_path_rng(&mut self.t, seed);
+        }
         let mut r = f.ren.primary_ray(org, dir, rmax);
         let c = self.t.trace_primary(&mut r);
         ([c.x as f32, c.y as f32, c.z as f32], r.distance() as f32)

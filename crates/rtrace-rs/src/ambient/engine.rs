@@ -152,7 +152,7 @@ impl AmbientEngine {
     /// tracer's own generator is reseeded from it, so a pixel's value never depends on
     /// which thread renders it or what it rendered before.
     pub fn begin_path(t: &mut Tracer, seed: u64) {
-        t.rng = Rng::new(mix(seed, 0x7261_6e64));
+        Self::seed_path_rng(t, seed);
         let rno0 = t.nrays;
         UNIT.with(|u| {
             let mut u = u.borrow_mut();
@@ -160,6 +160,13 @@ impl AmbientEngine {
             u.path_rno0 = rno0;
             u.level = 0;
         });
+    }
+
+    /// The tracer's generator reseeded for the path from `seed` (what [`Self::begin_path`]
+    /// does besides starting the engine's path state).
+    #[inline]
+    pub fn seed_path_rng(t: &mut Tracer, seed: u64) {
+        t.rng = Rng::new(mix(seed, 0x7261_6e64));
     }
 
     /// Add work units' values to the shared cache, in the given order.
