@@ -5,11 +5,12 @@
 //!
 //! Pixels are sampled as rpict samples a picture (quincunx base samples every `-ps`
 //! pixels, recursive subdivision where neighbours differ by more than `-pt`, linear
-//! interpolation elsewhere), on all cores (rayon). Without the ambient cache the sampled
-//! rows form one chain down the picture, each continuing the sample densities of the
-//! row above as rpict's do; the pool traces their base samples ahead of the chain and
-//! fills the strips between them ([`Frame::render_strips`]). With the cache the picture
-//! is rendered in passes of horizontal strips, each sampled afresh from its top row.
+//! interpolation elsewhere), on all cores (as many threads as rayon's pool has). Without
+//! the ambient cache the sampled rows form one chain down the picture, each continuing
+//! the sample densities of the row above as rpict's do; the other threads trace their
+//! base samples ahead of the chain and fill the strips between them
+//! ([`Frame::render_strips`]). With the cache the picture is rendered in passes of
+//! horizontal strips (rayon), each sampled afresh from its top row.
 //! Every random number derives from the pixel's position and the frame seed, and the
 //! ambient cache is filled in passes (see [`crate::ambient`]), so a picture is the same
 //! for any number of threads.
@@ -17,11 +18,12 @@
 //! Differences from the reference rpict, on purpose or not yet done: the random numbers
 //! are not Radiance's (pictures agree to the last bit only without random sampling:
 //! `-ps 1 -pj 0` and no source/specular jitter); with the ambient cache a strip's
-//! adaptive sampling restarts at its top row; sources narrower than the sample spacing are drawn in afterwards as
-//! rpict's drawsources does ([`crate::srcdraw`]); `-pm` (motion blur between
-//! sequence frames) is accepted and ignored, as are `-w` and `-e` (messages always go to
-//! stderr); `-P`/`-PP` persist mode is not supported; `-x 0` and a scene without light
-//! sources that only `-ab 0 -av 0` would render are errors, where the reference warns.
+//! adaptive sampling restarts at its top row; sources narrower than the sample spacing
+//! are drawn in afterwards as rpict's drawsources does ([`crate::srcdraw`]); `-pm`
+//! (motion blur between sequence frames) is accepted and ignored, as are `-w` and `-e`
+//! (messages always go to stderr); `-P`/`-PP` persist mode is not supported; `-x 0`
+//! and a scene without light sources that only `-ab 0 -av 0` would render are errors,
+//! where the reference warns.
 
 use crate::ambient::engine::{AmbientEngine, AmbientHook};
 use crate::ambient::{mix, SampleRng};
@@ -398,6 +400,8 @@ pub struct Frame<'a> {
 }
 
 type Rgbf = [f32; 3];
+/// A row's base samples (colour and distance), in fillscanline's order.
+type BaseSamples = Vec<(Rgbf, f32)>;
 /// A strip's scanline bar (rpict's scanbar) and its distances (zbar).
 type Bars = (Vec<Vec<Rgbf>>, Vec<Vec<f32>>);
 
@@ -417,10 +421,167 @@ fn bigdiff(c1: &Rgbf, c2: &Rgbf, md: f64) -> bool {
     test(0) | test(1) | test(2)
 }
 
+/// A conservative single-precision form of [`bigdiff`] for four columns at once:
+/// where it finds two colours close, bigdiff finds them close too, so the pixels
+/// interpolated on its word are rpict's. Two components are close when the smaller
+/// lies in [2^-100, 2^99] and |a - b| (rounded to f32) is at most md' * min(a, b),
+/// md' = md (1 - 2^-18) rounded to f32, for 2^-20 <= md <= 1 (so the larger is at
+/// most twice the smaller: no overflow, and every product is a normal number). The
+/// f32 roundings (each under 2^-24 relative) then leave |a - b| < md min(a, b)
+/// (1 - 2^-19), which bigdiff's double-precision tests (2^-53) cannot turn into a
+/// difference. Colours it cannot judge (zeros, negatives, NaN) go to bigdiff itself.
+#[derive(Clone, Copy)]
+struct QuietTest {
+    mdp: Option<f32>,
+}
+
+impl QuietTest {
+    fn new(md: f64) -> QuietTest {
+        let ok = (2f64.powi(-20)..=1.0).contains(&md);
+        QuietTest {
+            mdp: ok.then(|| (md * (1.0 - 2f64.powi(-18))) as f32),
+        }
+    }
+
+    /// Whether the colours `a` and `b` are certainly close (bigdiff false); false
+    /// where the test cannot tell or is not available.
+    #[inline(always)]
+    fn pair(&self, a: &Rgbf, b: &Rgbf) -> bool {
+        match self.mdp {
+            // SAFETY: SSE2 is part of every x86_64 target (its baseline).
+            #[cfg(target_arch = "x86_64")]
+            Some(mdp) => unsafe { quiet_pair_sse2(mdp, a, b) },
+            _ => false,
+        }
+    }
+
+    /// A bar of three rows over four columns (fillscanbar at -ps 4), its bottom `c0`
+    /// and top `c3` rows given, without forced samples: the number of leading columns
+    /// whose two midpoints fill_short would interpolate, their interpolations (as
+    /// fill_midpoint makes them) in `v1` and `v2`; the other columns of `v1` and `v2`
+    /// are left to be overwritten. 0 where the test is not available.
+    #[inline]
+    fn bar3_columns(&self, c0: &[Rgbf], c3: &[Rgbf], v1: &mut [Rgbf], v2: &mut [Rgbf]) -> usize {
+        let Some(mdp) = self.mdp else { return 0 };
+        #[cfg(target_arch = "x86_64")]
+        {
+            // SAFETY: SSE2 is part of every x86_64 target (its baseline).
+            unsafe { bar3_columns_sse2(mdp, c0, c3, v1, v2) }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            let _ = (mdp, c0, c3, v1, v2);
+            0
+        }
+    }
+}
+
+/// [`QuietTest::pair`] with SSE2: the three components in three lanes (the fourth
+/// holds 1 in both, which is close).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "sse2")]
+#[inline]
+fn quiet_pair_sse2(mdp: f32, a: &Rgbf, b: &Rgbf) -> bool {
+    use std::arch::x86_64::*;
+    let x = _mm_set_ps(1.0, a[2], a[1], a[0]);
+    let y = _mm_set_ps(1.0, b[2], b[1], b[0]);
+    let mn = _mm_min_ps(x, y);
+    let in_range = _mm_and_ps(
+        _mm_cmpge_ps(mn, _mm_set1_ps(2f32.powi(-100))),
+        _mm_cmple_ps(mn, _mm_set1_ps(2f32.powi(99))),
+    );
+    let diff = _mm_and_ps(
+        _mm_sub_ps(x, y),
+        _mm_castsi128_ps(_mm_set1_epi32(0x7fff_ffff)),
+    );
+    let near = _mm_cmple_ps(diff, _mm_mul_ps(_mm_set1_ps(mdp), mn));
+    _mm_movemask_ps(_mm_and_ps(in_range, near)) == 0xf
+}
+
+/// [`QuietTest::bar3_columns`] with SSE2: four pixels' components in the lanes of
+/// three vectors, the interpolations in the same single-precision operations as
+/// fill_midpoint (a product each, then the sum: no fused multiply-add).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "sse2")]
+fn bar3_columns_sse2(
+    mdp: f32,
+    c0: &[Rgbf],
+    c3: &[Rgbf],
+    v1: &mut [Rgbf],
+    v2: &mut [Rgbf],
+) -> usize {
+    use std::arch::x86_64::*;
+    let (Ok(c0), Ok(c3), Ok(v1), Ok(v2)) = (
+        <&[Rgbf; 4]>::try_from(c0),
+        <&[Rgbf; 4]>::try_from(c3),
+        <&mut [Rgbf; 4]>::try_from(v1),
+        <&mut [Rgbf; 4]>::try_from(v2),
+    ) else {
+        return 0;
+    };
+    // The tests and interpolations go component by component, so the pixels stay as
+    // they lie in memory: 12 floats in three vectors (r0 g0 b0 r1 | g1 b1 r2 g2 |
+    // b2 r3 g3 b3), only the verdict gathered per pixel.
+    let load = |p: &[Rgbf; 4]| -> [__m128; 3] {
+        let f = p.as_flattened();
+        // SAFETY: `f` holds 12 floats, read as three groups of four.
+        unsafe {
+            [
+                _mm_loadu_ps(f.as_ptr()),
+                _mm_loadu_ps(f.as_ptr().add(4)),
+                _mm_loadu_ps(f.as_ptr().add(8)),
+            ]
+        }
+    };
+    let lo = _mm_set1_ps(2f32.powi(-100));
+    let hi = _mm_set1_ps(2f32.powi(99));
+    let md = _mm_set1_ps(mdp);
+    let abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fff_ffff));
+    // Bit k: pixel k's components all close to `b`'s.
+    let close = |a: &[__m128; 3], b: &[__m128; 3]| {
+        let mut bits = 0u32;
+        for k in 0..3 {
+            let (x, y) = (a[k], b[k]);
+            let mn = _mm_min_ps(x, y);
+            let in_range = _mm_and_ps(_mm_cmpge_ps(mn, lo), _mm_cmple_ps(mn, hi));
+            let diff = _mm_and_ps(_mm_sub_ps(x, y), abs_mask);
+            let near = _mm_cmple_ps(diff, _mm_mul_ps(md, mn));
+            bits |= (_mm_movemask_ps(_mm_and_ps(in_range, near)) as u32) << (4 * k);
+        }
+        // Component bits 3k, 3k + 1, 3k + 2 are pixel k's.
+        let all = bits & (bits >> 1) & (bits >> 2);
+        (all & 1) | ((all >> 2) & 2) | ((all >> 4) & 4) | ((all >> 6) & 8)
+    };
+    let lerp = |end: &[__m128; 3], start: &[__m128; 3], len: usize| {
+        let ratio = SPAN_RATIO[len];
+        let (r, q) = (_mm_set1_ps(ratio as f32), _mm_set1_ps((1.0 - ratio) as f32));
+        [0, 1, 2].map(|k| _mm_add_ps(_mm_mul_ps(end[k], r), _mm_mul_ps(start[k], q)))
+    };
+    let (a0, a3) = (load(c0), load(c3));
+    let m1 = close(&a0, &a3);
+    let a1 = lerp(&a3, &a0, 3);
+    let m2 = close(&a1, &a3);
+    let a2 = lerp(&a3, &a1, 2);
+    let store = |v: &[__m128; 3], out: &mut [Rgbf; 4]| {
+        let f = out.as_flattened_mut();
+        // SAFETY: `f` holds 12 floats, written as three groups of four.
+        unsafe {
+            _mm_storeu_ps(f.as_mut_ptr(), v[0]);
+            _mm_storeu_ps(f.as_mut_ptr().add(4), v[1]);
+            _mm_storeu_ps(f.as_mut_ptr().add(8), v[2]);
+        }
+    };
+    store(&a1, v1);
+    store(&a2, v2);
+    (m1 & m2).trailing_ones().min(4) as usize
+}
+
 /// One strip's rendering state: its tracer and its rows.
 struct Strip<'f, 'r> {
     frame: &'f Frame<'r>,
     t: Tracer<'r>,
+    /// The frame's -pt as a quick test of colours certainly not different.
+    quiet: QuietTest,
 }
 
 impl<'a> Frame<'a> {
@@ -484,6 +645,7 @@ impl<'a> Frame<'a> {
         Strip {
             frame: self,
             t: self.ren.tracer(self.seed),
+            quiet: QuietTest::new(self.maxdiff),
         }
     }
 
@@ -501,7 +663,7 @@ impl<'a> Frame<'a> {
         top: &BoundaryRow,
         bottom: &BoundaryRow,
         last: bool,
-        interior: &[&BoundaryRow],
+        interior: &mut [BoundaryRow],
         sink: &S,
     ) -> S::Strip {
         let mut s = self.strip();
@@ -655,7 +817,7 @@ impl<'a> Frame<'a> {
                     &rows[k],
                     &rows[k + 1],
                     last,
-                    &[],
+                    &mut [],
                     sink,
                 )
             })?;
@@ -669,12 +831,12 @@ impl<'a> Frame<'a> {
     /// The picture without the ambient cache, sampled as rpict samples it: one chain of
     /// sampled rows down the picture, each continuing the sample densities of the row
     /// above (rpict render()'s sampdens), so that no row starts afresh. The chain is
-    /// the only sequential part: the pool traces the chain rows' base samples ahead
-    /// of it (they do not depend on the densities), and fills the strips between chain
-    /// rows (fillscanbar, small sources, encoding) as soon as their rows are done; this
-    /// thread hands the strips to `emit` in order. Every unit of work (a row's base
-    /// samples, a chain row, a strip) has its own tracer, so the picture is the same
-    /// for any number of threads.
+    /// the only sequential part: the other threads (this one among them) trace the
+    /// chain rows' base samples ahead of it (they do not depend on the densities), and
+    /// fill the strips between chain rows (fillscanbar, small sources, encoding) as
+    /// soon as their rows are done; this thread hands the strips to `emit` in order.
+    /// Every unit of work (a row's base samples, a chain row, a strip) has its own
+    /// tracer, so the picture is the same for any number of threads.
     fn render_chained<S: StripSink>(
         &self,
         rows_top: i64,
@@ -683,7 +845,7 @@ impl<'a> Frame<'a> {
     ) -> Result<(), RpictError> {
         use crate::ambient::AmbientLocal;
         use std::sync::atomic::{AtomicBool, AtomicUsize};
-        use std::sync::{Condvar, Mutex, OnceLock};
+        use std::sync::{Condvar, Mutex};
         let (hstep, ystep0) = self.steps();
         // The sampled rows, top first, as rpict's render() visits them.
         let mut ys = vec![rows_top];
@@ -723,8 +885,13 @@ impl<'a> Frame<'a> {
             v.push(0);
             v
         });
-        let base: Vec<OnceLock<Vec<(Rgbf, f32)>>> = (0..n).map(|_| OnceLock::new()).collect();
+        // Chain row j's base samples, taken by the chain once `base_ready[j]`; their
+        // buffers go back to `spare_base` for the rows further down (fresh memory costs
+        // a page fault per page).
+        let base: Vec<Mutex<Option<BaseSamples>>> = (0..n).map(|_| Mutex::new(None)).collect();
+        let base_ready: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
         let base_claimed: Vec<AtomicBool> = (0..n).map(|_| AtomicBool::new(false)).collect();
+        let spare_base = Mutex::new(Vec::<BaseSamples>::new());
         // The chain rows, each freed when the last strip using it is done (so that
         // their memory serves the rows further down).
         let rows: Vec<Mutex<Option<Arc<BoundaryRow>>>> = (0..n).map(|_| Mutex::new(None)).collect();
@@ -788,28 +955,35 @@ impl<'a> Frame<'a> {
             {
                 return false;
             }
-            let mut v = Vec::new();
+            let mut v = spare_base
+                .lock()
+                .ok()
+                .and_then(|mut s| s.pop())
+                .unwrap_or_default();
             unit(&mut || {
                 let mut st = self.strip();
-                v = st.base_samples(ys[j], (j + 1) & 1 == 1, hstep);
+                st.base_samples(&mut v, ys[j], (j + 1) & 1 == 1, hstep);
                 self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
             });
-            let _ = base[j].set(v);
+            if let Ok(mut b) = base[j].lock() {
+                *b = Some(v);
+            }
+            base_ready[j].store(true, Ordering::Release);
             notify();
             true
         };
         // Chain row j's base samples once done; while another thread makes them, the
         // waiting chain makes those of rows further on.
-        let wait_base = |j: usize| -> Option<&Vec<(Rgbf, f32)>> {
+        let wait_base = |j: usize| -> Option<BaseSamples> {
             loop {
-                if let Some(v) = base[j].get() {
-                    return Some(v);
+                if base_ready[j].load(Ordering::Acquire) {
+                    return base[j].lock().ok().and_then(|mut b| b.take());
                 }
                 if failed.load(Ordering::Relaxed) {
                     return None;
                 }
                 if !(j + 1..n.min(j + BASE_LOOKAHEAD)).any(make_base) {
-                    pause_unless(&|| base[j].get().is_some());
+                    pause_unless(&|| base_ready[j].load(Ordering::Acquire));
                 }
             }
         };
@@ -846,7 +1020,7 @@ impl<'a> Frame<'a> {
                             &mut nc,
                             y,
                             hstep,
-                            Some(bv),
+                            Some(&bv),
                         );
                     } else {
                         st.fillscanline::<false>(
@@ -856,7 +1030,7 @@ impl<'a> Frame<'a> {
                             &mut nc,
                             y,
                             hstep,
-                            Some(bv),
+                            Some(&bv),
                         );
                     }
                     if needs_drawn(j) {
@@ -873,6 +1047,9 @@ impl<'a> Frame<'a> {
                     }
                     self.rays.fetch_add(st.t.nrays, Ordering::Relaxed);
                 });
+                if let Ok(mut s) = spare_base.lock() {
+                    s.push(bv);
+                }
                 *lock_row(j) = Some(Arc::new(BoundaryRow {
                     row,
                     z,
@@ -887,28 +1064,35 @@ impl<'a> Frame<'a> {
         };
         let strip = |s: usize| -> Option<S::Strip> {
             let (j0, j1) = strip_ends(s);
-            let held: Vec<Arc<BoundaryRow>> =
-                (j0..=j1).filter_map(|j| lock_row(j).clone()).collect();
-            if held.len() != j1 - j0 + 1 {
+            let (Some(top), Some(bottom)) = (lock_row(j0).clone(), lock_row(j1).clone()) else {
+                return None;
+            };
+            // The rows between are this strip's alone: taken, so that their buffers
+            // become the strip's rows rather than being copied into them.
+            let mut interior: Vec<BoundaryRow> = (j0 + 1..j1)
+                .filter_map(|j| lock_row(j).take())
+                .map(|r| Arc::try_unwrap(r).unwrap_or_else(|r| (*r).clone()))
+                .collect();
+            if interior.len() != j1 - j0 - 1 {
                 return None;
             }
-            let (top, bottom) = (&*held[0], &*held[held.len() - 1]);
-            let interior: Vec<&BoundaryRow> =
-                held[1..held.len() - 1].iter().map(|r| &**r).collect();
             let mut out = None;
             unit(&mut || {
                 out = Some(self.render_rows(
                     ys[j0],
                     ys[j1],
-                    top,
-                    bottom,
+                    &top,
+                    &bottom,
                     j1 + 1 == n,
-                    &interior,
+                    &mut interior,
                     sink,
                 ));
             });
-            drop(interior);
-            drop(held);
+            drop((top, bottom));
+            if let Ok(mut spare) = spare_rows.lock() {
+                // The strip's old row buffers, swapped into the rows taken.
+                spare.extend(interior.into_iter().map(|r| r.row));
+            }
             for j in j0..=j1 {
                 if uses[j].fetch_sub(1, Ordering::AcqRel) == 1 {
                     let freed = lock_row(j).take().and_then(|r| Arc::try_unwrap(r).ok());
@@ -943,50 +1127,59 @@ impl<'a> Frame<'a> {
                 }
             }
         } else {
-            rayon::in_place_scope(|sc| {
+            // Threads of their own rather than the pool's: a new thread starts on the
+            // idlest core, where a pool thread woken from here may be put on this
+            // thread's core and share it for milliseconds before Linux moves it.
+            std::thread::scope(|sc| {
                 let (failed, next_strip, published) = (&failed, &next_strip, &published);
                 let (strip, make_base, chain, pause_unless) =
                     (&strip, &make_base, &chain, &pause_unless);
-                let (tx, rx) = std::sync::mpsc::channel();
-                // A worker's loop: the next strip if its rows are done, else base samples
-                // ahead of the chain, else a short wait for the chain.
+                let (tx, rx) = std::sync::mpsc::channel::<(usize, S::Strip)>();
+                // A worker's step: the next strip if its rows are done (handed to
+                // `deliver`), else base samples ahead of the chain, else a short wait
+                // for the chain; false once every strip is taken (or the render failed).
+                let work = move |deliver: &mut dyn FnMut(usize, S::Strip)| -> bool {
+                    if failed.load(Ordering::Relaxed) {
+                        return false;
+                    }
+                    let s = next_strip.load(Ordering::Acquire);
+                    if s >= nstrips {
+                        return false;
+                    }
+                    // Base samples ahead of the chain come first (the chain is
+                    // the one sequential part), unless strips are waiting (their
+                    // rows' memory serves the rows further down once they are done).
+                    let done = published.load(Ordering::Acquire);
+                    let waiting = s + STRIPS_WAITING <= nstrips
+                        && strip_ends(s + STRIPS_WAITING - 1).1 < done;
+                    if !waiting && (done + 1..n.min(done + BASE_LOOKAHEAD)).any(make_base) {
+                        return true;
+                    }
+                    if done > strip_ends(s).1 {
+                        if next_strip
+                            .compare_exchange(s, s + 1, Ordering::AcqRel, Ordering::Relaxed)
+                            .is_ok()
+                        {
+                            match strip(s) {
+                                Some(u) => deliver(s, u),
+                                None => failed.store(true, Ordering::Relaxed),
+                            }
+                        }
+                        return true;
+                    }
+                    pause_unless(&|| {
+                        published.load(Ordering::Acquire) != done
+                            || next_strip.load(Ordering::Acquire) != s
+                    });
+                    true
+                };
                 let helper = {
                     let tx = tx.clone();
-                    move || loop {
-                        if failed.load(Ordering::Relaxed) {
-                            return;
-                        }
-                        let s = next_strip.load(Ordering::Acquire);
-                        if s >= nstrips {
-                            return;
-                        }
-                        // Base samples ahead of the chain come first (the chain is
-                        // the one sequential part), unless strips are waiting (their
-                        // rows' memory serves the rows further down once they are done).
-                        let done = published.load(Ordering::Acquire);
-                        let waiting = s + STRIPS_WAITING <= nstrips
-                            && strip_ends(s + STRIPS_WAITING - 1).1 < done;
-                        if !waiting && (done + 1..n.min(done + BASE_LOOKAHEAD)).any(make_base) {
-                            continue;
-                        }
-                        if done > strip_ends(s).1 {
-                            if next_strip
-                                .compare_exchange(s, s + 1, Ordering::AcqRel, Ordering::Relaxed)
-                                .is_ok()
-                            {
-                                match strip(s) {
-                                    Some(u) => {
-                                        let _ = tx.send((s, u));
-                                    }
-                                    None => failed.store(true, Ordering::Relaxed),
-                                }
-                            }
-                            continue;
-                        }
-                        pause_unless(&|| {
-                            published.load(Ordering::Acquire) != done
-                                || next_strip.load(Ordering::Acquire) != s
-                        });
+                    move || {
+                        let mut send = |s: usize, u: S::Strip| {
+                            let _ = tx.send((s, u));
+                        };
+                        while work(&mut send) {}
                     }
                 };
                 let chain_then_help = {
@@ -996,24 +1189,57 @@ impl<'a> Frame<'a> {
                         helper();
                     }
                 };
-                sc.spawn(move |_| chain_then_help());
-                for _ in 1..rayon::current_num_threads() {
-                    let helper = helper.clone();
-                    sc.spawn(move |_| helper());
+                // As many threads as the pool has: the chain on a new one; with more
+                // than one, this thread is one of the helpers (writing the strips out
+                // in order between its steps, so that nobody wakes it for each strip),
+                // new threads the others.
+                let threads = rayon::current_num_threads();
+                let spawn = |f| std::thread::Builder::new().spawn_scoped(sc, f).is_ok();
+                // Without a thread for it (the system refused one), the chain goes
+                // first on this thread (and the helpers, if any, do the rest).
+                let chain_here = chain_then_help.clone();
+                let chain_spawned = spawn(Box::new(chain_then_help) as Box<dyn FnOnce() + Send>);
+                for _ in 2..threads {
+                    spawn(Box::new(helper.clone()));
                 }
                 drop(helper);
                 drop(tx);
+                if !chain_spawned {
+                    chain_here();
+                }
+                drop(chain_here);
                 let mut pending: Vec<Option<S::Strip>> = (0..nstrips).map(|_| None).collect();
                 let mut next = 0;
-                for (s, u) in rx {
-                    pending[s] = Some(u);
-                    while let Some(u) = pending.get_mut(next).and_then(Option::take) {
-                        next += 1;
+                // Strips in order from `next` on while they are there; false on a write error.
+                let mut write_out = |pending: &mut Vec<Option<S::Strip>>, next: &mut usize| {
+                    while let Some(u) = pending.get_mut(*next).and_then(Option::take) {
+                        *next += 1;
                         if let Err(e) = emit(u) {
                             failed.store(true, Ordering::Relaxed);
                             result = Err(e);
+                            return false;
+                        }
+                    }
+                    true
+                };
+                if threads > 1 {
+                    loop {
+                        let more = work(&mut |s, u| pending[s] = Some(u));
+                        for (s, u) in rx.try_iter() {
+                            pending[s] = Some(u);
+                        }
+                        if !write_out(&mut pending, &mut next) {
                             return;
                         }
+                        if !more {
+                            break;
+                        }
+                    }
+                }
+                for (s, u) in rx {
+                    pending[s] = Some(u);
+                    if !write_out(&mut pending, &mut next) {
+                        return;
                     }
                 }
                 if next < nstrips {
@@ -1115,7 +1341,11 @@ impl Strip<'_, '_> {
             }
             dir = d / l;
         }
-        AmbientEngine::begin_path(&mut self.t, seed);
+        if f.ren.ambient.keeps_path_state() {
+            AmbientEngine::begin_path(&mut self.t, seed);
+        } else {
+            AmbientEngine::seed_path_rng(&mut self.t, seed);
+        }
         let mut r = f.ren.primary_ray(org, dir, rmax);
         let c = self.t.trace_primary(&mut r);
         ([c.x as f32, c.y as f32, c.z as f32], r.distance() as f32)
@@ -1228,7 +1458,7 @@ impl Strip<'_, '_> {
         let maxdiff = self.frame.maxdiff;
         let zdiff = Z && 2.0 * (z[0] - z[l]).abs() as f64 > maxdiff * (z[0] + z[l]) as f64;
         let (c0, cl) = (line[0], line[l]);
-        if b > 0 || zdiff || bigdiff(&c0, &cl, maxdiff) {
+        if b > 0 || zdiff || (!self.quiet.pair(&c0, &cl) && bigdiff(&c0, &cl, maxdiff)) {
             let (c, d) = self.pixvalue(x + (xlen >> 1), y + (ylen >> 1));
             line[h] = c;
             if Z {
@@ -1257,11 +1487,12 @@ impl Strip<'_, '_> {
     }
 
     /// The base samples fillscanline takes of row `y` (pixel 0, then every `xstep`
-    /// from the zig-zag start, the last at the row's end), in its order.
-    fn base_samples(&mut self, y: i64, odd: bool, xstep0: i64) -> Vec<(Rgbf, f32)> {
+    /// from the zig-zag start, the last at the row's end), in its order, into `out`.
+    fn base_samples(&mut self, out: &mut BaseSamples, y: i64, odd: bool, xstep0: i64) {
         let xres = self.frame.hres;
         let mut xstep = xstep0;
-        let mut out = Vec::with_capacity((xres / xstep0.max(1) + 3) as usize);
+        out.clear();
+        out.reserve((xres / xstep0.max(1) + 3) as usize);
         out.push(self.pixvalue(0, y));
         let mut i = if odd { xstep } else { xstep / 2 };
         while i < xres - 1 + xstep {
@@ -1272,7 +1503,6 @@ impl Strip<'_, '_> {
             out.push(self.pixvalue(i, y));
             i += xstep;
         }
-        out
     }
 
     /// rpict fillscanline(): base samples of row `y` with zig-zag quincunx starts.
@@ -1362,11 +1592,26 @@ impl Strip<'_, '_> {
             // steps over the bar's rows as slices (no row lookups per pixel).
             if let [r0, r1, r2, r3, ..] = bar {
                 let (r0, r1, r2, r3) = (&r0[..xres], &mut r1[..xres], &mut r2[..xres], &r3[..xres]);
-                for i in 0..xres {
+                let quiet = self.quiet;
+                let mut i = 0;
+                while i < xres {
+                    if b / 2 == 0 && i + 4 <= xres {
+                        // Four columns at once where neither midpoint is forced: those
+                        // whose midpoints certainly do not differ are interpolated.
+                        let (c0, c3) = (&r0[i..i + 4], &r3[i..i + 4]);
+                        let (v1, v2) = (&mut r1[i..i + 4], &mut r2[i..i + 4]);
+                        let n = quiet.bar3_columns(c0, c3, v1, v2);
+                        if n > 0 {
+                            b = 0;
+                            i += n;
+                            continue;
+                        }
+                    }
                     let mut v = [r0[i], [0f32; 3], [0f32; 3], r3[i]];
                     b = self.fill_short::<false>(&mut v, &mut [], i as i64, y, 0, ysize, b / 2);
                     r1[i] = v[1];
                     r2[i] = v[2];
+                    i += 1;
                 }
                 return;
             }
@@ -1472,7 +1717,7 @@ impl Strip<'_, '_> {
         top: &BoundaryRow,
         bottom: &BoundaryRow,
         last: bool,
-        interior: &[&BoundaryRow],
+        interior: &mut [BoundaryRow],
         put: &mut impl FnMut(&[Rgbf], &[f32]),
     ) {
         thread_local! {
@@ -1515,10 +1760,11 @@ impl Strip<'_, '_> {
             if ypos == y_bot {
                 bar[0].copy_from_slice(&bottom.row);
                 zbar[0].copy_from_slice(&bottom.z);
-            } else if let Some((row, rest)) = interior.split_first() {
-                // A sampled row of the picture's one chain (Frame::render_chained).
-                bar[0].copy_from_slice(&row.row);
-                zbar[0].copy_from_slice(&row.z);
+            } else if let Some((row, rest)) = std::mem::take(&mut interior).split_first_mut() {
+                // A sampled row of the picture's one chain (Frame::render_chained),
+                // its buffers swapped in (the caller keeps the strip's old ones).
+                std::mem::swap(&mut bar[0], &mut row.row);
+                std::mem::swap(&mut zbar[0], &mut row.z);
                 interior = rest;
             } else {
                 let (b0, z0) = (&mut bar[0], &mut zbar[0]);
@@ -1595,6 +1841,7 @@ const STRIPS_WAITING: usize = 2;
 /// A row that two strips share: as sampled (the strip above interpolates from it) and
 /// with the small sources drawn in (the picture's row, which the strip below starts
 /// from), with the fillscanline state that the next row down continues.
+#[derive(Clone)]
 struct BoundaryRow {
     row: Vec<Rgbf>,
     z: Vec<f32>,
@@ -1764,6 +2011,19 @@ fn rgbe_planes(row: &[Rgbf], planes: [&mut [u8]; 4]) {
         &mut pb[..row.len()],
         &mut pe[..row.len()],
     );
+    // SAFETY: SSE2 is part of every x86_64 target (its baseline), so the function's
+    // target features are always there.
+    #[cfg(target_arch = "x86_64")]
+    let done = unsafe { rgbe_planes_sse2(row, [&mut *pr, &mut *pg, &mut *pb, &mut *pe]) };
+    #[cfg(not(target_arch = "x86_64"))]
+    let done = 0;
+    let (row, pr, pg, pb, pe) = (
+        &row[done..],
+        &mut pr[done..],
+        &mut pg[done..],
+        &mut pb[done..],
+        &mut pe[done..],
+    );
     let blocks = row.len() / N * N;
     let chunks = row[..blocks]
         .chunks_exact(N)
@@ -1819,6 +2079,89 @@ fn rgbe_planes(row: &[Rgbf], planes: [&mut [u8]; 4]) {
     for k in blocks..row.len() {
         [pr[k], pg[k], pb[k], pe[k]] = rgbe(row[k]);
     }
+}
+
+/// The 8-pixel blocks of [`rgbe_planes`] with SSE2 (every x86_64 has it): the
+/// components taken apart by shuffles rather than one by one, the same operations
+/// as `rgbe` in four lanes (maxps picks as `if a > b { a } else { b }` does, NaN
+/// included; the clamped products are floored by truncation, exact for 0..=255);
+/// returns the number of pixels done (a multiple of 8).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "sse2")]
+fn rgbe_planes_sse2(row: &[Rgbf], planes: [&mut [u8]; 4]) -> usize {
+    use std::arch::x86_64::*;
+    const N: usize = 8;
+    let [pr, pg, pb, pe] = planes;
+    let blocks = row.len() / N * N;
+    let flat = row[..blocks].as_flattened();
+    let zero = _mm_setzero_ps();
+    let top = _mm_set1_ps(255.0);
+    let black = _mm_set1_ps(BLACK_LIMIT);
+    let ff = _mm_set1_epi32(0xff);
+    let c261 = _mm_set1_epi32(261);
+    let two = _mm_set1_epi32(2);
+    // Four pixels: their (red, green, blue, exponent) bytes as four lanes of i32 each.
+    let four = |p: &[f32; 12]| -> [__m128i; 4] {
+        // SAFETY: `p` holds 12 floats, read as three groups of four.
+        let (a, b, c) = unsafe {
+            (
+                _mm_loadu_ps(p.as_ptr()),
+                _mm_loadu_ps(p.as_ptr().add(4)),
+                _mm_loadu_ps(p.as_ptr().add(8)),
+            )
+        };
+        // a = r0 g0 b0 r1, b = g1 b1 r2 g2, c = b2 r3 g3 b3
+        let t1 = _mm_shuffle_ps::<0b00_01_00_10>(b, c); // b2 . c1 .
+        let r = _mm_shuffle_ps::<0b10_00_11_00>(a, t1); // a0 a3 b2 c1
+        let t2 = _mm_shuffle_ps::<0b00_00_00_01>(a, b); // a1 . b0 .
+        let t3 = _mm_shuffle_ps::<0b00_10_00_11>(b, c); // b3 . c2 .
+        let g = _mm_shuffle_ps::<0b10_00_10_00>(t2, t3); // a1 b0 b3 c2
+        let t4 = _mm_shuffle_ps::<0b00_01_00_10>(a, b); // a2 . b1 .
+        let t5 = _mm_shuffle_ps::<0b00_11_00_00>(c, c); // c0 . c3 .
+        let bl = _mm_shuffle_ps::<0b10_00_10_00>(t4, t5); // a2 b1 c0 c3
+        let d = _mm_max_ps(bl, _mm_max_ps(r, g));
+        let biased = _mm_and_si128(_mm_srli_epi32::<23>(_mm_castps_si128(d)), ff);
+        let scale = _mm_castsi128_ps(_mm_slli_epi32::<23>(_mm_and_si128(
+            _mm_sub_epi32(c261, biased),
+            ff,
+        )));
+        // All ones where the pixel is kept (d > the black limit, NaN not); 255 where
+        // it is kept and infinite.
+        let keep = _mm_castps_si128(_mm_cmpgt_ps(d, black));
+        let force = _mm_and_si128(_mm_and_si128(keep, _mm_cmpeq_epi32(biased, ff)), ff);
+        let comp = |v: __m128| {
+            let v = _mm_min_ps(_mm_max_ps(_mm_mul_ps(v, scale), zero), top);
+            _mm_or_si128(_mm_and_si128(_mm_cvttps_epi32(v), keep), force)
+        };
+        let e = _mm_and_si128(_mm_add_epi32(biased, two), ff);
+        [
+            comp(r),
+            comp(g),
+            comp(bl),
+            _mm_or_si128(_mm_and_si128(e, keep), force),
+        ]
+    };
+    for (k, px) in flat.chunks_exact(3 * N).enumerate() {
+        let (Ok(p0), Ok(p1)) = (
+            <&[f32; 12]>::try_from(&px[..12]),
+            <&[f32; 12]>::try_from(&px[12..]),
+        ) else {
+            return k * N;
+        };
+        let [r0, g0, b0, e0] = four(p0);
+        let [r1, g1, b1, e1] = four(p1);
+        // Lanes of 0..=255 (0xff for the forced ones) pack exactly into bytes.
+        let rg = _mm_packus_epi16(_mm_packs_epi32(r0, r1), _mm_packs_epi32(g0, g1));
+        let be = _mm_packus_epi16(_mm_packs_epi32(b0, b1), _mm_packs_epi32(e0, e1));
+        let lo = |v: __m128i| (_mm_cvtsi128_si64(v) as u64).to_le_bytes();
+        let hi = |v: __m128i| lo(_mm_srli_si128::<8>(v));
+        let o = k * N;
+        pr[o..o + N].copy_from_slice(&lo(rg));
+        pg[o..o + N].copy_from_slice(&hi(rg));
+        pb[o..o + N].copy_from_slice(&lo(be));
+        pe[o..o + N].copy_from_slice(&hi(be));
+    }
+    blocks
 }
 
 /// Scanlines that survive in a picture left by a killed rpict (rpict salvage()):
@@ -2162,7 +2505,7 @@ fn render_frame(
                 .map_err(|_| err(format!("cannot open output file \"{p}\"")))?;
             Box::new(std::io::BufWriter::new(f))
         }
-        None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
+        None => stdout_writer(),
     };
     let werr = |_| err("write error in render");
     out.write_all(head.as_bytes()).map_err(werr)?;
@@ -2252,6 +2595,23 @@ fn render_frame(
         report(frame.rays(), 100.0, start);
     }
     Ok(())
+}
+
+/// The standard output for the picture: on Unix its file descriptor written directly
+/// (the standard library's stdout is line-buffered, which searches the binary
+/// scanlines for newlines and copies them).
+fn stdout_writer() -> Box<dyn Write> {
+    #[cfg(unix)]
+    {
+        use std::os::fd::AsFd;
+        if let Ok(fd) = std::io::stdout().as_fd().try_clone_to_owned() {
+            return Box::new(std::io::BufWriter::with_capacity(
+                1 << 16,
+                std::fs::File::from(fd),
+            ));
+        }
+    }
+    Box::new(std::io::BufWriter::new(std::io::stdout().lock()))
 }
 
 /// Render a picture into memory (rows top first) — the library entry for other crates
@@ -2395,6 +2755,89 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The quiet tests (of a pair, and of the -ps 4 bars) never call close what
+    /// bigdiff calls different, and the bars interpolate as fill_midpoint does:
+    /// random colour pairs around the -pt thresholds (ratios within a few ulps of
+    /// 1 + md, where the single and double precision tests part), over exponents
+    /// near the ends of its range, and the special values; every pair is checked
+    /// exactly (no tolerance).
+    #[test]
+    fn quiet_bar_columns_agree_with_bigdiff() {
+        let mut rng = SampleRng::new(13);
+        let (mut quiet_columns, mut quiet_pairs) = (0usize, 0usize);
+        for &md in &[0.05, 0.1, 1.0, 2f64.powi(-20), 0.3] {
+            let qt = QuietTest::new(md);
+            let ratio1 = SPAN_RATIO[3];
+            let (r1, q1) = (ratio1 as f32, (1.0 - ratio1) as f32);
+            let special = [
+                0.0,
+                -0.0,
+                -1.0,
+                f32::NAN,
+                f32::INFINITY,
+                1e-38,
+                1e-30,
+                2e29,
+                7e29,
+            ];
+            for _ in 0..40_000 {
+                let mut c0 = [[0f32; 3]; 4];
+                let mut c3 = [[0f32; 3]; 4];
+                for j in 0..4 {
+                    for k in 0..3 {
+                        let e = (rng.next() * 220.0 - 110.0) as i32;
+                        let a = (rng.next() + 0.5) * 2f64.powi(e);
+                        // mostly within the threshold, some at it to a few ulps
+                        let f = match (rng.next() * 4.0) as u32 {
+                            0 => 1.0 + md * (rng.next() * 0.98),
+                            1 => 1.0 + md * (1.0 + (rng.next() - 0.5) * 1e-6),
+                            2 => 1.0 / (1.0 + md * (1.0 + (rng.next() - 0.5) * 1e-6)),
+                            _ => 1.0 - md * rng.next() * 0.5,
+                        };
+                        c0[j][k] = a as f32;
+                        c3[j][k] = (a * f) as f32;
+                        if rng.next() < 0.01 {
+                            c0[j][k] = special[(rng.next() * special.len() as f64) as usize];
+                        }
+                        if rng.next() < 0.01 {
+                            c3[j][k] = special[(rng.next() * special.len() as f64) as usize];
+                        }
+                    }
+                }
+                for (a, b) in c0.iter().zip(&c3) {
+                    if qt.pair(a, b) {
+                        assert!(!bigdiff(a, b, md), "pair {a:?} {b:?} md {md}");
+                        quiet_pairs += 1;
+                    }
+                }
+                let (mut v1, mut v2) = ([[0f32; 3]; 4], [[0f32; 3]; 4]);
+                let n = qt.bar3_columns(&c0, &c3, &mut v1, &mut v2);
+                for j in 0..n {
+                    // fill_midpoint's first and second midpoints of the bar column
+                    let (a, b) = (c0[j], c3[j]);
+                    assert!(!bigdiff(&a, &b, md), "{a:?} {b:?} md {md}");
+                    let w1 = [0, 1, 2].map(|k| b[k] * r1 + a[k] * q1);
+                    assert_eq!(v1[j], w1);
+                    assert!(!bigdiff(&w1, &b, md), "{w1:?} {b:?} md {md}");
+                    let w2 = [0, 1, 2].map(|k| b[k] * 0.5f32 + w1[k] * 0.5f32);
+                    assert_eq!(v2[j], w2);
+                }
+                quiet_columns += n;
+            }
+        }
+        // the test must see quiet columns (about half of them are by construction)
+        assert!(quiet_columns > 10_000, "{quiet_columns}");
+        assert!(quiet_pairs > 40_000, "{quiet_pairs}");
+        // outside 2^-20 <= md <= 1 the test stands aside
+        let (c, mut v) = ([[1f32; 3]; 4], [[0f32; 3]; 4]);
+        let mut w = v;
+        assert_eq!(QuietTest::new(1.5).bar3_columns(&c, &c, &mut v, &mut w), 0);
+        assert_eq!(
+            QuietTest::new(-0.05).bar3_columns(&c, &c, &mut v, &mut w),
+            0
+        );
     }
 
     /// rgbe() must give rad_picture::float_to_rgbe's bytes (Radiance setcolr) exactly:
