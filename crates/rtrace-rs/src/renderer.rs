@@ -432,16 +432,7 @@ impl<'r> Tracer<'r> {
         if r.crtype & rtype::SHADOW != 0 {
             re *= Color::ONE - r.albedo;
         }
-        let f = |x: f64| {
-            if x <= FTINY {
-                1.0
-            } else if x > 92.0 {
-                0.0
-            } else {
-                (-x).exp()
-            }
-        };
-        let ce = Color::new(f(re.x), f(re.y), f(re.z));
+        let ce = extinction(re);
         r.rcol *= ce;
         if r.crtype & rtype::SHADOW != 0 || intens(r.albedo) <= FTINY {
             return;
@@ -891,4 +882,19 @@ impl std::ops::Index<usize> for TailSums {
             &self.heap[i]
         }
     }
+}
+
+/// The transmission exp(-x) per channel of an optical depth `x` (extinction coefficient
+/// times distance), with rayparticipate()'s cut-offs: 1 at x <= FTINY, 0 beyond 92.
+pub(crate) fn extinction(x: Color) -> Color {
+    let f = |x: f64| {
+        if x <= FTINY {
+            1.0
+        } else if x > 92.0 {
+            0.0
+        } else {
+            (-x).exp()
+        }
+    };
+    Color::new(f(x.x), f(x.y), f(x.z))
 }

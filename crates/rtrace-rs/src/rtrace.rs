@@ -1034,17 +1034,8 @@ fn ray_contrib(r: &Ray) -> Color {
     {
         diagnostics::warning("ray contribution calculation does not support participating media");
     }
-    let ext = |x: f64| {
-        if x <= FTINY {
-            1.0
-        } else if x > 92.0 {
-            0.0
-        } else {
-            (-x).exp()
-        }
-    };
     let re = r.cext * r.rot;
-    r.rcoef * Color::new(ext(re.x), ext(re.y), ext(re.z))
+    r.rcoef * crate::renderer::extinction(re)
 }
 
 fn print_record(

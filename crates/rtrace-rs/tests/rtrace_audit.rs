@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{count_mismatches, repo, run_golden_in, DET_TOL};
+use common::{count_mismatches, mean_se, record_colors, repo, run_golden_in, DET_TOL};
 
 /// RAYPATH for our rtrace: the audit scenes (stripes.cal), the mat2 scenes (the mist
 /// scene's files), fixtures/scenes for Radiance's rayinit.cal, then the repository's lib.
@@ -25,26 +25,10 @@ fn run_golden(name: &str) -> (String, String) {
 /// Mean and standard error of each colour component over consecutive groups of `n`
 /// records.
 fn group_stats(out: &str, n: usize) -> Vec<[(f64, f64); 3]> {
-    let rows: Vec<[f64; 3]> = out
-        .lines()
-        .map(|l| {
-            let v: Vec<f64> = l
-                .split('\t')
-                .filter(|w| !w.is_empty())
-                .map(|w| w.parse().unwrap())
-                .collect();
-            [v[0], v[1], v[2]]
-        })
-        .collect();
+    let rows = record_colors(out);
     assert_eq!(rows.len() % n, 0, "records in whole groups of {n}");
     rows.chunks(n)
-        .map(|g| {
-            std::array::from_fn(|c| {
-                let mean = g.iter().map(|r| r[c]).sum::<f64>() / n as f64;
-                let var = g.iter().map(|r| (r[c] - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
-                (mean, (var / n as f64).sqrt())
-            })
-        })
+        .map(|g| std::array::from_fn(|c| mean_se(g.iter().map(|r| r[c]))))
         .collect()
 }
 

@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{count_mismatches, repo, run_golden_in, DET_TOL};
+use common::{count_mismatches, luminance_group_stats, repo, run_golden_in, DET_TOL};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -258,15 +258,9 @@ fn random_rays_match_live_reference_rtrace() {
 
 /// Per-ray means of the luminance-weighted values of `out`, in groups of `n` records.
 fn group_means(out: &str, n: usize) -> Vec<f64> {
-    let v: Vec<f64> = out
-        .lines()
-        .map(|l| {
-            let c: Vec<f64> = l.split('\t').filter_map(|x| x.parse().ok()).collect();
-            0.265 * c[0] + 0.670 * c[1] + 0.065 * c[2]
-        })
-        .collect();
-    v.chunks(n)
-        .map(|c| c.iter().sum::<f64>() / c.len() as f64)
+    luminance_group_stats(out, n)
+        .into_iter()
+        .map(|(m, _)| m)
         .collect()
 }
 

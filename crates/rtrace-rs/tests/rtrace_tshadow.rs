@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{count_mismatches, repo, run_golden_in, DET_TOL};
+use common::{count_mismatches, luminance_group_stats, repo, run_golden_in, DET_TOL};
 use std::path::{Path, PathBuf};
 
 const DIR: &str = "rtrace-tshadow";
@@ -20,25 +20,6 @@ fn run_golden(name: &str) -> (String, String) {
     run_golden_in(DIR, name, &[], &raypath())
 }
 
-/// Mean and standard error of the mean of the luminance weights of each group of `n`
-/// consecutive records.
-fn group_stats(out: &str, n: usize) -> Vec<(f64, f64)> {
-    let v: Vec<f64> = out
-        .lines()
-        .map(|l| {
-            let c: Vec<f64> = l.split('\t').filter_map(|x| x.parse().ok()).collect();
-            0.265 * c[0] + 0.670 * c[1] + 0.065 * c[2]
-        })
-        .collect();
-    v.chunks(n)
-        .map(|c| {
-            let m = c.iter().sum::<f64>() / c.len() as f64;
-            let var = c.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (c.len() - 1) as f64;
-            (m, (var / c.len() as f64).sqrt())
-        })
-        .collect()
-}
-
 /// Golden `name` has groups of `n` repeats of a ray whose value is random (ambient
 /// sampling, seeded from the clock in the reference): the group means of ours and the
 /// reference must agree within four standard errors of their difference (the two
@@ -46,7 +27,10 @@ fn group_stats(out: &str, n: usize) -> Vec<(f64, f64)> {
 /// 1e-6 for groups that are black in both.
 fn assert_means_agree(name: &str, n: usize, groups: usize) {
     let (ours, reference) = run_golden(name);
-    let (a, b) = (group_stats(&reference, n), group_stats(&ours, n));
+    let (a, b) = (
+        luminance_group_stats(&reference, n),
+        luminance_group_stats(&ours, n),
+    );
     assert_eq!(a.len(), groups, "{name}: groups");
     assert_eq!(b.len(), groups, "{name}: groups");
     for (i, ((mr, sr), (mo, so))) in a.iter().zip(&b).enumerate() {

@@ -116,6 +116,38 @@ pub fn count_mismatches(ours: &str, reference: &str, rel: f64) -> usize {
     bad
 }
 
+/// The first three numbers of each record of rtrace output (the colour of `-ov`).
+pub fn record_colors(out: &str) -> Vec<[f64; 3]> {
+    out.lines()
+        .map(|l| {
+            let v: Vec<f64> = l.split('\t').filter_map(|w| w.parse().ok()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect()
+}
+
+/// Radiance's luminance weights of a colour (bright() in color.h, RGB primaries).
+pub fn luminance(c: [f64; 3]) -> f64 {
+    0.265 * c[0] + 0.670 * c[1] + 0.065 * c[2]
+}
+
+/// Mean and standard error of the mean of `v` (at least two values).
+pub fn mean_se(v: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
+    let n = v.clone().count() as f64;
+    let m = v.clone().sum::<f64>() / n;
+    let var = v.map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0);
+    (m, (var / n).sqrt())
+}
+
+/// Mean and standard error of the luminance of each group of `n` consecutive records
+/// (golden files that repeat each ray `n` times where the reference samples at random).
+pub fn luminance_group_stats(out: &str, n: usize) -> Vec<(f64, f64)> {
+    record_colors(out)
+        .chunks(n)
+        .map(|g| mean_se(g.iter().map(|&c| luminance(c))))
+        .collect()
+}
+
 /// Run `prog` in `dir` (with RAYPATH set to `raypath` if given, else inherited) on
 /// `input`, fed from a thread since the output can outgrow a pipe buffer; its standard
 /// output. For the live cross-checks that run the reference and ours on the same rays.
