@@ -682,18 +682,9 @@ impl<'a> Frame<'a> {
     }
 
     /// Render pixels on a coarse grid, columns `x0 .. x1` of rows `y_top` down to
-    /// `y_bot`, only to fill the ambient cache; returns the rays traced for each grid row
-    /// (top first), the deterministic cost measure that balances the next pass.
-    fn seed_cache(
-        &self,
-        y_top: i64,
-        y_bot: i64,
-        x0: i64,
-        x1: i64,
-        spacing: i64,
-    ) -> Vec<(i64, u64)> {
+    /// `y_bot`, only to fill the ambient cache.
+    fn seed_cache(&self, y_top: i64, y_bot: i64, x0: i64, x1: i64, spacing: i64) {
         let mut s = self.strip();
-        let mut costs = Vec::new();
         // Rows spacing/2, spacing/2 + spacing, ... from the top of the picture.
         let from_top = self.vres - 1 - y_top;
         let k = (from_top - spacing / 2).max(0).div_euclid(spacing);
@@ -703,7 +694,6 @@ impl<'a> Frame<'a> {
         }
         let mut y = self.vres - 1 - first;
         while y >= y_bot {
-            let before = s.t.nrays;
             let mut x = spacing / 2;
             while x < x1 {
                 if x >= x0 {
@@ -711,11 +701,9 @@ impl<'a> Frame<'a> {
                 }
                 x += spacing;
             }
-            costs.push((y, s.t.nrays - before));
             y -= spacing;
         }
         self.rays.fetch_add(s.t.nrays, Ordering::Relaxed);
-        costs
     }
 
     /// Render the rows of `rows` (top first) on all cores, in passes when the ambient
@@ -763,28 +751,16 @@ impl<'a> Frame<'a> {
             bounds.push((y - sr).max(0));
         }
         if caching {
-            // Fill the cache coarse to fine before the picture proper, so that the
-            // strips of one pass rarely compute the same value twice.
-            // (grid spacing, work units): few units while the cache is empty, since each
-            // unit of a pass makes its own copy of the values it misses.
-            // The first pass splits the picture into its left and right halves (the top
-            // and bottom of a view tend to differ most: sky and ground); the later
-            // ones into row bands of equal cost as the pass before measured it.
+            // Fill the cache on a grid of every 8th pixel before the picture proper, so
+            // that the strips of one pass rarely compute the same value twice; in two
+            // units, the picture's left and right halves (the top and bottom of a view
+            // tend to differ most: sky and ground). Coarser grids first (32, then 16)
+            // made fewer values but a patch of shadowed ground on the PV fisheye 85-90 %
+            // too bright in half of the -u+ runs at -ab 2 (mean error 2.17 % against
+            // the reference rpict's 1.93 %; with this grid alone 1.96 %).
             let half = self.hres / 2;
             let halves = [(rows_top, 0, 0, half), (rows_top, 0, half, self.hres)];
-            let measured = self
-                .run_pass_collect(&halves, |&(t, b, x0, x1)| self.seed_cache(t, b, x0, x1, 32))?;
-            let mut costs = merge_row_costs(measured);
-            for (spacing, units) in [(16i64, 2usize), (8, 4)] {
-                let bands: Vec<(i64, i64, i64, i64)> = balanced_bands(&costs, rows_top, units)
-                    .into_iter()
-                    .flat_map(|(t, b)| [(t, b, 0, half), (t, b, half, self.hres)])
-                    .collect();
-                let measured = self.run_pass_collect(&bands, |&(t, b, x0, x1)| {
-                    self.seed_cache(t, b, x0, x1, spacing)
-                })?;
-                costs = merge_row_costs(measured);
-            }
+            self.run_pass_collect(&halves, |&(t, b, x0, x1)| self.seed_cache(t, b, x0, x1, 8))?;
         }
         // The shared rows first, in units of a few rows.
         let idx: Vec<usize> = (0..bounds.len()).collect();
@@ -1848,54 +1824,6 @@ struct BoundaryRow {
     sd: Option<Vec<i64>>,
     drawn: Vec<Rgbf>,
     drawn_z: Vec<f32>,
-}
-
-/// The per-row costs of a pass's work units as one list, top first (units may share
-/// rows: their costs add).
-fn merge_row_costs(units: Vec<Vec<(i64, u64)>>) -> Vec<(i64, u64)> {
-    let mut all: Vec<(i64, u64)> = units.into_iter().flatten().collect();
-    all.sort_by_key(|c| std::cmp::Reverse(c.0));
-    let mut out: Vec<(i64, u64)> = Vec::with_capacity(all.len());
-    for (y, c) in all {
-        match out.last_mut() {
-            Some(last) if last.0 == y => last.1 += c,
-            _ => out.push((y, c)),
-        }
-    }
-    out
-}
-
-/// Split rows `rows_top` down to 0 into at most `units` contiguous bands (top first) of
-/// about equal cost, from per-row costs (top first). Every row costs a little, so that
-/// bands without surfaces still get rows.
-fn balanced_bands(costs: &[(i64, u64)], rows_top: i64, units: usize) -> Vec<(i64, i64)> {
-    let weight = |c: u64| 1 + c;
-    let total: u64 = costs.iter().map(|&(_, c)| weight(c)).sum();
-    if units <= 1 || costs.len() < 2 {
-        return vec![(rows_top, 0)];
-    }
-    let mut bands = Vec::with_capacity(units);
-    let mut top = rows_top;
-    let mut acc = 0u64;
-    let mut k = 1u64;
-    for w in costs.windows(2) {
-        acc += weight(w[0].1);
-        if acc * units as u64 >= total * k && (k as usize) < units {
-            // Cut halfway between this grid row and the next one down.
-            let cut = (w[0].0 + w[1].0 + 1) / 2;
-            if cut <= top && cut > 0 {
-                bands.push((top, cut));
-                top = cut - 1;
-            }
-            while acc * units as u64 >= total * k {
-                k += 1;
-            }
-        }
-    }
-    if top >= 0 {
-        bands.push((top, 0));
-    }
-    bands
 }
 
 /// The standard primaries line rpict writes (fputprims(stdprims)).
