@@ -83,5 +83,5 @@ else
   echo "converged references reused from $OUT"
 fi
 cd "$ROOT"
-RPICT_BENCH_DIR=$OUT cargo test -q -p rtrace-rs --release --test rpict_bench -- --ignored --nocapture 2>/dev/null | grep -E "^ab[02]"
+RPICT_BENCH_DIR=$OUT cargo test -q -p rtrace-rs --release --test rpict_bench -- --ignored --nocapture 2>/dev/null | grep -E "^ab[02]" || echo "error step failed: rerun with RPICT_BENCH_DIR=$OUT cargo test -p rtrace-rs --release --test rpict_bench -- --ignored --nocapture" >&2
 echo "pictures in $OUT"

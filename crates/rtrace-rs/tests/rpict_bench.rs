@@ -44,6 +44,14 @@ fn bench_errors_against_converged_reference() {
     let dir = std::path::PathBuf::from(dir);
     let read = |n: &str| Picture::read(&dir.join(n)).unwrap_or_else(|e| panic!("{n}: {e}"));
     for case in ["ab0", "ab2"] {
+        // A run of only some CASES leaves the other pictures out: say so, go on.
+        if !["ref", "ours"]
+            .iter()
+            .all(|who| dir.join(format!("{who}_{case}.hdr")).exists())
+        {
+            println!("{case}: no pictures of this case in {}", dir.display());
+            continue;
+        }
         let conv = read(&format!("converged_{case}.hdr"));
         for who in ["ref", "ours"] {
             let p = read(&format!("{who}_{case}.hdr"));
