@@ -100,14 +100,23 @@ pub fn rad_normalize(v: DVec3) -> (DVec3, f64) {
     (v * f, len)
 }
 
+/// The largest coordinate of a BVH box (see [`padded_aabb`]).
+pub const BOX_LIMIT: f32 = 1e15;
+
 /// A BVH box for a double-precision box, widened so the f32 box surely contains it.
+/// Boxes are clamped to [`BOX_LIMIT`] (a scene may give a vertex at 1e76): obvhs's
+/// builder takes the surface areas of boxes in f32, which overflow (and its build
+/// panics) for extents beyond ~1e19. The clamped box still holds every point of the
+/// surface within 1e15 of the origin, far beyond Radiance's FHUGE (1e10), the distance
+/// at which rays count as unbounded.
 pub fn padded_aabb(a: DVec3, b: DVec3) -> Aabb {
     let pad = (b - a).max_element() * 1e-6 + a.abs().max(b.abs()).max_element() * 2e-7 + 1e-7;
     let fa = (a - DVec3::splat(pad)).as_vec3a();
     let fb = (b + DVec3::splat(pad)).as_vec3a();
+    let (lo, hi) = (Vec3A::splat(-BOX_LIMIT), Vec3A::splat(BOX_LIMIT));
     Aabb::new(
-        fa - Vec3A::splat(f32::EPSILON) * fa.abs(),
-        fb + Vec3A::splat(f32::EPSILON) * fb.abs(),
+        (fa - Vec3A::splat(f32::EPSILON) * fa.abs()).clamp(lo, hi),
+        (fb + Vec3A::splat(f32::EPSILON) * fb.abs()).clamp(lo, hi),
     )
 }
 
@@ -422,6 +431,22 @@ impl MeshGeom {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn boxes_beyond_the_f32_range_stay_finite() {
+        // found by fuzz/fuzz_targets/render.rs: a polygon vertex at -2e76 made an
+        // infinite f32 box (and one at -f32::MAX an infinite surface area), which
+        // obvhs's CWBVH build cannot take
+        let b = padded_aabb(
+            DVec3::new(-2.07e76, -20.0, 0.0),
+            DVec3::new(20.0, 20.0, 0.0),
+        );
+        assert!(b.min.is_finite() && b.max.is_finite(), "{b:?}");
+        assert_eq!(b.min.x, -BOX_LIMIT);
+        // the part a ray can reach is still inside, padded as before
+        assert!(b.max.x > 20.0 && b.min.y < -20.0 && b.max.y > 20.0);
+        assert!(b.min.z < 0.0 && b.max.z > 0.0);
+    }
 
     #[test]
     fn barycentric_weights_by_hand() {

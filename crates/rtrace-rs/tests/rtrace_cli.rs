@@ -276,6 +276,28 @@ fn degenerate_polygons_and_alias_loops_warn_and_go_on() {
     assert_eq!(v, vec![1.0, 1.0, 1.0]);
 }
 
+/// A vertex far beyond the f32 range (found by fuzz/fuzz_targets/render.rs, which made
+/// the BVH build panic): the scene loads and a ray finds the huge polygon's near part,
+/// the same white-plastic value as in the test above (1 under -av 1, by hand). The
+/// reference prints 0 here: its octree cube, 2e76 across, cannot resolve the scene.
+#[test]
+fn coordinates_beyond_f32_range_trace() {
+    let d = tempfile::tempdir().unwrap();
+    let s = write_scene(
+        d.path(),
+        "huge.rad",
+        "void plastic a 0 0 5 1 1 1 0 0\na polygon g 0 0 12 -20 -20 0 20 -20 0 20 20 0 -2.07e76 20 0\n",
+    );
+    let out = rtrace(&["-h-", "-ov", "-av", "1", "1", "1", &s], b"0 0 1 0 0 -1\n");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    let v: Vec<f64> = String::from_utf8_lossy(&out.stdout)
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(v, vec![1.0, 1.0, 1.0]);
+}
+
 /// Option values are checked as Radiance's badarg does (isfltd/isintd, then atof/atoi):
 /// the reference rtrace refuses `-av inf inf inf` and `-ab 2x` and accepts `-ab +0`.
 #[test]
