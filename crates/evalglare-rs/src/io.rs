@@ -181,67 +181,6 @@ pub fn setcolr(r: f64, g: f64, b: f64) -> [u8; 4] {
     [c(r), c(g), c(b), (e + 128) as u8]
 }
 
-/// Radiance `fwritecolrs`: one scanline, run-length encoded when 17 <= len <= 32767.
-pub fn write_colrs(scan: &[[u8; 4]], out: &mut Vec<u8>) {
-    let len = scan.len();
-    const MINRUN: usize = 4;
-    if !(17..=0x7fff).contains(&len) {
-        for c in scan {
-            out.extend_from_slice(c);
-        }
-        return;
-    }
-    out.extend_from_slice(&[2, 2, (len >> 8) as u8, (len & 0xff) as u8]);
-    for i in 0..4 {
-        let mut j = 0;
-        let mut cnt = 1;
-        while j < len {
-            let mut beg = j;
-            while beg < len {
-                cnt = 1;
-                while cnt < 127 && beg + cnt < len && scan[beg + cnt][i] == scan[beg][i] {
-                    cnt += 1;
-                }
-                if cnt >= MINRUN {
-                    break;
-                }
-                beg += cnt;
-            }
-            if beg - j > 1 && beg - j < MINRUN {
-                let mut c2 = j + 1;
-                loop {
-                    let same = scan[c2][i] == scan[j][i];
-                    c2 += 1;
-                    if !same {
-                        break;
-                    }
-                    if c2 == beg {
-                        out.push((128 + beg - j) as u8);
-                        out.push(scan[j][i]);
-                        j = beg;
-                        break;
-                    }
-                }
-            }
-            while j < beg {
-                let c2 = (beg - j).min(128);
-                out.push(c2 as u8);
-                for _ in 0..c2 {
-                    out.push(scan[j][i]);
-                    j += 1;
-                }
-            }
-            if cnt >= MINRUN {
-                out.push((128 + cnt) as u8);
-                out.push(scan[beg][i]);
-            } else {
-                cnt = 0;
-            }
-            j += cnt;
-        }
-    }
-}
-
 /// The bytes pictool's `pict_write` produces, with `date_lines` in place of its CAPDATE
 /// and GMT lines (the current time there).
 pub fn picture_bytes(p: &OutPicture, date_lines: &str) -> Vec<u8> {
@@ -259,7 +198,7 @@ pub fn picture_bytes(p: &OutPicture, date_lines: &str) -> Vec<u8> {
             let c = p.color[x * p.ny + y];
             *s = setcolr(c[0] as f64, c[1] as f64, c[2] as f64);
         }
-        write_colrs(&scan, &mut out);
+        rad_picture::scanline::encode_scanline(&scan, &mut out);
     }
     out
 }

@@ -144,26 +144,35 @@ pub fn encode_scanline(line: &[[u8; 4]], out: &mut Vec<u8>) {
         out.extend_from_slice(line.as_flattened());
         return;
     }
-    thread_local! {
-        static SCRATCH: std::cell::RefCell<RunScratch> =
-            std::cell::RefCell::new(RunScratch::default());
-    }
+    SCRATCH.with(|s| {
+        let s = &mut *s.borrow_mut();
+        let mut planes = std::mem::take(&mut s.planes);
+        for (i, plane) in planes.iter_mut().enumerate() {
+            plane.clear();
+            plane.extend(line.iter().map(|px| px[i]));
+        }
+        let [r, g, b, e] = &planes;
+        encode_planes(s, [r, g, b, e], out);
+        s.planes = planes;
+    });
+}
+
+thread_local! {
+    /// One thread's run-finding buffers, reused scanline after scanline.
+    static SCRATCH: std::cell::RefCell<RunScratch> =
+        std::cell::RefCell::new(RunScratch::default());
+}
+
+/// The run-length code of a scanline of encodable length from its component planes.
+fn encode_planes(s: &mut RunScratch, planes: [&[u8]; 4], out: &mut Vec<u8>) {
+    let len = planes[0].len();
     // At most one count byte per 128 literal bytes, and runs are shorter than what
     // they stand for, but for the short runs of 2 (2 bytes each) after a literal.
     out.reserve(4 + 4 * (2 * len + 2));
     out.extend_from_slice(&[2, 2, (len >> 8) as u8, (len & 0xff) as u8]);
-    SCRATCH.with(|s| {
-        let s = &mut *s.borrow_mut();
-        for (i, plane) in s.planes.iter_mut().enumerate() {
-            plane.clear();
-            plane.extend(line.iter().map(|px| px[i]));
-        }
-        for i in 0..4 {
-            let plane = std::mem::take(&mut s.planes[i]);
-            s.encode_plane(&plane, out);
-            s.planes[i] = plane;
-        }
-    });
+    for plane in planes {
+        s.encode_plane(plane, out);
+    }
 }
 
 /// [`encode_scanline`] of a scanline given as its four component planes (red, green,
@@ -180,18 +189,7 @@ pub fn encode_scanline_planes(planes: [&[u8]; 4], out: &mut Vec<u8>) {
         }
         return;
     }
-    thread_local! {
-        static SCRATCH: std::cell::RefCell<RunScratch> =
-            std::cell::RefCell::new(RunScratch::default());
-    }
-    out.reserve(4 + 4 * (2 * len + 2));
-    out.extend_from_slice(&[2, 2, (len >> 8) as u8, (len & 0xff) as u8]);
-    SCRATCH.with(|s| {
-        let s = &mut *s.borrow_mut();
-        for plane in planes {
-            s.encode_plane(plane, out);
-        }
-    });
+    SCRATCH.with(|s| encode_planes(&mut s.borrow_mut(), planes, out));
 }
 
 /// Scratch of the run-length encoder: the components as planes, and per plane which
