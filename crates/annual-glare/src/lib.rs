@@ -44,11 +44,20 @@
 //! ```
 
 pub mod accumulate;
+pub mod app;
 pub mod checkpoint;
+pub mod groups;
+pub mod hazard;
+pub mod moment;
 pub mod output;
 pub mod plot;
+pub mod products;
+pub mod report;
 pub mod schedule;
+pub mod steplog;
 pub mod study;
+pub mod studyfile;
+pub mod visibility;
 
 /// The seed paper's proposed disability-glare threshold for reflections, in cd/m2
 /// (Jakubiec & Reinhart 2014, from spot measurements of PV reflections at the control tower).

@@ -139,6 +139,12 @@ impl Canvas {
     }
 
     pub fn save(&self, path: &std::path::Path) -> Result<(), String> {
+        let bytes = self.png_bytes()?;
+        crate::checkpoint::write_atomic(path, &bytes).map_err(|e| e.to_string())
+    }
+
+    /// The picture as PNG bytes (for the report's inline pictures).
+    pub fn png_bytes(&self) -> Result<Vec<u8>, String> {
         let mut bytes = Vec::new();
         self.img
             .write_to(
@@ -146,7 +152,7 @@ impl Canvas {
                 image::ImageFormat::Png,
             )
             .map_err(|e| e.to_string())?;
-        crate::checkpoint::write_atomic(path, &bytes).map_err(|e| e.to_string())
+        Ok(bytes)
     }
 }
 
@@ -166,8 +172,30 @@ pub fn fmt_sr(v: f64) -> String {
     }
 }
 
-fn fmt_hours(v: f64) -> String {
+pub fn fmt_hours(v: f64) -> String {
     rad_picture::cfmt::fmt_g(v, 3)
+}
+
+/// Where the cells of [`temporal_png`] are (the report's hover reads it): the plot's
+/// top-left corner, pixels per day and per step, the plot's height.
+#[derive(Debug, Clone, Copy)]
+pub struct TemporalLayout {
+    pub left: i64,
+    pub top: i64,
+    pub day_px: i64,
+    pub step_px: i64,
+    pub height: i64,
+}
+
+pub fn temporal_layout(steps_per_day: usize) -> TemporalLayout {
+    let step_px = (288 / steps_per_day as i64).max(1);
+    TemporalLayout {
+        left: 70,
+        top: 60,
+        day_px: 2,
+        step_px,
+        height: steps_per_day as i64 * step_px,
+    }
 }
 
 /// The temporal map: day of year across, time of day up, colour = sr over threshold;
@@ -175,10 +203,15 @@ fn fmt_hours(v: f64) -> String {
 /// colour scale (a common one for the options of a comparison); None: the map's maximum.
 pub fn temporal_png(maps: &GlareMaps, title: &str, scale: Option<f64>) -> Canvas {
     let spd = maps.steps_per_day();
-    let sx = 2i64; // pixels per day
-    let sy = (288 / spd as i64).max(1); // pixels per step
-    let (pw, ph) = (365 * sx, spd as i64 * sy);
-    let (left, top, right, bottom) = (70i64, 60i64, 130i64, 60i64);
+    let TemporalLayout {
+        left,
+        top,
+        day_px: sx,
+        step_px: sy,
+        height: ph,
+    } = temporal_layout(spd);
+    let pw = 365 * sx;
+    let (right, bottom) = (130i64, 60i64);
     let mut c = Canvas::new((left + pw + right) as u32, (top + ph + bottom) as u32);
     let max = scale.unwrap_or_else(|| maps.temporal_map().iter().cloned().fold(0.0, f64::max));
     for day in 0..365 {
@@ -238,12 +271,30 @@ pub fn spatial_png(
     title: &str,
     scale: Option<f64>,
 ) -> Canvas {
-    let (w, h) = (maps.width(), maps.height());
+    hours_png(
+        maps.pixel_hours_map(),
+        maps.width(),
+        maps.height(),
+        background,
+        title,
+        scale,
+    )
+}
+
+/// [`spatial_png`] of any hours-per-pixel map (`w` x `h`, rows from the top): the monthly
+/// maps use it.
+pub fn hours_png(
+    hours: &[f64],
+    w: usize,
+    h: usize,
+    background: Option<&[f64]>,
+    title: &str,
+    scale: Option<f64>,
+) -> Canvas {
     let s = (512 / w.max(h) as i64).max(1);
     let (pw, ph) = (w as i64 * s, h as i64 * s);
     let (left, top, right, bottom) = (20i64, 50i64, 140i64, 20i64);
     let mut c = Canvas::new((left + pw + right) as u32, (top + ph + bottom) as u32);
-    let hours = maps.pixel_hours_map();
     let max = scale.unwrap_or_else(|| hours.iter().cloned().fold(0.0, f64::max));
     // grey background: log luminance between its 1st and 99th decile-ish extremes
     let bg = background.map(|b| {

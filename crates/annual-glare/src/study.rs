@@ -160,6 +160,45 @@ impl StudyConfig {
 pub struct StepGlare {
     pub pixels: Vec<(usize, f64)>,
     pub corneal_irradiance: f64,
+    /// The luminance (cd/m2) of each pixel of `pixels`, in the same order.
+    pub luminances: Vec<f64>,
+}
+
+impl StepGlare {
+    /// Solid angle over threshold (sr).
+    pub fn solid_angle(&self) -> f64 {
+        self.pixels.iter().map(|p| p.1).sum()
+    }
+
+    /// Largest luminance over threshold (cd/m2; 0 when no pixel is over).
+    pub fn max_luminance(&self) -> f64 {
+        self.luminances.iter().copied().fold(0.0, f64::max)
+    }
+}
+
+/// What a run tells a caller besides the maps (the per-step files of the study file's
+/// outputs): every daylight step's glare, the resumption point, each checkpoint.
+pub trait StepSink {
+    /// The run resumes at step index `next` (what the sink holds from later steps is void).
+    fn resume(&mut self, next: usize) -> Result<(), StudyError>;
+    /// One daylight step of one variant, in step order per variant.
+    fn step(&mut self, variant: usize, step: &TimeStep, glare: &StepGlare);
+    /// The run writes a checkpoint up to (not including) step index `next`: keep what
+    /// was reported durable first.
+    fn checkpoint(&mut self, next: usize) -> Result<(), StudyError>;
+}
+
+/// A sink that keeps nothing ([`Study::run`]).
+pub struct NoSink;
+
+impl StepSink for NoSink {
+    fn resume(&mut self, _: usize) -> Result<(), StudyError> {
+        Ok(())
+    }
+    fn step(&mut self, _: usize, _: &TimeStep, _: &StepGlare) {}
+    fn checkpoint(&mut self, _: usize) -> Result<(), StudyError> {
+        Ok(())
+    }
 }
 
 /// One scene variant (the design, or a remediation option) with its traced view.
@@ -368,6 +407,7 @@ impl Study {
             corneal_irradiance: over.iter().map(|&(_, o, l)| o * l).sum::<f64>()
                 / rad_picture::WHITE_EFFICACY,
             pixels: over.iter().map(|&(p, o, _)| (p, o)).collect(),
+            luminances: over.iter().map(|&(_, _, l)| l).collect(),
         }
     }
 
@@ -375,17 +415,23 @@ impl Study {
     pub fn step_all(&self, v: &Variant, ss: &SunSky) -> StepGlare {
         let rgb = annual::shade(&v.renderer, &v.records, ss);
         let pixels: Vec<(usize, f64)> = self.over_threshold(v, &rgb).collect();
+        let luminances: Vec<f64> = pixels
+            .iter()
+            .map(|&(p, _)| {
+                let c = rgb[p];
+                rad_picture::luminance([c.x as f32, c.y as f32, c.z as f32])
+            })
+            .collect();
         let corneal = pixels
             .iter()
-            .map(|&(p, o)| {
-                let c = rgb[p];
-                o * rad_picture::luminance([c.x as f32, c.y as f32, c.z as f32])
-            })
+            .zip(&luminances)
+            .map(|(&(_, o), &l)| o * l)
             .sum::<f64>()
             / rad_picture::WHITE_EFFICACY;
         StepGlare {
             pixels,
             corneal_irradiance: corneal,
+            luminances,
         }
     }
 
@@ -405,6 +451,15 @@ impl Study {
 
     /// Run the year (or `opts.steps`): every daylight step shaded for every variant.
     pub fn run(&self, opts: &RunOptions) -> Result<StudyResult, StudyError> {
+        self.run_with(opts, &mut NoSink)
+    }
+
+    /// [`Study::run`], telling `sink` every daylight step's glare.
+    pub fn run_with(
+        &self,
+        opts: &RunOptions,
+        sink: &mut dyn StepSink,
+    ) -> Result<StudyResult, StudyError> {
         let sched = self.config.schedule;
         let range = opts.steps.clone().unwrap_or(0..sched.len());
         let scenes: Vec<Vec<String>> = self.variants.iter().map(|v| v.files.clone()).collect();
@@ -424,6 +479,7 @@ impl Study {
                         next = n.max(range.start);
                         resumed_from = next;
                         maps = m;
+                        sink.resume(next)?;
                     }
                 }
             }
@@ -464,7 +520,8 @@ impl Study {
             for (step, per_variant) in results {
                 daylight += 1;
                 since += 1;
-                for (m, over) in maps.iter_mut().zip(per_variant) {
+                for (k, (m, over)) in maps.iter_mut().zip(per_variant).enumerate() {
+                    sink.step(k, &step, &over);
                     m.mark_daylight(&step);
                     let sr: f64 = over.pixels.iter().map(|p| p.1).sum();
                     m.record_hazard(&step, sr, over.corneal_irradiance);
@@ -478,12 +535,14 @@ impl Study {
             if since >= every {
                 since = 0;
                 if let Some(cp) = &opts.checkpoint {
+                    sink.checkpoint(next)?;
                     crate::checkpoint::write(cp, &fp, next, &maps)?;
                 }
             }
         }
         bar.finish_and_clear();
         if let Some(cp) = &opts.checkpoint {
+            sink.checkpoint(next)?;
             crate::checkpoint::write(cp, &fp, next, &maps)?;
         }
         Ok(StudyResult {

@@ -1,0 +1,453 @@
+//! The annual-glare command: options (Radiance style) and the study file merged into one
+//! study, the run, and every result file. The bin is a thin wrapper over [`run`].
+//!
+//! `annual-glare [study.toml] [-vf view | -v*] [-x res] [-y res] [-a lat] [-o lon] [-m mer]
+//!  [+s|-s|-c|-u|+i|-i] [-step minutes] [-t cd/m2] [-mask picture] [-out dir] [-direct]
+//!  [-allpix] [-resume] [-ck steps] [-at MM DD HH:MM] [-compare file[,file...]]
+//!  [rendering options] [scene.rad ...]`
+
+use crate::accumulate::GlareMaps;
+use crate::schedule::Schedule;
+use crate::study::{read_mask, RunOptions, Study, StudyConfig};
+use crate::studyfile::{self, Loaded};
+use crate::{output, plot, products, DISABILITY_GLARE_THRESHOLD};
+use gensky_rs::{Site, SkyType};
+use std::path::PathBuf;
+
+/// What the command line says (None: not given, the study file or the default decides).
+#[derive(Default)]
+struct Cli {
+    study: Option<PathBuf>,
+    view_words: Vec<String>,
+    render_words: Vec<String>,
+    res: (Option<usize>, Option<usize>),
+    site: [Option<f64>; 3],
+    sky: Option<String>,
+    step: Option<u32>,
+    threshold: Option<f64>,
+    mask: Option<PathBuf>,
+    out: Option<PathBuf>,
+    resume: bool,
+    direct: bool,
+    shade_all: bool,
+    every: Option<usize>,
+    compare: Option<Vec<String>>,
+    at: Option<(u32, u32, f64, bool)>,
+    scene: Vec<String>,
+}
+
+fn num(args: &[String], i: usize, opt: &str) -> Result<f64, String> {
+    let v = args
+        .get(i)
+        .ok_or_else(|| format!("missing value for {opt}"))?;
+    v.parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| format!("bad value '{v}' for {opt}"))
+}
+
+/// `HH:MM` (standard time) or `+HH:MM` (solar time, as gensky's `+`), or a decimal hour.
+fn parse_clock(s: &str) -> Result<(f64, bool), String> {
+    let (solar, t) = match s.strip_prefix('+') {
+        Some(t) => (true, t),
+        None => (false, s),
+    };
+    let h = match t.split_once(':') {
+        Some((h, m)) => {
+            let (h, m): (u32, u32) = (
+                h.parse().map_err(|_| format!("bad hour in '{s}'"))?,
+                m.parse().map_err(|_| format!("bad minutes in '{s}'"))?,
+            );
+            if m >= 60 {
+                return Err(format!("bad minutes in '{s}'"));
+            }
+            f64::from(h) + f64::from(m) / 60.0
+        }
+        None => t.parse::<f64>().map_err(|_| format!("bad time '{s}'"))?,
+    };
+    if !(0.0..24.0).contains(&h) {
+        return Err(format!("time '{s}' outside 00:00..23:59"));
+    }
+    Ok((h, solar))
+}
+
+fn parse_cli(args: &[String]) -> Result<Cli, String> {
+    let mut c = Cli::default();
+    let mut i = 0;
+    while i < args.len() {
+        let a = args[i].as_str();
+        if !(a.starts_with('-') || a.starts_with('+')) || a.len() < 2 {
+            if a.ends_with(".toml") && c.study.is_none() && c.scene.is_empty() {
+                c.study = Some(PathBuf::from(a));
+                i += 1;
+                continue;
+            }
+            c.scene.push(a.to_string());
+            i += 1;
+            continue;
+        }
+        if !c.scene.is_empty() {
+            return Err(format!("option '{a}' after the scene files"));
+        }
+        if a.starts_with("-v") {
+            let mut probe = rad_picture::View::default();
+            match probe.parse_option(&args[i..]).map_err(|e| e.to_string())? {
+                Some(n) => {
+                    c.view_words.extend_from_slice(&args[i..i + n]);
+                    i += n;
+                    continue;
+                }
+                None => return Err(format!("bad view option '{a}'")),
+            }
+        }
+        match a {
+            "-x" => c.res.0 = Some(num(args, i + 1, a)? as usize),
+            "-y" => c.res.1 = Some(num(args, i + 1, a)? as usize),
+            "-a" => c.site[0] = Some(num(args, i + 1, a)?),
+            "-o" => c.site[1] = Some(num(args, i + 1, a)?),
+            "-m" => c.site[2] = Some(num(args, i + 1, a)?),
+            "-step" => {
+                let s = num(args, i + 1, a)?;
+                if !((1.0..=1440.0).contains(&s) && s.fract() == 0.0) {
+                    return Err(format!("bad -step {s}: whole minutes expected"));
+                }
+                c.step = Some(s as u32);
+            }
+            "-t" => c.threshold = Some(num(args, i + 1, a)?),
+            "-ck" => c.every = Some(num(args, i + 1, a)?.max(1.0) as usize),
+            "-at" => {
+                let (m, d) = (num(args, i + 1, a)?, num(args, i + 2, a)?);
+                let t = args
+                    .get(i + 3)
+                    .ok_or("missing time for -at (MM DD HH:MM)")?;
+                let (h, solar) = parse_clock(t)?;
+                if !(1.0..=12.0).contains(&m) || !(1.0..=31.0).contains(&d) {
+                    return Err(format!("bad date {m} {d} for -at"));
+                }
+                c.at = Some((m as u32, d as u32, h, solar));
+                i += 4;
+                continue;
+            }
+            "-mask" | "-out" | "-compare" => {
+                let v = args
+                    .get(i + 1)
+                    .ok_or_else(|| format!("missing value for {a}"))?
+                    .clone();
+                match a {
+                    "-mask" => c.mask = Some(PathBuf::from(v)),
+                    "-out" => c.out = Some(PathBuf::from(v)),
+                    _ => c.compare = Some(v.split(',').map(String::from).collect()),
+                }
+            }
+            "-allpix" => c.shade_all = true,
+            "-direct" => c.direct = true,
+            "-resume" => c.resume = true,
+            "+s" | "-s" | "+i" | "-i" | "-c" | "-u" => c.sky = Some(a.to_string()),
+            _ => {
+                let mut probe = rtrace_rs::rpict::rpict_render_defaults();
+                match probe.parse_option(&args[i..]).map_err(|e| e.to_string())? {
+                    Some(n) => {
+                        c.render_words.extend_from_slice(&args[i..i + n + 1]);
+                        i += n + 1;
+                        continue;
+                    }
+                    None => return Err(format!("unknown option '{a}'")),
+                }
+            }
+        }
+        let takes_value = !matches!(
+            a,
+            "-allpix" | "-direct" | "-resume" | "+s" | "-s" | "+i" | "-i" | "-c" | "-u"
+        );
+        i += if takes_value { 2 } else { 1 };
+    }
+    Ok(c)
+}
+
+fn sky_of(code: &str) -> Result<(SkyType, bool), String> {
+    Ok(match code {
+        "+s" => (SkyType::Clear, true),
+        "-s" => (SkyType::Clear, false),
+        "+i" => (SkyType::Intermediate, true),
+        "-i" => (SkyType::Intermediate, false),
+        "-c" => (SkyType::Overcast, false),
+        "-u" => (SkyType::Uniform, false),
+        _ => return Err(format!("bad sky '{code}' (+s, -s, +i, -i, -c or -u)")),
+    })
+}
+
+fn words(s: &str) -> Vec<String> {
+    s.split_whitespace().map(String::from).collect()
+}
+
+/// The study as the command line and the study file give it.
+pub struct Setup {
+    pub config: StudyConfig,
+    pub names: Vec<String>,
+    pub scenes: Vec<Vec<String>>,
+    pub outdir: PathBuf,
+    pub file: Option<Loaded>,
+    pub step: u32,
+}
+
+fn setup(c: &Cli) -> Result<Setup, String> {
+    let file = match &c.study {
+        Some(p) => Some(studyfile::load(p)?),
+        None => None,
+    };
+    let f = file.as_ref().map(|l| &l.file);
+    let mut view = rad_picture::View::default();
+    if let Some(l) = &file {
+        if let Some((name, v)) = l.views.first() {
+            if let Some(vf) = &v.file {
+                let p = l.dir.join(vf);
+                view.read_view_file(&p.display().to_string())
+                    .map_err(|e| format!("view '{name}': {e}"))?;
+            }
+            if let Some(o) = &v.options {
+                let w = words(o);
+                let mut i = 0;
+                while i < w.len() {
+                    match view
+                        .parse_option(&w[i..])
+                        .map_err(|e| format!("view '{name}': {e}"))?
+                    {
+                        Some(n) => i += n,
+                        None => return Err(format!("view '{name}': bad view option '{}'", w[i])),
+                    }
+                }
+            }
+        }
+    }
+    let mut i = 0;
+    while i < c.view_words.len() {
+        match view
+            .parse_option(&c.view_words[i..])
+            .map_err(|e| e.to_string())?
+        {
+            Some(n) => i += n,
+            None => break,
+        }
+    }
+    view.setup().map_err(|e| e.to_string())?;
+    let mut render = rtrace_rs::rpict::rpict_render_defaults();
+    let mut rw = f
+        .and_then(|f| f.render.as_deref())
+        .map(words)
+        .unwrap_or_default();
+    rw.extend(c.render_words.iter().cloned());
+    let mut i = 0;
+    while i < rw.len() {
+        match render.parse_option(&rw[i..]).map_err(|e| e.to_string())? {
+            Some(n) => i += n + 1,
+            None => return Err(format!("unknown rendering option '{}'", rw[i])),
+        }
+    }
+    let res = f.and_then(|f| f.resolution);
+    let xres = c.res.0.or(res.map(|r| r[0])).unwrap_or(512);
+    let yres = c.res.1.or(res.map(|r| r[1])).unwrap_or(512);
+    if xres == 0 || yres == 0 || xres > 8192 || yres > 8192 {
+        return Err(format!("bad resolution {xres} x {yres} (1..8192)"));
+    }
+    let d = Site::default();
+    let deg = 180.0 / std::f64::consts::PI;
+    let fs = f.and_then(|f| f.site.as_ref());
+    let lat = c.site[0]
+        .or(fs.map(|s| s.latitude))
+        .unwrap_or(d.latitude * deg);
+    let lon = c.site[1]
+        .or(fs.map(|s| s.longitude))
+        .unwrap_or(d.longitude * deg);
+    let mer = c.site[2]
+        .or(fs.map(|s| s.meridian))
+        .unwrap_or(d.meridian * deg);
+    if !(-90.0..=90.0).contains(&lat) {
+        return Err(format!("latitude {lat} outside -90..90 (-a)"));
+    }
+    if !(-360.0..=360.0).contains(&lon) || !(-360.0..=360.0).contains(&mer) {
+        return Err(format!(
+            "longitude {lon} or meridian {mer} outside -360..360 (-o, -m)"
+        ));
+    }
+    let step = c.step.or(f.and_then(|f| f.step_minutes)).unwrap_or(10);
+    let schedule = Schedule::new(step).map_err(|e| e.to_string())?;
+    let threshold = c
+        .threshold
+        .or(f.and_then(|f| f.threshold))
+        .unwrap_or(DISABILITY_GLARE_THRESHOLD);
+    if !(threshold.is_finite() && threshold > 0.0) {
+        return Err(format!("bad threshold {threshold}"));
+    }
+    let sky = c
+        .sky
+        .clone()
+        .or(f.and_then(|f| f.sky.clone()))
+        .unwrap_or("+s".into());
+    let (sky_type, sun) = sky_of(&sky)?;
+    let mut cfg = StudyConfig::new(view, xres, yres);
+    cfg.site = Site::from_degrees(lat, lon, mer);
+    cfg.schedule = schedule;
+    cfg.sky_type = sky_type;
+    cfg.sun = sun;
+    cfg.threshold = threshold;
+    cfg.direct = c.direct;
+    cfg.render = render;
+    if let Some(m) = &c.mask {
+        cfg.mask = Some(read_mask(m, xres, yres).map_err(|e| e.to_string())?);
+    }
+    let (mut names, mut scenes): (Vec<String>, Vec<Vec<String>>) = match &file {
+        Some(l) if c.scene.is_empty() => l.variants.iter().cloned().unzip(),
+        _ => {
+            if c.scene.is_empty() {
+                return Err("no scene files (give them last, or a study file)".into());
+            }
+            (vec!["design".into()], vec![c.scene.clone()])
+        }
+    };
+    if let Some(cmp) = &c.compare {
+        names.push("option".into());
+        scenes.push(cmp.clone());
+    }
+    let outdir = c
+        .out
+        .clone()
+        .or(f.and_then(|f| f.out.as_ref()).map(PathBuf::from))
+        .unwrap_or(PathBuf::from("."));
+    Ok(Setup {
+        config: cfg,
+        names,
+        scenes,
+        outdir,
+        file,
+        step,
+    })
+}
+
+/// The command: parse, set up, run (or render one moment with -at), write everything.
+pub fn run(args: Vec<String>) -> Result<(), String> {
+    let cli = parse_cli(&args)?;
+    let s = setup(&cli)?;
+    std::fs::create_dir_all(&s.outdir)
+        .map_err(|e| format!("cannot make output directory {}: {e}", s.outdir.display()))?;
+    let cp = s.outdir.join("checkpoint.txt");
+    let fp = s.config.fingerprint(&s.scenes);
+    if cli.at.is_none() && cp.exists() {
+        let text = std::fs::read_to_string(&cp).unwrap_or_default();
+        let same = text.lines().nth(1) == Some(fp.as_str());
+        if !same {
+            return Err(format!(
+                "{} holds the checkpoint of another study (view, site, step, threshold or scenes differ): choose another -out directory or remove it",
+                cp.display()
+            ));
+        }
+        if !cli.resume {
+            return Err(format!(
+                "{} holds an unfinished run of this study: give -resume to continue it, or remove it",
+                cp.display()
+            ));
+        }
+    }
+    let t0 = std::time::Instant::now();
+    let mut study = Study::new(s.config.clone(), &s.scenes).map_err(|e| e.to_string())?;
+    for (v, n) in study.variants.iter_mut().zip(&s.names) {
+        v.name = n.clone();
+    }
+    let traced = t0.elapsed().as_secs_f64();
+    let groups = products::variant_groups(&study, s.file.as_ref());
+    products::check_reflectors_visible(&study, &groups)?;
+    if let Some((m, d, h, solar)) = cli.at {
+        return crate::moment::render(&study, &s.outdir, m, d, h, solar).map_err(|e| e.to_string());
+    }
+    let opts = RunOptions {
+        progress: true,
+        checkpoint: Some(cp.clone()),
+        checkpoint_every: cli.every.unwrap_or(500),
+        resume: cli.resume,
+        steps: None,
+        shade_all: cli.shade_all,
+    };
+    let mut log =
+        crate::steplog::StepLog::new(study.variants.len(), Some(s.outdir.join("steps.log")));
+    let res = study.run_with(&opts, &mut log).map_err(|e| e.to_string())?;
+    let wall = t0.elapsed().as_secs_f64();
+    let step = s.step;
+    let (xres, yres) = (s.config.width, s.config.height);
+    let threshold = s.config.threshold;
+    let view = &s.config.view;
+    let mut summary = format!(
+        "annual-glare {}\nview\t{}\nresolution\t{xres} x {yres}\nthreshold\t{threshold} cd/m2\nstep\t{step} min\ndaylight_steps_run\t{}\nresumed_from_step\t{}\ntrace_seconds\t{traced:.2}\nwall_seconds\t{wall:.2}\n\n",
+        rad_picture::headerio::args_line(&args),
+        view.to_options(),
+        res.daylight_steps,
+        res.resumed_from,
+    );
+    let schedule = s.config.schedule;
+    // a grey picture of the design for the spatial map's background: 21 June, 12:00
+    let noon = schedule.step(171 * schedule.steps_per_day() as usize + (720 / step) as usize);
+    // one colour scale for all variants, so that the pictures of a comparison compare
+    let top = |f: &dyn Fn(&GlareMaps) -> &[f64]| {
+        res.maps
+            .iter()
+            .flat_map(|m| f(m).iter().copied())
+            .fold(0.0, f64::max)
+    };
+    let temporal_max = top(&|m| m.temporal_map());
+    let hours_max = top(&|m| m.pixel_hours_map());
+    let outdir = &s.outdir;
+    let mut backgrounds = Vec::new();
+    for (k, maps) in res.maps.iter().enumerate() {
+        let name = &s.names[k];
+        summary.push_str(&output::summary(name, maps, step));
+        summary.push('\n');
+        let w = |e: crate::study::StudyError| e.to_string();
+        output::write_text(
+            &outdir.join(format!("{name}_temporal.csv")),
+            &output::temporal_csv(maps, step),
+        )
+        .map_err(w)?;
+        output::write_picture(
+            &outdir.join(format!("{name}_hours.hdr")),
+            &output::spatial_picture(maps, view),
+        )
+        .map_err(w)?;
+        let title = format!(
+            "{name}: {:.3} sr-h over {threshold} cd/m2",
+            maps.total_sr_hours()
+        );
+        plot::temporal_png(maps, &title, Some(temporal_max))
+            .save(&outdir.join(format!("{name}_temporal.png")))?;
+        let bg = noon
+            .and_then(|st| study.shade_step(k, &st))
+            .map(|(rgb, _)| {
+                rgb.iter()
+                    .map(|c| rad_picture::luminance([c.x as f32, c.y as f32, c.z as f32]))
+                    .collect::<Vec<f64>>()
+            });
+        let title = format!("{name}: hours over {threshold} cd/m2 per pixel");
+        plot::spatial_png(maps, bg.as_deref(), &title, Some(hours_max))
+            .save(&outdir.join(format!("{name}_hours.png")))?;
+        backgrounds.push(bg);
+    }
+    if res.maps.len() == 2 {
+        summary.push_str(&output::comparison(&res.maps[0], &res.maps[1]));
+    }
+    let ctx = products::Context {
+        study: &study,
+        names: &s.names,
+        maps: &res.maps,
+        log: &log,
+        groups: &groups,
+        file: s.file.as_ref(),
+        outdir,
+        backgrounds: &backgrounds,
+        wall_seconds: wall,
+        args: &args,
+    };
+    summary.push_str(&products::write_all(&ctx).map_err(|e| e.to_string())?);
+    output::write_text(&outdir.join("summary.txt"), &summary).map_err(|e| e.to_string())?;
+    // the run is complete: its checkpoint and step log are spent
+    let _ = std::fs::remove_file(&cp);
+    let _ = std::fs::remove_file(outdir.join("steps.log"));
+    print!("{summary}");
+    Ok(())
+}
