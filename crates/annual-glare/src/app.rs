@@ -354,10 +354,10 @@ pub fn run(args: Vec<String>) -> Result<(), String> {
     }
     let traced = t0.elapsed().as_secs_f64();
     let groups = products::variant_groups(&study, s.file.as_ref());
-    products::check_reflectors_visible(&study, &groups)?;
     if let Some((m, d, h, solar)) = cli.at {
         return crate::moment::render(&study, &s.outdir, m, d, h, solar).map_err(|e| e.to_string());
     }
+    products::check_reflectors_visible(&study, &groups)?;
     let opts = RunOptions {
         progress: true,
         checkpoint: Some(cp.clone()),

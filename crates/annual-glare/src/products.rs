@@ -61,18 +61,28 @@ pub fn variant_groups(study: &Study, file: Option<&Loaded>) -> Vec<GroupMap> {
         .collect()
 }
 
-/// Refuse a view that sees no reflector in a variant (no pixel of a specular, patterned
-/// or otherwise unbounded material, no pixel of a group) before the year runs.
+/// Refuse a view that sees no reflector in any variant (no pixel of a specular, patterned
+/// or otherwise unbounded material, no pixel of a group) before the year runs; a variant
+/// whose reflectors are out of sight (a remediation may hide them) gets a warning.
 pub fn check_reflectors_visible(study: &Study, groups: &[GroupMap]) -> Result<(), String> {
-    for (v, g) in study.variants.iter().zip(groups) {
-        let specular = v.always.iter().any(|r| !r.is_empty());
-        let grouped = g.pixels.iter().any(|&n| n > 0);
-        if !specular && !grouped {
-            return Err(format!(
-                "the view sees no reflector in variant '{}' (no pixel of a specular surface or of a group): check the view and the scene",
-                v.name
-            ));
-        }
+    let blind: Vec<&str> = study
+        .variants
+        .iter()
+        .zip(groups)
+        .filter(|(v, g)| {
+            !v.always.iter().any(|r| !r.is_empty()) && !g.pixels.iter().any(|&n| n > 0)
+        })
+        .map(|(v, _)| v.name.as_str())
+        .collect();
+    if blind.len() == study.variants.len() {
+        return Err(
+            "the view sees no reflector (no pixel of a specular surface or of a group): check the view and the scene".into(),
+        );
+    }
+    for name in blind {
+        rad_cli::warning(format!(
+            "the view sees no reflector in variant '{name}' at this resolution (its result will be no glare)"
+        ));
     }
     Ok(())
 }
