@@ -37,6 +37,7 @@ pub mod bbox;
 pub mod error;
 pub mod load;
 pub mod otype;
+pub mod quote;
 pub mod scan;
 pub mod scene;
 pub mod transform;

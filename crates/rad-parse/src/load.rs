@@ -168,6 +168,30 @@ pub fn run_command_in(
     })
 }
 
+/// Run a scene argument's command `cmd` (the `!cmd` given to oconv, rtrace or rpict) with
+/// `sh -c`, as Radiance's `popen`: its stderr goes straight to ours, and its exit status
+/// is returned rather than judged (6.0a's readers only warn "bad status from").
+/// Returns (standard output, whether the command succeeded).
+pub fn run_scene_command(cmd: &str) -> Result<(Vec<u8>, bool), ParseError> {
+    let err = |message: String| ParseError::file(&format!("!{cmd}"), message);
+    let nested = inherited_depth();
+    if nested >= MAX_COMMAND_DEPTH {
+        return Err(err(format!(
+            "command \"!{cmd}\" nested more than {MAX_COMMAND_DEPTH} deep (does a scene include itself?)"
+        )));
+    }
+    let out = Command::new("sh")
+        .arg("-c")
+        .arg(cmd)
+        .env(DEPTH_VAR, (nested + 1).to_string())
+        .stdin(Stdio::inherit())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit())
+        .output()
+        .map_err(|e| err(format!("cannot execute \"!{cmd}\": {e}")))?;
+    Ok((out.stdout, out.status.success()))
+}
+
 /// The whole content of one input as Radiance names it: `-` is standard input,
 /// `!cmd` is a command's output, anything else a file. Returns (name, text).
 pub fn input_text(spec: &str) -> Result<(String, String), ParseError> {

@@ -9,18 +9,29 @@ use std::io::Write;
 
 /// Write primitives back as scene text (one primitive per line group).
 pub fn write_primitives(w: &mut impl Write, prims: &[Primitive]) -> std::io::Result<()> {
+    // identifiers and strings quoted so that they read back unchanged ("porsche #1")
+    use rad_parse::quote::scene_word as q;
     for p in prims {
         if p.kind == "alias" {
-            writeln!(w, "{} alias {} {}", p.modifier, p.name, p.sargs[0])?;
+            writeln!(
+                w,
+                "{} alias {} {}",
+                q(&p.modifier),
+                q(&p.name),
+                q(&p.sargs[0])
+            )?;
             continue;
         }
-        write!(w, "{} {} {}\n{}", p.modifier, p.kind, p.name, p.sargs.len())?;
+        write!(
+            w,
+            "{} {} {}\n{}",
+            q(&p.modifier),
+            p.kind,
+            q(&p.name),
+            p.sargs.len()
+        )?;
         for s in &p.sargs {
-            if s.is_empty() || s.contains(char::is_whitespace) {
-                write!(w, " \"{s}\"")?;
-            } else {
-                write!(w, " {s}")?;
-            }
+            write!(w, " {}", q(s))?;
         }
         write!(w, "\n{}", p.iargs.len())?;
         for i in &p.iargs {
@@ -56,7 +67,7 @@ pub fn run(args: &[String], out: &mut impl Write) -> Result<(), String> {
         match a.as_str() {
             "-" => break,
             "-f" => frozen = true,
-            "-w" => {}
+            "-w" => crate::rtrace::diagnostics::set_warnings(false),
             "-n" | "-r" => {
                 args.get(i + 1)
                     .ok_or_else(|| format!("missing value after {a}"))?;
@@ -100,7 +111,7 @@ pub fn run(args: &[String], out: &mut impl Write) -> Result<(), String> {
         files.push("-".to_string());
     }
     let start = prims.len();
-    prims.extend(scene_input::load_files(&files).map_err(|e| e.to_string())?);
+    prims.extend(scene_input::load_inputs(&files, true).map_err(|e| e.to_string())?);
     // check the scene builds (undefined modifiers etc.) before writing it; meshes get a
     // better (slower) BVH build than a renderer's on-the-fly one, since it is done once
     let loader = |file: &str| -> Result<std::sync::Arc<crate::instance::MeshGeom>, String> {
@@ -135,8 +146,9 @@ pub fn run(args: &[String], out: &mut impl Write) -> Result<(), String> {
         names.clear();
     }
     let (cuorg, cusize) = crate::octree_file::scene_cube(&prims[start..], old_cube.or(given))?;
+    // printargs: each word quoted as Radiance's fputword quotes it
     let command = std::iter::once("oconv".to_string())
-        .chain(args.iter().cloned())
+        .chain(args.iter().map(|a| rad_picture::headerio::quote_word(a)))
         .collect::<Vec<_>>()
         .join(" ");
     let mut text = Vec::new();

@@ -182,10 +182,21 @@ fn need_real(argv: &[String], i: usize, a: &str) -> Result<f64, RpictError> {
 
 /// Parse rpict's command line (without the program name), in rpmain.c's order: the
 /// rendering options, then the view options, then rpict's own.
+/// `@file` and `$VARIABLE` arguments are expanded where rpmain.c expands them (each
+/// option position and the octree's); a failed expansion is a system error (exit 2).
 pub fn parse_args(argv: &[String]) -> Result<Command, RpictError> {
     let mut o = RpictOptions::default();
     let mut i = 0;
-    while i < argv.len() {
+    let mut expanded = argv.to_vec();
+    let mut expander = rad_cli::expandarg::Expander::new(expanded.len());
+    loop {
+        if let Err(e) = expander.expand_at(&mut expanded, i) {
+            rad_cli::expandarg::exit_system(e);
+        }
+        if i >= expanded.len() {
+            break;
+        }
+        let argv: &[String] = &expanded;
         let a = argv[i].as_str();
         if !a.starts_with('-') || a == "-" {
             break;
@@ -314,6 +325,7 @@ pub fn parse_args(argv: &[String]) -> Result<Command, RpictError> {
             _ => return Err(badopt(a)),
         }
     }
+    let argv: &[String] = &expanded;
     let mut words = vec![rad_cli::progname()];
     words.extend(argv[..i].iter().cloned());
     o.command_line = words.join(" ");
@@ -2218,12 +2230,8 @@ pub fn run(o: RpictOptions) -> Result<(), RpictError> {
     }
     let ropts = o.render.clone();
     if scene.sources.is_empty() {
-        if ropts.ambounce <= 0 && ropts.ambval.iter().all(|&v| v <= 0.0) {
-            // Radiance only warns; with -ab 0 and -av 0 the picture could only be black.
-            return Err(err(
-                "no light sources found, and -ab 0 -av 0 leave nothing to light the scene",
-            ));
-        }
+        // rpict (source.c marksources) only warns, whatever -ab and -av: a scene lit by
+        // glow surfaces alone renders, and one with nothing renders black.
         crate::rtrace::diagnostics::warning("no light sources found");
     }
     let engine = if ropts.ambounce > 0 {

@@ -127,14 +127,24 @@ fn parse_outvals(s: &str) -> Result<(Vec<Out>, bool, usize), String> {
 /// Parse rtrace's command line (argv including the program name). Returns the options,
 /// settings and the octree (scene) argument, and the number of leading words printed in
 /// the header (Radiance printargs(i, argv)).
+/// `@file` and `$VARIABLE` arguments are expanded in `argv` where rtmain.c expands them
+/// (each option position and the octree's).
 pub fn parse_args(
-    argv: &[String],
+    argv: &mut Vec<String>,
 ) -> Result<(RenderOptions, RtraceSettings, String, usize), String> {
     let mut ro = RenderOptions::default();
     let mut st = RtraceSettings::default();
     let mut i = 1;
     let bad = |a: &str| format!("command line error at '{a}'");
-    while i < argv.len() {
+    let mut expander = rad_cli::expandarg::Expander::new(argv.len());
+    loop {
+        if let Err(e) = expander.expand_at(argv, i) {
+            rad_cli::expandarg::exit_system(e);
+        }
+        if i >= argv.len() {
+            break;
+        }
+        let argv: &[String] = argv;
         let a = &argv[i];
         if !a.starts_with('-') || a.len() < 2 {
             break;
@@ -618,7 +628,9 @@ impl Job<'_> {
 }
 
 pub fn main(argv: &[String]) -> Result<(), String> {
-    let (ro, st, octname, nhead) = parse_args(argv)?;
+    let mut argv = argv.to_vec();
+    let (ro, st, octname, nhead) = parse_args(&mut argv)?;
+    let argv = &argv[..];
     diagnostics::set_warnings(st.warnings);
     if let Some(f) = &st.errfile {
         // -e: from here on every message goes to the end of that file (rtmain.c)

@@ -46,10 +46,30 @@ fn parse_into(text: &[u8], file: &str, out: &mut Vec<Primitive>) -> Result<(), I
     Ok(())
 }
 
-/// Load scene files in order; `-` is stdin.
+/// Load scene files in order; `-` is stdin, `!cmd` a command's output.
 pub fn load_files(paths: &[String]) -> Result<Vec<Primitive>, InputError> {
+    load_inputs(paths, false)
+}
+
+/// Load scene inputs as Radiance's `readobj` does for oconv: `-` is stdin, `!cmd` is run
+/// through the shell and its output read as scene text (a command that fails only warns
+/// "bad status from "!cmd"", as 6.0a's oconv); with `warn_empty`, an input that holds no
+/// primitive warns "(name): empty file" (oconv's readobj).
+pub fn load_inputs(paths: &[String], warn_empty: bool) -> Result<Vec<Primitive>, InputError> {
     let mut out = Vec::new();
     for p in paths {
+        let before = out.len();
+        if let Some(cmd) = p.strip_prefix('!') {
+            let (text, ok) = rad_parse::load::run_scene_command(cmd)?;
+            if !ok {
+                crate::rtrace::diagnostics::warning(format!("bad status from \"{p}\""));
+            }
+            parse_into(&text, p, &mut out)?;
+            if warn_empty && out.len() == before {
+                crate::rtrace::diagnostics::warning(format!("({p}): empty file"));
+            }
+            continue;
+        }
         let text = if p == "-" {
             let mut s = Vec::new();
             std::io::stdin()
@@ -66,6 +86,9 @@ pub fn load_files(paths: &[String]) -> Result<Vec<Primitive>, InputError> {
             p.as_str()
         };
         parse_into(&text, name, &mut out)?;
+        if warn_empty && out.len() == before {
+            crate::rtrace::diagnostics::warning(format!("({name}): empty file"));
+        }
     }
     Ok(out)
 }
@@ -76,8 +99,21 @@ pub const FROZEN_MAGIC: &str = "#?RTRACE-RS-SCENE";
 /// Read a scene argument: our own frozen scene, a reference-oconv octree (we read the
 /// scene file names from its header and load those), or plain .rad text.
 pub fn load_scene_arg(path: &str) -> Result<(Vec<Primitive>, Vec<String>), InputError> {
-    let data = std::fs::read(path)
-        .map_err(|e| InputError(format!("cannot open octree file \"{path}\": {e}")))?;
+    let data = if let Some(cmd) = path.strip_prefix('!') {
+        // Radiance's readoct: `!cmd` is run through the shell and must print an octree
+        let (data, _) = rad_parse::load::run_scene_command(cmd)?;
+        if !data.starts_with(b"#?") {
+            return Err(InputError(format!("({path}): not an octree")));
+        }
+        data
+    } else {
+        std::fs::read(path).map_err(|e| {
+            InputError(format!(
+                "cannot open octree file \"{path}\": {}",
+                rad_cli::expandarg::c_reason(&e)
+            ))
+        })?
+    };
     // our oconv's octree: Radiance's prefix, then our frozen scene
     let data: &[u8] = match crate::octree_file::read_prefix(&data) {
         Some(pre) if data[pre.body..].starts_with(FROZEN_MAGIC.as_bytes()) => &data[pre.body..],

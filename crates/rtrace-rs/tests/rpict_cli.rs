@@ -134,15 +134,30 @@ fn unreadable_octree_is_refused() {
 }
 
 #[test]
-fn scene_without_light_sources_is_refused_when_nothing_could_light_it() {
+fn scene_without_light_sources_warns_and_renders_black_at_ab_0_av_0() {
     let d = scratch("dark");
     std::fs::write(
         d.join("dark.rad"),
         "void plastic grey 0 0 5 .5 .5 .5 0 0\ngrey sphere ball 0 0 4 0 3 0 1\n",
     )
     .unwrap();
-    let o = rpict(&["-x", "8", "-y", "8", "dark.rad"], &d, None);
-    assert_fatal(&o, &["no light sources"]);
+    // The reference 6.0a (rpict -x 8 -y 8 -vp 0 0 0 -vd 0 1 0 dark.oct) prints exactly
+    // this warning, exits 0 and writes a black picture.
+    let o = rpict(
+        &[
+            "-x", "8", "-y", "8", "-vp", "0", "0", "0", "-vd", "0", "1", "0", "dark.rad",
+        ],
+        &d,
+        None,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stderr(&o), "rpict: warning - no light sources found\n");
+    let pic = rad_picture::picture::Picture::from_bytes(&o.stdout, "dark.hdr").unwrap();
+    for y in 0..8 {
+        for x in 0..8 {
+            assert_eq!(pic.get(x, y), [0.0; 3], "pixel {x} {y}");
+        }
+    }
     // With an ambient value the reference's warning is all (the scene is lit by -av).
     let o = rpict(
         &["-x", "8", "-y", "8", "-av", "1", "1", "1", "dark.rad"],
