@@ -62,6 +62,7 @@ mod tests {
 
     #[test]
     fn quoted_words_read_back_unchanged() {
+        // (a tab in an identifier is refused by the reader, as Radiance's readobj does)
         for w in [
             "plain",
             "porsche #1",
@@ -72,7 +73,6 @@ mod tests {
             "say \"hi\"",
             "a\"b'c d",
             "\"'",
-            "tab\there",
             "x\ny",
         ] {
             let text = format!("void plastic {} 0 0 5 1 1 1 0 0\n", scene_word(w));
