@@ -118,6 +118,8 @@ pub fn convert(name: &str, epw: &[u8], aerosol: bool) -> Result<Converted, &'sta
     let mut source = Vec::new();
     loop {
         let line = s.line();
+        let start = s.pos();
+        let warned = warnings.len();
         // fscanf(f, "%d,%d,%d,%d", &year, &month, &day, &hour) until it returns EOF
         let mut got = 0;
         let mut first = true;
@@ -219,6 +221,17 @@ pub fn convert(name: &str, epw: &[u8], aerosol: bool) -> Result<Converted, &'sta
             );
         }
         skip_line(&mut s);
+        let fields = 1 + s
+            .since(start)
+            .iter()
+            .take_while(|&&b| b != b'\n' && b != b'\r')
+            .filter(|&&b| b == b',')
+            .count();
+        if warnings.len() == warned && fields != 35 {
+            warnings.push(format!(
+                "{name}:{line}: {fields} fields, expected the 35 of an EPW record (a truncated or damaged file?)"
+            ));
+        }
         out.push(b'\n');
     }
     Ok(Converted { wea: out, warnings })

@@ -24,5 +24,6 @@ pub mod daylit;
 pub mod epw2wea;
 pub mod perez;
 pub mod scan;
+pub mod weather;
 
 pub use daylit::{DaylitParams, End, InputForm, PerezSky, PerezSkyFunction, PerezSun, Run, When};

@@ -7,6 +7,8 @@
 pub struct Scanner<'a> {
     bytes: &'a [u8],
     pos: usize,
+    /// Lines counted up to `counted` (kept so `line` stays cheap on a year of records).
+    counted: std::cell::Cell<(usize, usize)>,
 }
 
 /// How one directive went.
@@ -26,15 +28,34 @@ fn is_space(b: u8) -> bool {
 
 impl<'a> Scanner<'a> {
     pub fn new(bytes: &'a [u8]) -> Self {
-        Scanner { bytes, pos: 0 }
+        Scanner {
+            bytes,
+            pos: 0,
+            counted: std::cell::Cell::new((0, 1)),
+        }
     }
 
     /// The 1-based line of the next unread byte.
     pub fn line(&self) -> usize {
-        1 + self.bytes[..self.pos]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
+        let (at, line) = self.counted.get();
+        let (from, base) = if at <= self.pos { (at, line) } else { (0, 1) };
+        let line = base
+            + self.bytes[from..self.pos]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count();
+        self.counted.set((self.pos, line));
+        line
+    }
+
+    /// The bytes from `start` to the next unread byte.
+    pub fn since(&self, start: usize) -> &'a [u8] {
+        &self.bytes[start.min(self.pos)..self.pos]
+    }
+
+    /// The position of the next unread byte.
+    pub fn pos(&self) -> usize {
+        self.pos
     }
 
     pub fn at_end(&self) -> bool {
