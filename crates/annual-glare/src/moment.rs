@@ -126,7 +126,7 @@ pub fn render(
 /// Log-luminance false colours (10 to 10^7 cd/m2), the pixels over threshold outlined in
 /// white, with a legend.
 pub fn falsecolor_png(lum: &[f64], over: &[bool], w: usize, h: usize, title: &str) -> Canvas {
-    let scale = (512 / w.max(1)).max(1);
+    let scale = 512usize.div_ceil(w.max(1)).clamp(1, 16);
     let (pw, ph) = ((w * scale) as i64, (h * scale) as i64);
     let (x0, y0) = (20i64, 40i64);
     let mut c = Canvas::new((pw + 150) as u32, (ph + 60) as u32);

@@ -354,7 +354,7 @@ fn html(
     // the hover: the temporal values and the plot's layout
     let spd = cfg.schedule.steps_per_day() as usize;
     let lay = crate::plot::temporal_layout(spd);
-    h.push_str("<script>\nconst T={");
+    h.push_str("<script>\nwindow.addEventListener(\"error\",e=>{document.body.dataset.errors=(document.body.dataset.errors||\"\")+e.message+\";\";});\nconst T={");
     let _ = write!(
         h,
         "spd:{spd},step:{},left:{},top:{},dx:{},dy:{},h:{},names:{},v:[",
@@ -397,10 +397,12 @@ const v=T.v[k][day*T.spd+s];const what=v<0?"sun down":(v>0?v.toExponential(3)+" 
 return T.names[k]+": "+(d+1)+" "+MN[m]+" "+hh+":"+mm+" standard time, "+what;}
 const tip=document.getElementById("tip");
 function show(k,day,s,x,y){const l=label(k,day,s);if(!l){tip.style.display="none";return;}tip.textContent=l;tip.style.display="block";tip.style.left=(x+14)+"px";tip.style.top=(y+14)+"px";}
+function hover(k,px,py,x,y){show(k,Math.floor((px-T.left)/T.dx),Math.floor((T.top+T.h-py)/T.dy),x,y);}
 document.querySelectorAll("img.tmap").forEach(im=>{im.addEventListener("mousemove",e=>{const r=im.getBoundingClientRect(),sc=im.naturalWidth/r.width;
-const px=(e.clientX-r.left)*sc,py=(e.clientY-r.top)*sc;const day=Math.floor((px-T.left)/T.dx),s=Math.floor((T.top+T.h-py)/T.dy);show(+im.dataset.variant,day,s,e.clientX,e.clientY);});
+hover(+im.dataset.variant,(e.clientX-r.left)*sc,(e.clientY-r.top)*sc,e.clientX,e.clientY);});
 im.addEventListener("mouseleave",()=>{tip.style.display="none";});});
-const pr=/probe=(\d+),(\d+),(\d+)/.exec(location.hash);if(pr)show(+pr[1],+pr[2],+pr[3],10,10);
+// #hover=VARIANT,X,Y: the hover at picture pixel (X, Y) of a temporal map, for tests
+const pr=/hover=(\d+),([\d.]+),([\d.]+)/.exec(location.hash);if(pr)hover(+pr[1],+pr[2],+pr[3],10,10);
 document.body.dataset.ready="1";
 </script>
 </body></html>

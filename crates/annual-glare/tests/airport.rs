@@ -501,3 +501,98 @@ fn bad_study_input_is_refused() {
     assert!(o.status.success(), "{err}");
     assert!(err.contains("warning") && err.contains("'D9'"), "{err}");
 }
+
+/// A Chromium to test the report in: $CHROMIUM, or chromium / chromium-browser on PATH.
+fn chromium() -> Option<PathBuf> {
+    if let Ok(c) = std::env::var("CHROMIUM") {
+        return Some(PathBuf::from(c));
+    }
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .flat_map(|d| [d.join("chromium"), d.join("chromium-browser")])
+        .find(|p| p.is_file())
+}
+
+#[test]
+fn report_loads_and_hovers_in_headless_chromium() {
+    let Some(browser) = chromium() else {
+        eprintln!("skipped: no chromium on PATH (apt-get install chromium, or set CHROMIUM)");
+        return;
+    };
+    let d = tempfile::tempdir().unwrap();
+    let toml = study_toml(d.path(), "");
+    let out = d.path().join("out");
+    let o = run(&[toml.to_str().unwrap(), "-out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // a known glare step: the first cell over zero in the design's temporal CSV
+    let csv = std::fs::read_to_string(out.join("design_temporal.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (day, col, value) = lines
+        .enumerate()
+        .find_map(|(day, l)| {
+            let f: Vec<&str> = l.split(',').collect();
+            (3..f.len()).find_map(|c| {
+                let v: f64 = f[c].parse().ok()?;
+                (v > 0.0).then_some((day, c, v))
+            })
+        })
+        .expect("the design glares");
+    let (month, mday) = annual_glare::schedule::month_day(day as u32);
+    let lay = annual_glare::plot::temporal_layout(24);
+    let step = col - 3;
+    let px = lay.left as f64 + (day as f64 + 0.5) * lay.day_px as f64;
+    let py = (lay.top + lay.height) as f64 - (step as f64 + 0.5) * lay.step_px as f64;
+    let profile = tempfile::tempdir().unwrap();
+    let url = format!(
+        "file://{}#hover=0,{px},{py}",
+        out.join("report.html").display()
+    );
+    let o = std::process::Command::new(&browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            &format!("--user-data-dir={}", profile.path().display()),
+            "--dump-dom",
+            &url,
+        ])
+        .output();
+    let Ok(o) = o else {
+        eprintln!("skipped: {} does not start", browser.display());
+        return;
+    };
+    let dom = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        dom.contains("data-ready=\"1\""),
+        "the script did not finish: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(!dom.contains("data-errors"), "script errors");
+    let tip = dom
+        .split("id=\"tip\"")
+        .nth(1)
+        .and_then(|t| t.split_once('>'))
+        .and_then(|(_, t)| t.split_once("</div>"))
+        .map(|(t, _)| t.to_string())
+        .expect("no tooltip");
+    let months = [
+        "Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec",
+    ];
+    let want = format!(
+        "design: {mday} {} {} standard time, ",
+        months[month as usize - 1],
+        head[col]
+    );
+    assert!(
+        tip.starts_with(&want),
+        "tooltip '{tip}', expected '{want}...'"
+    );
+    let shown: f64 = tip[want.len()..].trim_end_matches(" sr").parse().unwrap();
+    // the page holds 4 significant digits and shows 4: 5e-4 relative
+    assert!((shown - value).abs() <= 5e-4 * value, "{shown} {value}");
+}
