@@ -5,6 +5,7 @@
 
 use std::f64::consts::PI;
 
+use crate::attenuation::AttenuatedSun;
 use crate::sky::{Brightness, SkyParams, SkyType, SunPosition};
 use crate::solar::Site;
 use rad_cli::cfmt::write_f;
@@ -241,6 +242,10 @@ fn read_args(prog: &[u8], args: &[&[u8]]) -> Result<Option<SkyParams>, Refusal> 
     if let Some(m) = zone_meridian {
         p.site.meridian = m;
     }
+    let mut attenuated = AttenuatedSun {
+        turbidity: 3.0,
+        elevation_m: 0.0,
+    };
     let mut i = 3;
     while i < args.len() {
         let a = args[i];
@@ -275,6 +280,26 @@ fn read_args(prog: &[u8], args: &[&[u8]]) -> Result<Option<SkyParams>, Refusal> 
             Some(b'B') => p.zenith = Brightness::Irradiance(atof(value(&mut i)?)),
             Some(b't') => p.turbidity = atof(value(&mut i)?),
             Some(b'g') => p.ground_reflectance = atof(value(&mut i)?),
+            // gensky-rs additions (gensky 6.0a refuses -T and -E as unknown options): the
+            // attenuated sun's Linke turbidity and the site's elevation in metres.
+            Some(b'T') => {
+                let turbidity = atof(value(&mut i)?);
+                if !(1.0..=20.0).contains(&turbidity) {
+                    return Err(use_error(prog, b"-T turbidity must be in [1, 20]"));
+                }
+                attenuated.turbidity = turbidity;
+                p.attenuated_sun = Some(attenuated);
+            }
+            Some(b'E') => {
+                let elevation = atof(value(&mut i)?);
+                if !(-500.0..=9000.0).contains(&elevation) {
+                    return Err(use_error(prog, b"-E elevation must be in [-500, 9000] m"));
+                }
+                attenuated.elevation_m = elevation;
+                if let Some(a) = p.attenuated_sun.as_mut() {
+                    a.elevation_m = elevation;
+                }
+            }
             Some(b'a') => p.site.latitude = atof(value(&mut i)?) * (PI / 180.0),
             Some(b'o') => p.site.longitude = atof(value(&mut i)?) * (PI / 180.0),
             Some(b'm') => {

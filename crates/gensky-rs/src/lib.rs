@@ -16,6 +16,11 @@
 //! ever. The reference binary is a -ffast-math build; the arithmetic here follows its
 //! machine code's order of operations, not the C source's (see `solar`).
 //!
+//! One addition, off by default: `-T turbidity` (and `-E elevation_m`) replace gensky's
+//! altitude-only solar radiance by a sun attenuated by the air mass at the site's
+//! pressure, with a Linke turbidity and the Earth-Sun distance ([`attenuation`],
+//! [`SkyParams::attenuated_sun`]); gensky 6.0a refuses both letters as unknown options.
+//!
 //! ```
 //! use gensky_rs::{SkyParams, Site};
 //! let mut p = SkyParams::at(7, 4, 14.5);
@@ -29,11 +34,13 @@
 //! assert!(text.contains("void brightfunc skyfunc\n2 skybr skybright.cal\n"));
 //! ```
 
+pub mod attenuation;
 pub mod cli;
 pub mod sky;
 pub mod skybright;
 pub mod solar;
 
+pub use attenuation::AttenuatedSun;
 pub use sky::{Brightness, Sky, SkyError, SkyParams, SkyType, SunPosition, SunSource};
 pub use skybright::{SkyFunction, SkyFunctionError};
 pub use solar::Site;

@@ -6,6 +6,7 @@ use std::f64::consts::PI;
 
 use glam::DVec3;
 
+use crate::attenuation::AttenuatedSun;
 use crate::skybright::SkyFunction;
 use crate::solar::{self, Site};
 use rad_cli::cfmt::{write_e, write_f};
@@ -100,6 +101,10 @@ pub struct SkyParams {
     pub turbidity: f64,
     /// `-g`, default 0.2.
     pub ground_reflectance: f64,
+    /// gensky-rs's addition `-T turbidity` (and `-E elevation`): the computed sun
+    /// attenuated by the air mass at the site's pressure, with a Linke turbidity and the
+    /// Earth-Sun distance ([`crate::attenuation`]). None (the default) is gensky's sun.
+    pub attenuated_sun: Option<AttenuatedSun>,
 }
 
 impl Default for SkyParams {
@@ -120,6 +125,7 @@ impl Default for SkyParams {
             solar: Brightness::Computed,
             turbidity: 2.45,
             ground_reflectance: 0.2,
+            attenuated_sun: None,
         }
     }
 }
@@ -177,6 +183,7 @@ impl SkyParams {
         let mut warnings = self.parameter_warnings();
         let site = &self.site;
         let mut solar_time = None;
+        let mut day_of_year = None;
         let (mut altitude, azimuth) = match self.sun_position {
             SunPosition::Angles { altitude, azimuth } => (altitude, azimuth),
             SunPosition::Time {
@@ -210,6 +217,7 @@ impl SkyParams {
                     (solar::declination(jd), time)
                 };
                 solar_time = Some(time);
+                day_of_year = solar::day_of_year(month, day);
                 (
                     solar::altitude(site, declination, time),
                     solar::azimuth(site, declination, time),
@@ -291,8 +299,13 @@ impl SkyParams {
                 }
                 Brightness::Radiance(_) => {}
                 Brightness::Computed => {
-                    solar_radiance = 1.5e9 / SUN_EFFICACY
-                        * (1.147 - 0.147 / (if sz > 0.16 { sz } else { 0.16 }));
+                    solar_radiance = match self.attenuated_sun {
+                        Some(a) => a.radiance(altitude, day_of_year),
+                        None => {
+                            1.5e9 / SUN_EFFICACY
+                                * (1.147 - 0.147 / (if sz > 0.16 { sz } else { 0.16 }))
+                        }
+                    };
                     if self.sky_type == SkyType::Intermediate {
                         solar_radiance *= 0.15; // gensky +i: its subdued sun
                     }
@@ -384,6 +397,12 @@ impl SkyParams {
         }
         if self.ground_reflectance != 0.2 {
             args.extend(["-g".to_string(), self.ground_reflectance.to_string()]);
+        }
+        if let Some(a) = self.attenuated_sun {
+            args.extend(["-T".to_string(), a.turbidity.to_string()]);
+            if a.elevation_m != 0.0 {
+                args.extend(["-E".to_string(), a.elevation_m.to_string()]);
+            }
         }
         args
     }

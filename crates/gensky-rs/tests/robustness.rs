@@ -115,6 +115,7 @@ fn extreme_parameters_compute_without_panic() {
                         solar: Brightness::Irradiance(v),
                         turbidity: v,
                         ground_reflectance: v,
+                        attenuated_sun: None,
                     };
                     if let Ok(sky) = p.compute() {
                         let _ = sky.to_rad_text(&["gensky"]);

@@ -1,5 +1,5 @@
-//! Readers for measured solar irradiance series: NREL MIDC CSV exports and NOAA SOLRAD /
-//! SURFRAD daily files. Each gives one record a minute with direct normal, diffuse
+//! Readers for measured solar irradiance series: NREL MIDC CSV exports, NOAA SOLRAD /
+//! SURFRAD daily files and University of Oregon SRML files. Each gives one record a minute with direct normal, diffuse
 //! horizontal and global horizontal irradiance in W/m2; missing values become NaN.
 
 use std::path::Path;
@@ -23,6 +23,8 @@ pub enum MeasuredError {
 /// One measured record.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IrradianceSample {
+    /// Calendar year (0 where the file does not say).
+    pub year: i32,
     /// Day of the year, 1-based, as the station records it.
     pub day_of_year: u32,
     /// Minutes after midnight of the station's time base (MIDC: local standard time;
@@ -33,6 +35,10 @@ pub struct IrradianceSample {
     pub direct_normal: f64,
     pub diffuse_horizontal: f64,
     pub global_horizontal: f64,
+    /// Air temperature (deg C) and relative humidity (%) where the file gives them, else
+    /// NaN.
+    pub air_temperature: f64,
+    pub relative_humidity: f64,
 }
 
 fn missing_to_nan(v: f64) -> f64 {
@@ -71,6 +77,12 @@ pub fn read_midc_csv(path: &Path) -> Result<Vec<IrradianceSample>, MeasuredError
             })
     };
     let (doy, mst) = (column("DOY")?, column("MST")?);
+    let optional = |prefix: &str| header.iter().position(|h| h.starts_with(prefix));
+    let (year, temperature, humidity) = (
+        optional("Year"),
+        optional("Air Temperature"),
+        optional("Rel Humidity"),
+    );
     let (dni, dhi, ghi) = (
         column("Direct Normal")?,
         column("Diffuse Horiz")?,
@@ -95,7 +107,13 @@ pub fn read_midc_csv(path: &Path) -> Result<Vec<IrradianceSample>, MeasuredError
                 })
         };
         let hhmm = num(mst, "MST")? as u32;
+        let maybe = |c: Option<usize>, what: &str| -> Result<f64, MeasuredError> {
+            c.map_or(Ok(f64::NAN), |c| num(c, what).map(missing_to_nan))
+        };
         samples.push(IrradianceSample {
+            year: maybe(year, "Year")? as i32,
+            air_temperature: maybe(temperature, "Air Temperature")?,
+            relative_humidity: maybe(humidity, "Rel Humidity")?,
             day_of_year: num(doy, "DOY")? as u32,
             minute: (hhmm / 100) * 60 + hhmm % 100,
             zenith: f64::NAN,
@@ -151,12 +169,138 @@ pub fn read_solrad(path: &Path) -> Result<Vec<IrradianceSample>, MeasuredError> 
             })
         };
         samples.push(IrradianceSample {
+            year: num(0)? as i32,
+            air_temperature: f64::NAN,
+            relative_humidity: f64::NAN,
             day_of_year: num(1)? as u32,
             minute: num(4)? as u32 * 60 + num(5)? as u32,
             zenith: num(7)?,
             global_horizontal: value(8)?,
             direct_normal: value(12)?,
             diffuse_horizontal: value(14)?,
+        });
+    }
+    Ok(samples)
+}
+
+/// Read a University of Oregon SRML file: a first line of station number, year, and one
+/// element code per data column, each followed by a 0 (the flag column's place); then per
+/// record day of year, time (HHMM, local standard time) and value/flag pairs. Element codes
+/// are 4 digits, the first three the quantity (100 global horizontal, 200 and 201 direct
+/// normal, 300 diffuse horizontal, 930 air temperature, 933 relative humidity) and the last
+/// the instrument; the first column of each quantity is read. A value of -9999 or flag 99
+/// is missing; a quantity the file lacks is NaN.
+pub fn read_srml(path: &Path) -> Result<Vec<IrradianceSample>, MeasuredError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|source| MeasuredError::Io {
+        file: file.clone(),
+        source,
+    })?;
+    parse_srml(&text, &file)
+}
+
+/// [`read_srml`] on text (the file's name for messages).
+pub fn parse_srml(text: &str, file: &str) -> Result<Vec<IrradianceSample>, MeasuredError> {
+    let err = |line: usize, what: String| MeasuredError::Format {
+        file: file.to_string(),
+        line,
+        what,
+    };
+    let mut lines = text.lines().enumerate();
+    let (_, head) = lines.next().ok_or_else(|| {
+        err(
+            1,
+            "expected a header line (station, year, element codes)".into(),
+        )
+    })?;
+    let head: Vec<&str> = head.split_whitespace().collect();
+    let ints: Vec<i64> = head
+        .iter()
+        .map(|w| w.parse::<i64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| {
+            err(
+                1,
+                "expected whole numbers: station, year, element codes".into(),
+            )
+        })?;
+    if ints.len() < 4 || !ints.len().is_multiple_of(2) {
+        return Err(err(
+            1,
+            format!(
+                "expected station, year and element/0 pairs, got {} fields",
+                ints.len()
+            ),
+        ));
+    }
+    let year = ints[1] as i32;
+    let codes: Vec<i64> = ints[2..].iter().step_by(2).copied().collect();
+    let find = |quantities: &[i64]| codes.iter().position(|c| quantities.contains(&(c / 10)));
+    let (ghi, dni, dhi, temp, rh) = (
+        find(&[100]),
+        find(&[200, 201]),
+        find(&[300]),
+        find(&[930]),
+        find(&[933]),
+    );
+    let mut samples = Vec::new();
+    for (i, row) in lines {
+        let line = i + 1;
+        let fields: Vec<&str> = row.split_whitespace().collect();
+        if fields.is_empty() {
+            continue;
+        }
+        if fields.len() != ints.len() {
+            return Err(err(
+                line,
+                format!(
+                    "expected {} fields as the header says, got {}",
+                    ints.len(),
+                    fields.len()
+                ),
+            ));
+        }
+        let num = |k: usize| -> Result<f64, MeasuredError> {
+            fields[k].parse::<f64>().map_err(|_| {
+                err(
+                    line,
+                    format!(
+                        "expected a number in field {}, got \"{}\"",
+                        k + 1,
+                        fields[k]
+                    ),
+                )
+            })
+        };
+        let value = |column: Option<usize>| -> Result<f64, MeasuredError> {
+            let Some(c) = column else {
+                return Ok(f64::NAN);
+            };
+            let (v, flag) = (num(2 + 2 * c)?, num(3 + 2 * c)?);
+            Ok(if flag == 99.0 || v <= -9999.0 {
+                f64::NAN
+            } else {
+                v
+            })
+        };
+        let hhmm = num(1)?;
+        if !(0.0..=2400.0).contains(&hhmm) || hhmm % 100.0 >= 60.0 {
+            return Err(err(
+                line,
+                format!("expected a time HHMM, got \"{}\"", fields[1]),
+            ));
+        }
+        let hhmm = hhmm as u32;
+        samples.push(IrradianceSample {
+            year,
+            day_of_year: num(0)? as u32,
+            minute: (hhmm / 100) * 60 + hhmm % 100,
+            zenith: f64::NAN,
+            direct_normal: value(dni)?,
+            diffuse_horizontal: value(dhi)?,
+            global_horizontal: value(ghi)?,
+            air_temperature: value(temp)?,
+            relative_humidity: value(rh)?,
         });
     }
     Ok(samples)
@@ -212,6 +356,28 @@ mod tests {
             checked += 1;
         }
         assert!(checked > 200, "only {checked} daylight minutes checked");
+    }
+
+    #[test]
+    fn srml_eugene_reads_a_day_of_minutes_with_its_columns() {
+        let s = read_srml(
+            &PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+                .join("../../fixtures/measured/srml-eugene-2018-01.txt"),
+        )
+        .unwrap();
+        // 1440 records of day 1 (the file's lines after the header), year 2018 from it.
+        assert_eq!(s.len(), 1440);
+        assert_eq!((s[0].year, s[0].day_of_year), (2018, 1));
+        // The 11:40 record: global 92 W/m2, direct normal 1 W/m2 (an overcast noon), no
+        // diffuse column in this file (elements 1000, 2010, 2011, 7008).
+        let r = s.iter().find(|x| x.minute == 11 * 60 + 40).unwrap();
+        assert_eq!((r.global_horizontal, r.direct_normal), (92.0, 1.0));
+        assert!(r.diffuse_horizontal.is_nan());
+        let e = parse_srml("94255 2018 1000 0\n1 1200 5\n", "s.txt").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "s.txt:2: expected 4 fields as the header says, got 3"
+        );
     }
 
     #[test]
