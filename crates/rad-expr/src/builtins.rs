@@ -37,6 +37,10 @@ pub enum Builtin {
     Noise3y,
     Noise3z,
     Fnoise3,
+    /// A function the host program supplies (pcomb's `ri(n, dx, dy)` ...): its index in
+    /// [`crate::Program::define_host_function`]'s order, evaluated through
+    /// [`crate::HostFunctions`].
+    Host(u16),
 }
 
 extern "C" {
@@ -122,13 +126,15 @@ impl Builtin {
             Builtin::Noise3y => "noise3y",
             Builtin::Noise3z => "noise3z",
             Builtin::Fnoise3 => "fnoise3",
+            Builtin::Host(_) => "host function",
         }
     }
 
     /// Whether calcomp marks it constant (':'), so calls with constant arguments are folded:
-    /// all but rcalc's `in` and the renderer's `arg`.
+    /// all but rcalc's `in`, the renderer's `arg` and host functions (whose values the
+    /// host gives only while evaluating).
     pub fn is_constant(self) -> bool {
-        !matches!(self, Builtin::In | Builtin::Arg)
+        !matches!(self, Builtin::In | Builtin::Arg | Builtin::Host(_))
     }
 
     /// A function of one value, if this is one.

@@ -27,6 +27,8 @@ pub enum ErrorKind {
     UndefinedFunction(String),
     /// A function asked for an argument its caller did not give (`f(): too few arguments`).
     TooFewArguments(String),
+    /// A host function called with more arguments than a host function takes.
+    TooManyArguments(String),
     /// A function parameter used as a function was given a value, not a function name.
     NotAFunction(String),
     /// Evaluation nested deeper than the evaluator's limit (endless recursion); `at` is
@@ -89,6 +91,7 @@ impl fmt::Display for ExprError {
             ErrorKind::UndefinedVariable(n) => write!(f, "{n}: undefined variable"),
             ErrorKind::UndefinedFunction(n) => write!(f, "{n}(): undefined function"),
             ErrorKind::TooFewArguments(n) => write!(f, "{n}(): too few arguments"),
+            ErrorKind::TooManyArguments(n) => write!(f, "{n}(): too many arguments"),
             ErrorKind::NotAFunction(n) => write!(f, "{n}(): argument not a function"),
             ErrorKind::Recursion { name, depth, at } => {
                 if !at.is_empty() {

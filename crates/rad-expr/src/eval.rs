@@ -22,6 +22,17 @@ pub enum Warnings {
     Count,
 }
 
+/// Functions whose values a host program computes (see [`Program::define_host_function`]).
+pub trait HostFunctions {
+    /// The value of host function `index` for these argument values; `Err(())` is a
+    /// domain error (calcomp's `errno = EDOM`: the call warns "name(): domain error" and
+    /// gives 0).
+    fn call(&self, index: u16, args: &[f64]) -> Result<f64, ()>;
+}
+
+/// Host functions take at most this many arguments (more are an error).
+const MAX_HOST_ARGS: usize = 8;
+
 /// Function arguments of an activation: expressions in the caller's activation, or values
 /// given by the host.
 #[derive(Clone, Copy)]
@@ -61,6 +72,7 @@ pub struct Evaluator<'p> {
     errno: Errno,
     /// Evaluating for constant folding (see [`Evaluator::fold_node`]).
     folding: bool,
+    host: Option<&'p dyn HostFunctions>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -111,7 +123,15 @@ impl<'p> Evaluator<'p> {
             warning_count: 0,
             errno: Errno::None,
             folding: false,
+            host: None,
         }
+    }
+
+    /// An evaluator whose host functions are computed by `host`.
+    pub fn with_host(prog: &'p Program, host: &'p dyn HostFunctions) -> Self {
+        let mut ev = Evaluator::new(prog);
+        ev.host = Some(host);
+        ev
     }
 
     /// The program this evaluator runs.
@@ -508,7 +528,7 @@ impl<'p> Evaluator<'p> {
                 } else {
                     "range"
                 };
-                self.warn(&format!("{}(): {what} error", b.name()));
+                self.warn(&format!("{}(): {what} error", self.prog.builtin_name(b)));
                 Ok(0.0)
             }
         }
@@ -598,6 +618,31 @@ impl<'p> Evaluator<'p> {
                     Builtin::Noise3y => crate::noise::noise3(p, 1),
                     Builtin::Noise3z => crate::noise::noise3(p, 2),
                     _ => crate::noise::noise3(p, 3),
+                }
+            }
+            Builtin::Host(index) => {
+                let n = Self::nargs(act);
+                if n > MAX_HOST_ARGS {
+                    return Err(ExprError::new(ErrorKind::TooManyArguments(
+                        self.prog.builtin_name(b).to_string(),
+                    )));
+                }
+                let mut vals = [0.0; MAX_HOST_ARGS];
+                for (i, v) in vals.iter_mut().enumerate().take(n) {
+                    *v = self.argument(a, i + 1)?;
+                }
+                let Some(host) = self.host else {
+                    // folding, or an evaluator made without a host: no value yet
+                    return Err(ExprError::new(ErrorKind::UndefinedFunction(
+                        self.prog.builtin_name(b).to_string(),
+                    )));
+                };
+                match host.call(index, &vals[..n]) {
+                    Ok(v) => v,
+                    Err(()) => {
+                        self.errno = Errno::Domain;
+                        0.0
+                    }
                 }
             }
             Builtin::Arg => {

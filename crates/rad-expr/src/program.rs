@@ -107,7 +107,9 @@ pub struct Program {
     pub(crate) fold_constants: bool,
     /// Whether warnings met while folding constants are printed (rcalc -w turns them off).
     pub(crate) parse_warnings: crate::Warnings,
-    pub(crate) library: HashMap<&'static str, Builtin>,
+    pub(crate) library: HashMap<String, Builtin>,
+    /// Names of the host functions, by [`Builtin::Host`] index.
+    pub(crate) host_names: Vec<String>,
 }
 
 /// The context mark of calcomp names (`` ` ``).
@@ -138,6 +140,7 @@ impl Program {
             fold_constants: false,
             parse_warnings: crate::Warnings::Print,
             library: HashMap::new(),
+            host_names: Vec::new(),
         };
         for b in Builtin::STANDARD {
             p.add_builtin(*b);
@@ -185,9 +188,37 @@ impl Program {
     /// Make one builtin available (relinks symbols already referenced by that name).
     pub fn add_builtin(&mut self, b: Builtin) {
         // Every library function has a symbol, so that func_id finds it without a reference.
-        self.library.insert(b.name(), b);
+        self.library.insert(b.name().to_string(), b);
         let id = self.insert_exact(b.name());
         self.syms[id as usize].lib = Some(b);
+    }
+
+    /// A library function named `name` whose value the host computes (calcomp's funset
+    /// with a C function, as pcomb's `ri`, `li`, `Dx` ...): calls give what
+    /// [`crate::HostFunctions::call`] of the evaluator's host returns for this index, with
+    /// every argument computed first. A definition of `name` in a loaded file overrides it,
+    /// as in calcomp.
+    pub fn define_host_function(&mut self, name: &str) -> u16 {
+        let index = match self.host_names.iter().position(|n| n == name) {
+            Some(i) => i as u16,
+            None => {
+                self.host_names.push(name.to_string());
+                (self.host_names.len() - 1) as u16
+            }
+        };
+        let b = Builtin::Host(index);
+        self.library.insert(name.to_string(), b);
+        let id = self.insert_exact(name);
+        self.syms[id as usize].lib = Some(b);
+        index
+    }
+
+    /// The name a library function is called by (a host function's own name).
+    pub(crate) fn builtin_name(&self, b: Builtin) -> &str {
+        match b {
+            Builtin::Host(i) => &self.host_names[i as usize],
+            _ => b.name(),
+        }
     }
 
     /// Whether `$n = e;` output statements are accepted.

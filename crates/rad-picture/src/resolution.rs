@@ -138,16 +138,22 @@ impl Resolution {
     /// Radiance's `pix2loc`: the image location in [0,1)^2 (origin bottom-left) of the
     /// centre of the pixel at file position (`pos` along the scanline, `scan`).
     pub fn pix2loc(&self, pos: usize, scan: usize) -> (f64, f64) {
+        self.pix2loc_signed(pos as i64, scan as i64)
+    }
+
+    /// [`Resolution::pix2loc`] for positions that may lie outside the picture (pcomb's
+    /// `S(n)` steps one pixel past the edge), extrapolated as Radiance's int arithmetic does.
+    pub fn pix2loc_signed(&self, pos: i64, scan: i64) -> (f64, f64) {
         let (mut x, mut y) = if self.orient & YMAJOR != 0 {
             (pos, scan)
         } else {
             (scan, pos)
         };
         if self.orient & XDECR != 0 {
-            x = self.xres - 1 - x;
+            x = self.xres as i64 - 1 - x;
         }
         if self.orient & YDECR != 0 {
-            y = self.yres - 1 - y;
+            y = self.yres as i64 - 1 - y;
         }
         (
             (x as f64 + 0.5) / self.xres as f64,
