@@ -20,6 +20,9 @@ pub enum Warnings {
     Print,
     /// Only count them (see [`Evaluator::warning_count`]).
     Count,
+    /// Keep them for [`Evaluator::take_warnings`] (a tool that evaluates in parallel and
+    /// prints them in its sequential order).
+    Collect,
 }
 
 /// Functions whose values a host program computes (see [`Program::define_host_function`]).
@@ -73,6 +76,7 @@ pub struct Evaluator<'p> {
     /// Evaluating for constant folding (see [`Evaluator::fold_node`]).
     folding: bool,
     host: Option<&'p dyn HostFunctions>,
+    collected: Vec<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -124,6 +128,7 @@ impl<'p> Evaluator<'p> {
             errno: Errno::None,
             folding: false,
             host: None,
+            collected: Vec::new(),
         }
     }
 
@@ -296,9 +301,16 @@ impl<'p> Evaluator<'p> {
 
     fn warn(&mut self, msg: &str) {
         self.warning_count += 1;
-        if self.warnings == Warnings::Print {
-            eprintln!("{msg}");
+        match self.warnings {
+            Warnings::Print => eprintln!("{msg}"),
+            Warnings::Collect => self.collected.push(msg.to_string()),
+            Warnings::Count => {}
         }
+    }
+
+    /// The warnings kept since the last call (with [`Warnings::Collect`]).
+    pub fn take_warnings(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.collected)
     }
 
     /// Account for one more level of variable or function evaluation.

@@ -278,7 +278,12 @@ impl<'a> PixelContext<'a> {
     /// pcomb's l_psize: the solid angle of the current pixel of input `f`, from the cross
     /// product of the direction differences to the next pixel right and up.
     fn solid_angle(&self, f: usize) -> Result<f64, ()> {
-        if let Some(&(_, s)) = self.solid_angle_cache.borrow().iter().find(|(i, _)| *i == f) {
+        if let Some(&(_, s)) = self
+            .solid_angle_cache
+            .borrow()
+            .iter()
+            .find(|(i, _)| *i == f)
+        {
             return Ok(s);
         }
         let pic = &self.inputs[f];

@@ -1,5 +1,5 @@
 //! Radiance's picture filters and summing tool as drop-ins: [`pcomb`] (combine pictures
-//! through .cal expressions), and the shared reading of input pictures ([`input`]) with
+//! through .cal expressions), [`total`] (sum up columns), and the shared reading of input pictures ([`input`]) with
 //! their header lines as Radiance's tools echo them.
 //!
 //! Each binary is a thin `main` over [`pcomb::run`] and its siblings, which take the
@@ -8,6 +8,7 @@
 
 pub mod input;
 pub mod pcomb;
+pub mod total;
 
 use std::fmt;
 

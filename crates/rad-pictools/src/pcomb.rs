@@ -117,6 +117,7 @@ fn run_with_header(
     let mut next = Coefficients::default();
     let mut a = first_input;
     while a < argv.len() {
+        *pending = header.out.clone();
         if inputs.len() >= MAX_INPUTS {
             return Err(ToolError::new(format!("{argv0}: too many picture files")));
         }
@@ -153,7 +154,7 @@ fn run_with_header(
             arg.as_str()
         };
         let pic = read_input(source, next, &inputs, &mut header, nowarn);
-        let pic = pic.inspect_err(|_| *pending = std::mem::take(&mut header.out))?;
+        let pic = pic.inspect_err(|_| pending.clone_from(&header.out))?;
         inputs.push(pic);
         next = Coefficients::default();
         a += 1;
@@ -202,7 +203,9 @@ fn run_with_header(
     let xres = resolution_value(&mut prog, &inputs, xyz, "xres").map_err(expr_error)?;
     let yres = resolution_value(&mut prog, &inputs, xyz, "yres").map_err(expr_error)?;
     if xres <= 0 || yres <= 0 {
-        return Err(ToolError::new(format!("{argv0}: illegal output resolution")));
+        return Err(ToolError::new(format!(
+            "{argv0}: illegal output resolution"
+        )));
     }
     let (xres, yres) = (xres as usize, yres as usize);
     // complete the header
@@ -239,9 +242,13 @@ fn run_with_header(
     let write_err = |e: std::io::Error| ToolError::new(format!("write error: {e}"));
     out.write_all(&header.out).map_err(write_err)?;
     let rows = combine(&prog, funcs, &inputs, xyz, xres, yres, warnings, float_out)
-        .map_err(|e| ToolError::new(format!("{argv0}: {e}")))?;
-    for r in rows {
-        out.write_all(&r).map_err(write_err)?;
+        .map_err(|e| ToolError::new(e.to_string()))?;
+    let mut err = std::io::stderr().lock();
+    for (bytes, warned) in rows {
+        for w in warned {
+            let _ = writeln!(err, "{w}");
+        }
+        out.write_all(&bytes).map_err(write_err)?;
     }
     out.flush().map_err(write_err)
 }
@@ -400,7 +407,7 @@ fn combine(
     yres: usize,
     warnings: Warnings,
     float_out: bool,
-) -> Result<Vec<Vec<u8>>, rad_expr::ExprError> {
+) -> Result<Vec<(Vec<u8>, Vec<String>)>, rad_expr::ExprError> {
     let colour = ["ro", "go", "bo"].map(|n| prog.var_slot(n));
     let brightness = prog.var_slot("lo");
     let (xmax, ymax) = inputs
@@ -420,7 +427,12 @@ fn combine(
             |(ctx, scan, colrs), row| {
                 let ctx: &PixelContext<'_> = ctx;
                 let mut ev = Evaluator::with_host(prog, ctx);
-                ev.set_warnings(warnings);
+                // warnings printed in scanline order after the rows are computed
+                ev.set_warnings(if warnings == Warnings::Print {
+                    Warnings::Collect
+                } else {
+                    warnings
+                });
                 let ypos = (yres - 1 - row) as i64;
                 // pcomb's advance(): the input row under the output row
                 let yscan = ((ypos as f64 + 0.5) * ymax as f64 / yres as f64) as i64;
@@ -457,14 +469,14 @@ fn combine(
                             bytes.extend_from_slice(&v.to_le_bytes());
                         }
                     }
-                    return Ok(bytes);
+                    return Ok((bytes, ev.take_warnings()));
                 }
                 for (c, p) in colrs.iter_mut().zip(scan.iter()) {
                     *c = float_to_rgbe(*p);
                 }
                 let mut bytes = Vec::with_capacity(xres * 4);
                 encode_scanline(colrs, &mut bytes);
-                Ok(bytes)
+                Ok((bytes, ev.take_warnings()))
             },
         )
         .collect()

@@ -1,0 +1,166 @@
+//! Live cross-checks of pcomb against the reference Radiance (skipped, with a notice,
+//! when RADIANCE_REF_BIN is unset): random expressions over the picture functions
+//! (ri gi bi li with random offsets, x y, S T Dx ..., le pa), random -s/-c/-o and output
+//! sizes, on the test pictures; stdout (without the time lines) and stderr must be
+//! identical.
+
+#[path = "common/golden.rs"]
+mod golden;
+
+use std::os::unix::process::CommandExt;
+use std::process::{Command, Stdio};
+
+fn reference() -> Option<String> {
+    match std::env::var("RADIANCE_REF_BIN") {
+        Ok(b) if !b.is_empty() => Some(b),
+        _ => {
+            eprintln!("skipping live reference checks: RADIANCE_REF_BIN is not set");
+            None
+        }
+    }
+}
+
+/// A small deterministic generator (xorshift64*), so failures can be replayed.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545F4914F6CDD1D)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+    fn offset(&mut self) -> String {
+        let v = self.below(400) as f64 / 10.0 - 20.0;
+        format!("{v}")
+    }
+}
+
+/// A random expression of depth at most `depth` over `nfiles` inputs.
+fn expression(rng: &mut Rng, depth: usize, nfiles: usize) -> String {
+    let file = 1 + rng.below(nfiles.max(1));
+    if depth == 0 || rng.below(4) == 0 {
+        return match rng.below(12) {
+            0 => format!("ri({file})"),
+            1 => format!("gi({file},{})", rng.offset()),
+            2 => format!("bi({file},{},{})", rng.offset(), rng.offset()),
+            3 => format!("li({file},{},{})", rng.offset(), rng.offset()),
+            4 => "x".into(),
+            5 => "y/ymax".into(),
+            6 => format!("S({file})*1e3"),
+            7 => format!("Dx({file})"),
+            8 => format!("T({file})"),
+            9 => format!("le({file})*pa({file})"),
+            10 => format!("{}", rng.below(100) as f64 / 7.0),
+            _ => "WE".into(),
+        };
+    }
+    let a = expression(rng, depth - 1, nfiles);
+    let b = expression(rng, depth - 1, nfiles);
+    match rng.below(7) {
+        0 => format!("({a})+({b})"),
+        1 => format!("({a})-({b})"),
+        2 => format!("({a})*({b})"),
+        3 => format!("({a})/({b}+1)"),
+        4 => format!("if({a}-{b},{a},{b})"),
+        5 => format!("max({a},{b})"),
+        _ => format!("sqrt(if({a},{a},-({a})))"),
+    }
+}
+
+fn run(exe: &str, args: &[String]) -> (Vec<u8>, Vec<u8>, bool) {
+    let out = tempfile::NamedTempFile::new().unwrap();
+    let res = Command::new(exe)
+        .arg0("pcomb")
+        .args(args)
+        .current_dir(golden::repo_root())
+        .stdin(Stdio::null())
+        .stdout(out.reopen().unwrap())
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    (
+        golden::untimed(&std::fs::read(out.path()).unwrap()),
+        res.stderr,
+        res.status.success(),
+    )
+}
+
+#[test]
+fn pcomb_matches_reference_on_random_expressions() {
+    let Some(bin) = reference() else { return };
+    let reference = format!("{bin}/pcomb");
+    let ours = env!("CARGO_BIN_EXE_pcomb");
+    let pictures = [
+        "fixtures/pictures/grad.hdr",
+        "fixtures/pictures/render-vta.hdr",
+        "fixtures/pictures/render-vtv.hdr",
+        "fixtures/pictures/orient6.hdr",
+        "fixtures/pictures/expo.hdr",
+    ];
+    let mut rng = Rng(0x5eed_0017);
+    let mut failures = Vec::new();
+    let cases = 60;
+    for case in 0..cases {
+        let pic = pictures[rng.below(pictures.len())];
+        let nfiles = 1 + rng.below(2);
+        let mut args: Vec<String> = Vec::new();
+        if rng.below(3) == 0 {
+            args.extend([
+                "-x".into(),
+                format!("xmax*{}", 1 + rng.below(3)),
+                "-y".into(),
+                "ymax/2".into(),
+            ]);
+        }
+        if rng.below(4) == 0 {
+            args.push("-w".into());
+        }
+        let chan = ["ro", "go", "bo", "lo"];
+        for c in chan
+            .iter()
+            .take(if rng.below(3) == 0 { 4 } else { 3 })
+            .skip(if rng.below(2) == 0 { 0 } else { 3 })
+        {
+            args.push("-e".into());
+            args.push(format!("{c}={}", expression(&mut rng, 3, nfiles)));
+        }
+        for _ in 0..nfiles {
+            match rng.below(4) {
+                0 => args.push("-o".into()),
+                1 => args.extend([
+                    "-s".into(),
+                    format!("{}", rng.below(30) as f64 / 10.0 - 1.0),
+                ]),
+                2 => args.extend(["-c".into(), "1".into(), ".5".into(), "2".into()]),
+                _ => {}
+            }
+            args.push(pic.into());
+        }
+        let r = run(&reference, &args);
+        let o = run(ours, &args);
+        if r.0 != o.0 || r.1 != o.1 || r.2 != o.2 {
+            failures.push(format!(
+                "case {case}: pcomb {:?}: stdout same {}, stderr {:?} vs ours {:?}",
+                args,
+                r.0 == o.0,
+                String::from_utf8_lossy(&r.1)
+                    .chars()
+                    .take(200)
+                    .collect::<String>(),
+                String::from_utf8_lossy(&o.1)
+                    .chars()
+                    .take(200)
+                    .collect::<String>()
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {cases} differ:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
