@@ -26,7 +26,9 @@ pub enum Warnings {
 }
 
 /// Functions whose values a host program computes (see [`Program::define_host_function`]).
-pub trait HostFunctions {
+///
+/// `Sync`, so that an [`Evaluator`] holding one stays `Send`.
+pub trait HostFunctions: Sync {
     /// The value of host function `index` for these argument values; `Err(())` is a
     /// domain error (calcomp's `errno = EDOM`: the call warns "name(): domain error" and
     /// gives 0).
@@ -427,9 +429,77 @@ impl<'p> Evaluator<'p> {
                     Callee::Param(i) => self.function_argument(act, i as usize)?,
                 };
                 let args = &prog.call_args[first_arg as usize..(first_arg + nargs) as usize];
+                let s = &prog.syms[sym as usize];
+                match (s.def, s.lib) {
+                    (Def::None, Some(Builtin::Host(index))) => {
+                        return self.host_call(index, args, act)
+                    }
+                    (Def::None, Some(Builtin::If)) if args.len() == 3 => {
+                        return self.if_call(args, act)
+                    }
+                    _ => {}
+                }
                 self.call_sym(sym, ArgList::Nodes(args), act)?
             }
         })
+    }
+
+    /// `if(c, a, b)` called from an expression with three arguments: the library call of
+    /// [`Evaluator::builtin`] without its activation record (same errno handling).
+    fn if_call(&mut self, args: &[u32], act: Option<&Activation<'_>>) -> Result<f64, ExprError> {
+        self.errno = Errno::None;
+        let v = if self.eval(args[0], act)? > 0.0 {
+            self.eval(args[1], act)?
+        } else {
+            self.eval(args[2], act)?
+        };
+        match self.errno {
+            Errno::None => Ok(v),
+            e => {
+                let what = if e == Errno::Domain { "domain" } else { "range" };
+                self.warn(&format!("if(): {what} error"));
+                Ok(0.0)
+            }
+        }
+    }
+
+    /// A host function called from an expression: its arguments computed in order in the
+    /// caller's activation, then the host's value, with calcomp's errno handling of
+    /// library calls (see [`Evaluator::library_call`]). A shortcut past the activation
+    /// record that defined functions need (pcomb calls `ri(1)` for every pixel).
+    fn host_call(
+        &mut self,
+        index: u16,
+        args: &[u32],
+        act: Option<&Activation<'_>>,
+    ) -> Result<f64, ExprError> {
+        let name = || self.prog.builtin_name(Builtin::Host(index)).to_string();
+        if args.len() > MAX_HOST_ARGS {
+            return Err(ExprError::new(ErrorKind::TooManyArguments(name())));
+        }
+        self.errno = Errno::None;
+        let mut vals = [0.0; MAX_HOST_ARGS];
+        for (v, &node) in vals.iter_mut().zip(args) {
+            *v = self.eval(node, act)?;
+        }
+        let Some(host) = self.host else {
+            return Err(ExprError::new(ErrorKind::UndefinedFunction(name())));
+        };
+        let v = match host.call(index, &vals[..args.len()]) {
+            Ok(v) => v,
+            Err(()) => {
+                self.errno = Errno::Domain;
+                0.0
+            }
+        };
+        match self.errno {
+            Errno::None => Ok(v),
+            e => {
+                let what = if e == Errno::Domain { "domain" } else { "range" };
+                self.warn(&format!("{}(): {what} error", name()));
+                Ok(0.0)
+            }
+        }
     }
 
     fn call_sym(

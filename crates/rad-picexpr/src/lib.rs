@@ -25,7 +25,8 @@
 //! assert_eq!(ev.var(ro).unwrap(), 4.0);
 //! ```
 
-use std::cell::{Cell, RefCell};
+use std::sync::atomic::{AtomicI64, AtomicU64, Ordering::Relaxed};
+use std::sync::Mutex;
 
 use rad_expr::{Evaluator, HostFunctions, Program, Slot};
 use rad_picture::{bright, DVec3, Resolution, View, ViewType, WHITE_EFFICACY};
@@ -157,10 +158,10 @@ impl PictureFunctions {
         xscan: i64,
         yscan: i64,
     ) {
-        ctx.xscan.set(xscan);
-        ctx.yscan.set(yscan);
-        ctx.ray_cache.borrow_mut().clear();
-        ctx.solid_angle_cache.borrow_mut().clear();
+        ctx.xscan.store(xscan, Relaxed);
+        ctx.yscan.store(yscan, Relaxed);
+        // a new pixel: what the caches hold is stale (pcomb's eclock)
+        ctx.pixel.fetch_add(1, Relaxed);
         ev.set(self.x, xpos as f64);
         ev.set(self.y, ypos as f64);
     }
@@ -169,15 +170,19 @@ impl PictureFunctions {
 /// A ray of a pixel: origin, direction, distance (pcomb's l_ray values).
 type PixelRay = (DVec3, DVec3, f64);
 
-/// The state pcomb's picture functions read for one output pixel.
+/// The state pcomb's picture functions read for one output pixel (atomics and a
+/// mutex only so that it is `Sync`: each thread keeps its own).
 pub struct PixelContext<'a> {
     inputs: &'a [InputPicture],
     xyz: bool,
-    xscan: Cell<i64>,
-    yscan: Cell<i64>,
-    /// Per input, the current pixel's ray once computed (pcomb caches by eclock).
-    ray_cache: RefCell<Vec<(usize, PixelRay)>>,
-    solid_angle_cache: RefCell<Vec<(usize, f64)>>,
+    xscan: AtomicI64,
+    yscan: AtomicI64,
+    /// Counts the pixels moved to; cache entries of an earlier count are stale.
+    pixel: AtomicU64,
+    /// Per input, the current pixel's ray and solid angle once computed (pcomb caches
+    /// them by eclock): (pixel count, input, value).
+    ray_cache: Mutex<Vec<(u64, usize, PixelRay)>>,
+    solid_angle_cache: Mutex<Vec<(u64, usize, f64)>>,
 }
 
 impl<'a> PixelContext<'a> {
@@ -185,10 +190,11 @@ impl<'a> PixelContext<'a> {
         PixelContext {
             inputs,
             xyz,
-            xscan: Cell::new(0),
-            yscan: Cell::new(0),
-            ray_cache: RefCell::new(Vec::new()),
-            solid_angle_cache: RefCell::new(Vec::new()),
+            xscan: AtomicI64::new(0),
+            yscan: AtomicI64::new(0),
+            pixel: AtomicU64::new(0),
+            ray_cache: Mutex::new(Vec::new()),
+            solid_angle_cache: Mutex::new(Vec::new()),
         }
     }
 
@@ -216,8 +222,12 @@ impl<'a> PixelContext<'a> {
     }
 
     /// `ri(n, dx, dy)`'s pixel with pcomb's rounding and clamping of the offsets.
+    #[inline]
     fn neighbour(&self, pic: &InputPicture, args: &[f64]) -> [f32; 3] {
-        let (xscan, yscan) = (self.xscan.get(), self.yscan.get());
+        let (xscan, yscan) = (self.xscan.load(Relaxed), self.yscan.load(Relaxed));
+        if args.len() < 2 {
+            return pic.pixel(xscan, yscan);
+        }
         let (xmax, ymax) = (pic.scanlen as i64, pic.nscans as i64);
         let mut xoff = 0i64;
         let mut yoff = 0i64;
@@ -254,7 +264,8 @@ impl<'a> PixelContext<'a> {
     fn ray(&self, f: usize) -> Result<PixelRay, ()> {
         // pcomb's l_ray sets errno only when it computes: a second call in the same
         // pixel of a picture without a view gives the cached values without a warning.
-        if let Some(&(_, r)) = self.ray_cache.borrow().iter().find(|(i, _)| *i == f) {
+        let now = self.pixel.load(Relaxed);
+        if let Some(r) = cached(&self.ray_cache, now, f) {
             return Ok(r);
         }
         let pic = &self.inputs[f];
@@ -262,12 +273,12 @@ impl<'a> PixelContext<'a> {
         let (r, ok) = match &pic.view {
             None => (outside, false),
             Some(v) => {
-                let scan = pic.nscans as i64 - 1 - self.yscan.get();
-                let (lx, ly) = pic.resolution.pix2loc_signed(self.xscan.get(), scan);
+                let scan = pic.nscans as i64 - 1 - self.yscan.load(Relaxed);
+                let (lx, ly) = pic.resolution.pix2loc_signed(self.xscan.load(Relaxed), scan);
                 (v.ray_with_limit(lx, ly).unwrap_or(outside), true)
             }
         };
-        self.ray_cache.borrow_mut().push((f, r));
+        store(&self.ray_cache, now, f, r);
         if ok {
             Ok(r)
         } else {
@@ -278,25 +289,21 @@ impl<'a> PixelContext<'a> {
     /// pcomb's l_psize: the solid angle of the current pixel of input `f`, from the cross
     /// product of the direction differences to the next pixel right and up.
     fn solid_angle(&self, f: usize) -> Result<f64, ()> {
-        if let Some(&(_, s)) = self
-            .solid_angle_cache
-            .borrow()
-            .iter()
-            .find(|(i, _)| *i == f)
-        {
+        let now = self.pixel.load(Relaxed);
+        if let Some(s) = cached(&self.solid_angle_cache, now, f) {
             return Ok(s);
         }
         let pic = &self.inputs[f];
         let Some(view) = &pic.view else {
             // as l_psize: a domain error the first time, the cached 0 afterwards
-            self.solid_angle_cache.borrow_mut().push((f, 0.0));
+            store(&self.solid_angle_cache, now, f, 0.0);
             return Err(());
         };
         let mut size = 0.0;
         if view.vtype != ViewType::Parallel {
             let (_, dir0, dist) = self.ray(f)?;
             if dist >= -FTINY {
-                let (xscan, yscan) = (self.xscan.get(), self.yscan.get());
+                let (xscan, yscan) = (self.xscan.load(Relaxed), self.yscan.load(Relaxed));
                 let ymax = pic.nscans as i64;
                 let (lxx, lxy) = pic.resolution.pix2loc_signed(xscan + 1, ymax - 1 - yscan);
                 let (lyx, lyy) = pic.resolution.pix2loc_signed(xscan, ymax - yscan);
@@ -310,9 +317,22 @@ impl<'a> PixelContext<'a> {
                 }
             }
         }
-        self.solid_angle_cache.borrow_mut().push((f, size));
+        store(&self.solid_angle_cache, now, f, size);
         Ok(size)
     }
+}
+
+/// The value cached for input `f` at pixel count `now`, if any.
+fn cached<T: Copy>(cache: &Mutex<Vec<(u64, usize, T)>>, now: u64, f: usize) -> Option<T> {
+    let c = cache.lock().unwrap_or_else(|e| e.into_inner());
+    c.iter().find(|(p, i, _)| *p == now && *i == f).map(|e| e.2)
+}
+
+/// Cache `value` for input `f` at pixel count `now`, dropping stale entries.
+fn store<T: Copy>(cache: &Mutex<Vec<(u64, usize, T)>>, now: u64, f: usize, value: T) {
+    let mut c = cache.lock().unwrap_or_else(|e| e.into_inner());
+    c.retain(|(p, _, _)| *p == now);
+    c.push((now, f, value));
 }
 
 /// C's `(int)x` on x86-64 (INT_MIN for NaN and values out of range).
