@@ -29,11 +29,14 @@ pub enum Warnings {
 ///
 /// `Sync`, so that an [`Evaluator`] holding one stays `Send`.
 pub trait HostFunctions: Sync {
-    /// The value of host function `index` for these argument values; `Err(())` is a
-    /// domain error (calcomp's `errno = EDOM`: the call warns "name(): domain error" and
-    /// gives 0).
-    fn call(&self, index: u16, args: &[f64]) -> Result<f64, ()>;
+    /// The value of host function `index` for these argument values, or a domain error
+    /// (calcomp's `errno = EDOM`: the call warns "name(): domain error" and gives 0).
+    fn call(&self, index: u16, args: &[f64]) -> Result<f64, DomainError>;
 }
+
+/// A host function's domain error (C's `errno = EDOM` in a calcomp library function).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DomainError;
 
 /// Host functions take at most this many arguments (more are an error).
 const MAX_HOST_ARGS: usize = 8;
@@ -456,7 +459,11 @@ impl<'p> Evaluator<'p> {
         match self.errno {
             Errno::None => Ok(v),
             e => {
-                let what = if e == Errno::Domain { "domain" } else { "range" };
+                let what = if e == Errno::Domain {
+                    "domain"
+                } else {
+                    "range"
+                };
                 self.warn(&format!("if(): {what} error"));
                 Ok(0.0)
             }
@@ -487,7 +494,7 @@ impl<'p> Evaluator<'p> {
         };
         let v = match host.call(index, &vals[..args.len()]) {
             Ok(v) => v,
-            Err(()) => {
+            Err(DomainError) => {
                 self.errno = Errno::Domain;
                 0.0
             }
@@ -495,7 +502,11 @@ impl<'p> Evaluator<'p> {
         match self.errno {
             Errno::None => Ok(v),
             e => {
-                let what = if e == Errno::Domain { "domain" } else { "range" };
+                let what = if e == Errno::Domain {
+                    "domain"
+                } else {
+                    "range"
+                };
                 self.warn(&format!("{}(): {what} error", name()));
                 Ok(0.0)
             }
@@ -721,7 +732,7 @@ impl<'p> Evaluator<'p> {
                 };
                 match host.call(index, &vals[..n]) {
                     Ok(v) => v,
-                    Err(()) => {
+                    Err(DomainError) => {
                         self.errno = Errno::Domain;
                         0.0
                     }

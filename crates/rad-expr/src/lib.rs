@@ -68,7 +68,7 @@ mod program;
 pub mod rcalc;
 pub use builtins::{rand, Builtin};
 pub use error::{ErrorKind, ExprError};
-pub use eval::{Evaluator, HostFunctions, Warnings};
+pub use eval::{DomainError, Evaluator, HostFunctions, Warnings};
 pub use program::{find_file, search_path, ExprId, FuncId, Program, Slot, VarId, CONTEXT_MARK};
 /// C's `atof` as rcalc reads its fields (the workspace's one reader, [`rad_cli::cnum`]).
 pub use rad_cli::cnum::atof;

@@ -28,7 +28,7 @@
 use std::sync::atomic::{AtomicI64, AtomicU64, Ordering::Relaxed};
 use std::sync::Mutex;
 
-use rad_expr::{Evaluator, HostFunctions, Program, Slot};
+use rad_expr::{DomainError, Evaluator, HostFunctions, Program, Slot};
 use rad_picture::{bright, DVec3, Resolution, View, ViewType, WHITE_EFFICACY};
 
 /// pcomb's scanline window: y offsets reach at most 64 rows down and 62 rows up
@@ -210,10 +210,10 @@ impl<'a> PixelContext<'a> {
 
     /// The file index of argument 1, or None for a domain error; `Some(None)` for n = 0,
     /// where every function gives the number of files.
-    fn file_index(&self, d: f64) -> Result<Option<usize>, ()> {
+    fn file_index(&self, d: f64) -> Result<Option<usize>, DomainError> {
         let n = self.inputs.len() as f64;
         if d <= -0.5 || d >= n + 0.5 || d.is_nan() {
-            return Err(());
+            return Err(DomainError);
         }
         if d < 0.5 {
             return Ok(None);
@@ -261,7 +261,7 @@ impl<'a> PixelContext<'a> {
     }
 
     /// pcomb's l_ray for input `f`: origin, direction, distance (-1 outside the view).
-    fn ray(&self, f: usize) -> Result<PixelRay, ()> {
+    fn ray(&self, f: usize) -> Result<PixelRay, DomainError> {
         // pcomb's l_ray sets errno only when it computes: a second call in the same
         // pixel of a picture without a view gives the cached values without a warning.
         let now = self.pixel.load(Relaxed);
@@ -274,7 +274,9 @@ impl<'a> PixelContext<'a> {
             None => (outside, false),
             Some(v) => {
                 let scan = pic.nscans as i64 - 1 - self.yscan.load(Relaxed);
-                let (lx, ly) = pic.resolution.pix2loc_signed(self.xscan.load(Relaxed), scan);
+                let (lx, ly) = pic
+                    .resolution
+                    .pix2loc_signed(self.xscan.load(Relaxed), scan);
                 (v.ray_with_limit(lx, ly).unwrap_or(outside), true)
             }
         };
@@ -282,13 +284,13 @@ impl<'a> PixelContext<'a> {
         if ok {
             Ok(r)
         } else {
-            Err(())
+            Err(DomainError)
         }
     }
 
     /// pcomb's l_psize: the solid angle of the current pixel of input `f`, from the cross
     /// product of the direction differences to the next pixel right and up.
-    fn solid_angle(&self, f: usize) -> Result<f64, ()> {
+    fn solid_angle(&self, f: usize) -> Result<f64, DomainError> {
         let now = self.pixel.load(Relaxed);
         if let Some(s) = cached(&self.solid_angle_cache, now, f) {
             return Ok(s);
@@ -297,7 +299,7 @@ impl<'a> PixelContext<'a> {
         let Some(view) = &pic.view else {
             // as l_psize: a domain error the first time, the cached 0 afterwards
             store(&self.solid_angle_cache, now, f, 0.0);
-            return Err(());
+            return Err(DomainError);
         };
         let mut size = 0.0;
         if view.vtype != ViewType::Parallel {
@@ -345,9 +347,9 @@ fn c_int(x: f64) -> i64 {
 }
 
 impl HostFunctions for PixelContext<'_> {
-    fn call(&self, index: u16, args: &[f64]) -> Result<f64, ()> {
+    fn call(&self, index: u16, args: &[f64]) -> Result<f64, DomainError> {
         let (_, func) = FUNCS[index as usize];
-        let d = *args.first().ok_or(())?;
+        let d = *args.first().ok_or(DomainError)?;
         let Some(f) = self.file_index(d)? else {
             return Ok(self.inputs.len() as f64);
         };

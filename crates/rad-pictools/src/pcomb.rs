@@ -241,8 +241,14 @@ fn run_with_header(
     }
     let write_err = |e: std::io::Error| ToolError::new(format!("write error: {e}"));
     out.write_all(&header.out).map_err(write_err)?;
-    let rows = combine(&prog, funcs, &inputs, xyz, xres, yres, warnings, float_out)
-        .map_err(|e| ToolError::new(e.to_string()))?;
+    let form = OutputForm {
+        xres,
+        yres,
+        warnings,
+        float_out,
+    };
+    let rows =
+        combine(&prog, funcs, &inputs, xyz, form).map_err(|e| ToolError::new(e.to_string()))?;
     let mut err = std::io::stderr().lock();
     for (bytes, warned) in rows {
         for w in warned {
@@ -397,17 +403,33 @@ fn read_input(
     })
 }
 
+/// The output picture's size and form.
+#[derive(Debug, Clone, Copy)]
+struct OutputForm {
+    xres: usize,
+    yres: usize,
+    warnings: Warnings,
+    /// 6.0a's -ff: raw floats instead of RGBE.
+    float_out: bool,
+}
+
+/// One output scanline's bytes and the warnings met computing it.
+type Scanline = (Vec<u8>, Vec<String>);
+
 /// Compute every output scanline (top first), RGBE run-length encoded.
 fn combine(
     prog: &Program,
     funcs: PictureFunctions,
     inputs: &[InputPicture],
     xyz: bool,
-    xres: usize,
-    yres: usize,
-    warnings: Warnings,
-    float_out: bool,
-) -> Result<Vec<(Vec<u8>, Vec<String>)>, rad_expr::ExprError> {
+    form: OutputForm,
+) -> Result<Vec<Scanline>, rad_expr::ExprError> {
+    let OutputForm {
+        xres,
+        yres,
+        warnings,
+        float_out,
+    } = form;
     let colour = ["ro", "go", "bo"].map(|n| prog.var_slot(n));
     let brightness = prog.var_slot("lo");
     let (xmax, ymax) = inputs
