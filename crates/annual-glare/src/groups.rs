@@ -27,28 +27,8 @@ impl GroupMap {
         let scene = &v.renderer.scene;
         let n = v.records.width * v.records.height;
         let per = v.records.samples;
-        // the group of each object, by name or modifier name, computed once per object
-        let of_object = |obj: usize| -> u16 {
-            let Some(o) = scene.objects.get(obj) else {
-                return NONE;
-            };
-            let modname = (o.modifier >= 0)
-                .then(|| {
-                    scene
-                        .objects
-                        .get(o.modifier as usize)
-                        .map(|m| m.name.as_str())
-                })
-                .flatten();
-            specs
-                .iter()
-                .position(|g| match (&g.pattern, &g.modifier) {
-                    (Some(p), _) => glob_match(p, &o.name),
-                    (None, Some(m)) => modname == Some(m.as_str()),
-                    _ => false,
-                })
-                .map_or(NONE, |i| i as u16)
-        };
+        let groups = object_groups(scene, specs);
+        let of_object = |obj: usize| groups.get(obj).copied().unwrap_or(NONE);
         let mut pixel_group = vec![NONE; n];
         let mut pixels = vec![0usize; specs.len()];
         for (p, g) in pixel_group.iter_mut().enumerate() {
@@ -93,6 +73,33 @@ impl GroupMap {
             unmatched,
         )
     }
+}
+
+/// The group of every object of a scene (first match wins; [`NONE`] for none): by its
+/// identifier against the glob pattern, or by its modifier's name.
+pub fn object_groups(scene: &rtrace_rs::scene::Scene, specs: &[GroupSpec]) -> Vec<u16> {
+    scene
+        .objects
+        .iter()
+        .map(|o| {
+            let modname = (o.modifier >= 0)
+                .then(|| {
+                    scene
+                        .objects
+                        .get(o.modifier as usize)
+                        .map(|m| m.name.as_str())
+                })
+                .flatten();
+            specs
+                .iter()
+                .position(|g| match (&g.pattern, &g.modifier) {
+                    (Some(p), _) => glob_match(p, &o.name),
+                    (None, Some(m)) => modname == Some(m.as_str()),
+                    _ => false,
+                })
+                .map_or(NONE, |i| i as u16)
+        })
+        .collect()
 }
 
 /// Per month (0..12) and group: hours with glare from the group and its sr-h; the last

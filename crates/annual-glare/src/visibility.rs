@@ -191,28 +191,7 @@ pub fn run_all(ctx: &Context) -> Result<Vec<VisRow>, StudyError> {
     let mut rows = Vec::new();
     for v in &ctx.study.variants {
         let scene = &v.renderer.scene;
-        let object_group: Vec<u16> = scene
-            .objects
-            .iter()
-            .map(|o| {
-                let modname = (o.modifier >= 0)
-                    .then(|| {
-                        scene
-                            .objects
-                            .get(o.modifier as usize)
-                            .map(|m| m.name.as_str())
-                    })
-                    .flatten();
-                specs
-                    .iter()
-                    .position(|g| match (&g.pattern, &g.modifier) {
-                        (Some(p), _) => glob_match(p, &o.name),
-                        (None, Some(m)) => modname == Some(m.as_str()),
-                        _ => false,
-                    })
-                    .map_or(NONE, |i| i as u16)
-            })
-            .collect();
+        let object_group = crate::groups::object_groups(scene, specs);
         // the groups' bounding box from the polygons of the scene files
         let prims = rtrace_rs::scene_input::load_files(&v.files)
             .map_err(|e| StudyError::Scene(e.to_string()))?;

@@ -4,11 +4,14 @@
 //! up to the total, monthly maps adding up to the annual map, the study file equal to the
 //! same flags, the report's hover in a headless Chromium); bad input refused.
 
-use annual_glare::schedule::{Schedule, TimeStep};
+use annual_glare::schedule::Schedule;
 use annual_glare::study::{Study, StudyConfig};
 use gensky_rs::Site;
 use rtrace_rs::rpict::{parse_args, render_picture, Command};
 use std::path::{Path, PathBuf};
+
+mod common;
+use common::{golden_field, step_at, words};
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -34,10 +37,6 @@ fn design() -> Vec<String> {
     .collect()
 }
 
-fn words(s: &str) -> Vec<String> {
-    s.split_whitespace().map(String::from).collect()
-}
-
 fn config(view_opts: &str, w: usize, h: usize, render: &str) -> StudyConfig {
     let wv = words(view_opts);
     let mut v = rad_picture::View::default();
@@ -54,29 +53,6 @@ fn config(view_opts: &str, w: usize, h: usize, render: &str) -> StudyConfig {
         i += cfg.render.parse_option(&r[i..]).unwrap().unwrap() + 1;
     }
     cfg
-}
-
-fn step_at(s: &Schedule, month: u32, day: u32, hour: f64) -> TimeStep {
-    let doy = annual_glare::schedule::MONTH_DAYS[..month as usize - 1]
-        .iter()
-        .sum::<u32>()
-        + day
-        - 1;
-    let k = (hour * 60.0 / f64::from(s.step_minutes())).round() as usize;
-    let st = s
-        .step(doy as usize * s.steps_per_day() as usize + k)
-        .unwrap();
-    assert_eq!((st.month, st.day), (month, day));
-    assert!((st.hour - hour).abs() < 1e-6, "{} {hour}", st.hour);
-    st
-}
-
-fn field(cmd: &str, key: &str) -> String {
-    cmd.lines()
-        .find_map(|l| l.strip_prefix(key))
-        .unwrap_or_else(|| panic!("no {key}"))
-        .trim()
-        .to_string()
 }
 
 #[test]
@@ -99,7 +75,7 @@ fn airport_matches_reference_radiance_goldens() {
     // rpict fits -x -y to the view's aspect: the study takes the pictures' size
     let pic0 = rad_picture::Picture::read(&dir.join(format!("{}.hdr", names[0]))).unwrap();
     let (w, h) = (pic0.width, pic0.height);
-    let mut cfg = config(&field(&cmd0, "view:"), w, h, "-ab 0 -dj 0");
+    let mut cfg = config(&golden_field(&cmd0, "view:"), w, h, "-ab 0 -dj 0");
     cfg.schedule = Schedule::new(1).unwrap();
     let study = Study::new(cfg.clone(), &[design()]).unwrap();
     let v = &study.variants[0];
@@ -107,8 +83,8 @@ fn airport_matches_reference_radiance_goldens() {
     let (mut glare, mut none) = (0, 0);
     for name in &names {
         let cmd = std::fs::read_to_string(dir.join(format!("{name}.cmd"))).unwrap();
-        assert_eq!(field(&cmd, "view:"), field(&cmd0, "view:"));
-        let when = words(&field(&cmd, "when:"));
+        assert_eq!(golden_field(&cmd, "view:"), golden_field(&cmd0, "view:"));
+        let when = words(&golden_field(&cmd, "when:"));
         let hour: f64 = when[2].parse().unwrap();
         let step = step_at(
             &cfg.schedule,

@@ -8,6 +8,9 @@ use gensky_rs::Site;
 use rtrace_rs::rpict::{parse_args, render_picture, Command};
 use std::path::PathBuf;
 
+mod common;
+use common::{golden_field, step_at, words};
+
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
@@ -18,10 +21,6 @@ fn fixture(name: &str) -> String {
         .join(name)
         .to_string_lossy()
         .into_owned()
-}
-
-fn words(s: &str) -> Vec<String> {
-    s.split_whitespace().map(String::from).collect()
 }
 
 fn view(opts: &str) -> rad_picture::View {
@@ -45,30 +44,6 @@ fn config(view_opts: &str, w: usize, h: usize, render: &str) -> StudyConfig {
         i += cfg.render.parse_option(&r[i..]).unwrap().unwrap() + 1;
     }
     cfg
-}
-
-/// The schedule's step at a gensky month, day and hour.
-fn step_at(s: &Schedule, month: u32, day: u32, hour: f64) -> annual_glare::schedule::TimeStep {
-    let doy = annual_glare::schedule::MONTH_DAYS[..month as usize - 1]
-        .iter()
-        .sum::<u32>()
-        + day
-        - 1;
-    let k = (hour * 60.0 / f64::from(s.step_minutes())).round() as usize;
-    let st = s
-        .step(doy as usize * s.steps_per_day() as usize + k)
-        .unwrap();
-    assert_eq!((st.month, st.day), (month, day));
-    assert!((st.hour - hour).abs() < 1e-6);
-    st
-}
-
-fn golden_field(cmd: &str, key: &str) -> String {
-    cmd.lines()
-        .find_map(|l| l.strip_prefix(key))
-        .unwrap_or_else(|| panic!("no {key}"))
-        .trim()
-        .to_string()
 }
 
 #[test]
