@@ -154,7 +154,7 @@ fn html(
     let mut h = String::new();
     let _ = write!(
         h,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{t}</title>\n<style>body{{font-family:sans-serif;margin:1.5em;max-width:1800px}}table{{border-collapse:collapse;margin:.5em 0}}td,th{{border:1px solid #bbb;padding:3px 8px;text-align:right}}th{{background:#eee}}td:first-child,th:first-child{{text-align:left}}.row{{display:flex;flex-wrap:wrap;gap:12px}}.row figure{{margin:0}}img{{max-width:100%}}#tip{{position:fixed;background:#222;color:#fff;padding:4px 8px;border-radius:4px;font-size:13px;pointer-events:none;display:none}}.tmap{{cursor:crosshair}}</style></head><body>\n<h1>{t}</h1>\n<p>View <code>{v}</code>, {w} x {hh} pixels; site {lat:.2} N {lon:.2} W, meridian {mer:.0} W; every {st} minutes; gensky sky type {sky}{sun}; threshold {th} cd/m2. Wall time {wall:.1} s.</p>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{t}</title>\n<style>body{{font-family:sans-serif;margin:1.5em;max-width:1800px}}table{{border-collapse:collapse;margin:.5em 0}}td,th{{border:1px solid #bbb;padding:3px 8px;text-align:right}}th{{background:#eee}}td:first-child,th:first-child{{text-align:left}}.row{{display:flex;flex-wrap:wrap;gap:12px}}.row figure{{margin:0;flex:1 1 30%;min-width:380px}}.row figure img{{width:100%}}#tip{{position:fixed;background:#222;color:#fff;padding:4px 8px;border-radius:4px;font-size:13px;pointer-events:none;display:none}}.tmap{{cursor:crosshair}}</style></head><body>\n<h1>{t}</h1>\n<p>View <code>{v}</code>, {w} x {hh} pixels; site {lat:.2} N {lon:.2} W, meridian {mer:.0} W; every {st} minutes; gensky sky type {sky}{sun}; threshold {th} cd/m2. Wall time {wall:.1} s.</p>\n",
         t = esc(&title),
         v = esc(&cfg.view.to_options()),
         w = cfg.width,
@@ -286,7 +286,7 @@ fn html(
         for (m, month) in MONTH_NAMES.iter().enumerate() {
             let _ = write!(
                 h,
-                "<figure style=\"width:300px\">{}</figure>",
+                "<figure style=\"flex:0 0 300px;min-width:0\">{}</figure>",
                 img(
                     ctx,
                     &format!("{}_hours_{:02}.png", s.name, m + 1),

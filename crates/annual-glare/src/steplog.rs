@@ -17,7 +17,8 @@ pub struct StepRecord {
 
 impl StepRecord {
     pub fn solid_angle(&self) -> f64 {
-        self.pixels.iter().map(|p| p.1).sum()
+        // a fold from +0.0: an empty sum() is -0.0, which prints as -0e0
+        self.pixels.iter().fold(0.0, |a, p| a + p.1)
     }
     /// Corneal irradiance (W/m2, eye facing the pixels), as [`StepGlare`].
     pub fn corneal(&self) -> f64 {

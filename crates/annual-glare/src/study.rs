@@ -167,7 +167,8 @@ pub struct StepGlare {
 impl StepGlare {
     /// Solid angle over threshold (sr).
     pub fn solid_angle(&self) -> f64 {
-        self.pixels.iter().map(|p| p.1).sum()
+        // a fold from +0.0: an empty sum() is -0.0
+        self.pixels.iter().fold(0.0, |a, p| a + p.1)
     }
 
     /// Largest luminance over threshold (cd/m2; 0 when no pixel is over).

@@ -572,3 +572,61 @@ fn report_loads_and_hovers_in_headless_chromium() {
     // the page holds 4 significant digits and shows 4: 5e-4 relative
     assert!((shown - value).abs() <= 5e-4 * value, "{shown} {value}");
 }
+
+#[test]
+fn at_renders_the_moment_a_step_of_the_year_shows() {
+    // -at at a glare step of the coarse study: the picture, the false colour PNG, and
+    // evalglare-rs's -RG solid angle, against the steps CSV's omega of the same step.
+    let d = tempfile::tempdir().unwrap();
+    let toml = study_toml(d.path(), "");
+    let out = d.path().join("out");
+    let o = run(&[toml.to_str().unwrap(), "-out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = csv_rows(&out.join("design_steps.csv"));
+    let r = rows
+        .iter()
+        .max_by(|a, b| {
+            let (x, y): (f64, f64) = (a[6].parse().unwrap(), b[6].parse().unwrap());
+            x.total_cmp(&y)
+        })
+        .unwrap();
+    let omega: f64 = r[6].parse().unwrap();
+    assert!(omega > 0.0);
+    let hour: f64 = r[2].parse().unwrap();
+    let clock = format!(
+        "{:02}:{:02}",
+        hour as u32,
+        ((hour.fract() * 60.0).round()) as u32
+    );
+    let at = d.path().join("at");
+    let o = run(&[
+        toml.to_str().unwrap(),
+        "-at",
+        &r[0],
+        &r[1],
+        &clock,
+        "-out",
+        at.to_str().unwrap(),
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let tag = format!("{:0>2}{:0>2}_{}", r[0], r[1], clock.replace(':', ""));
+    let pic = rad_picture::Picture::read(&at.join(format!("design_{tag}.hdr"))).unwrap();
+    assert_eq!((pic.width, pic.height), (48, 24));
+    let png = image::open(at.join(format!("design_{tag}.png"))).unwrap();
+    assert!(png.width() >= 512);
+    let rg: f64 = text
+        .lines()
+        .skip_while(|l| *l != "[design]")
+        .find_map(|l| l.strip_prefix("omega_sr\t"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    // the same pixels over threshold; evalglare's pixel solid angles (its own view
+    // geometry) against rad-picture's: measured 4e-13 relative apart; 1e-9 allows for
+    // the order of summation and the CSV's shortest round-trip digits
+    assert!(
+        (rg - omega).abs() <= 1e-9 * omega,
+        "-at {rg} sr, steps CSV {omega} sr"
+    );
+}
