@@ -35,6 +35,7 @@
 
 pub mod bbox;
 pub mod error;
+pub mod genbox;
 pub mod load;
 pub mod otype;
 pub mod quote;

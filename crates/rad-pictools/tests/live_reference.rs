@@ -4,8 +4,6 @@
 //! sizes, on the test pictures; stdout (without the time lines) and stderr must be
 //! identical.
 
-// the harness is shared with golden.rs; this test uses only its helpers
-#[allow(dead_code)]
 #[path = "common/golden.rs"]
 mod golden;
 

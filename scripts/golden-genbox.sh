@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Golden outputs of the reference genbox (Radiance 6.0a) for rad-parse's tests:
+# fixtures/golden/genbox/ (see scripts/lib/golden-tool.sh for the files kept).
+source "$(dirname "$0")/lib/golden-env.sh"
+G=fixtures/golden/genbox
+source scripts/lib/golden-tool.sh
+g() { golden "$@"; }
+g plain file - genbox wood box 1 2 3
+g inward file - genbox wood box 1 2 3 -i
+g bevel file - genbox wood box 1 2 3 -b .1
+g bevel-inward file - genbox wood box 1 2 3 -b .1 -i
+g round file - genbox wood box1 5 8 3 -r .5
+g round-smooth file - genbox wood box1 5 8 3 -r .5 -s
+g quoted-name file - genbox m 'my box' 1e-3 2.5e7 3 -b .0001
+g last-wins file - genbox m b 1 2 3 -r .1 -r .2 -b .3
+g odd-sizes file - genbox glass pane 0.123456789012345 7e-9 1234567.5 -i
+g nan-size file - genbox m b nan 2 3
+g one-segment file - genbox m b 1 2 3 -r .25 -n 1
+# bad input
+g bad-few file - genbox m b 1 2
+g bad-zero file - genbox m b 1 0 3
+g bad-negative file - genbox m b -1 2 3
+g bad-option file - genbox m b 1 2 3 -x
+g bad-bevel file - genbox m b 1 2 3 -b -1
+g bad-nsegs file - genbox m b 1 2 3 -n 0
+g bad-extra file - genbox m b 1 2 3 extra
+echo "genbox: $(wc -l < "$G/manifest.tsv") goldens"
