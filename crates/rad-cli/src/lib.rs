@@ -17,6 +17,7 @@ use std::process::ExitCode;
 pub mod cfmt;
 pub mod cnum;
 pub mod expandarg;
+pub mod rand48;
 
 /// The name the binary was invoked with, without its directory, as Radiance prints it.
 pub fn progname() -> String {

@@ -38,6 +38,7 @@ pub mod pvalue;
 pub mod resolution;
 pub mod scanline;
 pub mod view;
+pub mod vwrays;
 
 pub use color::{bright, float_to_rgbe, luminance, rgbe_to_float, RGB_TO_Y, WHITE_EFFICACY};
 pub use error::{PictureError, ViewError};

@@ -5,6 +5,9 @@
 //! stdout (without the CAPDATE=/GMT= lines of the time of the run) byte for byte or by
 //! its FNV-1a hash, stderr, and the exit status. Included by each crate's golden test.
 
+// each including test uses a part of it
+#![allow(dead_code)]
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
