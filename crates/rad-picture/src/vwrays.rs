@@ -312,8 +312,7 @@ impl Vwrays {
             *pos += used;
             Some(v)
         };
-        loop {
-            let Some(px) = next(&mut pos) else { break };
+        while let Some(px) = next(&mut pos) {
             let Some(py) = next(&mut pos) else { break };
             let (px, py) = (px + 0.5, py + 0.5);
             let start = (px / self.res.xres as f64, py / self.res.yres as f64);
