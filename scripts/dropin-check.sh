@@ -7,7 +7,9 @@
 #   numbers within a stated tolerance (illuminances, mean luminance, DGP),
 #   pictures by Radiance's own render-test criterion (pfilt -1 -r 1 to 128 pixels, then
 #   radcompare -rel 0.007 -rms 0.1 -max 1.5).
-# Tools we do not make (pfilt, total, rad, vwrays) come from the reference in both runs.
+# pcomb, total, vwrays and genbox are ours in our run; the only reference tools left in it
+# are rad (the driver) and pfilt (which rad calls, and which this check uses to reduce
+# pictures before comparing them).
 # Exit status 0 when everything agrees. Usage: scripts/dropin-check.sh [workdir]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -60,6 +62,12 @@ rpict $view -x 256 -y 256 -ab 0 scene.oct > fisheye.hdr
 getinfo -d < fisheye.hdr > size.txt
 pvalue -h -H -d -b fisheye.hdr | total -m > mean.txt
 evalglare fisheye.hdr > glare.txt
+pcomb -e 'lo=if(li(1)*WE-3000,1,0)' fisheye.hdr > bright.hdr
+pvalue -h -H -d -b bright.hdr | total > bright.txt
+genbox frame box 0.4 0.3 2 -b 0.02 > box.rad
+genbox frame post 0.1 0.1 1.1 -r 0.02 > post.rad
+vwrays -fa -x 16 -y 16 -vf fisheye.hdr > rays.txt
+vwrays -d -x 300 -y 300 $view > dims.txt
 cat > room.rad <<'RAD'
 void plastic wall 0 0 5 .6 .6 .6 0 0
 void plastic floor_m 0 0 5 .3 .25 .2 0 0
@@ -119,6 +127,11 @@ same bbox.txt
 same cube.txt
 close lux.txt 0.005       # -ab 0 without jitter at these points: issue 7's 0.5 %
 same size.txt
+same box.rad
+same post.rad
+same rays.txt
+same dims.txt
+close bright.txt 0.05     # the count of pixels over 3000 cd/m2 follows rpict's jitter
 close mean.txt 0.02       # rpict's default -pj 0.67 jitter moves samples: 2 %
 criterion fisheye.hdr
 # evalglare's DGP on the two fisheyes within 2 % (the sun-reflection pixels move with

@@ -2,13 +2,16 @@
 //! own pc0.cal definitions (palettes, `clip`, `isconta`, `seg2` ...), so an expression
 //! like `-r "def_red(v)*.5"` means what it means to falsecolor. pcomb's per-pixel
 //! variables that the script's expressions use (`v`, `vleft`, `vright`, `vabove`,
-//! `vbelow`, the background `ra` `ga` `ba`, and `x`, `y`) are set by the host; pcomb's
-//! picture functions (`li()`, `ri()` ...) are not available.
+//! `vbelow`, the background `ra` `ga` `ba`, and `x`, `y`) are set by the host, and
+//! pcomb's picture functions (`li(1)`, `ri(1,dx,dy)`, `ri(nfiles)`, `S(1)`, `Dx(1)` ...)
+//! come from rad-picexpr over the script's pcomb inputs (the picture, and the -p
+//! background picture as input 2; none for the legend's colour scale).
 
 use crate::mapping::Neighbourhood;
 use crate::options::{Contours, Options};
 use crate::FalsecolorError;
 use rad_expr::{Evaluator, Program, Slot, VarId, Warnings};
+use rad_picexpr::{InputPicture, PictureFunctions, PixelContext};
 
 /// The definitions falsecolor writes to pc0.cal, with its three placeholders.
 const PC0_CAL: &str = include_str!("../data/falsecolor-pc0.cal");
@@ -34,6 +37,8 @@ pub struct CustomProgram {
     prog: Program,
     slots: Slots,
     out: [VarId; 3],
+    inputs: Vec<InputPicture>,
+    funcs: PictureFunctions,
 }
 
 impl CustomProgram {
@@ -45,11 +50,13 @@ impl CustomProgram {
         scale_text: &str,
         exprs: [&str; 3],
         constants: &[(&str, f64)],
+        inputs: Vec<InputPicture>,
     ) -> Result<CustomProgram, FalsecolorError> {
         let mut prog = Program::new();
         // pcomb compiles with calcomp's constant reduction (E_RCONST).
         prog.set_fold_constants(true);
         prog.set_parse_warnings(Warnings::Count);
+        let funcs = PictureFunctions::install(&mut prog, &inputs, false);
         for (name, value) in constants {
             prog.define_constant(name, *value);
         }
@@ -87,14 +94,29 @@ impl CustomProgram {
                 .ok_or_else(|| FalsecolorError::Expression(format!("{n} is not defined")))
         };
         let out = [var("ro")?, var("go")?, var("bo")?];
-        Ok(CustomProgram { prog, slots, out })
+        Ok(CustomProgram {
+            prog,
+            slots,
+            out,
+            inputs,
+            funcs,
+        })
+    }
+
+    /// The picture functions' per-thread state (give it to [`CustomProgram::evaluator`]).
+    pub fn context(&self) -> PixelContext<'_> {
+        PixelContext::new(&self.inputs, false)
     }
 
     /// A per-thread evaluator.
-    pub fn evaluator(&self) -> CustomEvaluator<'_> {
-        let mut ev = Evaluator::new(&self.prog);
+    pub fn evaluator<'p>(&'p self, ctx: &'p PixelContext<'p>) -> CustomEvaluator<'p> {
+        let mut ev = Evaluator::with_host(&self.prog, ctx);
         ev.set_warnings(Warnings::Count);
-        CustomEvaluator { ev, prog: self }
+        CustomEvaluator {
+            ev,
+            prog: self,
+            ctx,
+        }
     }
 }
 
@@ -102,6 +124,7 @@ impl CustomProgram {
 pub struct CustomEvaluator<'p> {
     ev: Evaluator<'p>,
     prog: &'p CustomProgram,
+    ctx: &'p PixelContext<'p>,
 }
 
 impl CustomEvaluator<'_> {
@@ -115,6 +138,9 @@ impl CustomEvaluator<'_> {
     ) -> Result<[f64; 3], String> {
         let s = self.prog.slots;
         let ev = &mut self.ev;
+        // the output is the input's size: pcomb reads input pixel (x, y)
+        let (xi, yi) = (x as i64, y as i64);
+        self.prog.funcs.move_to(ev, self.ctx, xi, yi, xi, yi);
         ev.set(s.v, nb.v);
         ev.set(s.vleft, nb.left);
         ev.set(s.vright, nb.right);
@@ -131,4 +157,24 @@ impl CustomEvaluator<'_> {
         }
         Ok(out)
     }
+}
+
+/// A falsecolor input as pcomb reads it for the picture functions: the pixels (times no
+/// coefficient), the header's exposure, colour correction, pixel aspect and view.
+pub fn input_picture(name: &str, pic: &crate::colr::Source) -> InputPicture {
+    let h = &pic.header;
+    let exposure = crate::header_exposure(&h.lines);
+    let mut input = InputPicture::from_rows(
+        name,
+        pic.width,
+        pic.height,
+        pic.colrs
+            .iter()
+            .map(|&c| crate::colr::colr_color(c))
+            .collect(),
+    );
+    input.exposure = exposure;
+    input.pixel_aspect = h.pixaspect as f32;
+    input.view = h.view.clone();
+    input
 }

@@ -91,8 +91,10 @@ pub(crate) fn legend(
         ("nfiles", 0.0),
         ("WE", rad_picture::WHITE_EFFICACY),
     ];
-    let mapper = Mapper::new(opts, leg.scale_text, exprs, &leg_constants)?;
-    let mut ev = mapper.evaluator();
+    // the colour scale is a pcomb without input pictures
+    let mapper = Mapper::new(opts, leg.scale_text, exprs, &leg_constants, &[])?;
+    let ctx = mapper.context();
+    let mut ev = mapper.evaluator(ctx.as_ref());
     // (yres/(1+1.5/ndivs)) folds to a constant, and calcomp's parser turns the division
     // by it into a multiplication by its reciprocal (pcomb's E_RCONST).
     let factor = palette::recip(yres_var / (1.0 + 1.5 / ndivs));

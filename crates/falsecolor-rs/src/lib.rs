@@ -181,6 +181,7 @@ impl Mapper {
         scale_text: &str,
         exprs: &[String; 3],
         constants: &[(&str, f64)],
+        inputs: &[(&str, &colr::Source)],
     ) -> Result<Mapper, FalsecolorError> {
         if let Some(p) = PaletteFunctions::recognise([&opts.red, &opts.green, &opts.blue]) {
             return Ok(Mapper::Native(p));
@@ -190,13 +191,28 @@ impl Mapper {
             scale_text,
             [&exprs[0], &exprs[1], &exprs[2]],
             constants,
+            inputs
+                .iter()
+                .map(|(name, pic)| custom::input_picture(name, pic))
+                .collect(),
         )?)))
     }
 
-    pub(crate) fn evaluator(&self) -> Option<custom::CustomEvaluator<'_>> {
+    /// The picture functions' per-thread state, for custom expressions.
+    pub(crate) fn context(&self) -> Option<rad_picexpr::PixelContext<'_>> {
         match self {
             Mapper::Native(_) => None,
-            Mapper::Custom(p) => Some(p.evaluator()),
+            Mapper::Custom(p) => Some(p.context()),
+        }
+    }
+
+    pub(crate) fn evaluator<'a>(
+        &'a self,
+        ctx: Option<&'a rad_picexpr::PixelContext<'a>>,
+    ) -> Option<custom::CustomEvaluator<'a>> {
+        match (self, ctx) {
+            (Mapper::Custom(p), Some(ctx)) => Some(p.evaluator(ctx)),
+            _ => None,
         }
     }
 
@@ -298,7 +314,12 @@ pub fn render(
         ("nfiles", nfiles),
         ("WE", rad_picture::WHITE_EFFICACY),
     ];
-    let mapper = Mapper::new(opts, &scale_text, &exprs, &pic_constants)?;
+    // the script's pcomb inputs: the picture, then the -p picture if it is another file
+    let mut pcomb_inputs = vec![("picture", pic)];
+    if let Some(b) = inputs.background {
+        pcomb_inputs.push(("background", b));
+    }
+    let mapper = Mapper::new(opts, &scale_text, &exprs, &pic_constants, &pcomb_inputs)?;
     let expos = header_exposure(&pic.header.lines);
     let norm = opts.mult.value / scale_cal / colr::bright(expos);
 
@@ -420,7 +441,8 @@ fn map_picture(
                 Vec::new()
             };
             let vat = |row: usize, x: usize| v[(row - lo) * w + x];
-            let mut ev = mapper.evaluator();
+            let ctx = mapper.context();
+            let mut ev = mapper.evaluator(ctx.as_ref());
             for (k, crow) in cband.chunks_mut(cw).enumerate() {
                 let row = r0 + k;
                 let orow = &mut crow[x0..x0 + w];
