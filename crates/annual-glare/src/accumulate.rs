@@ -1,6 +1,12 @@
 //! Accumulation of a year of per-step glare results into the paper's two maps: the temporal
 //! map (solid angle over threshold per day and time of day) and the spatial map (hours over
 //! threshold per pixel), plus the annual total in steradian-hours.
+//!
+//! Everything is kept so that the order in which steps are recorded does not change a bit
+//! of the result (what lets the shards of a study, run anywhere, merge into the files of
+//! one run): a temporal cell is written by its own step only, per-pixel and hazard hours
+//! are counts of steps times the step length, the total is summed over the temporal map
+//! in its own order, peaks are maxima.
 
 use crate::schedule::{Schedule, TimeStep};
 use evalglare_rs::reflected::{hazard_class, ho_retinal, OcularHazard};
@@ -14,14 +20,20 @@ pub struct GlareMaps {
     height: usize,
     /// Solid angle over threshold (sr), `days x steps_per_day`, row = day of year.
     temporal: Vec<f64>,
-    /// Hours over threshold per pixel, row-major from the top of the view.
+    /// Hours over threshold per pixel, row-major from the top of the view
+    /// (`pixel_steps` x the step length).
     pixel_hours: Vec<f64>,
+    /// Steps over threshold per pixel.
+    pixel_steps: Vec<u32>,
+    /// The length of a step in hours.
+    step_hours: f64,
     /// Whether each cell of the temporal map was a daylight step (sun above the horizon).
     daylight: Vec<bool>,
     sr_hours: f64,
     /// Hours in each Ho et al. (2011) hazard class (low, after-image, permanent damage) of
     /// the glare steps, the whole over-threshold solid angle taken as one source.
     hazard_hours: [f64; 3],
+    hazard_steps: [u64; 3],
     /// Largest corneal irradiance (W/m2) and retinal irradiance (W/m2) of a step.
     peak_corneal: f64,
     peak_retinal: f64,
@@ -52,9 +64,12 @@ impl GlareMaps {
             height,
             temporal: vec![0.0; 365 * steps_per_day],
             pixel_hours: vec![0.0; width * height],
+            pixel_steps: vec![0; width * height],
+            step_hours: f64::from(schedule.step_minutes()) / 60.0,
             daylight: vec![false; 365 * steps_per_day],
             sr_hours: 0.0,
             hazard_hours: [0.0; 3],
+            hazard_steps: [0; 3],
             peak_corneal: 0.0,
             peak_retinal: 0.0,
         }
@@ -66,8 +81,9 @@ impl GlareMaps {
     pub fn record(&mut self, step: &TimeStep, over: impl IntoIterator<Item = (usize, f64)>) {
         let mut omega = 0.0;
         for (pixel, solid_angle) in over {
-            if let Some(h) = self.pixel_hours.get_mut(pixel) {
-                *h += step.hours;
+            if let Some(n) = self.pixel_steps.get_mut(pixel) {
+                *n += 1;
+                self.pixel_hours[pixel] = *n as f64 * self.step_hours;
                 omega += solid_angle;
             }
         }
@@ -75,7 +91,50 @@ impl GlareMaps {
         if let Some(t) = self.temporal.get_mut(cell) {
             *t += omega;
         }
-        self.sr_hours += omega * step.hours;
+        // a run records its steps in the temporal map's order: this running sum is the
+        // sum over the map that a merge computes
+        self.sr_hours += omega * self.step_hours;
+    }
+
+    /// The total, summed over the temporal map in its order (zeros add nothing, so this
+    /// is the running sum of a run in step order).
+    fn update_total(&mut self) {
+        let h = self.step_hours;
+        self.sr_hours = self.temporal.iter().fold(0.0, |acc, &v| acc + v * h);
+    }
+
+    /// Add the steps of `other`, a map of the same study that recorded other steps (a
+    /// shard); Err if both recorded the same step.
+    pub fn merge(&mut self, other: &GlareMaps) -> Result<(), String> {
+        if (self.days, self.steps_per_day, self.width, self.height)
+            != (other.days, other.steps_per_day, other.width, other.height)
+        {
+            return Err("maps of different sizes".into());
+        }
+        for (i, (&d, &o)) in other.daylight.iter().zip(&other.temporal).enumerate() {
+            if d {
+                if self.daylight[i] {
+                    return Err(format!(
+                        "step {} of the year is in both parts",
+                        i
+                    ));
+                }
+                self.daylight[i] = true;
+                self.temporal[i] = o;
+            }
+        }
+        for (i, &n) in other.pixel_steps.iter().enumerate() {
+            self.pixel_steps[i] += n;
+            self.pixel_hours[i] = self.pixel_steps[i] as f64 * self.step_hours;
+        }
+        for k in 0..3 {
+            self.hazard_steps[k] += other.hazard_steps[k];
+            self.hazard_hours[k] = self.hazard_steps[k] as f64 * self.step_hours;
+        }
+        self.peak_corneal = self.peak_corneal.max(other.peak_corneal);
+        self.peak_retinal = self.peak_retinal.max(other.peak_retinal);
+        self.update_total();
+        Ok(())
     }
 
     /// Record a glare step's ocular-hazard quantities: solid angle over threshold (sr) and
@@ -91,7 +150,8 @@ impl GlareMaps {
             OcularHazard::PotentialForAfterImage => 1,
             OcularHazard::PotentialForPermanentEyeDamage => 2,
         };
-        self.hazard_hours[k] += step.hours;
+        self.hazard_steps[k] += 1;
+        self.hazard_hours[k] = self.hazard_steps[k] as f64 * self.step_hours;
         self.peak_corneal = self.peak_corneal.max(corneal);
         self.peak_retinal = self.peak_retinal.max(e_r);
     }
@@ -221,6 +281,8 @@ impl GlareMaps {
         }
         self.sr_hours = totals[0];
         self.hazard_hours = [totals[1], totals[2], totals[3]];
+        let steps = |h: f64| (h / self.step_hours).round().max(0.0) as u64;
+        self.hazard_steps = self.hazard_hours.map(steps);
         self.peak_corneal = totals[4];
         self.peak_retinal = totals[5];
         let mut num = |what: &str| -> Result<f64, String> {
@@ -239,6 +301,10 @@ impl GlareMaps {
         }
         for i in 0..self.pixel_hours.len() {
             self.pixel_hours[i] = num("pixel")?;
+        }
+        let h = self.step_hours;
+        for (n, &v) in self.pixel_steps.iter_mut().zip(&self.pixel_hours) {
+            *n = (v / h).round().max(0.0) as u32;
         }
         Ok(())
     }

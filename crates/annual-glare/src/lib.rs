@@ -45,6 +45,7 @@
 
 pub mod accumulate;
 pub mod checkpoint;
+pub mod fastpath;
 pub mod output;
 pub mod plot;
 pub mod schedule;

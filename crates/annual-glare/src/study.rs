@@ -170,41 +170,8 @@ pub struct Variant {
     pub records: ViewRecords,
     /// Pixels that count: inside the mask and (unless `direct`) seeing a surface.
     pub counted: Vec<bool>,
-    /// Counted pixels that are shaded at every step, by row (rows from the top).
-    pub always: Vec<Vec<u32>>,
-    /// Counted pixels of plain diffuse surfaces, with the luminance bound factor of their
-    /// reflectance (see [`diffuse_bound`]); shaded only at steps where the bound reaches
-    /// the threshold.
-    pub bounded: Vec<(u32, f64)>,
-}
-
-/// Safety factor of the diffuse luminance bound (the bound is exact physics for -ab 0:
-/// reflectance x (sun radiance x sun solid angle / pi + -av); the factor covers rounding and
-/// Radiance's source sampling, so the skipping never changes a result).
-const BOUND_SAFETY: f64 = 2.0;
-
-/// For a pixel's hit at -ab 0 with no light source but the sun: if the material is plain
-/// plastic or metal without specularity or pattern, `179 x bright(reflectance)`; a pixel's
-/// luminance is then at most this times (sun radiance x sun solid angle / pi + max -av).
-/// None: no bound (shade it every step).
-fn diffuse_bound(ren: &Renderer, rec: &rtrace_rs::annual::HitRecord) -> Option<f64> {
-    let scene = &ren.scene;
-    if ren.opts.ambounce != 0 || scene.sources.len() != 1 || rec.obj >= u32::MAX - 1 {
-        return None;
-    }
-    if rec.modifier < 0 || rec.modifier != rec.material {
-        return None; // a pattern or texture in the chain: no simple bound
-    }
-    let m = scene.objects.get(rec.material as usize)?;
-    if m.otype != "plastic" && m.otype != "metal" {
-        return None;
-    }
-    let p = m.src.as_ref()?;
-    if p.rargs.len() != 5 || p.rargs[3] != 0.0 || p.rargs[..3].iter().any(|&c| c < 0.0) {
-        return None;
-    }
-    let rgb = [p.rargs[0] as f32, p.rargs[1] as f32, p.rargs[2] as f32];
-    Some(rad_picture::luminance(rgb))
+    /// Which pixels to shade at a step (the fast path's index).
+    pub fast: crate::fastpath::FastIndex,
 }
 
 /// A study of one or more scene variants seen from the same view.
@@ -271,22 +238,7 @@ impl Study {
                     in_mask && (config.direct || surface)
                 })
                 .collect::<Vec<bool>>();
-            let mut always = vec![Vec::new(); h];
-            let mut bounded = Vec::new();
-            for p in 0..w * h {
-                if !counted[p] {
-                    continue;
-                }
-                let recs = &records.records[p * records.samples..(p + 1) * records.samples];
-                let bound = recs
-                    .iter()
-                    .map(|r| diffuse_bound(&renderer, r))
-                    .try_fold(0.0f64, |acc, b| b.map(|b| acc.max(b)));
-                match bound {
-                    Some(b) => bounded.push((p as u32, b)),
-                    None => always[p / w].push(p as u32),
-                }
-            }
+            let fast = crate::fastpath::FastIndex::build(&renderer, &records, &counted);
             variants.push(Variant {
                 name: if i == 0 {
                     "design".into()
@@ -297,8 +249,7 @@ impl Study {
                 renderer,
                 records,
                 counted,
-                always,
-                bounded,
+                fast,
             });
         }
         Ok(Study { config, variants })
@@ -317,44 +268,26 @@ impl Study {
 
     /// The counted pixels over threshold at one sun and sky, shading only the pixels that
     /// can reach the threshold (the study's fast path; [`Study::shade_step`] shades all).
-    pub fn step_over(&self, v: &Variant, ss: &SunSky) -> StepGlare {
-        let w = v.records.width;
-        let per = v.records.samples;
+    pub fn step_over(&self, v: &Variant, ss: &SunSky, sky: &Sky) -> StepGlare {
         let t = self.config.threshold;
-        // the diffuse bound of this step (sun only at -ab 0, plus the -av ambient)
-        let theta = std::f64::consts::PI / 360.0 * ss.sun_angle;
-        let omega = 2.0 * std::f64::consts::PI * (1.0 - theta.cos());
-        let av = self
-            .config
-            .render
-            .ambval
-            .iter()
-            .cloned()
-            .fold(0.0, f64::max);
-        let e = ss.sun_radiance.max_element() * omega / std::f64::consts::PI + av;
-        let mut rows = v.always.clone();
-        for &(p, b) in &v.bounded {
-            if BOUND_SAFETY * b * e > t {
-                rows[p as usize / w].push(p);
-            }
-        }
-        // the sun's sources (and virtual sources) once for all rows
+        // the sun's sources (and virtual sources) once for all pixels
         let sun = annual::sun_sources(&v.renderer, ss);
-        let mut over: Vec<(usize, f64, f64)> = rows
-            .par_iter()
-            .enumerate()
-            .filter(|(_, r)| !r.is_empty())
-            .flat_map_iter(|(row, pixels)| {
-                let mut tr = v.renderer.tracer(row as u64 + 1);
+        if !v.fast.eligible || sun.sources().len() != 1 {
+            return self.step_all(v, ss);
+        }
+        let skymax = crate::fastpath::sky_radiance_bound(&self.config, sky);
+        let t0 = std::time::Instant::now();
+        let cands = v.fast.candidates(ss, skymax, t);
+        let tc = t0.elapsed().as_secs_f64();
+        let mut over: Vec<(usize, f64, f64)> = cands
+            .par_chunks(256)
+            .flat_map_iter(|chunk| {
+                let mut tr = v.renderer.tracer(1);
                 annual::apply_sun(&mut tr, &sun, ss);
                 let mut out = Vec::new();
-                for &p in pixels {
+                for &p in chunk {
                     let p = p as usize;
-                    let mut sum = DVec3::ZERO;
-                    for k in 0..per {
-                        sum += annual::shade_record(&mut tr, &v.records.records[p * per + k]);
-                    }
-                    let c = sum / per as f64;
+                    let c = annual::shade_pixel(&mut tr, &v.records, p);
                     let l = rad_picture::luminance([c.x as f32, c.y as f32, c.z as f32]);
                     if l > t {
                         out.push((p, v.records.solid_angle[p], l));
@@ -364,6 +297,9 @@ impl Study {
             })
             .collect();
         over.sort_unstable_by_key(|&(p, _, _)| p);
+        if std::env::var_os("AG_DEBUG").is_some() {
+            eprintln!("cands {} over {} tc {tc:.6} ts {:.6}", cands.len(), over.len(), t0.elapsed().as_secs_f64() - tc);
+        }
         StepGlare {
             corneal_irradiance: over.iter().map(|&(_, o, l)| o * l).sum::<f64>()
                 / rad_picture::WHITE_EFFICACY,
@@ -454,7 +390,7 @@ impl Study {
                             if opts.shade_all {
                                 self.step_all(v, &ss)
                             } else {
-                                self.step_over(v, &ss)
+                                self.step_over(v, &ss, &sky)
                             }
                         })
                         .collect();

@@ -169,7 +169,7 @@ fn study_matches_reference_radiance_goldens() {
         // finds the same pixels as shading all of them: equal sums in the same order
         let ss = cfg.sun_sky(&cfg.sky_at(&step).unwrap());
         let fast: f64 = study
-            .step_over(&study.variants[0], &ss)
+            .step_over(&study.variants[0], &ss, &cfg.sky_at(&step).unwrap())
             .pixels
             .iter()
             .map(|p| p.1)

@@ -287,10 +287,54 @@ pub fn shade_record(t: &mut crate::renderer::Tracer, rec: &HitRecord) -> Color {
     r.rcol
 }
 
+/// The random seed of record `k` of pixel `p`: every record starts its own random
+/// sequence, so its colour does not depend on which other records the same tracer shaded
+/// before it (shading a few pixels of a step gives them the colours shading all would).
+#[inline]
+pub fn record_seed(p: usize, k: usize) -> u64 {
+    ((p as u64) << 8 | k as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ 0x5851_f42d_4c95_7f2d
+}
+
+/// Shade the records of pixel `p` with a prepared tracer (each from its own
+/// [`record_seed`]); the mean of the sub-samples.
+pub fn shade_pixel(t: &mut crate::renderer::Tracer, rec: &ViewRecords, p: usize) -> Color {
+    let per = rec.samples;
+    let mut sum = Color::ZERO;
+    for k in 0..per {
+        t.rng = crate::renderer::Rng::new(record_seed(p, k));
+        sum += shade_record(t, &rec.records[p * per + k]);
+    }
+    sum / per as f64
+}
+
+/// A tracer's sources for a probe without any light source (see [`probe_record`]).
+pub fn no_sources() -> SunSources {
+    SunSources {
+        srcs: Vec::new(),
+        light_override: None,
+    }
+}
+
+/// Shade record `k` of pixel `p` as [`shade_pixel`] does (same seed), with a tracer
+/// prepared by the caller (normally with [`no_sources`] and a sky of its choosing); the
+/// colour and the number of rays spawned on the way (Radiance's ray counter), so that a
+/// caller can tell a record whose every spawned ray left the scene (each one then met the
+/// sky function) from one whose rays hit surfaces.
+pub fn probe_record(
+    t: &mut crate::renderer::Tracer,
+    rec: &ViewRecords,
+    p: usize,
+    k: usize,
+) -> (Color, u64) {
+    t.rng = crate::renderer::Rng::new(record_seed(p, k));
+    let n0 = t.nrays;
+    let c = shade_record(t, &rec.records[p * rec.samples + k]);
+    (c, t.nrays - n0)
+}
+
 /// Shade all records for one sun and sky; returns the pixel colours (mean of the
 /// sub-samples), rows from the top.
 pub fn shade(ren: &Renderer, rec: &ViewRecords, ss: &SunSky) -> Vec<Color> {
-    let per = rec.samples;
     let w = rec.width;
     let sun = sun_sources(ren, ss);
     (0..rec.height)
@@ -300,12 +344,7 @@ pub fn shade(ren: &Renderer, rec: &ViewRecords, ss: &SunSky) -> Vec<Color> {
             apply_sun(&mut t, &sun, ss);
             let mut out = Vec::with_capacity(w);
             for col in 0..w {
-                let base = (row * w + col) * per;
-                let mut sum = Color::ZERO;
-                for k in 0..per {
-                    sum += shade_record(&mut t, &rec.records[base + k]);
-                }
-                out.push(sum / per as f64);
+                out.push(shade_pixel(&mut t, rec, row * w + col));
             }
             out
         })

@@ -1,0 +1,789 @@
+//! The study's fast path: which pixels can pass the threshold at a step, found without
+//! shading them. Each record's luminance at -ab 0 is bounded once by what does not depend
+//! on the sun (a probe shading), and its sun term by a bound of its material's lobe that
+//! falls with the angle between the sun and the record's mirror direction; the records are
+//! indexed by mirror direction in cells on the sphere, so a step looks at cells, then at
+//! the records of the cells whose bound reaches the threshold, then shades only those.
+//!
+//! Why the bound holds (at -ab 0, the annual sun the only light source, no participating
+//! medium, no pattern or texture on the hit): every record starts its own random
+//! sequence ([`rtrace_rs::annual::record_seed`]), so the rays it spawns do not depend on
+//! the sun or the sky except through three things, each bounded here:
+//!
+//! 1. The escaping rays: a probe shading with no light source and a recording sky finds
+//!    every ray the record spawns (Radiance's ray counter) and where each leaves the scene.
+//!    Only records whose every spawned ray leaves the scene are indexed (others are shaded
+//!    every step). Such a ray returns the sky (linear in the sky: at most its weight times
+//!    the step's largest sky radiance, the weights measured by a second probe with a unit
+//!    sky), or the sun itself when it points into the solar disk: the records with an
+//!    escaping ray within the sun's radius (plus a margin) of the sun are shaded.
+//! 2. What needs no light (light surfaces seen by the rays, -av): the first probe's value.
+//! 3. The direct term at the hit (the only shading node), Radiance's direct(): the
+//!    material's coefficient for the sun's sample direction `l` times the sun's radiance,
+//!    times a visibility of at most 1. With `m` the record's mirror direction and `h` the
+//!    half vector of `l` and the view, `l` is the reflection of the view about `h` and `m`
+//!    its reflection about the normal; reflection about a unit vector is 2-Lipschitz in
+//!    that vector, so angle(h, n) >= angle(l, m) / 2. Every `l` of the sun lies within the
+//!    sun's radius of its centre, so with `a` = angle(sun, m) - radius - margin:
+//!    - ashik2 (ashikhmin.c): the lobe is (n.h)^e with e >= min(nu, nv) (the exponent is
+//!      the nu, nv mean weighted by the tangent components of h, or their harmonic mean),
+//!      so at most cos(a/2)^min(nu,nv) x sqrt((nu+1)(nv+1)) / (8 pi (l.h)) x specular
+//!      colour with Fresnel; l.h >= cos(pi/4 + acos(n.v)/2) as l and v are both above the
+//!      surface; ldot / max(ldot, pdot) <= 1.
+//!    - plastic, metal (normal.c, Ward's isotropic lobe): exp(-tan^2 d / s) (1 + tan^2 d)^2
+//!      / (4 pi s (l.h)^2) x specular colour, d = angle(h, n), s = alpha^2 (+ the source
+//!      blur on flat surfaces); with s < 0.5 it falls with tan^2 d, so tan^2(a/2) bounds it.
+//!    - the diffuse parts: at most the diffuse colour / pi (ldot <= 1, Fresnel <= 1).
+//!    - mirror and glass have no direct term (their rays are the escaping ones of 1).
+//!
+//! The bound is summed with a safety factor for rounding (the luminance is then computed
+//! in f32), and compared with the threshold. Anything else (other materials, patterns,
+//! rays that hit surfaces, several light sources such as a mirror's virtual suns, -ab > 0,
+//! a medium) is shaded at every step, so the result is the one of shading every pixel.
+
+use glam::DVec3;
+use rtrace_rs::annual::{self, SunSky, ViewRecords};
+use rtrace_rs::renderer::Renderer;
+use std::cell::RefCell;
+use std::f64::consts::PI;
+
+/// Multiplies every bound (covers rounding in the bound's own arithmetic and the f32
+/// luminance of the shaded colour; the terms are exact upper bounds before it).
+const SAFETY: f64 = 1.02;
+/// Angle added to the sun's radius (radians): the mirror and escape directions are stored
+/// as f32 (1e-7 rad) and angles near zero come from acos of a dot product (at most
+/// sqrt(2 x 1e-7) = 4.5e-4 rad off).
+const MARGIN: f64 = 2e-3;
+/// Cells on the sphere: rows of equal polar angle, columns of equal azimuth.
+const CELL_ROWS: usize = 60;
+const CELL_COLS: usize = 120;
+
+/// How a record's direct term falls off with the angle from its mirror direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum LobeKind {
+    /// No lobe (mirror, glass, pure specular or diffuse-only plastic/metal).
+    None,
+    /// ashik2: cos(a/2)^n.
+    Ashik,
+    /// plastic/metal: Ward's isotropic Gaussian with alpha^2 = shape.
+    Ward,
+}
+
+/// One indexed record.
+#[derive(Debug, Clone, Copy)]
+struct Lobe {
+    pixel: u32,
+    kind: LobeKind,
+    /// Mirror direction.
+    m: [f32; 3],
+    /// Luminance (cd/m2) that needs no light: the probe's value.
+    k0: f32,
+    /// Weights of the escaping rays per channel (times the sky radiance).
+    w: [f32; 3],
+    /// Diffuse and specular coefficients of the direct term (times sun radiance x solid
+    /// angle x 179, the specular one times the lobe's fall-off).
+    kd: f32,
+    ks: f32,
+    /// ashik2: the smallest exponent; Ward: alpha^2.
+    shape: f32,
+    /// ashik2: the (turned) surface normal and the tangent of the exponent `nu`
+    /// (ashikhmin.c's u), the two exponents, the specular colour with Fresnel.
+    n: [f32; 3],
+    u: [f32; 3],
+    nu: f32,
+    nv: f32,
+    scol: f32,
+}
+
+/// The ashik2 lobe of a record for the tighter per-record bound: normal, u tangent, nu,
+/// nv, specular colour with Fresnel.
+type Aniso = (DVec3, DVec3, f64, f64, f64);
+
+/// A cell of records with nearby mirror (or escape) directions.
+#[derive(Debug, Clone)]
+struct Cell {
+    kind: LobeKind,
+    centre: DVec3,
+    /// Largest angle from the centre to a member's direction (radians).
+    radius: f64,
+    /// Members: indices into `lobes` (or `escapes`).
+    first: usize,
+    count: usize,
+    k0: f64,
+    w: [f64; 3],
+    kd: f64,
+    ks: f64,
+    /// ashik2: smallest exponent; Ward: largest alpha^2.
+    shape: f64,
+    /// Its ashik2 groups (indices into `subs`).
+    sub_first: usize,
+    sub_count: usize,
+}
+
+/// ashik2 records of one cell that share the normal, the tangent and the exponents (a
+/// planar surface of one material): the per-record bound at the group's centre, widened
+/// by the group's radius (a mirror direction within `radius` of the centre has, for the
+/// same normal, a view direction within `radius` of the centre's: reflection about a
+/// fixed normal is an isometry).
+#[derive(Debug, Clone)]
+struct Sub {
+    lobe: Lobe,
+    radius: f64,
+    first: usize,
+    count: usize,
+}
+
+/// The fast-path index of one variant.
+pub struct FastIndex {
+    /// False: the variant is shaded every step (see the module comment for when).
+    pub eligible: bool,
+    /// Counted pixels shaded at every step (records the bound does not cover).
+    pub always: Vec<u32>,
+    lobes: Vec<Lobe>,
+    cells: Vec<Cell>,
+    subs: Vec<Sub>,
+    /// Per kind, the largest coefficients of all its cells (None: no cell of the kind),
+    /// and the largest cell radius.
+    global: [Option<Cell>; 3],
+    max_radius: f64,
+    /// Escaping rays: (pixel, direction).
+    escapes: Vec<(u32, [f32; 3])>,
+    escape_cells: Vec<Cell>,
+}
+
+/// What a record's material allows: (kind, kd, ks, shape) and for ashik2 its lobe;
+/// None: no bound.
+type Bound = ((LobeKind, f64, f64, f64), Option<Aniso>);
+fn material_bound(ren: &Renderer, rec: &annual::HitRecord) -> Option<Bound> {
+    if rec.obj >= u32::MAX - 1 || rec.modifier < 0 || rec.modifier != rec.material {
+        return None; // the sky seen directly, or a pattern or texture in the chain
+    }
+    let m = ren.scene.objects.get(rec.material as usize)?;
+    let p = m.src.as_ref()?;
+    let a = &p.rargs;
+    if a.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let pdot = rec.rod.abs().min(1.0);
+    // l.h >= cos(pi/4 + acos(n.v)/2): l and v both above the surface
+    let lh = (PI / 4.0 + pdot.acos() / 2.0).cos();
+    if lh < 1e-3 {
+        return None;
+    }
+    let maxc = |c: &[f64]| c.iter().cloned().fold(0.0f64, f64::max);
+    match m.otype.as_str() {
+        "plastic" | "metal" => {
+            if a.len() != 5 || a[..4].iter().any(|&c| c < 0.0) || a[4] < 0.0 {
+                return None;
+            }
+            let kd = maxc(&a[..3]) / PI;
+            let (spec, alpha2) = (a[3], a[4] * a[4]);
+            if alpha2 <= 1e-6 || spec <= 1e-6 {
+                // pure specular (its reflected ray is an escaping ray) or no specular:
+                // no lobe in dirnorm()
+                return Some(((LobeKind::None, kd, 0.0, 0.0), None));
+            }
+            if alpha2 >= 0.3 {
+                return None; // the fall-off argument needs alpha^2 well under 0.5
+            }
+            let scol = if m.otype == "metal" {
+                maxc(&a[..3]) * spec
+            } else {
+                spec
+            };
+            let ks = scol / (4.0 * PI * alpha2 * lh * lh);
+            Some(((LobeKind::Ward, kd, ks, alpha2), None))
+        }
+        "ashik2" => {
+            if a.len() != 8 || a[..6].iter().any(|&c| c < 0.0) || a[6] < 0.0 || a[7] < 0.0 {
+                return None;
+            }
+            let kd = maxc(&a[..3]) / PI;
+            if a[3..6].iter().sum::<f64>() <= 1e-6 {
+                return Some(((LobeKind::None, kd, 0.0, 0.0), None));
+            }
+            let pd = pdot.max(0.001);
+            let fres = (1.0 - pd).powi(5);
+            let scol = a[3..6]
+                .iter()
+                .map(|&s| s + (1.0 - s).max(0.0) * fres)
+                .fold(0.0f64, f64::max);
+            let ks = scol * ((a[6] + 1.0) * (a[7] + 1.0)).sqrt() / (8.0 * PI * lh);
+            let n = if rec.rod < 0.0 { -rec.ron } else { rec.ron };
+            // the tangent frame of ashikhmin.c: v = n x orientation, u = v x n (nu along
+            // u); an orientation given by expressions or transformed, or parallel to the
+            // normal (then the exponents' harmonic mean, >= the smaller), gets the smaller
+            // exponent both ways
+            let orient: Option<DVec3> = (p.sargs.len() == 4)
+                .then(|| {
+                    let v: Vec<f64> = p.sargs[..3].iter().filter_map(|x| x.parse().ok()).collect();
+                    (v.len() == 3).then(|| DVec3::new(v[0], v[1], v[2]))
+                })
+                .flatten();
+            let (mut nu, mut nv) = (a[6], a[7]);
+            let u = match orient.and_then(|o| n.cross(o).try_normalize()) {
+                Some(vv) => vv.cross(n),
+                None => {
+                    nu = nu.min(nv);
+                    nv = nu;
+                    n.any_orthonormal_vector()
+                }
+            };
+            Some((
+                (LobeKind::Ashik, kd, ks, a[6].min(a[7])),
+                Some((n, u, nu, nv, scol)),
+            ))
+        }
+        "mirror" if a.len() == 3 && p.sargs.is_empty() => {
+            Some(((LobeKind::None, 0.0, 0.0, 0.0), None))
+        }
+        "glass" => Some(((LobeKind::None, 0.0, 0.0, 0.0), None)),
+        _ => None,
+    }
+}
+
+/// Whether every material of the scene lets the bound hold on shadow rays too: opaque
+/// ones stop them, glass without a pattern transmits at most what arrives; light sources
+/// other than the annual sun, mixtures, media and antimatter make the variant ineligible.
+fn scene_materials_ok(ren: &Renderer) -> bool {
+    const MATERIALS: &[&str] = &[
+        "plastic", "metal", "trans", "plastic2", "metal2", "trans2", "ashik2", "mirror",
+        "glass", "dielectric", "interface", "prism1", "prism2", "mist", "light", "glow",
+        "illum", "spotlight", "antimatter", "BRTDfunc", "BSDF", "aBSDF", "plasfunc",
+        "metfunc", "transfunc", "plasdata", "metdata", "transdata", "mixfunc", "mixdata",
+        "mixpict", "mixtext",
+    ];
+    ren.scene.objects.iter().all(|o| {
+        let t = o.otype.as_str();
+        if !MATERIALS.contains(&t) {
+            return true; // a surface, pattern or texture
+        }
+        match t {
+            "plastic" | "metal" | "plastic2" | "metal2" | "ashik2" | "mirror" => true,
+            "glass" => o.modifier < 0,
+            "light" => o.name == annual::SUN_MATERIAL,
+            _ => false,
+        }
+    })
+}
+
+thread_local! {
+    /// Directions of the rays that left the scene during a probe shading.
+    static ESCAPED: RefCell<Vec<DVec3>> = const { RefCell::new(Vec::new()) };
+}
+
+fn probe_sky(value: f64, record: bool) -> SunSky {
+    SunSky {
+        sun_dir: DVec3::NEG_Z,
+        sun_radiance: DVec3::ZERO,
+        sun_angle: 0.5,
+        sky: Some(std::sync::Arc::new(move |d: DVec3| {
+            if record {
+                ESCAPED.with(|e| e.borrow_mut().push(d));
+            }
+            DVec3::splat(value)
+        })),
+        ambient: None,
+    }
+}
+
+fn lum(c: DVec3) -> f64 {
+    179.0 * (0.265 * c.x + 0.670 * c.y + 0.065 * c.z)
+}
+
+fn f3(d: DVec3) -> [f32; 3] {
+    [d.x as f32, d.y as f32, d.z as f32]
+}
+
+fn d3(d: [f32; 3]) -> DVec3 {
+    DVec3::new(d[0] as f64, d[1] as f64, d[2] as f64)
+}
+
+fn cell_of(d: DVec3) -> usize {
+    let th = d.z.clamp(-1.0, 1.0).acos();
+    let ph = d.y.atan2(d.x) + PI;
+    let r = ((th / PI * CELL_ROWS as f64) as usize).min(CELL_ROWS - 1);
+    let c = ((ph / (2.0 * PI) * CELL_COLS as f64) as usize).min(CELL_COLS - 1);
+    r * CELL_COLS + c
+}
+
+fn angle(a: DVec3, b: DVec3) -> f64 {
+    a.dot(b).clamp(-1.0, 1.0).acos()
+}
+
+/// Group items by (kind, cell of their direction) into cells with bounds.
+fn build_cells<T>(
+    items: &mut [T],
+    dir: impl Fn(&T) -> DVec3,
+    kind: impl Fn(&T) -> LobeKind,
+    fold: impl Fn(&mut Cell, &T),
+) -> Vec<Cell> {
+    items.sort_by_key(|x| (kind(x), cell_of(dir(x))));
+    let mut cells = Vec::new();
+    let mut i = 0;
+    while i < items.len() {
+        let key = (kind(&items[i]), cell_of(dir(&items[i])));
+        let mut j = i;
+        let mut sum = DVec3::ZERO;
+        while j < items.len() && (kind(&items[j]), cell_of(dir(&items[j]))) == key {
+            sum += dir(&items[j]);
+            j += 1;
+        }
+        let centre = sum.try_normalize().unwrap_or(dir(&items[i]));
+        let mut cell = Cell {
+            kind: key.0,
+            centre,
+            radius: 0.0,
+            first: i,
+            count: j - i,
+            k0: 0.0,
+            w: [0.0; 3],
+            kd: 0.0,
+            ks: 0.0,
+            shape: if key.0 == LobeKind::Ashik {
+                f64::INFINITY
+            } else {
+                0.0
+            },
+            sub_first: 0,
+            sub_count: 0,
+        };
+        for it in &items[i..j] {
+            cell.radius = cell.radius.max(angle(centre, dir(it)));
+            fold(&mut cell, it);
+        }
+        if cell.shape == f64::INFINITY {
+            cell.shape = 0.0;
+        }
+        cells.push(cell);
+        i = j;
+    }
+    cells
+}
+
+/// The lobe's fall-off at angle `a` (radians, >= 0) from the mirror direction.
+#[inline]
+fn falloff(kind: LobeKind, shape: f64, a: f64, omega: f64) -> f64 {
+    let half = 0.5 * a;
+    match kind {
+        LobeKind::None => 0.0,
+        LobeKind::Ashik => {
+            if half >= PI / 2.0 {
+                0.0
+            } else {
+                half.cos().powf(shape)
+            }
+        }
+        LobeKind::Ward => {
+            if half >= PI / 2.0 - 1e-9 {
+                return 0.0;
+            }
+            // dirnorm() widens alpha^2 by the source's blur on flat surfaces
+            let s = shape + omega * (0.25 / PI);
+            let x = half.tan().powi(2);
+            (1.0 + x) * (1.0 + x) * (-x / s).exp()
+        }
+    }
+}
+
+/// The largest radiance (per channel) the sky of a step can send along any direction:
+/// the glows times a bound of gensky's skybright.cal (clear: indicatrix <= 0.91 + 10 +
+/// 0.45, gradation <= 1; intermediate: its terms at their extremes; the horizon blend is a
+/// weighted mean of sky and ground).
+pub fn sky_radiance_bound(cfg: &crate::study::StudyConfig, sky: &gensky_rs::Sky) -> [f64; 3] {
+    let a = sky.skyfunc_args();
+    let get = |i: usize| a.get(i).copied().unwrap_or(0.0);
+    let (zenith, ground) = (get(1).abs(), get(2).abs());
+    let norm = get(3);
+    let scale = if norm != 0.0 { zenith / norm.abs() } else { zenith };
+    let b = match (get(0) + 0.5).floor() as i32 {
+        1 => scale * (0.91 + 10.0 + 0.45),
+        4 => {
+            let zs = get(6).clamp(-1.0, 1.0).acos();
+            let sine = (4.396 - 2.6 * zs).sin().abs();
+            let offset = 1.562 - zs;
+            let t1 = (1.35 + 3.12) * sine + 6.37;
+            let q = ((2.629) * offset + 0.812).min((2.629 - PI) * offset + 0.812);
+            let e = if q >= 0.0 { 1.0 } else { (PI * 0.563 * -q).exp() };
+            scale * t1 / 2.326 * e
+        }
+        _ => zenith,
+    };
+    let b = b.max(ground);
+    let mut out = [0.0; 3];
+    for (c, o) in out.iter_mut().enumerate() {
+        *o = cfg.sky_glow[c].abs().max(cfg.ground_glow[c].abs()) * b;
+    }
+    out
+}
+
+/// The tighter bound of an ashik2 record's specular term for the sun at `s` (its
+/// radius `half`), per unit of sun radiance x solid angle: with a_u, a_v the tangent
+/// components of the half vector h (u and v of ashikhmin.c) and n.h = sqrt(1 - a^2),
+/// (n.h)^e = exp(e ln(n.h)) <= exp(-e a^2 / 2) = exp(-(nu a_u^2 + nv a_v^2) / 2), since
+/// ln(1 - x) <= -x and e a^2 = nu a_u^2 + nv a_v^2. Over the solar disk h moves at most
+/// rho = delta / cos(angle(s, v) / 2) from the half vector of the sun's centre (the
+/// normalisation of s + v at most doubles a change of delta over |s + v|), so each
+/// component is at least its value at the centre less rho; l.h >= cos((angle(s, v) +
+/// delta) / 2) and >= the hemisphere bound.
+#[inline]
+fn ashik_lobe(l: &Lobe, s: DVec3, half: f64, group: bool) -> f64 {
+    let n = d3(l.n);
+    let m = d3(l.m);
+    let v = n * (2.0 * n.dot(m)) - m;
+    let delta = half + MARGIN;
+    // cos and sin of angle(s, v) / 2 from the dot product; cos((angle + delta) / 2) by
+    // the sum formula
+    let sv = s.dot(v).clamp(-1.0, 1.0);
+    let c2 = (0.5 * (1.0 + sv)).sqrt();
+    let s2 = (0.5 * (1.0 - sv)).sqrt();
+    let (sd, cd) = (0.5 * delta).min(PI / 2.0).sin_cos();
+    let pdot = n.dot(v).clamp(0.0, 1.0);
+    // the hemisphere bound cos(pi/4 + acos(pdot)/2) = sin(asin(pdot)/2)... as
+    // sqrt((1 - cos(pi/2 + acos(pdot))) / 2) = sqrt((1 - sqrt(1 - pdot^2)) / 2)
+    let lh_hemi = (0.5 * (1.0 - (1.0 - pdot * pdot).max(0.0).sqrt())).max(0.0).sqrt();
+    // (angle + delta) / 2 < pi / 2 for sure when the angle is under pi / 2 and delta < 1
+    let inside = (sv > 0.0 && delta < 1.0) || 0.5 * (sv.acos() + delta) < PI / 2.0;
+    let lh_cone = if inside { c2 * cd - s2 * sd } else { 0.0 };
+    // a group's centre has its own pdot, not its members': the cone bound only
+    let lh = if group { lh_cone } else { lh_cone.max(lh_hemi) };
+    if c2 <= 1e-6 || lh <= 1e-6 {
+        return f64::INFINITY;
+    }
+    let hs = (s + v) / (2.0 * c2);
+    let rho = delta / c2;
+    let u = d3(l.u);
+    let t = n.cross(u);
+    let au = (u.dot(hs).abs() - rho).max(0.0);
+    let av = (t.dot(hs).abs() - rho).max(0.0);
+    let (nu, nv) = (l.nu as f64, l.nv as f64);
+    l.scol as f64 * ((nu + 1.0) * (nv + 1.0)).sqrt() / (8.0 * PI * lh)
+        * (-0.5 * (nu * au * au + nv * av * av)).exp()
+}
+
+impl FastIndex {
+    /// An index that shades every counted pixel at every step.
+    pub fn shade_all(counted: &[bool]) -> FastIndex {
+        FastIndex {
+            eligible: false,
+            always: (0..counted.len() as u32)
+                .filter(|&p| counted[p as usize])
+                .collect(),
+            lobes: Vec::new(),
+            cells: Vec::new(),
+            subs: Vec::new(),
+            global: [None, None, None],
+            max_radius: 0.0,
+            escapes: Vec::new(),
+            escape_cells: Vec::new(),
+        }
+    }
+
+    /// Build the index of a variant's records (probe shadings in parallel).
+    pub fn build(ren: &Renderer, rec: &ViewRecords, counted: &[bool]) -> FastIndex {
+        use rayon::prelude::*;
+        let o = &ren.opts;
+        let eligible = o.ambounce == 0
+            && o.cextinction.iter().all(|&c| c == 0.0)
+            && !o.do_irrad
+            && o.dstrsrc >= 0.0
+            && o.dstrsrc <= 1.0
+            && ren.scene.sources.len() == 1
+            && scene_materials_ok(ren);
+        if !eligible {
+            return FastIndex::shade_all(counted);
+        }
+        let per = rec.samples;
+        let w = rec.width;
+        let none = annual::no_sources();
+        let (dark, unit) = (probe_sky(0.0, true), probe_sky(1.0, false));
+        // per row: indexed lobes, escapes, and the pixels to shade always
+        type RowOut = (Vec<Lobe>, Vec<(u32, [f32; 3])>, Vec<u32>);
+        let rows: Vec<RowOut> = (0..rec.height)
+            .into_par_iter()
+            .map(|row| {
+                let mut t0 = ren.tracer(1);
+                annual::apply_sun(&mut t0, &none, &dark);
+                let mut t1 = ren.tracer(1);
+                annual::apply_sun(&mut t1, &none, &unit);
+                let mut lobes = Vec::new();
+                let mut escapes = Vec::new();
+                let mut always = Vec::new();
+                for p in row * w..(row + 1) * w {
+                    if !counted[p] {
+                        continue;
+                    }
+                    let mut ok = true;
+                    let (nl, ne) = (lobes.len(), escapes.len());
+                    for k in 0..per {
+                        let r = &rec.records[p * per + k];
+                        let Some(((kind, kd, ks, shape), aniso)) = material_bound(ren, r) else {
+                            ok = false;
+                            break;
+                        };
+                        ESCAPED.with(|e| e.borrow_mut().clear());
+                        let (a, spawned) = annual::probe_record(&mut t0, rec, p, k);
+                        let esc: Vec<DVec3> = ESCAPED.with(|e| e.borrow().clone());
+                        if spawned != esc.len() as u64 || !a.is_finite() {
+                            ok = false; // a spawned ray hit a surface (or was not traced)
+                            break;
+                        }
+                        let (b, _) = annual::probe_record(&mut t1, rec, p, k);
+                        let wgt = (b - a).max(DVec3::ZERO);
+                        let n = if r.rod < 0.0 { -r.ron } else { r.ron };
+                        let m = r.dir + n * (2.0 * r.rod.abs());
+                        let m = m.try_normalize().unwrap_or(n);
+                        lobes.push(Lobe {
+                            pixel: p as u32,
+                            kind,
+                            m: f3(m),
+                            k0: (lum(a.max(DVec3::ZERO)) * 1.000_01) as f32,
+                            w: [wgt.x as f32, wgt.y as f32, wgt.z as f32],
+                            kd: kd as f32,
+                            ks: ks as f32,
+                            shape: shape as f32,
+                            n: aniso.map_or([0.0; 3], |x| f3(x.0)),
+                            u: aniso.map_or([0.0; 3], |x| f3(x.1)),
+                            nu: aniso.map_or(0.0, |x| x.2 as f32),
+                            nv: aniso.map_or(0.0, |x| x.3 as f32),
+                            scol: aniso.map_or(0.0, |x| x.4 as f32),
+                        });
+                        for d in esc {
+                            escapes.push((p as u32, f3(d)));
+                        }
+                    }
+                    if !ok {
+                        lobes.truncate(nl);
+                        escapes.truncate(ne);
+                        always.push(p as u32);
+                    }
+                }
+                (lobes, escapes, always)
+            })
+            .collect();
+        let mut lobes = Vec::new();
+        let mut escapes = Vec::new();
+        let mut always = Vec::new();
+        for (l, e, a) in rows {
+            lobes.extend(l);
+            escapes.extend(e);
+            always.extend(a);
+        }
+        // f32 rounding of the stored coefficients is covered by SAFETY (relative 1e-7)
+        // the order of the ashik2 groups inside the cells (a stable sort by the cell
+        // below keeps it)
+        let group_key = |l: &Lobe| {
+            let b = |x: [f32; 3]| x.map(f32::to_bits);
+            (b(l.n), b(l.u), l.nu.to_bits(), l.nv.to_bits())
+        };
+        lobes.sort_by_key(|l| (l.kind, cell_of(d3(l.m)), group_key(l)));
+        let mut cells = build_cells(
+            &mut lobes,
+            |l| d3(l.m),
+            |l| l.kind,
+            |c, l| {
+                c.k0 = c.k0.max(l.k0 as f64);
+                for i in 0..3 {
+                    c.w[i] = c.w[i].max(l.w[i] as f64);
+                }
+                c.kd = c.kd.max(l.kd as f64);
+                c.ks = c.ks.max(l.ks as f64);
+                c.shape = match l.kind {
+                    LobeKind::Ashik => c.shape.min(l.shape as f64),
+                    _ => c.shape.max(l.shape as f64),
+                };
+            },
+        );
+        let mut subs = Vec::new();
+        for c in cells.iter_mut().filter(|c| c.kind == LobeKind::Ashik) {
+            c.sub_first = subs.len();
+            let mut i = c.first;
+            while i < c.first + c.count {
+                let key = group_key(&lobes[i]);
+                let mut j = i;
+                let mut sum = DVec3::ZERO;
+                while j < c.first + c.count && group_key(&lobes[j]) == key {
+                    sum += d3(lobes[j].m);
+                    j += 1;
+                }
+                let centre = sum.try_normalize().unwrap_or(d3(lobes[i].m));
+                let mut g = lobes[i];
+                g.m = f3(centre);
+                let mut radius = 0.0f64;
+                for l in &lobes[i..j] {
+                    // the angle to the stored (f32) centre, which the bound uses
+                    radius = radius.max(angle(d3(g.m), d3(l.m)));
+                    g.k0 = g.k0.max(l.k0);
+                    for k in 0..3 {
+                        g.w[k] = g.w[k].max(l.w[k]);
+                    }
+                    g.kd = g.kd.max(l.kd);
+                    g.scol = g.scol.max(l.scol);
+                }
+                subs.push(Sub {
+                    lobe: g,
+                    radius,
+                    first: i,
+                    count: j - i,
+                });
+                i = j;
+            }
+            c.sub_count = subs.len() - c.sub_first;
+        }
+        if std::env::var_os("AG_DEBUG").is_some() {
+            eprintln!("index: {} lobes {} cells {} subs", lobes.len(), cells.len(), subs.len());
+        }
+        let escape_cells = build_cells(
+            &mut escapes,
+            |e| d3(e.1),
+            |_| LobeKind::None,
+            |_, _| {},
+        );
+        let mut global: [Option<Cell>; 3] = [None, None, None];
+        let mut max_radius = 0.0f64;
+        for c in &cells {
+            max_radius = max_radius.max(c.radius);
+            let g = global[c.kind as usize].get_or_insert_with(|| c.clone());
+            g.k0 = g.k0.max(c.k0);
+            for i in 0..3 {
+                g.w[i] = g.w[i].max(c.w[i]);
+            }
+            g.kd = g.kd.max(c.kd);
+            g.ks = g.ks.max(c.ks);
+            g.shape = match c.kind {
+                LobeKind::Ashik => g.shape.min(c.shape),
+                _ => g.shape.max(c.shape),
+            };
+        }
+        FastIndex {
+            eligible: true,
+            global,
+            max_radius,
+            always,
+            lobes,
+            cells,
+            subs,
+            escapes,
+            escape_cells,
+        }
+    }
+
+    /// Number of indexed records (those the bound covers).
+    pub fn indexed(&self) -> usize {
+        self.lobes.len()
+    }
+
+    /// The pixels that may pass `threshold` at the sun and sky of `ss` (sorted, unique),
+    /// `skymax` the step's sky radiance bound per channel.
+    pub fn candidates(&self, ss: &SunSky, skymax: [f64; 3], threshold: f64) -> Vec<u32> {
+        let s = ss.sun_dir.normalize();
+        let half = PI / 360.0 * ss.sun_angle;
+        let omega = 2.0 * PI * (1.0 - half.cos());
+        let e = 179.0 * ss.sun_radiance.max_element().max(0.0) * omega;
+        let sky = DVec3::from_array(skymax);
+        let bound = |kind, k0: f64, w: DVec3, kd: f64, ks: f64, shape: f64, a: f64| {
+            let a = (a - half - MARGIN).max(0.0);
+            SAFETY * (k0 + lum(w * sky) + e * (kd + ks * falloff(kind, shape, a, omega)))
+        };
+        let mut out = self.always.clone();
+        // A first cut with one dot product per cell: the largest angle from the sun at
+        // which the index's largest coefficients could still pass the threshold (per
+        // kind, by bisection of the fall-off, which decreases with the angle); a cell
+        // further than that plus the largest cell radius is passed over.
+        let mut reach = [f64::NEG_INFINITY; 3];
+        for (k, g) in self.global.iter().enumerate() {
+            let Some(g) = g else { continue };
+            let base = SAFETY * (g.k0 + lum(DVec3::from_array(g.w) * sky) + e * g.kd);
+            if base > threshold || g.ks * e <= 0.0 {
+                reach[k] = if base > threshold { PI } else { f64::NEG_INFINITY };
+                continue;
+            }
+            let need = (threshold / SAFETY - g.k0 - lum(DVec3::from_array(g.w) * sky) - e * g.kd)
+                / (e * g.ks);
+            let fall = |a: f64| falloff(g.kind, g.shape, a, omega);
+            if fall(0.0) <= need {
+                continue; // not even the peak passes
+            }
+            let (mut lo, mut hi) = (0.0f64, PI);
+            for _ in 0..40 {
+                let mid = 0.5 * (lo + hi);
+                if fall(mid) > need {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            reach[k] = hi;
+        }
+        let cos_reach = reach.map(|r| {
+            let a = r + self.max_radius + half + MARGIN;
+            if r == f64::NEG_INFINITY {
+                2.0
+            } else if a >= PI {
+                -2.0
+            } else {
+                a.cos()
+            }
+        });
+        for c in &self.cells {
+            if s.dot(c.centre) < cos_reach[c.kind as usize] {
+                continue;
+            }
+            let a = angle(s, c.centre) - c.radius;
+            let w = DVec3::from_array(c.w);
+            if bound(c.kind, c.k0, w, c.kd, c.ks, c.shape, a) <= threshold {
+                continue;
+            }
+            if c.kind == LobeKind::Ashik {
+                for g in &self.subs[c.sub_first..c.sub_first + c.sub_count] {
+                    let l = &g.lobe;
+                    let w = DVec3::new(l.w[0] as f64, l.w[1] as f64, l.w[2] as f64);
+                    let wide = ashik_lobe(l, s, half + g.radius, true);
+                    let b = SAFETY * (l.k0 as f64 + lum(w * sky) + e * (l.kd as f64 + wide));
+                    if b <= threshold {
+                        continue;
+                    }
+                    for l in &self.lobes[g.first..g.first + g.count] {
+                        let w = DVec3::new(l.w[0] as f64, l.w[1] as f64, l.w[2] as f64);
+                        let b = SAFETY
+                            * (l.k0 as f64 + lum(w * sky) + e * (l.kd as f64 + ashik_lobe(l, s, half, false)));
+                        if b > threshold {
+                            out.push(l.pixel);
+                        }
+                    }
+                }
+                continue;
+            }
+            for l in &self.lobes[c.first..c.first + c.count] {
+                let w = DVec3::new(l.w[0] as f64, l.w[1] as f64, l.w[2] as f64);
+                let a = angle(s, d3(l.m));
+                let b = bound(
+                    l.kind,
+                    l.k0 as f64,
+                    w,
+                    l.kd as f64,
+                    l.ks as f64,
+                    l.shape as f64,
+                    a,
+                );
+                if b > threshold {
+                    out.push(l.pixel);
+                }
+            }
+        }
+        // escaping rays that may meet the solar disk
+        for c in &self.escape_cells {
+            if angle(s, c.centre) - c.radius > half + MARGIN {
+                continue;
+            }
+            for &(p, d) in &self.escapes[c.first..c.first + c.count] {
+                if angle(s, d3(d)) <= half + MARGIN {
+                    out.push(p);
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+}

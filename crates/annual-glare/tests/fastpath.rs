@@ -1,0 +1,147 @@
+//! The fast path against shading every pixel (-allpix): on varied scenes (rough metal,
+//! ashik2 in several orientations, a glass facade, a mirror, a patterned surface, the
+//! fixture's PV array) and rendering options (-st 0: ashik2 and metal sample their lobes;
+//! -dr 0: the mirror makes no virtual suns and its reflection sees the sun itself; -dj:
+//! jittered sun samples), the maps of a study are equal bit for bit.
+
+use annual_glare::study::{RunOptions, Study, StudyConfig};
+use gensky_rs::Site;
+use std::path::PathBuf;
+
+fn words(s: &str) -> Vec<String> {
+    s.split_whitespace().map(String::from).collect()
+}
+
+fn view(opts: &str) -> rad_picture::View {
+    let w = words(opts);
+    let mut v = rad_picture::View::default();
+    let mut i = 0;
+    while i < w.len() {
+        i += v.parse_option(&w[i..]).unwrap().unwrap();
+    }
+    v.setup().unwrap();
+    v
+}
+
+/// A site of metal, ashik2, glass, mirror and a patterned box (coordinates in metres, x
+/// east, y north).
+const SITE: &str = "
+void metal roof_metal 0 0 5 .8 .8 .85 .9 .05
+void plastic ground 0 0 5 .2 .2 .2 0 0
+void ashik2 pv_east 4 0 1 0 . 0 8 .05 .05 .05 .06 .06 .06 2000 300
+void ashik2 pv_iso 4 0 0 1 . 0 8 .04 .04 .04 .3 .3 .3 800 800
+void glass facade_glass 0 0 3 .6 .6 .6
+void mirror mir 0 0 3 .85 .85 .85
+void plastic glossy 0 0 5 .3 .3 .3 .04 .02
+void colorfunc tint 4 .5 .9 .7 . 0 0
+tint plastic tinted 0 0 5 .6 .6 .6 0 0
+ground polygon g 0 0 12 -100 -100 0 100 -100 0 100 100 0 -100 100 0
+roof_metal polygon roof 0 0 12 0 0 2 10 0 2 10 6 4.2 0 6 4.2
+pv_east polygon pv1 0 0 12 12 0 0.5 12 8 0.5 14 8 1.7 14 0 1.7
+pv_iso polygon pv2 0 0 12 -8 -2 0.5 -4 -2 0.5 -4 -5 2 -8 -5 2
+facade_glass polygon fac 0 0 12 -2 8 0 -2 14 0 -2 14 6 -2 8 6
+mir polygon mp 0 0 12 4 -6 0.2 7 -6 0.2 7 -8 1.8 4 -8 1.8
+glossy polygon gl 0 0 12 -6 4 0.1 -3 4 0.1 -3 7 0.1 -6 7 0.1
+tinted polygon box 0 0 12 16 10 0 18 10 0 18 10 2 16 10 2
+";
+
+fn study(scene: &str, vopts: &str, render: &str, res: usize) -> Study {
+    let mut cfg = StudyConfig::new(view(vopts), res, res);
+    cfg.site = Site::from_degrees(40.0, 105.0, 105.0);
+    cfg.schedule = annual_glare::schedule::Schedule::new(20).unwrap();
+    let r = words(render);
+    let mut i = 0;
+    while i < r.len() {
+        i += cfg.render.parse_option(&r[i..]).unwrap().unwrap() + 1;
+    }
+    Study::new(cfg, &[vec![scene.to_string()]]).unwrap()
+}
+
+/// Run days of the year both ways; the maps must be equal bit for bit. Returns the
+/// sr-h of those days and how many records the fast path indexed.
+fn compare(s: &Study, days: &[usize]) -> (f64, usize) {
+    let spd = s.config.schedule.steps_per_day() as usize;
+    let mut total = 0.0;
+    for &d in days {
+        let steps = Some(d * spd..(d + 1) * spd);
+        let fast = s
+            .run(&RunOptions {
+                steps: steps.clone(),
+                ..RunOptions::default()
+            })
+            .unwrap();
+        let all = s
+            .run(&RunOptions {
+                steps,
+                shade_all: true,
+                ..RunOptions::default()
+            })
+            .unwrap();
+        let (f, a) = (&fast.maps[0], &all.maps[0]);
+        assert_eq!(f.temporal_map(), a.temporal_map(), "day {d}: temporal maps");
+        assert_eq!(f.pixel_hours_map(), a.pixel_hours_map(), "day {d}: pixel hours");
+        assert_eq!(f.total_sr_hours(), a.total_sr_hours(), "day {d}: sr-h");
+        assert_eq!(f.peak_irradiance(), a.peak_irradiance(), "day {d}: irradiance");
+        assert_eq!(f.hazard_hours(), a.hazard_hours(), "day {d}: hazard");
+        total += f.total_sr_hours();
+    }
+    (total, s.variants[0].fast.indexed())
+}
+
+fn site_file() -> (tempfile::TempDir, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("site.rad");
+    std::fs::write(&p, SITE).unwrap();
+    let s = p.to_string_lossy().into_owned();
+    (dir, s)
+}
+
+const SITE_VIEW: &str = "-vtv -vp 3 -25 18 -vd 0 1 -0.7 -vu 0 0 1 -vh 80 -vv 70";
+/// 21 March, 21 June, 20 September, 21 December.
+const DAYS: [usize; 4] = [79, 171, 262, 354];
+
+#[test]
+fn site_default_options_fast_equals_allpix() {
+    // rpict's defaults: -dr 1, so the mirror makes virtual suns: the variant is shaded in
+    // full every step (the fallback must equal -allpix too)
+    let (_d, f) = site_file();
+    let s = study(&f, SITE_VIEW, "-ab 0", 32);
+    let (srh, _) = compare(&s, &DAYS);
+    assert!(srh > 0.0, "the site has glare on these days");
+}
+
+#[test]
+fn site_no_relays_sampled_lobes_fast_equals_allpix() {
+    // -dr 0 (no virtual suns: the fast path applies), -st 0 (ashik2 and the rough metal
+    // send sampled specular rays: the escaping-ray bound and test), -dj .5 (jittered sun)
+    let (_d, f) = site_file();
+    for render in ["-ab 0 -dr 0", "-ab 0 -dr 0 -st 0", "-ab 0 -dr 0 -st 0 -dj .5"] {
+        let s = study(&f, SITE_VIEW, render, 32);
+        assert!(s.variants[0].fast.eligible, "{render}");
+        let (srh, indexed) = compare(&s, &DAYS);
+        assert!(srh > 0.0, "{render}: the site has glare on these days");
+        assert!(indexed > 100, "{render}: {indexed} records indexed");
+        assert!(
+            !s.variants[0].fast.always.is_empty(),
+            "{render}: the patterned box and the glass with ground behind are always shaded"
+        );
+    }
+}
+
+#[test]
+fn pv_array_fisheye_and_tilted_views_fast_equals_allpix() {
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let pv = repo
+        .join("fixtures/annual/pv_array.rad")
+        .to_string_lossy()
+        .into_owned();
+    for vopts in [
+        "-vta -vp -15 6.7 8 -vd 15 0 -7 -vu 0 0 1 -vh 180 -vv 180",
+        "-vtv -vp 0 -12 6 -vd 0 1 -0.5 -vu 0.2 0 1 -vh 60 -vv 45",
+    ] {
+        let s = study(&pv, vopts, "-ab 0 -dj 0", 40);
+        assert!(s.variants[0].fast.eligible);
+        let (srh, _) = compare(&s, &[79, 171, 354]);
+        assert!(srh > 0.0, "{vopts}: glare on these days");
+    }
+}
