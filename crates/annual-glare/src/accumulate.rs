@@ -140,7 +140,7 @@ impl GlareMaps {
     /// Record a glare step's ocular-hazard quantities: solid angle over threshold (sr) and
     /// the corneal irradiance of those pixels (W/m2), through evalglare-rs's Ho et al.
     /// retinal irradiance and hazard class. Steps without glare are not recorded.
-    pub fn record_hazard(&mut self, step: &TimeStep, solid_angle: f64, corneal: f64) {
+    pub fn record_hazard(&mut self, _step: &TimeStep, solid_angle: f64, corneal: f64) {
         if solid_angle <= 0.0 {
             return;
         }

@@ -137,6 +137,9 @@ struct Sub {
 pub struct FastIndex {
     /// False: the variant is shaded every step (see the module comment for when).
     pub eligible: bool,
+    /// Counted pixels that see anything but plain diffuse plastic or metal (a specular,
+    /// patterned or other material: what can reflect the sun).
+    pub reflector_pixels: usize,
     /// Counted pixels shaded at every step (records the bound does not cover).
     pub always: Vec<u32>,
     lobes: Vec<Lobe>,
@@ -265,6 +268,20 @@ fn scene_materials_ok(ren: &Renderer) -> bool {
             _ => false,
         }
     })
+}
+
+/// A hit on plastic or metal without specularity, pattern or texture.
+fn plain_diffuse(ren: &Renderer, rec: &annual::HitRecord) -> bool {
+    if rec.obj >= u32::MAX - 1 || rec.modifier < 0 || rec.modifier != rec.material {
+        return false;
+    }
+    let Some(m) = ren.scene.objects.get(rec.material as usize) else {
+        return false;
+    };
+    (m.otype == "plastic" || m.otype == "metal")
+        && m.src
+            .as_ref()
+            .is_some_and(|p| p.rargs.len() == 5 && p.rargs[3] == 0.0)
 }
 
 thread_local! {
@@ -466,6 +483,7 @@ impl FastIndex {
     pub fn shade_all(counted: &[bool]) -> FastIndex {
         FastIndex {
             eligible: false,
+            reflector_pixels: 0,
             always: (0..counted.len() as u32)
                 .filter(|&p| counted[p as usize])
                 .collect(),
@@ -481,6 +499,19 @@ impl FastIndex {
 
     /// Build the index of a variant's records (probe shadings in parallel).
     pub fn build(ren: &Renderer, rec: &ViewRecords, counted: &[bool]) -> FastIndex {
+        let mut f = Self::build_index(ren, rec, counted);
+        f.reflector_pixels = (0..counted.len())
+            .filter(|&p| {
+                counted[p]
+                    && rec.records[p * rec.samples..(p + 1) * rec.samples]
+                        .iter()
+                        .any(|r| !plain_diffuse(ren, r))
+            })
+            .count();
+        f
+    }
+
+    fn build_index(ren: &Renderer, rec: &ViewRecords, counted: &[bool]) -> FastIndex {
         use rayon::prelude::*;
         let o = &ren.opts;
         let eligible = o.ambounce == 0
@@ -657,6 +688,7 @@ impl FastIndex {
         }
         FastIndex {
             eligible: true,
+            reflector_pixels: 0,
             global,
             max_radius,
             always,
