@@ -114,10 +114,7 @@ impl GlareMaps {
         for (i, (&d, &o)) in other.daylight.iter().zip(&other.temporal).enumerate() {
             if d {
                 if self.daylight[i] {
-                    return Err(format!(
-                        "step {} of the year is in both parts",
-                        i
-                    ));
+                    return Err(format!("step {} of the year is in both parts", i));
                 }
                 self.daylight[i] = true;
                 self.temporal[i] = o;

@@ -31,6 +31,7 @@ struct Cli {
     direct: bool,
     shade_all: bool,
     every: Option<usize>,
+    max_memory_mb: Option<u64>,
     compare: Option<Vec<String>>,
     at: Option<(u32, u32, f64, bool)>,
     scene: Vec<String>,
@@ -115,6 +116,13 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
             }
             "-t" => c.threshold = Some(num(args, i + 1, a)?),
             "-ck" => c.every = Some(num(args, i + 1, a)?.max(1.0) as usize),
+            "-maxmem" => {
+                let m = num(args, i + 1, a)?;
+                if !(m.is_finite() && m >= 1.0) {
+                    return Err(format!("bad -maxmem {m}: megabytes, at least 1"));
+                }
+                c.max_memory_mb = Some(m as u64);
+            }
             "-at" => {
                 let (m, d) = (num(args, i + 1, a)?, num(args, i + 2, a)?);
                 let t = args
@@ -292,6 +300,9 @@ fn setup(c: &Cli) -> Result<Setup, String> {
     cfg.threshold = threshold;
     cfg.direct = c.direct;
     cfg.render = render;
+    if let Some(m) = c.max_memory_mb {
+        cfg.max_memory_mb = m;
+    }
     if let Some(m) = &c.mask {
         cfg.mask = Some(read_mask(m, xres, yres).map_err(|e| e.to_string())?);
     }

@@ -69,6 +69,9 @@ enum LobeKind {
     Ward,
 }
 
+/// The index's bytes per record (an entry and, for escaping rays, one direction).
+pub const BYTES_PER_RECORD: u64 = std::mem::size_of::<Lobe>() as u64 + 16;
+
 /// One indexed record.
 #[derive(Debug, Clone, Copy)]
 struct Lobe {
@@ -250,11 +253,38 @@ fn material_bound(ren: &Renderer, rec: &annual::HitRecord) -> Option<Bound> {
 /// other than the annual sun, mixtures, media and antimatter make the variant ineligible.
 fn scene_materials_ok(ren: &Renderer) -> bool {
     const MATERIALS: &[&str] = &[
-        "plastic", "metal", "trans", "plastic2", "metal2", "trans2", "ashik2", "mirror",
-        "glass", "dielectric", "interface", "prism1", "prism2", "mist", "light", "glow",
-        "illum", "spotlight", "antimatter", "BRTDfunc", "BSDF", "aBSDF", "plasfunc",
-        "metfunc", "transfunc", "plasdata", "metdata", "transdata", "mixfunc", "mixdata",
-        "mixpict", "mixtext",
+        "plastic",
+        "metal",
+        "trans",
+        "plastic2",
+        "metal2",
+        "trans2",
+        "ashik2",
+        "mirror",
+        "glass",
+        "dielectric",
+        "interface",
+        "prism1",
+        "prism2",
+        "mist",
+        "light",
+        "glow",
+        "illum",
+        "spotlight",
+        "antimatter",
+        "BRTDfunc",
+        "BSDF",
+        "aBSDF",
+        "plasfunc",
+        "metfunc",
+        "transfunc",
+        "plasdata",
+        "metdata",
+        "transdata",
+        "mixfunc",
+        "mixdata",
+        "mixpict",
+        "mixtext",
     ];
     ren.scene.objects.iter().all(|o| {
         let t = o.otype.as_str();
@@ -412,7 +442,11 @@ pub fn sky_radiance_bound(cfg: &crate::study::StudyConfig, sky: &gensky_rs::Sky)
     let get = |i: usize| a.get(i).copied().unwrap_or(0.0);
     let (zenith, ground) = (get(1).abs(), get(2).abs());
     let norm = get(3);
-    let scale = if norm != 0.0 { zenith / norm.abs() } else { zenith };
+    let scale = if norm != 0.0 {
+        zenith / norm.abs()
+    } else {
+        zenith
+    };
     let b = match (get(0) + 0.5).floor() as i32 {
         1 => scale * (0.91 + 10.0 + 0.45),
         4 => {
@@ -421,7 +455,11 @@ pub fn sky_radiance_bound(cfg: &crate::study::StudyConfig, sky: &gensky_rs::Sky)
             let offset = 1.562 - zs;
             let t1 = (1.35 + 3.12) * sine + 6.37;
             let q = ((2.629) * offset + 0.812).min((2.629 - PI) * offset + 0.812);
-            let e = if q >= 0.0 { 1.0 } else { (PI * 0.563 * -q).exp() };
+            let e = if q >= 0.0 {
+                1.0
+            } else {
+                (PI * 0.563 * -q).exp()
+            };
             scale * t1 / 2.326 * e
         }
         _ => zenith,
@@ -458,7 +496,9 @@ fn ashik_lobe(l: &Lobe, s: DVec3, half: f64, group: bool) -> f64 {
     let pdot = n.dot(v).clamp(0.0, 1.0);
     // the hemisphere bound cos(pi/4 + acos(pdot)/2) = sin(asin(pdot)/2)... as
     // sqrt((1 - cos(pi/2 + acos(pdot))) / 2) = sqrt((1 - sqrt(1 - pdot^2)) / 2)
-    let lh_hemi = (0.5 * (1.0 - (1.0 - pdot * pdot).max(0.0).sqrt())).max(0.0).sqrt();
+    let lh_hemi = (0.5 * (1.0 - (1.0 - pdot * pdot).max(0.0).sqrt()))
+        .max(0.0)
+        .sqrt();
     // (angle + delta) / 2 < pi / 2 for sure when the angle is under pi / 2 and delta < 1
     let inside = (sv > 0.0 && delta < 1.0) || 0.5 * (sv.acos() + delta) < PI / 2.0;
     let lh_cone = if inside { c2 * cd - s2 * sd } else { 0.0 };
@@ -540,10 +580,13 @@ impl FastIndex {
                 let mut lobes = Vec::new();
                 let mut escapes = Vec::new();
                 let mut always = Vec::new();
-                for p in row * w..(row + 1) * w {
-                    if !counted[p] {
-                        continue;
-                    }
+                for (p, _) in counted
+                    .iter()
+                    .enumerate()
+                    .skip(row * w)
+                    .take(w)
+                    .filter(|c| *c.1)
+                {
                     let mut ok = true;
                     let (nl, ne) = (lobes.len(), escapes.len());
                     for k in 0..per {
@@ -661,15 +704,7 @@ impl FastIndex {
             }
             c.sub_count = subs.len() - c.sub_first;
         }
-        if std::env::var_os("AG_DEBUG").is_some() {
-            eprintln!("index: {} lobes {} cells {} subs", lobes.len(), cells.len(), subs.len());
-        }
-        let escape_cells = build_cells(
-            &mut escapes,
-            |e| d3(e.1),
-            |_| LobeKind::None,
-            |_, _| {},
-        );
+        let escape_cells = build_cells(&mut escapes, |e| d3(e.1), |_| LobeKind::None, |_, _| {});
         let mut global: [Option<Cell>; 3] = [None, None, None];
         let mut max_radius = 0.0f64;
         for c in &cells {
@@ -727,7 +762,11 @@ impl FastIndex {
             let Some(g) = g else { continue };
             let base = SAFETY * (g.k0 + lum(DVec3::from_array(g.w) * sky) + e * g.kd);
             if base > threshold || g.ks * e <= 0.0 {
-                reach[k] = if base > threshold { PI } else { f64::NEG_INFINITY };
+                reach[k] = if base > threshold {
+                    PI
+                } else {
+                    f64::NEG_INFINITY
+                };
                 continue;
             }
             let need = (threshold / SAFETY - g.k0 - lum(DVec3::from_array(g.w) * sky) - e * g.kd)
@@ -778,7 +817,9 @@ impl FastIndex {
                     for l in &self.lobes[g.first..g.first + g.count] {
                         let w = DVec3::new(l.w[0] as f64, l.w[1] as f64, l.w[2] as f64);
                         let b = SAFETY
-                            * (l.k0 as f64 + lum(w * sky) + e * (l.kd as f64 + ashik_lobe(l, s, half, false)));
+                            * (l.k0 as f64
+                                + lum(w * sky)
+                                + e * (l.kd as f64 + ashik_lobe(l, s, half, false)));
                         if b > threshold {
                             out.push(l.pixel);
                         }

@@ -11,8 +11,9 @@
 //!
 //! Only the pixels that can reach the threshold are shaded at a step: pixels that see the
 //! sky are not counted (the paper measures reflections; `direct` counts them) and, at
-//! -ab 0 with the sun the only source, pixels of plain diffuse plastic or metal are skipped
-//! while twice the largest luminance the sun could give them stays under the threshold.
+//! -ab 0 with the sun the only source, [`fastpath`] bounds every pixel's luminance by its
+//! material's lobe around its mirror direction and finds, over an index of those
+//! directions, the few pixels whose bound reaches the threshold at the step's sun.
 //! The tests check that this finds the same pixels as shading every pixel.
 //!
 //! A study of a scene from a view (the bin `annual-glare` does this plus the files):

@@ -29,6 +29,16 @@ pub enum StudyError {
     Write { file: String, what: String },
     #[error("resolution {0} x {1} out of range (1..=8192)")]
     Resolution(usize, usize),
+    #[error("-ab {0}: the annual study is -ab 0 only: its renderer re-shades stored hits with the sun, the sky and the constant -av, and computes no interreflection, so -ab above 0 would be -ab 0 under another name; render chosen moments with rpict -ab {0} (e.g. the steps of the temporal map) or give -av for the indirect light")]
+    Ambient(i32),
+    #[error("{width} x {height} pixels x {samples} samples need {need_mb} MB for the stored hits and the index, over the {limit_mb} MB limit (-maxmem MB to raise it, or a lower resolution)")]
+    Memory {
+        width: usize,
+        height: usize,
+        samples: usize,
+        need_mb: u64,
+        limit_mb: u64,
+    },
 }
 
 /// The colours of gensky's usual companion glows (Radiance tutorial form; the scene file
@@ -60,6 +70,8 @@ pub struct StudyConfig {
     pub ground_glow: [f64; 3],
     /// Renderer options (rpict's defaults; the study uses -ab 0 as the paper's tower view).
     pub render: RenderOptions,
+    /// Refuse a study whose traced view would take more than this (MB).
+    pub max_memory_mb: u64,
 }
 
 impl StudyConfig {
@@ -80,6 +92,7 @@ impl StudyConfig {
             sky_glow: SKY_GLOW,
             ground_glow: GROUND_GLOW,
             render: rtrace_rs::rpict::rpict_render_defaults(),
+            max_memory_mb: available_memory_mb(),
         }
     }
 
@@ -213,6 +226,26 @@ pub struct Variant {
     pub fast: crate::fastpath::FastIndex,
 }
 
+/// The machine's available memory (MemAvailable of /proc/meminfo) in MB, 16 GB where it
+/// cannot be read: the default limit of a study's traced view.
+pub fn available_memory_mb() -> u64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find_map(|l| l.strip_prefix("MemAvailable:"))
+                .and_then(|v| v.split_whitespace().next()?.parse::<u64>().ok())
+        })
+        .map_or(16 * 1024, |kb| kb / 1024)
+}
+
+/// Bytes a variant holds per pixel with `samples` records per pixel: the records, the
+/// fast path's index entry, solid angle, mask, and the maps' per-pixel hours and counts.
+pub fn memory_per_pixel(samples: usize) -> u64 {
+    let rec = std::mem::size_of::<annual::HitRecord>() as u64;
+    samples as u64 * (rec + crate::fastpath::BYTES_PER_RECORD) + 8 + 1 + 8 + 4
+}
+
 /// A study of one or more scene variants seen from the same view.
 pub struct Study {
     pub config: StudyConfig,
@@ -247,6 +280,21 @@ impl Study {
         let (w, h) = (config.width, config.height);
         if w == 0 || h == 0 || w > 8192 || h > 8192 {
             return Err(StudyError::Resolution(w, h));
+        }
+        if config.render.ambounce != 0 {
+            return Err(StudyError::Ambient(config.render.ambounce));
+        }
+        // what the traced view and its index take per pixel, checked before allocating
+        let need = memory_per_pixel(1) * (w * h) as u64 * scenes.len().max(1) as u64;
+        let limit = config.max_memory_mb.saturating_mul(1 << 20);
+        if need > limit {
+            return Err(StudyError::Memory {
+                width: w,
+                height: h,
+                samples: 1,
+                need_mb: need.div_ceil(1 << 20),
+                limit_mb: config.max_memory_mb,
+            });
         }
         if let Some(m) = &config.mask {
             if m.len() != w * h {
@@ -315,9 +363,7 @@ impl Study {
             return self.step_all(v, ss);
         }
         let skymax = crate::fastpath::sky_radiance_bound(&self.config, sky);
-        let t0 = std::time::Instant::now();
         let cands = v.fast.candidates(ss, skymax, t);
-        let tc = t0.elapsed().as_secs_f64();
         let mut over: Vec<(usize, f64, f64)> = cands
             .par_chunks(256)
             .flat_map_iter(|chunk| {
@@ -336,9 +382,6 @@ impl Study {
             })
             .collect();
         over.sort_unstable_by_key(|&(p, _, _)| p);
-        if std::env::var_os("AG_DEBUG").is_some() {
-            eprintln!("cands {} over {} tc {tc:.6} ts {:.6}", cands.len(), over.len(), t0.elapsed().as_secs_f64() - tc);
-        }
         StepGlare {
             corneal_irradiance: over.iter().map(|&(_, o, l)| o * l).sum::<f64>()
                 / rad_picture::WHITE_EFFICACY,

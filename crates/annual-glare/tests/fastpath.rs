@@ -45,8 +45,11 @@ glossy polygon gl 0 0 12 -6 4 0.1 -3 4 0.1 -3 7 0.1 -6 7 0.1
 tinted polygon box 0 0 12 16 10 0 18 10 0 18 10 2 16 10 2
 ";
 
-fn study(scene: &str, vopts: &str, render: &str, res: usize) -> Study {
+/// A study at 20-minute steps; `threshold` lower than the paper's puts more pixels near
+/// it, where a bound that was not conservative would show.
+fn study(scene: &str, vopts: &str, render: &str, res: usize, threshold: f64) -> Study {
     let mut cfg = StudyConfig::new(view(vopts), res, res);
+    cfg.threshold = threshold;
     cfg.site = Site::from_degrees(40.0, 105.0, 105.0);
     cfg.schedule = annual_glare::schedule::Schedule::new(20).unwrap();
     let r = words(render);
@@ -79,9 +82,17 @@ fn compare(s: &Study, days: &[usize]) -> (f64, usize) {
             .unwrap();
         let (f, a) = (&fast.maps[0], &all.maps[0]);
         assert_eq!(f.temporal_map(), a.temporal_map(), "day {d}: temporal maps");
-        assert_eq!(f.pixel_hours_map(), a.pixel_hours_map(), "day {d}: pixel hours");
+        assert_eq!(
+            f.pixel_hours_map(),
+            a.pixel_hours_map(),
+            "day {d}: pixel hours"
+        );
         assert_eq!(f.total_sr_hours(), a.total_sr_hours(), "day {d}: sr-h");
-        assert_eq!(f.peak_irradiance(), a.peak_irradiance(), "day {d}: irradiance");
+        assert_eq!(
+            f.peak_irradiance(),
+            a.peak_irradiance(),
+            "day {d}: irradiance"
+        );
         assert_eq!(f.hazard_hours(), a.hazard_hours(), "day {d}: hazard");
         total += f.total_sr_hours();
     }
@@ -97,15 +108,15 @@ fn site_file() -> (tempfile::TempDir, String) {
 }
 
 const SITE_VIEW: &str = "-vtv -vp 3 -25 18 -vd 0 1 -0.7 -vu 0 0 1 -vh 80 -vv 70";
-/// 21 March, 21 June, 20 September, 21 December.
-const DAYS: [usize; 4] = [79, 171, 262, 354];
+/// The 21st of every month.
+const DAYS: [usize; 12] = [20, 51, 79, 110, 140, 171, 201, 232, 263, 293, 324, 354];
 
 #[test]
 fn site_default_options_fast_equals_allpix() {
     // rpict's defaults: -dr 1, so the mirror makes virtual suns: the variant is shaded in
     // full every step (the fallback must equal -allpix too)
     let (_d, f) = site_file();
-    let s = study(&f, SITE_VIEW, "-ab 0", 32);
+    let s = study(&f, SITE_VIEW, "-ab 0", 32, 5000.0);
     let (srh, _) = compare(&s, &DAYS);
     assert!(srh > 0.0, "the site has glare on these days");
 }
@@ -115,8 +126,12 @@ fn site_no_relays_sampled_lobes_fast_equals_allpix() {
     // -dr 0 (no virtual suns: the fast path applies), -st 0 (ashik2 and the rough metal
     // send sampled specular rays: the escaping-ray bound and test), -dj .5 (jittered sun)
     let (_d, f) = site_file();
-    for render in ["-ab 0 -dr 0", "-ab 0 -dr 0 -st 0", "-ab 0 -dr 0 -st 0 -dj .5"] {
-        let s = study(&f, SITE_VIEW, render, 32);
+    for render in [
+        "-ab 0 -dr 0",
+        "-ab 0 -dr 0 -st 0",
+        "-ab 0 -dr 0 -st 0 -dj .5",
+    ] {
+        let s = study(&f, SITE_VIEW, render, 32, 5000.0);
         assert!(s.variants[0].fast.eligible, "{render}");
         let (srh, indexed) = compare(&s, &DAYS);
         assert!(srh > 0.0, "{render}: the site has glare on these days");
@@ -137,11 +152,11 @@ fn pv_array_fisheye_and_tilted_views_fast_equals_allpix() {
         .into_owned();
     for vopts in [
         "-vta -vp -15 6.7 8 -vd 15 0 -7 -vu 0 0 1 -vh 180 -vv 180",
-        "-vtv -vp 0 -12 6 -vd 0 1 -0.5 -vu 0.2 0 1 -vh 60 -vv 45",
+        "-vtv -vp -20 6.7 10 -vd 1 0 -0.45 -vu 0.2 0 1 -vh 60 -vv 45",
     ] {
-        let s = study(&pv, vopts, "-ab 0 -dj 0", 40);
+        let s = study(&pv, vopts, "-ab 0 -dj 0", 40, 30_000.0);
         assert!(s.variants[0].fast.eligible);
-        let (srh, _) = compare(&s, &[79, 171, 354]);
+        let (srh, _) = compare(&s, &DAYS);
         assert!(srh > 0.0, "{vopts}: glare on these days");
     }
 }
