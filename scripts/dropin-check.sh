@@ -1,13 +1,15 @@
 #!/bin/bash
 # The drop-in check: one shell script written for Radiance (gensky, xform, getbbox, oconv,
-# getinfo, rtrace | rcalc, rpict, pvalue, evalglare, and Radiance's own `rad` driving oconv
-# and rpict) runs twice, once with this project's binaries first on PATH and once with the
-# reference Radiance alone, and the results are compared:
+# getinfo, rtrace | rcalc, rpict, pvalue, evalglare, Radiance's own `rad` driving oconv
+# and rpict, and Radiance's mkillum and rcontrib on our octrees) runs twice, once with this
+# project's binaries first on PATH and once with the reference Radiance alone, and the
+# results are compared:
 #   text that must be identical (gensky, xform, getbbox, getinfo -d, picture sizes),
 #   numbers within a stated tolerance (illuminances, mean luminance, DGP),
 #   pictures by Radiance's own render-test criterion (pfilt -1 -r 1 to 128 pixels, then
 #   radcompare -rel 0.007 -rms 0.1 -max 1.5).
-# Tools we do not make (pfilt, total, rad, vwrays) come from the reference in both runs.
+# Tools we do not make (pfilt, total, rad, vwrays) come from the reference in both runs, and
+# so do mkillum and rcontrib, which read the octrees our oconv made in the first run.
 # Exit status 0 when everything agrees. Usage: scripts/dropin-check.sh [workdir]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -83,6 +85,15 @@ OCTREE= room.oct
 PICTURE= room
 RIF
 rad -s room.rif
+# our oconv's octree read by Radiance tools we do not ship: mkillum and rcontrib
+cat > win.rad <<'RAD'
+#@mkillum i=room_win c=a d=0 s=16
+void glass win_glass 0 0 3 .9 .9 .9
+win_glass polygon win 0 0 12 5 1.5 1  5 2.5 1  5 2.5 2  5 1.5 2
+RAD
+oconv sky.rad skyenv.rad room.rad > illum.oct
+mkillum -ab 1 -ad 64 -as 0 -aa 0 illum.oct < win.rad > win_illum.rad
+rcontrib -h -I+ -ab 1 -ad 64 -lw 1e-3 -m skyglow scene.oct < points.txt > contrib.txt
 JOB
 
 run() {
@@ -127,5 +138,10 @@ criterion fisheye.hdr
 for d in ref ours; do sed -n 's/^dgp[^:]*: *//p' "$W/$d/glare.txt" | cut -d' ' -f1 > "$W/$d/dgp.txt"; done
 close dgp.txt 0.02
 criterion room_def.hdr
+# the same octrees from both oconvs, so the reference mkillum and rcontrib print the same
+same win_illum.rad
+same contrib.txt
+cmp -s "$W/ref/illum.oct" "$W/ours/illum.oct" && cmp -s "$W/ref/scene.oct" "$W/ours/scene.oct" &&
+  echo "same       illum.oct scene.oct (byte for byte)" || { echo "DIFFERENT  octrees"; fail=1; }
 echo "work files in $W"
 exit $fail

@@ -180,7 +180,9 @@ impl BoundingBox {
         Ok(())
     }
 
-    fn instance_cube(
+    /// The bounding cube of an instance's octree or a mesh's file (Radiance `getinstance`
+    /// and `getmeshinst` with IO_BOUNDS), looked up on the search path.
+    pub fn instance_cube(
         &self,
         p: &PrimitiveRef<'_>,
         ctx: &BoxContext,
@@ -265,6 +267,27 @@ pub fn octree_cube(bytes: &[u8], magic: i64) -> Option<(DVec3, f64)> {
 /// Radiance `getface`: checks the count, drops a closing vertex equal to the first, and
 /// warns about zero area and non-planar vertices. Returns the vertex count used.
 fn face_vertex_count(p: &PrimitiveRef<'_>, ctx: &mut BoxContext) -> Result<usize, ParseError> {
+    Ok(face_shape(p, ctx)?.nv)
+}
+
+/// What Radiance's `getface` derives from a polygon's vertices.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FaceShape {
+    /// Vertices used (a last vertex equal to the first is dropped).
+    pub nv: usize,
+    /// Unit normal (zero for a face of zero area).
+    pub norm: DVec3,
+    /// Mean of the vertices' distances along the normal.
+    pub offset: f64,
+    /// Area (0 when degenerate).
+    pub area: f64,
+    /// The axis of the normal's largest component (the 2D projection `inface` uses).
+    pub ax: usize,
+}
+
+/// Radiance `getface` (face.c): vertex count, normal, area, offset and projection axis,
+/// with its warnings ("zero area", "non-planar vertex").
+pub fn face_shape(p: &PrimitiveRef<'_>, ctx: &mut BoxContext) -> Result<FaceShape, ParseError> {
     let a = p.rargs;
     if a.len() < 9 || !a.len().is_multiple_of(3) {
         return Err(fatal(p, "bad # arguments"));
@@ -285,7 +308,13 @@ fn face_vertex_count(p: &PrimitiveRef<'_>, ctx: &mut BoxContext) -> Result<usize
     let area = normalize(&mut norm);
     if area == 0.0 {
         (ctx.warn)(&obj_msg(p, "zero area"));
-        return Ok(nv);
+        return Ok(FaceShape {
+            nv,
+            norm,
+            offset: 0.0,
+            area: 0.0,
+            ax: 0,
+        });
     }
     let mut badvert = 0;
     let mut offset = norm.dot(v0);
@@ -300,10 +329,21 @@ fn face_vertex_count(p: &PrimitiveRef<'_>, ctx: &mut BoxContext) -> Result<usize
         badvert += usize::from(bad);
         offset += d1;
     }
+    offset /= nv as f64;
     if nv > 3 && badvert > 0 {
         (ctx.warn)(&obj_msg(p, "non-planar vertex"));
     }
-    Ok(nv)
+    let mut ax = usize::from(norm.y.abs() > norm.x.abs());
+    if norm.z.abs() > norm[ax].abs() {
+        ax = 2;
+    }
+    Ok(FaceShape {
+        nv,
+        norm,
+        offset,
+        area: area * 0.5,
+        ax,
+    })
 }
 
 /// Radiance's `fcross`, component order as in fvect.c.
@@ -315,18 +355,25 @@ fn fcross(a: DVec3, b: DVec3) -> DVec3 {
     )
 }
 
-struct ConeShape {
-    p0: DVec3,
-    p1: DVec3,
-    r0: f64,
-    r1: f64,
-    axis: DVec3,
+/// What Radiance's `getcone` derives from a cone, cup, cylinder, tube or ring.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConeShape {
+    /// The end with the smaller radius (`CO_P0`) and the other end (`CO_P1`).
+    pub p0: DVec3,
+    pub p1: DVec3,
+    pub r0: f64,
+    pub r1: f64,
+    /// Unit axis from p0 to p1 (a ring's normal).
+    pub axis: DVec3,
 }
 
 /// Radiance `getcone`'s argument handling: radius signs (negative turns a cone into a
 /// cup), ordering of the ends by radius, equal radii making a cylinder, and the axis.
 /// `None` when Radiance warns and skips the object (illegal radii, unknown orientation).
-fn cone_shape(p: &PrimitiveRef<'_>, ctx: &mut BoxContext) -> Result<Option<ConeShape>, ParseError> {
+pub fn cone_shape(
+    p: &PrimitiveRef<'_>,
+    ctx: &mut BoxContext,
+) -> Result<Option<ConeShape>, ParseError> {
     let a = p.rargs;
     let ring = p.kind == ObjType::Ring;
     let pt = |i: usize| DVec3::new(a[i], a[i + 1], a[i + 2]);

@@ -41,6 +41,7 @@ pub mod instance;
 pub mod material;
 pub mod mist;
 pub mod oconv;
+pub mod oconv_tree;
 pub mod octree_file;
 pub mod options;
 pub mod patterns;

@@ -39,8 +39,17 @@ pub fn scene_cube(
     prims: &[Primitive],
     given: Option<(DVec3, f64)>,
 ) -> Result<(DVec3, f64), String> {
+    scene_cube_with(prims, given, Box::new(|_| {}))
+}
+
+/// [`scene_cube`] with add2bbox's warnings passed to `warn`.
+pub fn scene_cube_with(
+    prims: &[Primitive],
+    given: Option<(DVec3, f64)>,
+    warn: Box<dyn FnMut(&str)>,
+) -> Result<(DVec3, f64), String> {
     let mut bb = BoundingBox::default();
-    let mut ctx = BoxContext::from_env(Box::new(|_| {}));
+    let mut ctx = BoxContext::from_env(warn);
     for p in prims {
         let Some(kind) = ObjType::from_name(&p.kind) else {
             continue;

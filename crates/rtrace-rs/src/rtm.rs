@@ -254,6 +254,16 @@ pub(crate) fn read_binary_scene(
         for _ in 0..nf {
             rargs.push(rd.flt()?);
         }
+        // readobj stores `inherit alias a b` (and an alias whose modifier is its target's)
+        // as the alias with b's object number for modifier and no string argument
+        let (modifier, sargs) = if kind == "alias" && sargs.is_empty() {
+            ("inherit".to_string(), vec![modifier])
+        } else {
+            (modifier, sargs)
+        };
+        if kind == "alias" && sargs.len() != 1 {
+            return Err(rd.err("bad alias"));
+        }
         out.push(Primitive {
             modifier,
             kind: kind.to_string(),
