@@ -108,6 +108,19 @@ pub struct Program {
     /// Whether warnings met while folding constants are printed (rcalc -w turns them off).
     pub(crate) parse_warnings: crate::Warnings,
     pub(crate) library: HashMap<&'static str, Builtin>,
+    /// calcomp's E_REDEFW (the renderer's function files, not rcalc): warn when a name is
+    /// defined again with a different expression.
+    pub(crate) redefine_warnings: bool,
+    /// How many such warnings were printed.
+    pub(crate) redefinitions: usize,
+}
+
+/// Whether a definition is a constant (`x : e`, `f(a) : e`).
+fn old_constant(d: Def) -> bool {
+    matches!(
+        d,
+        Def::Var { constant: true, .. } | Def::Func { constant: true, .. }
+    )
 }
 
 /// The context mark of calcomp names (`` ` ``).
@@ -137,6 +150,8 @@ impl Program {
             allow_outputs: true,
             fold_constants: false,
             parse_warnings: crate::Warnings::Print,
+            redefine_warnings: false,
+            redefinitions: 0,
             library: HashMap::new(),
         };
         for b in Builtin::STANDARD {
@@ -180,6 +195,18 @@ impl Program {
     /// Whether warnings met while folding constants at parse time are printed.
     pub fn set_parse_warnings(&mut self, w: crate::Warnings) {
         self.parse_warnings = w;
+    }
+
+    /// Warn on stderr when a definition replaces a different one, as the renderer's
+    /// calcomp does (E_REDEFW): "`name`: constant redefined" when the old one was a
+    /// constant (`:`), "`name`: redefined" otherwise. rcalc leaves this off.
+    pub fn set_redefine_warnings(&mut self, on: bool) {
+        self.redefine_warnings = on;
+    }
+
+    /// How many redefinition warnings [`Program::set_redefine_warnings`] printed.
+    pub fn redefinition_warnings(&self) -> usize {
+        self.redefinitions
     }
 
     /// Make one builtin available (relinks symbols already referenced by that name).
@@ -459,8 +486,80 @@ impl Program {
     pub(crate) fn define(&mut self, name: &str, def: Def, loc: Option<std::sync::Arc<str>>) {
         let q = self.qualify(name);
         let id = self.insert_exact(&q);
+        if self.redefine_warnings {
+            let old = self.syms[id as usize].def;
+            // calcomp epcmp: the definition type (= or :) and the folded expression
+            let differ = match (old, def) {
+                (Def::Var { .. } | Def::Func { .. }, _)
+                    if old_constant(old) != old_constant(def) =>
+                {
+                    true
+                }
+                (Def::Var { body: a, .. }, Def::Var { body: b, .. }) => !self.same_expr(a, b),
+                (Def::Func { body: a, .. }, Def::Func { body: b, .. }) => !self.same_expr(a, b),
+                (Def::Var { .. }, Def::Func { .. }) | (Def::Func { .. }, Def::Var { .. }) => true,
+                _ => false,
+            };
+            if differ {
+                let what = if old_constant(old) {
+                    "constant redefined"
+                } else {
+                    "redefined"
+                };
+                eprintln!("{}: {q}: {what}", rad_cli::progname());
+                self.redefinitions += 1;
+            }
+        }
         self.syms[id as usize].def = def;
         self.syms[id as usize].loc = loc;
+    }
+
+    /// calcomp epcmp, negated: two expression trees alike (numbers within 1e-12
+    /// relatively, references to the same symbol, parameter or channel).
+    fn same_expr(&self, a: u32, b: u32) -> bool {
+        let (na, nb) = (self.nodes[a as usize], self.nodes[b as usize]);
+        match (na, nb) {
+            (Node::Num(x), Node::Num(y)) => {
+                if y == 0.0 {
+                    x == 0.0
+                } else {
+                    let d = x / y;
+                    (0.999999999999..=1.000000000001).contains(&d)
+                }
+            }
+            (Node::Var(x), Node::Var(y)) => x == y,
+            (Node::Param(x), Node::Param(y)) | (Node::Chan(x), Node::Chan(y)) => x == y,
+            (Node::Neg(x), Node::Neg(y)) => self.same_expr(x, y),
+            (Node::Add(a1, a2), Node::Add(b1, b2))
+            | (Node::Sub(a1, a2), Node::Sub(b1, b2))
+            | (Node::Mul(a1, a2), Node::Mul(b1, b2))
+            | (Node::Div(a1, a2), Node::Div(b1, b2))
+            | (Node::Pow(a1, a2), Node::Pow(b1, b2)) => {
+                self.same_expr(a1, b1) && self.same_expr(a2, b2)
+            }
+            (
+                Node::Call {
+                    callee: ca,
+                    first_arg: fa,
+                    nargs: n,
+                },
+                Node::Call {
+                    callee: cb,
+                    first_arg: fb,
+                    nargs: m,
+                },
+            ) => {
+                ca == cb
+                    && n == m
+                    && (0..n).all(|k| {
+                        self.same_expr(
+                            self.call_args[(fa + k) as usize],
+                            self.call_args[(fb + k) as usize],
+                        )
+                    })
+            }
+            _ => false,
+        }
     }
 
     pub(crate) fn sym_loc(&self, id: u32) -> Option<&str> {

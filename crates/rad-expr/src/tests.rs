@@ -74,6 +74,29 @@ fn definitions_forward_references_and_redefinition() {
 }
 
 #[test]
+fn redefinition_warnings_as_the_renderer_prints_them() {
+    // the reference rtrace 6.0a on a function file of these lines printed 4 warnings:
+    // a`t: constant redefined, b`t, c`t and f`t: redefined (g's renamed parameter, and
+    // h and m, equal once constants are folded, gave none)
+    let mut p = Program::new();
+    p.set_fold_constants(true);
+    p.load_str("PI : 3.14159265358979323846;", "init").unwrap();
+    p.set_redefine_warnings(true);
+    p.set_context("t");
+    p.load_str(
+        "a:1; a=1; b=1; b:1; c=1; c:2; f(x)=x; f(x)=2*x; g(x)=x; g(y)=y; \
+         h=PI*2; h=2*PI; k=sin(1); k=sin(1); m=3; m=2+1;",
+        "t.cal",
+    )
+    .unwrap();
+    assert_eq!(p.redefinition_warnings(), 4);
+    // rcalc leaves them off
+    let mut q = Program::new();
+    q.load_str("a:1; a:2;", "e").unwrap();
+    assert_eq!(q.redefinition_warnings(), 0);
+}
+
+#[test]
 fn self_reference_reads_previous_value() {
     // rcalc -e '$1=x;x=x+1' prints 1 2 3 on three records.
     let mut p = Program::new();

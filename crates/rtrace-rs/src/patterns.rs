@@ -66,6 +66,8 @@ impl FuncEnv {
         // on RAYPATH, define the argument shorthands function files rely on most
         let have =
             rad_expr::find_file("rayinit.cal").is_some() && prog.load_file("rayinit.cal").is_ok();
+        // func.c initfunc sets E_REDEFW: a function file redefining a name warns (-w off)
+        prog.set_redefine_warnings(crate::rtrace::diagnostics::warnings());
         if !have {
             let mut s = String::from("AC = arg(0); PI : 3.14159265358979323846; DEGREE : PI/180;");
             for i in 1..=10 {

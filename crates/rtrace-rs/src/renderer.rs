@@ -527,6 +527,23 @@ impl<'r> Tracer<'r> {
         } else {
             self.hit_source_object(so, r)
         };
+        if sflags & SVIRTUAL == 0 {
+            use std::sync::atomic::Ordering::Relaxed;
+            let ctr = &self.srcs[r.rsrc as usize].aim_success;
+            if hit {
+                // count successes only while no failure has been reported
+                let _ = ctr.fetch_update(Relaxed, Relaxed, |v| (v >= 0).then_some(v + 1));
+            } else if let Ok(v) = ctr.fetch_update(Relaxed, Relaxed, |v| {
+                (v >= 0).then_some(v - source::AIMREQT)
+            }) {
+                if v - source::AIMREQT < 0 {
+                    crate::rtrace::diagnostics::warning(format!(
+                        "aiming failure for light source \"{}\"",
+                        scene.objects[so as usize].name
+                    ));
+                }
+            }
+        }
         if hit {
             if let HitObj::Obj(o) = r.ro {
                 let m = scene.objects[o as usize].modifier;

@@ -56,7 +56,15 @@ pub struct SrcRec {
     /// For a virtual source: which of its relay's projections made it (Radiance
     /// `sa.sv.pn`; always 0 for a mirror, 0 or 1 for prism2).
     pub relay_proj: u8,
+    /// Radiance `sa.success`: aims that reached the source count up, misses down by
+    /// AIMREQT, and "aiming failure" is warned once when it goes negative. Shared by the
+    /// clones each thread's tracer holds (so which ray warns can depend on thread order,
+    /// not whether the warning comes at 1 thread).
+    pub aim_success: std::sync::Arc<std::sync::atomic::AtomicI64>,
 }
+
+/// Radiance source.h AIMREQT: required aim success per failure.
+pub const AIMREQT: i64 = 100;
 
 impl SrcRec {
     pub fn snorm(&self) -> DVec3 {
@@ -140,6 +148,14 @@ pub fn mark_sources(scene: &Scene) -> Result<Vec<SrcRec>, SceneError> {
             sflags: 0,
             relayed: None,
             relay_proj: 0,
+            // srcsupp.c: warn on the second failure (a cylinder's fourth)
+            aim_success: std::sync::Arc::new(std::sync::atomic::AtomicI64::new(
+                if matches!(shape, Shape::Cone(c) if c.kind == ConeKind::Cylinder) {
+                    4 * AIMREQT - 1
+                } else {
+                    2 * AIMREQT - 1
+                },
+            )),
         };
         match shape {
             Shape::Face(f) => {

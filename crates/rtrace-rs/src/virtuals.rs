@@ -422,6 +422,8 @@ fn project_source(
         sflags: nsflags,
         relayed: Some(sn),
         relay_proj: pn,
+        // a virtual source's aims are not counted (srcvalue returns before)
+        aim_success: Default::default(),
     };
     Some((rec, ocent, maxrad2))
 }

@@ -233,16 +233,20 @@ fn oconv_mesh_scene(dir: &Path, rtm: &str) -> PathBuf {
 }
 
 #[test]
-fn truncated_mesh_cache_in_our_scene_file_is_a_fatal_error() {
+fn truncated_frozen_octree_of_our_oconv_is_a_fatal_error() {
     let dir = tempfile::tempdir().unwrap();
     let oct = oconv_mesh_scene(dir.path(), "smooth.rtm");
-    let data = std::fs::read(&oct).unwrap();
-    // the scene text follows Radiance's octree prefix (which has NULs of its own) and ends
-    // at the NUL before the mesh cache
-    let magic = b"#?RTRACE-RS-SCENE";
-    let text = data.windows(magic.len()).position(|w| w == magic).unwrap();
-    let nul = text + data[text..].iter().position(|&c| c == 0).unwrap();
-    for cut in [nul + 5, nul + 30, (nul + data.len()) / 2, data.len() - 1] {
+    let rad = dir.path().join("m.rad");
+    let out = Command::new(env!("CARGO_BIN_EXE_oconv"))
+        .arg("-f")
+        .arg(&rad)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let data = out.stdout;
+    // cut in the tree, in the type list and in the objects (readoct: "truncated octree")
+    let body = data.windows(2).position(|w| w == b"\n\n").unwrap() + 2;
+    for cut in [body + 40, data.len() - 200, data.len() - 30, data.len() - 1] {
         std::fs::write(&oct, &data[..cut]).unwrap();
         let out = rtrace(
             &["-h-".to_string(), oct.to_string_lossy().into_owned()],
@@ -251,7 +255,7 @@ fn truncated_mesh_cache_in_our_scene_file_is_a_fatal_error() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success(), "cut at {cut} accepted");
         assert!(
-            err.starts_with("rtrace: fatal - ") && err.contains("mesh cache"),
+            err.starts_with("rtrace: fatal - ") && err.contains("truncated"),
             "cut at {cut}: {err}"
         );
     }
