@@ -114,12 +114,13 @@ while read -r dir out args; do
 done < "$G/cases.txt"
 echo "wrote $n reference octrees to $G"
 
-# live: the reference and ours on the suite's original files (commands run by both)
+# live: the reference and ours on the suite's original files (commands run by both; the
+# dielectric and prism rifs need vase.rtm, which the suite does not ship)
 OURS=$root/target/release/oconv
 if [ -x "$OURS" ]; then
     cp -r "$SRC" "$tmp/orig"
     same=0 all=0
-    for r in glass inst mirror mist mixtex patterns tfunc trans trans2; do
+    for r in glass inst mesh mirror mist mixtex patterns tfunc trans trans2; do
         args=$(cd "$SRC" && PATH=$R:$PATH rad -n $r.rif 2>/dev/null | grep -E '^\s*oconv' |
             head -1 | sed 's/^\s*oconv //; s/ > .*//')
         for opt in "" "-f"; do

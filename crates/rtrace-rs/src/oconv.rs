@@ -10,20 +10,32 @@ use std::borrow::Cow;
 use std::collections::HashMap;
 use std::io::Write;
 use std::sync::Arc;
+
 /// Write primitives back as scene text (one primitive per line group).
 pub fn write_primitives(w: &mut impl Write, prims: &[Primitive]) -> std::io::Result<()> {
+    // identifiers and strings quoted so that they read back unchanged ("porsche #1")
+    use rad_parse::quote::scene_word as q;
     for p in prims {
         if p.kind == "alias" {
-            writeln!(w, "{} alias {} {}", p.modifier, p.name, p.sargs[0])?;
+            writeln!(
+                w,
+                "{} alias {} {}",
+                q(&p.modifier),
+                q(&p.name),
+                q(&p.sargs[0])
+            )?;
             continue;
         }
-        write!(w, "{} {} {}\n{}", p.modifier, p.kind, p.name, p.sargs.len())?;
+        write!(
+            w,
+            "{} {} {}\n{}",
+            q(&p.modifier),
+            p.kind,
+            q(&p.name),
+            p.sargs.len()
+        )?;
         for s in &p.sargs {
-            if s.is_empty() || s.contains(char::is_whitespace) {
-                write!(w, " \"{s}\"")?;
-            } else {
-                write!(w, " {s}")?;
-            }
+            write!(w, " {}", q(s))?;
         }
         write!(w, "\n{}", p.iargs.len())?;
         for i in &p.iargs {
@@ -106,30 +118,6 @@ const FROZEN_TYPES: [&str; 59] = [
 
 /// Radiance's OMARGIN and MAXOBJFIL.
 const MAXOBJFIL: usize = 255;
-
-/// Radiance fputword: a word quoted when it holds white space or an inner quote.
-fn put_word(out: &mut Vec<u8>, s: &str) {
-    let b = s.as_bytes();
-    let mut space = false;
-    let mut quote = 0u8;
-    for (k, &c) in b.iter().enumerate() {
-        if c.is_ascii_whitespace() || c == 0x0b {
-            space = true;
-        } else if k > 0 && c == b'"' && k + 1 < b.len() {
-            quote = b'\'';
-        } else if k > 0 && c == b'\'' && k + 1 < b.len() {
-            quote = b'"';
-        }
-    }
-    if space || quote != 0 {
-        let q = if quote == 0 { b'"' } else { quote };
-        out.push(q);
-        out.extend_from_slice(b);
-        out.push(q);
-    } else {
-        out.extend_from_slice(b);
-    }
-}
 
 /// Radiance portio putflt: a 31-bit mantissa (frexp() * 0x7fffffff, truncated) in 4
 /// bytes and the binary exponent in 1.
@@ -457,7 +445,10 @@ pub fn run(args: &[String], out: &mut impl Write) -> Result<(), String> {
                 i += 1
             }
             Some(b'f') => frozen = true,
-            Some(b'w') => nowarn = true,
+            Some(b'w') => {
+                nowarn = true;
+                crate::rtrace::diagnostics::set_warnings(false)
+            }
             _ => return Err(format!("unknown option: '{a}'")),
         }
         i += 1;
@@ -499,8 +490,9 @@ pub fn run(args: &[String], out: &mut impl Write) -> Result<(), String> {
     }
     let mut prog = vec!["oconv".to_string()];
     prog.extend(args.iter().cloned());
+    // printargs: each word quoted as Radiance's fputword quotes it
     for (k, w) in prog.iter().enumerate() {
-        put_word(&mut header, w);
+        header.extend_from_slice(rad_picture::headerio::quote_word(w).as_bytes());
         header.push(if k + 1 < prog.len() { b' ' } else { b'\n' });
     }
     header.extend_from_slice(b"FORMAT=Radiance_octree\n\n");
@@ -515,7 +507,7 @@ pub fn run(args: &[String], out: &mut impl Write) -> Result<(), String> {
     if names.len() + to_load.iter().filter(|f| *f != "-").count() > MAXOBJFIL {
         return Err("too many scene files".into());
     }
-    prims.extend(scene_input::load_files(&to_load).map_err(|e| e.to_string())?);
+    prims.extend(scene_input::load_inputs(&to_load, true).map_err(|e| e.to_string())?);
     if to_load.iter().any(|f| f == "-") {
         frozen = true;
     }
