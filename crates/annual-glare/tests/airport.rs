@@ -92,8 +92,8 @@ fn airport_matches_reference_radiance_goldens() {
             when[1].parse().unwrap(),
             (hour * 60.0).round() / 60.0,
         );
-        let ss = cfg.sun_sky(&cfg.sky_at(&step).unwrap());
-        let ours = study.step_over(v, &ss).solid_angle();
+        let sky = cfg.sky_at(&step).unwrap();
+        let ours = study.step_over(v, &cfg.sun_sky(&sky), &sky).solid_angle();
         let pic = rad_picture::Picture::read(&dir.join(format!("{name}.hdr"))).unwrap();
         assert_eq!((pic.width, pic.height), (w, h));
         let mut reference = 0.0;
@@ -183,7 +183,7 @@ fn airport_fast_path_matches_full_rpict_renders_at_50_steps() {
             continue;
         };
         n += 1;
-        let ours = study.step_over(v, &cfg.sun_sky(&sky)).solid_angle();
+        let ours = study.step_over(v, &cfg.sun_sky(&sky), &sky).solid_angle();
         let pic = render_at(st.month, st.day, st.hour);
         let mut full = 0.0;
         for y in 0..h {
