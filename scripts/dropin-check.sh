@@ -8,11 +8,9 @@
 #   numbers within a stated tolerance (illuminances, mean luminance, DGP),
 #   pictures by Radiance's own render-test criterion (pfilt -1 -r 1 to 128 pixels, then
 #   radcompare -rel 0.007 -rms 0.1 -max 1.5).
-# pcomb, total, vwrays and genbox are ours in our run; the only reference tools left in it
-# are rad (the driver) and pfilt (which rad calls, and which this check uses to reduce
-# pictures before comparing them).
-# mkillum and rcontrib come from the reference in both runs: they read the octrees our oconv
-# made in the first run.
+# pcomb, total, vwrays and genbox are ours in our run; the reference tools left in it are
+# rad (the driver), pfilt (which rad calls, and which this check uses to reduce pictures
+# before comparing them), and mkillum and rcontrib, which read the octrees our oconv made.
 # Exit status 0 when everything agrees. Usage: scripts/dropin-check.sh [workdir]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
