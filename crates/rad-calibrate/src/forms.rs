@@ -27,8 +27,9 @@ pub enum Units {
     Time,
 }
 
-/// Words in a column name that mark an angle in degrees.
-const ANGLE_WORDS: [&str; 6] = ["angle", "incidence", "theta", "zenith", "altitude", "deg"];
+/// Words in a column name that mark an angle of incidence in degrees (a solar altitude is
+/// an elevation, not an incidence: no Fresnel or lobe form for it).
+const ANGLE_WORDS: [&str; 5] = ["angle", "incidence", "theta", "zenith", "deg"];
 /// Words that mark a radius, an air mass, a time axis.
 const RADIUS_WORDS: [&str; 2] = ["radius", "radial"];
 const AIR_MASS_WORDS: [&str; 3] = ["air_mass", "airmass", "air mass"];

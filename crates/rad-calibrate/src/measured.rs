@@ -54,10 +54,17 @@ fn missing_to_nan(v: f64) -> f64 {
 /// Horiz, Global Horiz (tracker or platform)).
 pub fn read_midc_csv(path: &Path) -> Result<Vec<IrradianceSample>, MeasuredError> {
     let file = path.display().to_string();
-    let mut reader = csv::Reader::from_path(path).map_err(|e| MeasuredError::Io {
+    let text = std::fs::read_to_string(path).map_err(|source| MeasuredError::Io {
         file: file.clone(),
-        source: std::io::Error::other(e.to_string()),
+        source,
     })?;
+    parse_midc_csv(&text, &file)
+}
+
+/// [`read_midc_csv`] on text (the file's name for messages).
+pub fn parse_midc_csv(text: &str, file: &str) -> Result<Vec<IrradianceSample>, MeasuredError> {
+    let file = file.to_string();
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
     let header = reader
         .headers()
         .map_err(|e| MeasuredError::Format {
@@ -135,6 +142,12 @@ pub fn read_solrad(path: &Path) -> Result<Vec<IrradianceSample>, MeasuredError> 
         file: file.clone(),
         source,
     })?;
+    parse_solrad(&text, &file)
+}
+
+/// [`read_solrad`] on text (the file's name for messages).
+pub fn parse_solrad(text: &str, file: &str) -> Result<Vec<IrradianceSample>, MeasuredError> {
+    let file = file.to_string();
     let mut samples = Vec::new();
     for (i, row) in text.lines().enumerate().skip(2) {
         let line = i + 1;

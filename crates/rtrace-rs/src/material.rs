@@ -213,6 +213,7 @@ pub fn build(
                 scolor: col(&p.rargs[3..]),
                 upow: p.rargs[6],
                 vpow: p.rargs[7],
+                lobe: LobeByIncidence::from_funcfile(&p.sargs[3])?,
             })
         }
         "mirror" => {
@@ -1090,6 +1091,90 @@ pub struct Ashik2 {
     pub scolor: Color,
     pub upow: f64,
     pub vpow: f64,
+    /// This project's addition: the lobe width's dependence on incidence, from four
+    /// variables of the function file (which Radiance's ashik2 loads and ignores).
+    pub lobe: Option<LobeByIncidence>,
+}
+
+/// An ashik2 lobe whose exponents follow the angle of incidence, as the seed paper
+/// measured its PV cover (Table 1: exponent 3500 at 12 degrees, 175 at 76 degrees). Given
+/// by four variables of the material's function file (its fourth string argument):
+/// `ashik2_lobe_theta1`, `ashik2_lobe_n1`, `ashik2_lobe_theta2`, `ashik2_lobe_n2`
+/// (degrees, exponents). Radiance's ashik2 loads that file and ignores them (it refuses
+/// any integer or extra real argument), so the scene stays valid for the reference. The
+/// material's exponents hold at theta1 and scale as (cos theta / cos theta1)^p, p =
+/// ln(n2 / n1) / ln(cos theta2 / cos theta1), so that n1 at theta1 becomes n2 at theta2
+/// (a half beam spread growing about as 1/cos theta, the projected roughness).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LobeByIncidence {
+    pub reference_cos: f64,
+    pub cos_exponent: f64,
+}
+
+impl LobeByIncidence {
+    /// Names of the function-file variables, in the order theta1, n1, theta2, n2.
+    pub const VARIABLES: [&'static str; 4] = [
+        "ashik2_lobe_theta1",
+        "ashik2_lobe_n1",
+        "ashik2_lobe_theta2",
+        "ashik2_lobe_n2",
+    ];
+
+    /// The lobe through (theta1, n1) and (theta2, n2): both angles in [0, 90) degrees
+    /// and distinct, both exponents positive.
+    pub fn new(theta1: f64, n1: f64, theta2: f64, n2: f64) -> Result<LobeByIncidence, String> {
+        let ok = |t: f64| (0.0..90.0).contains(&t);
+        if !ok(theta1) || !ok(theta2) || theta1 == theta2 || !(n1 > 0.0) || !(n2 > 0.0) {
+            return Err(format!(
+                "bad lobe ({} {theta1} {} {n1} {} {theta2} {} {n2}): angles in [0, 90) \
+                 degrees and distinct, exponents positive expected",
+                Self::VARIABLES[0],
+                Self::VARIABLES[1],
+                Self::VARIABLES[2],
+                Self::VARIABLES[3]
+            ));
+        }
+        let (c1, c2) = (theta1.to_radians().cos(), theta2.to_radians().cos());
+        Ok(LobeByIncidence {
+            reference_cos: c1,
+            cos_exponent: (n2 / n1).ln() / (c2 / c1).ln(),
+        })
+    }
+
+    /// The lobe the function file defines (None when it defines none of the four
+    /// variables, or is `.`); an error when it defines some but not all, or bad values.
+    pub fn from_funcfile(file: &str) -> Result<Option<LobeByIncidence>, String> {
+        if file == "." {
+            return Ok(None);
+        }
+        let mut prog = rad_expr::Program::new();
+        if prog.load_file(file).is_err() {
+            // the orientation's own loading reports a missing or broken file
+            return Ok(None);
+        }
+        let defined: Vec<bool> = Self::VARIABLES
+            .iter()
+            .map(|v| prog.is_var_defined(v))
+            .collect();
+        if !defined.iter().any(|&d| d) {
+            return Ok(None);
+        }
+        let mut ev = rad_expr::Evaluator::new(&prog);
+        let mut v = [0.0; 4];
+        for (k, name) in Self::VARIABLES.iter().enumerate() {
+            v[k] = ev
+                .eval_var_named(name)
+                .map_err(|e| format!("{file}: {name}: {e}"))?;
+        }
+        Self::new(v[0], v[1], v[2], v[3])
+            .map(Some)
+            .map_err(|e| format!("{file}: {e}"))
+    }
+
+    /// The factor on the exponents at an incidence of cosine `pdot`.
+    pub fn scale(&self, pdot: f64) -> f64 {
+        (pdot / self.reference_cos).powf(self.cos_exponent)
+    }
 }
 
 #[inline]
@@ -1164,6 +1249,11 @@ impl Ashik2 {
             pdot,
             rdir: r.dir,
         };
+        if let Some(lobe) = &self.lobe {
+            let s = lobe.scale(nd.pdot);
+            nd.upow *= s;
+            nd.vpow *= s;
+        }
         if bright(nd.scolor) > FTINY {
             nd.specfl |= SPA_REFL;
             if specthresh >= bright(nd.scolor) - FTINY {

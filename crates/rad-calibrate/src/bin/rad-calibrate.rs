@@ -49,7 +49,7 @@ impl Common {
 enum Command {
     /// Rows of a CSV file: observed and predicted columns and candidate columns. A
     /// column's name gives its kind and so its physical forms: angle, incidence, theta,
-    /// zenith, altitude or deg (values in [0, 90]) an angle in degrees (Fresnel, lobe
+    /// zenith or deg (values in [0, 90]) an angle in degrees (Fresnel, lobe
     /// width); radius or radial a radius (fall-off); air_mass an air mass (extinction);
     /// time, minute, hour, clock, second or date a time axis (offset); else a level
     /// (power law). Every column also gets a constant scale and a spline.
