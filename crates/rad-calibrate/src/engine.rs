@@ -559,19 +559,27 @@ pub fn calibrate(data: &Dataset, opts: &Options) -> Result<Calibration, EngineEr
                 eprintln!("{}: {}", data.candidates[*v].name, list.join(", "));
             }
         }
-        let mut choice: Option<(usize, usize, f64)> = None; // (var, form index, sse)
+        // A physical form is named when it explains at least 90 % of what the best spline
+        // (of any variable) explains; among those, the one that fits best. Else the best
+        // spline is the fallback.
+        let mut physical: Option<(usize, usize, f64)> = None; // (var, form index, sse)
+        let mut fallback: Option<(usize, usize, f64)> = None;
         for (v, forms) in &fits {
             let s = spline_sse(forms);
             if !s.is_finite() || e0 - s < 0.95 * (e0 - best_spline) {
                 continue;
+            }
+            if let Some(k) = forms.iter().position(|f| f.form == Form::Spline) {
+                if fallback.is_none_or(|c| s < c.2) {
+                    fallback = Some((*v, k, s));
+                }
             }
             let physical_best = forms
                 .iter()
                 .filter(|f| f.form != Form::Spline)
                 .map(|f| f.cv_sse)
                 .fold(f64::INFINITY, f64::min);
-            // The simplest physical form within 1 % of the best physical one, if that
-            // explains at least 90 % of what the spline explains; else the spline.
+            // The simplest physical form within 1 % of the variable's best one.
             let pick = forms
                 .iter()
                 .enumerate()
@@ -580,20 +588,14 @@ pub fn calibrate(data: &Dataset, opts: &Options) -> Result<Calibration, EngineEr
                         && f.cv_sse <= physical_best + 0.01 * (e0 - physical_best)
                 })
                 .min_by_key(|(_, f)| var_dimension(&vars[*v], f.form))
-                .filter(|(_, f)| e0 - f.cv_sse >= 0.9 * (e0 - s))
-                .map(|(k, f)| (k, f.cv_sse))
-                .or_else(|| {
-                    forms
-                        .iter()
-                        .position(|f| f.form == Form::Spline)
-                        .map(|k| (k, s))
-                });
-            if let Some((k, sse)) = pick {
-                if choice.is_none_or(|c| sse < c.2) {
-                    choice = Some((*v, k, sse));
+                .filter(|(_, f)| e0 - f.cv_sse >= 0.9 * (e0 - best_spline));
+            if let Some((k, f)) = pick {
+                if physical.is_none_or(|c| f.cv_sse < c.2) {
+                    physical = Some((*v, k, f.cv_sse));
                 }
             }
         }
+        let choice = physical.or(fallback);
         let constant_sq = out_of_fold_sq(&constant_var, &constant, &problem);
         let zero_sq: Vec<f64> = train.iter().map(|&i| r[i] * r[i]).collect();
         // The variable's effect must beat a constant scale; else a constant scale may

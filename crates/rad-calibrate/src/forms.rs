@@ -25,6 +25,9 @@ pub enum Units {
     AirMass,
     /// A time axis: a clock offset.
     Time,
+    /// A quantity no physical form of the library is about (a solar altitude, whose
+    /// physics is the air mass's): the constant scale and the spline only.
+    Other,
 }
 
 /// Words in a column name that mark an angle of incidence in degrees (a solar altitude is
@@ -34,6 +37,7 @@ const ANGLE_WORDS: [&str; 5] = ["angle", "incidence", "theta", "zenith", "deg"];
 const RADIUS_WORDS: [&str; 2] = ["radius", "radial"];
 const AIR_MASS_WORDS: [&str; 3] = ["air_mass", "airmass", "air mass"];
 const TIME_WORDS: [&str; 6] = ["time", "minute", "hour", "clock", "second", "date"];
+const OTHER_WORDS: [&str; 2] = ["altitude", "elevation"];
 
 /// The kind of a candidate from its name (and values: an angle lies in [0, 90], a radius
 /// is not negative, an air mass in [1, 40]).
@@ -45,7 +49,9 @@ pub fn units_of(name: &str, values: &[f64]) -> Units {
             .iter()
             .all(|v| !v.is_finite() || (lo..=hi).contains(v))
     };
-    if has(&AIR_MASS_WORDS) && within(1.0, 40.0) {
+    if has(&OTHER_WORDS) {
+        Units::Other
+    } else if has(&AIR_MASS_WORDS) && within(1.0, 40.0) {
         Units::AirMass
     } else if has(&RADIUS_WORDS) && within(0.0, f64::INFINITY) {
         Units::Radius

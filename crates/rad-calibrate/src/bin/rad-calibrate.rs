@@ -51,8 +51,9 @@ enum Command {
     /// column's name gives its kind and so its physical forms: angle, incidence, theta,
     /// zenith or deg (values in [0, 90]) an angle in degrees (Fresnel, lobe
     /// width); radius or radial a radius (fall-off); air_mass an air mass (extinction);
-    /// time, minute, hour, clock, second or date a time axis (offset); else a level
-    /// (power law). Every column also gets a constant scale and a spline.
+    /// time, minute, hour, clock, second or date a time axis (offset); altitude or
+    /// elevation none; else a level (power law). Every column also gets a constant scale
+    /// and a spline.
     Table {
         #[arg(long)]
         data: PathBuf,
