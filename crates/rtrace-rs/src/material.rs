@@ -1124,7 +1124,8 @@ impl LobeByIncidence {
     /// and distinct, both exponents positive.
     pub fn new(theta1: f64, n1: f64, theta2: f64, n2: f64) -> Result<LobeByIncidence, String> {
         let ok = |t: f64| (0.0..90.0).contains(&t);
-        if !ok(theta1) || !ok(theta2) || theta1 == theta2 || !(n1 > 0.0) || !(n2 > 0.0) {
+        let positive = |n: f64| n.is_finite() && n > 0.0;
+        if !ok(theta1) || !ok(theta2) || theta1 == theta2 || !positive(n1) || !positive(n2) {
             return Err(format!(
                 "bad lobe ({} {theta1} {} {n1} {} {theta2} {} {n2}): angles in [0, 90) \
                  degrees and distinct, exponents positive expected",
