@@ -69,9 +69,7 @@ pub fn check_reflectors_visible(study: &Study, groups: &[GroupMap]) -> Result<()
         .variants
         .iter()
         .zip(groups)
-        .filter(|(v, g)| {
-            !v.always.iter().any(|r| !r.is_empty()) && !g.pixels.iter().any(|&n| n > 0)
-        })
+        .filter(|(v, g)| v.fast.reflector_pixels == 0 && !g.pixels.iter().any(|&n| n > 0))
         .map(|(v, _)| v.name.as_str())
         .collect();
     if blind.len() == study.variants.len() {
