@@ -1,13 +1,16 @@
 #!/bin/bash
 # The drop-in check: one shell script written for Radiance (gensky, xform, getbbox, oconv,
-# getinfo, rtrace | rcalc, rpict, pvalue, evalglare, and Radiance's own `rad` driving oconv
-# and rpict) runs twice, once with this project's binaries first on PATH and once with the
-# reference Radiance alone, and the results are compared:
+# getinfo, rtrace | rcalc, rpict, pvalue, evalglare, Radiance's own `rad` driving oconv
+# and rpict, and Radiance's mkillum and rcontrib on our octrees) runs twice, once with this
+# project's binaries first on PATH and once with the reference Radiance alone, and the
+# results are compared:
 #   text that must be identical (gensky, xform, getbbox, getinfo -d, picture sizes),
 #   numbers within a stated tolerance (illuminances, mean luminance, DGP),
 #   pictures by Radiance's own render-test criterion (pfilt -1 -r 1 to 128 pixels, then
 #   radcompare -rel 0.007 -rms 0.1 -max 1.5).
-# Tools we do not make (pfilt, total, rad, vwrays) come from the reference in both runs.
+# pcomb, total, vwrays and genbox are ours in our run; the reference tools left in it are
+# rad (the driver), pfilt (which rad calls, and which this check uses to reduce pictures
+# before comparing them), and mkillum and rcontrib, which read the octrees our oconv made.
 # Exit status 0 when everything agrees. Usage: scripts/dropin-check.sh [workdir]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -60,6 +63,12 @@ rpict $view -x 256 -y 256 -ab 0 scene.oct > fisheye.hdr
 getinfo -d < fisheye.hdr > size.txt
 pvalue -h -H -d -b fisheye.hdr | total -m > mean.txt
 evalglare fisheye.hdr > glare.txt
+pcomb -e 'lo=if(li(1)*WE-3000,1,0)' fisheye.hdr > bright.hdr
+pvalue -h -H -d -b bright.hdr | total > bright.txt
+genbox frame box 0.4 0.3 2 -b 0.02 > box.rad
+genbox frame post 0.1 0.1 1.1 -r 0.02 > post.rad
+vwrays -fa -x 16 -y 16 -vf fisheye.hdr > rays.txt
+vwrays -d -x 300 -y 300 $view > dims.txt
 cat > room.rad <<'RAD'
 void plastic wall 0 0 5 .6 .6 .6 0 0
 void plastic floor_m 0 0 5 .3 .25 .2 0 0
@@ -83,6 +92,15 @@ OCTREE= room.oct
 PICTURE= room
 RIF
 rad -s room.rif
+# our oconv's octree read by Radiance tools we do not ship: mkillum and rcontrib
+cat > win.rad <<'RAD'
+#@mkillum i=room_win c=a d=0 s=16
+void glass win_glass 0 0 3 .9 .9 .9
+win_glass polygon win 0 0 12 5 1.5 1  5 2.5 1  5 2.5 2  5 1.5 2
+RAD
+oconv sky.rad skyenv.rad room.rad > illum.oct
+mkillum -ab 1 -ad 64 -as 0 -aa 0 illum.oct < win.rad > win_illum.rad
+rcontrib -h -I+ -ab 1 -ad 64 -lw 1e-3 -m skyglow scene.oct < points.txt > contrib.txt
 JOB
 
 run() {
@@ -119,6 +137,11 @@ same bbox.txt
 same cube.txt
 close lux.txt 0.005       # -ab 0 without jitter at these points: issue 7's 0.5 %
 same size.txt
+same box.rad
+same post.rad
+same rays.txt
+same dims.txt
+close bright.txt 0.05     # the count of pixels over 3000 cd/m2 follows rpict's jitter
 close mean.txt 0.02       # rpict's default -pj 0.67 jitter moves samples: 2 %
 criterion fisheye.hdr
 # evalglare's DGP on the two fisheyes within 2 % (the sun-reflection pixels move with
@@ -127,5 +150,10 @@ criterion fisheye.hdr
 for d in ref ours; do sed -n 's/^dgp[^:]*: *//p' "$W/$d/glare.txt" | cut -d' ' -f1 > "$W/$d/dgp.txt"; done
 close dgp.txt 0.02
 criterion room_def.hdr
+# the same octrees from both oconvs, so the reference mkillum and rcontrib print the same
+same win_illum.rad
+same contrib.txt
+cmp -s "$W/ref/illum.oct" "$W/ours/illum.oct" && cmp -s "$W/ref/scene.oct" "$W/ours/scene.oct" &&
+  echo "same       illum.oct scene.oct (byte for byte)" || { echo "DIFFERENT  octrees"; fail=1; }
 echo "work files in $W"
 exit $fail
