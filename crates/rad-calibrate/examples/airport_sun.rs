@@ -78,7 +78,10 @@ fn main() -> Result<(), String> {
         let Some(sky) = cfg.sky_at(&step) else {
             continue;
         };
-        before += study.step_over(variant, &cfg.sun_sky(&sky)).solid_angle() * step.hours;
+        before += study
+            .step_over(variant, &cfg.sun_sky(&sky), &sky)
+            .solid_angle()
+            * step.hours;
         for (k, &t) in turbidities.iter().enumerate() {
             let p = SkyParams {
                 sun_position: SunPosition::Time {
@@ -97,7 +100,10 @@ fn main() -> Result<(), String> {
                 ..SkyParams::default()
             };
             let Ok(sky) = p.compute() else { continue };
-            after[k] += study.step_over(variant, &cfg.sun_sky(&sky)).solid_angle() * step.hours;
+            after[k] += study
+                .step_over(variant, &cfg.sun_sky(&sky), &sky)
+                .solid_angle()
+                * step.hours;
         }
     }
     println!(
