@@ -93,7 +93,8 @@ win_glass polygon win 0 0 12 5 1.5 1  5 2.5 1  5 2.5 2  5 1.5 2
 RAD
 oconv sky.rad skyenv.rad room.rad > illum.oct
 mkillum -ab 1 -ad 64 -as 0 -aa 0 illum.oct < win.rad > win_illum.rad
-rcontrib -h -I+ -ab 1 -ad 64 -lw 1e-3 -m skyglow scene.oct < points.txt > contrib.txt
+# (rcontrib seeds its sampling from the clock: only its deterministic settings compare)
+rcontrib -h -I+ -ab 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0 -m solar -m skyglow scene.oct < points.txt > contrib.txt
 JOB
 
 run() {
