@@ -6,10 +6,8 @@ use crate::oconv_tree::{Cube, Limits, Octree, Shape, TreeObject, EMPTY};
 use crate::scene_input::{self, Primitive};
 use glam::DVec3;
 use rad_parse::ObjType;
-use std::borrow::Cow;
 use std::collections::HashMap;
 use std::io::Write;
-use std::sync::Arc;
 
 /// Write primitives back as scene text (one primitive per line group).
 pub fn write_primitives(w: &mut impl Write, prims: &[Primitive]) -> std::io::Result<()> {
@@ -318,20 +316,9 @@ fn tree_objects(
             });
             continue;
         }
-        let sargs: Vec<Cow<'_, str>> = p.sargs.iter().map(|s| Cow::Borrowed(s.as_str())).collect();
-        let file: Arc<str> = Arc::clone(&p.loc.file);
-        let r = rad_parse::PrimitiveRef {
-            modifier: &p.modifier,
-            kind,
-            name: &p.name,
-            sargs: &sargs,
-            iargs: &p.iargs,
-            rargs: &p.rargs,
-            file: &file,
-            line: p.loc.line,
-        };
-        let shape = crate::oconv_tree::shape_of(&r, &raypath).map_err(|e| e.to_string())?;
-        drop(sargs);
+        let shape =
+            crate::octree_file::with_ref(p, kind, |r| crate::oconv_tree::shape_of(r, &raypath))
+                .map_err(|e| e.to_string())?;
         if k < start {
             // an old object (-i): its cube test is needed when its leaf is split
             objs.push(TreeObject {

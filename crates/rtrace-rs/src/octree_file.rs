@@ -54,19 +54,7 @@ pub fn scene_cube_with(
         let Some(kind) = ObjType::from_name(&p.kind) else {
             continue;
         };
-        let sargs: Vec<Cow<'_, str>> = p.sargs.iter().map(|s| Cow::Borrowed(s.as_str())).collect();
-        let file: Arc<str> = Arc::clone(&p.loc.file);
-        let r = rad_parse::PrimitiveRef {
-            modifier: &p.modifier,
-            kind,
-            name: &p.name,
-            sargs: &sargs,
-            iargs: &p.iargs,
-            rargs: &p.rargs,
-            file: &file,
-            line: p.loc.line,
-        };
-        bb.add(&r, &mut ctx).map_err(|e| e.to_string())?;
+        with_ref(p, kind, |r| bb.add(r, &mut ctx)).map_err(|e| e.to_string())?;
     }
     let (mut lo, mut hi) = (bb.min, bb.max);
     if let Some((org, size)) = given {
@@ -94,6 +82,26 @@ pub fn scene_cube_with(
         (hi.z + lo.z - size) * 0.5,
     );
     Ok((org, size))
+}
+
+/// Call `f` with rad-parse's view of one of our primitives (of type `kind`).
+pub fn with_ref<R>(
+    p: &Primitive,
+    kind: ObjType,
+    f: impl FnOnce(&rad_parse::PrimitiveRef<'_>) -> R,
+) -> R {
+    let sargs: Vec<Cow<'_, str>> = p.sargs.iter().map(|s| Cow::Borrowed(s.as_str())).collect();
+    let file: Arc<str> = Arc::clone(&p.loc.file);
+    f(&rad_parse::PrimitiveRef {
+        modifier: &p.modifier,
+        kind,
+        name: &p.name,
+        sargs: &sargs,
+        iargs: &p.iargs,
+        rargs: &p.rargs,
+        file: &file,
+        line: p.loc.line,
+    })
 }
 
 /// Write the prefix: header (`command` as oconv prints its arguments), format number,
