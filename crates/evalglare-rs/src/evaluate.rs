@@ -75,7 +75,7 @@ impl fmt::Display for EvalError {
                 "error: if specified, a view must at least contain -vt -vv and -vh"
             ),
             EvalError::InvalidView(m) => write!(f, "error: invalid view specified: {m}"),
-            EvalError::ParallelView => write!(f, "error: wrong view type! must not be parallel !"),
+            EvalError::ParallelView => write!(f, "error: wrong view type! must not be parallel ! "),
             EvalError::PatchNeedsAngular => write!(
                 f,
                 "error: Patchmode only possible with view type vta  !  Stopping..."
@@ -83,10 +83,10 @@ impl fmt::Display for EvalError {
             EvalError::MaskAndZones => {
                 write!(f, "masking and zoning cannot be activated at the same time!")
             }
-            EvalError::MaskSize { main, mask } => write!(
+            // 3.06's stderr part; the sizes go to stdout (see the binary)
+            EvalError::MaskSize { .. } => write!(
                 f,
-                "error: masking image has other resolution than main image ! size must be identical (main image {}x{}, masking image {}x{})",
-                main.0, main.1, mask.0, mask.1
+                "error: masking image has other resolution than main image ! \nsize must be identical "
             ),
             EvalError::TaskOutside => write!(f, "error: task position outside picture!! exit..."),
             EvalError::BadCutType => write!(f, "error: no valid option for view cutting!!"),

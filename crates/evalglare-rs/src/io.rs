@@ -80,8 +80,9 @@ pub fn read_input(path: &str) -> Result<Input, IoError> {
             .map_err(|e| IoError::Picture(format!("<stdin>: {e}")))?;
         v
     } else {
+        // evalglare 3.06's words, without the system's reason
         std::fs::read(Path::new(path))
-            .map_err(|e| IoError::Picture(format!("Can't open {path}: {e}")))?
+            .map_err(|_| IoError::Picture(format!("Can't open {path}")))?
     };
     let name = if path == "-" { "<stdin>" } else { path };
     match Picture::from_bytes(&data, name) {
@@ -94,7 +95,9 @@ pub fn read_input(path: &str) -> Result<Input, IoError> {
             inp.view = None;
             Ok(inp)
         }
-        Err(e) => Err(IoError::Picture(e.to_string())),
+        // evalglare 3.06 reports any picture it cannot read (no header, no resolution
+        // line, short pixels, an empty standard input) by its source line, as here
+        Err(_) => Err(IoError::Picture("error reading line 511".to_string())),
     }
 }
 

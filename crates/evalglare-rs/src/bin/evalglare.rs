@@ -31,12 +31,25 @@ fn main() -> ExitCode {
     let picture = opts.picture.clone().unwrap_or_else(|| "-".to_string());
     let input = match read_input(&picture) {
         Ok(i) => i,
-        Err(e) => return rad_cli::fatal(e),
+        Err(e) => return message(e, true),
     };
     let mask = match &opts.mask {
         Some(m) => match read_input(m) {
             Ok(i) => Some(i),
-            Err(e) => return rad_cli::fatal(e),
+            Err(e) => {
+                // 3.06 goes on with its 512 x 512 default picture as the mask, which
+                // then has another size than the picture (unless it is 512 x 512)
+                let _ = message(&e, true);
+                let main = (input.nx, input.ny);
+                if main != (512, 512) {
+                    let size = evalglare_rs::EvalError::MaskSize {
+                        main,
+                        mask: (512, 512),
+                    };
+                    return mask_size_message(size);
+                }
+                return ExitCode::from(1);
+            }
         },
         None => None,
     };
@@ -47,7 +60,12 @@ fn main() -> ExitCode {
     };
     let report = match evaluate(input, mask.as_ref(), &opts, &cline) {
         Ok(r) => r,
-        Err(e) => return rad_cli::fatal(e),
+        // 3.06 ends "task position outside picture!! exit..." without a newline
+        Err(e @ evalglare_rs::EvalError::MaskSize { .. }) => return mask_size_message(e),
+        Err(e) => {
+            let newline = !matches!(e, evalglare_rs::EvalError::TaskOutside);
+            return message(e, newline);
+        }
     };
     let mut out = std::io::stdout().lock();
     let _ = out.write_all(report.stdout.as_bytes());
@@ -131,4 +149,30 @@ fn reflected_line(
         fmt_f(r.retinal_irradiance, 6),
         r.hazard.to_string().replace(' ', "_")
     ))
+}
+
+/// An error as evalglare 3.06 prints it: the message alone on stderr (no program name,
+/// no "fatal"), exit status 1.
+fn message(e: impl std::fmt::Display, newline: bool) -> ExitCode {
+    let mut err = std::io::stderr().lock();
+    let _ = write!(err, "{e}");
+    if newline {
+        let _ = writeln!(err);
+    }
+    ExitCode::from(1)
+}
+
+/// 3.06's mask size error: two lines on stderr, the two sizes on stdout.
+fn mask_size_message(e: evalglare_rs::EvalError) -> ExitCode {
+    if let evalglare_rs::EvalError::MaskSize { main, mask } = e {
+        let _ = message(&e, true);
+        let mut out = std::io::stdout().lock();
+        let _ = write!(
+            out,
+            "resolution main image : {}x{}\nresolution masking image : {}x{}\n",
+            main.0, main.1, mask.0, mask.1
+        );
+        let _ = out.flush();
+    }
+    ExitCode::from(1)
 }
