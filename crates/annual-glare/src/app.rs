@@ -35,6 +35,45 @@ struct Cli {
     compare: Option<Vec<String>>,
     at: Option<(u32, u32, f64, bool)>,
     scene: Vec<String>,
+    /// -shard K/N: (K, N), K from 1.
+    shard: Option<(usize, usize)>,
+}
+
+/// Parse `-shard K/N`: 1 <= K <= N <= 100000.
+pub fn parse_shard(v: &str) -> Result<(usize, usize), String> {
+    let bad =
+        || format!("bad -shard '{v}': K/N expected, whole numbers with 1 <= K <= N (e.g. 2/8)");
+    let (k, n) = v.split_once('/').ok_or_else(bad)?;
+    let k: usize = k.trim().parse().map_err(|_| bad())?;
+    let n: usize = n.trim().parse().map_err(|_| bad())?;
+    if n == 0 || k == 0 || k > n || n > 100_000 {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// The part of the year's steps (indices) that shard K of N runs: contiguous, in order,
+/// together the whole year.
+pub fn shard_range(len: usize, k: usize, n: usize) -> std::ops::Range<usize> {
+    (k - 1) * len / n..k * len / n
+}
+
+/// The command line without what only says how or where to run (-shard, -out, -resume,
+/// -ck): the study itself, the same for one run and for its shards.
+fn study_args(args: &[String]) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            "-shard" | "-out" | "-ck" => i += 2,
+            "-resume" => i += 1,
+            _ => {
+                out.push(args[i].clone());
+                i += 1;
+            }
+        }
+    }
+    out
 }
 
 fn num(args: &[String], i: usize, opt: &str) -> Result<f64, String> {
@@ -116,6 +155,12 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
             }
             "-t" => c.threshold = Some(num(args, i + 1, a)?),
             "-ck" => c.every = Some(num(args, i + 1, a)?.max(1.0) as usize),
+            "-shard" => {
+                let v = args
+                    .get(i + 1)
+                    .ok_or_else(|| "missing value for -shard".to_string())?;
+                c.shard = Some(parse_shard(v)?);
+            }
             "-maxmem" => {
                 let m = num(args, i + 1, a)?;
                 if !(m.is_finite() && m >= 1.0) {
@@ -336,6 +381,9 @@ fn setup(c: &Cli) -> Result<Setup, String> {
 
 /// The command: parse, set up, run (or render one moment with -at), write everything.
 pub fn run(args: Vec<String>) -> Result<(), String> {
+    if args.first().map(String::as_str) == Some("merge") {
+        return merge(&args[1..]);
+    }
     let cli = parse_cli(&args)?;
     let s = setup(&cli)?;
     std::fs::create_dir_all(&s.outdir)
@@ -374,12 +422,240 @@ pub fn run(args: Vec<String>) -> Result<(), String> {
         checkpoint: Some(cp.clone()),
         checkpoint_every: cli.every.unwrap_or(500),
         resume: cli.resume,
-        steps: None,
+        steps: cli
+            .shard
+            .map(|(k, n)| shard_range(s.config.schedule.len(), k, n)),
         shade_all: cli.shade_all,
     };
     let mut log =
         crate::steplog::StepLog::new(study.variants.len(), Some(s.outdir.join("steps.log")));
     let res = study.run_with(&opts, &mut log).map_err(|e| e.to_string())?;
+    if let Some((k, n)) = cli.shard {
+        return write_shard(&s.outdir, &args, &fp, k, n, &res);
+    }
+    finish(&args, &s, &study, &groups, &res, &log, traced, t0)
+}
+
+const SHARD_MAGIC: &str = "annual-glare shard 1";
+
+/// A finished shard: its part of the study's maps (with the study and the part), next to
+/// its step log, for `annual-glare merge`.
+fn write_shard(
+    outdir: &std::path::Path,
+    args: &[String],
+    fp: &str,
+    k: usize,
+    n: usize,
+    res: &crate::study::StudyResult,
+) -> Result<(), String> {
+    let mut t = format!(
+        "{SHARD_MAGIC}\nargs\t{}\nstudy\t{fp}\npart {k} {n}\ndaylight {}\nvariants {}\n",
+        study_args(args).join("\t"),
+        res.daylight_steps,
+        res.maps.len()
+    );
+    for m in &res.maps {
+        m.write_text(&mut t);
+    }
+    let path = outdir.join("shard.txt");
+    output::write_text(&path, &t).map_err(|e| e.to_string())?;
+    let _ = std::fs::remove_file(outdir.join("checkpoint.txt"));
+    println!(
+        "annual-glare: shard {k}/{n} done ({} daylight steps): {}",
+        res.daylight_steps,
+        path.display()
+    );
+    Ok(())
+}
+
+/// `annual-glare merge -out DIR SHARD_DIR...`: the shards of one study, every part once,
+/// into the files one run of the study writes.
+pub fn merge(args: &[String]) -> Result<(), String> {
+    let mut out = None;
+    let mut dirs = Vec::new();
+    let mut i = 0;
+    while i < args.len() {
+        if args[i] == "-out" {
+            out = Some(PathBuf::from(
+                args.get(i + 1).ok_or("missing value for -out")?,
+            ));
+            i += 2;
+        } else if args[i].starts_with('-') {
+            return Err(format!(
+                "merge: unknown option '{}' (merge -out DIR SHARD_DIR...)",
+                args[i]
+            ));
+        } else {
+            dirs.push(PathBuf::from(&args[i]));
+            i += 1;
+        }
+    }
+    let out = out.ok_or("merge: no -out DIR")?;
+    if dirs.is_empty() {
+        return Err("merge: no shard directories".into());
+    }
+    struct Part {
+        dir: PathBuf,
+        args: Vec<String>,
+        study: String,
+        k: usize,
+        n: usize,
+        daylight: usize,
+        text: String,
+        body: usize,
+    }
+    let mut parts = Vec::new();
+    for d in &dirs {
+        let f = d.join("shard.txt");
+        let text = std::fs::read_to_string(&f)
+            .map_err(|e| format!("{}: {e} (not a finished shard)", f.display()))?;
+        let lines: Vec<&str> = text.lines().take(6).collect();
+        let at = |n: usize, what: &str| format!("{}:{}: expected {what}", f.display(), n + 1);
+        if lines.first() != Some(&SHARD_MAGIC) {
+            return Err(at(0, &format!("'{SHARD_MAGIC}'")));
+        }
+        let field = |n: usize, key: &str| -> Result<&str, String> {
+            lines
+                .get(n)
+                .and_then(|l| l.strip_prefix(key))
+                .ok_or_else(|| at(n, &format!("'{key}...'")))
+        };
+        let a: Vec<String> = field(1, "args\t")?.split('\t').map(String::from).collect();
+        let study = field(2, "study\t")?.to_string();
+        let kn: Vec<usize> = field(3, "part ")?
+            .split_whitespace()
+            .filter_map(|w| w.parse().ok())
+            .collect();
+        if kn.len() != 2 || kn[0] == 0 || kn[0] > kn[1] {
+            return Err(at(3, "'part K N' with 1 <= K <= N"));
+        }
+        let daylight = field(4, "daylight ")?
+            .trim()
+            .parse()
+            .map_err(|_| at(4, "'daylight N'"))?;
+        field(5, "variants ")?;
+        let body = lines.iter().map(|l| l.len() + 1).sum();
+        parts.push(Part {
+            dir: d.clone(),
+            args: a,
+            study,
+            k: kn[0],
+            n: kn[1],
+            daylight,
+            text,
+            body,
+        });
+    }
+    let first = &parts[0];
+    for p in &parts[1..] {
+        if p.study != first.study || p.args != first.args {
+            return Err(format!(
+                "merge: {} is a shard of another study than {} (view, site, step, threshold, scenes or options differ)",
+                p.dir.display(),
+                first.dir.display()
+            ));
+        }
+        if p.n != first.n {
+            return Err(format!(
+                "merge: {} is part of {} shards, {} of {}",
+                p.dir.display(),
+                p.n,
+                first.dir.display(),
+                first.n
+            ));
+        }
+    }
+    let n = first.n;
+    let mut seen = vec![None; n + 1];
+    for p in &parts {
+        if let Some(other) = seen[p.k].replace(p.dir.clone()) {
+            return Err(format!(
+                "merge: part {}/{n} given twice ({} and {})",
+                p.k,
+                other.display(),
+                p.dir.display()
+            ));
+        }
+    }
+    let missing: Vec<String> = (1..=n)
+        .filter(|&k| seen[k].is_none())
+        .map(|k| format!("{k}/{n}"))
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!("merge: missing part(s) {}", missing.join(", ")));
+    }
+    let (first_args, first_study, first_dir) =
+        (first.args.clone(), first.study.clone(), first.dir.clone());
+    parts.sort_by_key(|p| p.k);
+    // the study again, from its command line, writing into -out
+    let mut study_cmd = first_args;
+    study_cmd.insert(0, out.display().to_string());
+    study_cmd.insert(0, "-out".into());
+    let cli = parse_cli(&study_cmd)?;
+    let s = setup(&cli)?;
+    if s.config.fingerprint(&s.scenes) != first_study {
+        return Err(format!(
+            "merge: the study of {} no longer matches its scene files or options",
+            first_dir.display()
+        ));
+    }
+    std::fs::create_dir_all(&s.outdir)
+        .map_err(|e| format!("cannot make output directory {}: {e}", s.outdir.display()))?;
+    let t0 = std::time::Instant::now();
+    let mut study = Study::new(s.config.clone(), &s.scenes).map_err(|e| e.to_string())?;
+    for (v, name) in study.variants.iter_mut().zip(&s.names) {
+        v.name = name.clone();
+    }
+    let traced = t0.elapsed().as_secs_f64();
+    let groups = products::variant_groups(&study, s.file.as_ref());
+    let sched = s.config.schedule;
+    let mut maps: Vec<GlareMaps> = study
+        .variants
+        .iter()
+        .map(|_| GlareMaps::new(&sched, s.config.width, s.config.height))
+        .collect();
+    let mut daylight = 0;
+    let mut logtext = String::new();
+    for p in &parts {
+        let mut lines = p.text[p.body.min(p.text.len())..].lines();
+        for m in maps.iter_mut() {
+            let mut part = GlareMaps::new(&sched, s.config.width, s.config.height);
+            part.read_text(&mut lines)
+                .map_err(|e| format!("{}/shard.txt: {e}", p.dir.display()))?;
+            m.merge(&part)
+                .map_err(|e| format!("merge: {}: {e}", p.dir.display()))?;
+        }
+        daylight += p.daylight;
+        let log = std::fs::read_to_string(p.dir.join("steps.log"))
+            .map_err(|e| format!("{}/steps.log: {e}", p.dir.display()))?;
+        logtext.push_str(&log);
+    }
+    let logpath = s.outdir.join("steps.log");
+    output::write_text(&logpath, &logtext).map_err(|e| e.to_string())?;
+    let mut log = crate::steplog::StepLog::new(study.variants.len(), Some(logpath));
+    crate::study::StepSink::resume(&mut log, usize::MAX).map_err(|e| e.to_string())?;
+    let res = crate::study::StudyResult {
+        maps,
+        daylight_steps: daylight,
+        resumed_from: 0,
+    };
+    finish(&study_cmd, &s, &study, &groups, &res, &log, traced, t0)
+}
+
+/// Write every result file of a finished study.
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    args: &[String],
+    s: &Setup,
+    study: &Study,
+    groups: &[crate::groups::GroupMap],
+    res: &crate::study::StudyResult,
+    log: &crate::steplog::StepLog,
+    traced: f64,
+    t0: std::time::Instant,
+) -> Result<(), String> {
+    let cp = s.outdir.join("checkpoint.txt");
+    let args = &study_args(args);
     let wall = t0.elapsed().as_secs_f64();
     let step = s.step;
     let (xres, yres) = (s.config.width, s.config.height);
@@ -387,7 +663,7 @@ pub fn run(args: Vec<String>) -> Result<(), String> {
     let view = &s.config.view;
     let mut summary = format!(
         "annual-glare {}\nview\t{}\nresolution\t{xres} x {yres}\nthreshold\t{threshold} cd/m2\nstep\t{step} min\ndaylight_steps_run\t{}\nresumed_from_step\t{}\ntrace_seconds\t{traced:.2}\nwall_seconds\t{wall:.2}\n\n",
-        rad_picture::headerio::args_line(&args),
+        rad_picture::headerio::args_line(args),
         view.to_options(),
         res.daylight_steps,
         res.resumed_from,
@@ -443,16 +719,16 @@ pub fn run(args: Vec<String>) -> Result<(), String> {
         summary.push_str(&output::comparison(&res.maps[0], &res.maps[1]));
     }
     let ctx = products::Context {
-        study: &study,
+        study,
         names: &s.names,
         maps: &res.maps,
-        log: &log,
-        groups: &groups,
+        log,
+        groups,
         file: s.file.as_ref(),
         outdir,
         backgrounds: &backgrounds,
         wall_seconds: wall,
-        args: &args,
+        args,
     };
     summary.push_str(&products::write_all(&ctx).map_err(|e| e.to_string())?);
     output::write_text(&outdir.join("summary.txt"), &summary).map_err(|e| e.to_string())?;

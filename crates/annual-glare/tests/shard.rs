@@ -1,0 +1,137 @@
+//! -shard K/N and `annual-glare merge`: three shards merged write the files of one run of
+//! the study, byte for byte (only the run's own timings differ: trace and wall seconds in
+//! summary.txt, summary.json and report.html, masked below); merge refuses missing,
+//! repeated and foreign parts; bad -shard values are refused.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_annual-glare"))
+}
+
+fn study_args(threshold: &str) -> Vec<String> {
+    let pv = repo().join("fixtures/annual/pv_array.rad");
+    let mut a: Vec<String> = "-vta -vp -15 6.7 8 -vd 15 0 -7 -vu 0 0 1 -vh 180 -vv 180 -x 24 -y 24 -a 40 -o 105 -m 105 -step 60 -t"
+        .split_whitespace()
+        .map(String::from)
+        .collect();
+    a.push(threshold.into());
+    a.push(pv.to_string_lossy().into_owned());
+    a
+}
+
+fn run(out: &Path, extra: &[&str], threshold: &str) -> std::process::Output {
+    let mut c = bin();
+    c.arg("-out")
+        .arg(out)
+        .args(extra)
+        .args(study_args(threshold));
+    c.output().unwrap()
+}
+
+/// A file's bytes with the run's timings masked (the only lines a merge cannot repeat).
+fn masked(p: &Path) -> Vec<u8> {
+    let b = std::fs::read(p).unwrap();
+    let Ok(t) = String::from_utf8(b.clone()) else {
+        return b;
+    };
+    t.lines()
+        .map(|l| {
+            if l.starts_with("trace_seconds\t")
+                || l.starts_with("wall_seconds\t")
+                || l.contains("\"wall_seconds\"")
+            {
+                "(timing)".to_string()
+            } else if let Some(i) = l.find("Wall time ") {
+                format!("{}(timing)", &l[..i])
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        .into_bytes()
+}
+
+#[test]
+fn three_shards_merge_into_the_files_of_one_run() {
+    let d = tempfile::tempdir().unwrap();
+    let one = d.path().join("one");
+    assert!(run(&one, &[], "30000").status.success());
+    let shards: Vec<PathBuf> = (1..=3).map(|k| d.path().join(format!("s{k}"))).collect();
+    for (k, s) in shards.iter().enumerate() {
+        let part = format!("{}/3", k + 1);
+        let o = run(s, &["-shard", &part], "30000");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let merged = d.path().join("merged");
+    let o = bin()
+        .arg("merge")
+        .arg("-out")
+        .arg(&merged)
+        .args(&shards)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut names: Vec<String> = std::fs::read_dir(&one)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    let mut got: Vec<String> = std::fs::read_dir(&merged)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    got.sort();
+    assert_eq!(names, got, "the same files");
+    assert!(names.len() >= 5, "{names:?}");
+    let mut exact = 0;
+    for n in &names {
+        let (a, b) = (one.join(n), merged.join(n));
+        if std::fs::read(&a).unwrap() == std::fs::read(&b).unwrap() {
+            exact += 1;
+        }
+        assert!(masked(&a) == masked(&b), "{n} differs");
+    }
+    // every file but the three that carry the run's timings is identical as it stands
+    assert!(exact + 3 >= names.len(), "{exact} of {}", names.len());
+    let summary = std::fs::read_to_string(merged.join("summary.txt")).unwrap();
+    assert!(summary.contains("sr_hours"), "{summary}");
+
+    // a part missing, a part twice, a part of another study (another threshold)
+    let refuse = |dirs: &[&PathBuf], what: &str| {
+        let o = bin()
+            .arg("merge")
+            .arg("-out")
+            .arg(d.path().join("bad"))
+            .args(dirs)
+            .output()
+            .unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && e.contains(what), "{what}: {e}");
+    };
+    refuse(&[&shards[0], &shards[2]], "missing part(s) 2/3");
+    refuse(
+        &[&shards[0], &shards[1], &shards[1], &shards[2]],
+        "given twice",
+    );
+    let other = d.path().join("other");
+    assert!(run(&other, &["-shard", "2/3"], "20000").status.success());
+    refuse(&[&shards[0], &other, &shards[2]], "another study");
+    refuse(&[&one], "not a finished shard");
+}
+
+#[test]
+fn bad_shard_values_are_refused() {
+    let d = tempfile::tempdir().unwrap();
+    for v in ["0/3", "4/3", "1/0", "a/3", "1/b", "2", "1/3x", "-1/3"] {
+        let o = run(&d.path().join("x"), &["-shard", v], "30000");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && e.contains("bad -shard"), "{v}: {e}");
+    }
+}
