@@ -4,7 +4,7 @@
 //! `annual-glare [study.toml] [-vf view | -v*] [-x res] [-y res] [-a lat] [-o lon] [-m mer]
 //!  [+s|-s|-c|-u|+i|-i] [-step minutes] [-t cd/m2] [-mask picture] [-out dir] [-direct]
 //!  [-allpix] [-resume] [-ck steps] [-at MM DD HH:MM] [-compare file[,file...]]
-//!  [rendering options] [scene.rad ...]`
+//!  [-weather file.epw|.csv|.wea] [rendering options] [scene.rad ...]`
 
 use crate::accumulate::GlareMaps;
 use crate::schedule::Schedule;
@@ -33,6 +33,7 @@ struct Cli {
     every: Option<usize>,
     compare: Option<Vec<String>>,
     at: Option<(u32, u32, f64, bool)>,
+    weather: Option<PathBuf>,
     scene: Vec<String>,
 }
 
@@ -128,7 +129,7 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
                 i += 4;
                 continue;
             }
-            "-mask" | "-out" | "-compare" => {
+            "-mask" | "-out" | "-compare" | "-weather" => {
                 let v = args
                     .get(i + 1)
                     .ok_or_else(|| format!("missing value for {a}"))?
@@ -136,6 +137,7 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
                 match a {
                     "-mask" => c.mask = Some(PathBuf::from(v)),
                     "-out" => c.out = Some(PathBuf::from(v)),
+                    "-weather" => c.weather = Some(PathBuf::from(v)),
                     _ => c.compare = Some(v.split(',').map(String::from).collect()),
                 }
             }
@@ -188,6 +190,8 @@ pub struct Setup {
     pub outdir: PathBuf,
     pub file: Option<Loaded>,
     pub step: u32,
+    /// The weather file read (-weather or `weather =`), for the weather-driven year.
+    pub weather: Option<gendaylit_rs::weather::Weather>,
 }
 
 fn setup(c: &Cli) -> Result<Setup, String> {
@@ -249,18 +253,38 @@ fn setup(c: &Cli) -> Result<Setup, String> {
     if xres == 0 || yres == 0 || xres > 8192 || yres > 8192 {
         return Err(format!("bad resolution {xres} x {yres} (1..8192)"));
     }
+    let weather = weather_file(c, file.as_ref())?;
     let d = Site::default();
     let deg = 180.0 / std::f64::consts::PI;
     let fs = f.and_then(|f| f.site.as_ref());
+    let ws = weather.as_ref().map(|w| &w.site);
+    // the site: the command line, the study file, else the weather file, else gensky's
     let lat = c.site[0]
         .or(fs.map(|s| s.latitude))
+        .or(ws.map(|w| w.latitude))
         .unwrap_or(d.latitude * deg);
     let lon = c.site[1]
         .or(fs.map(|s| s.longitude))
+        .or(ws.map(|w| w.longitude))
         .unwrap_or(d.longitude * deg);
     let mer = c.site[2]
         .or(fs.map(|s| s.meridian))
+        .or(ws.map(|w| w.meridian))
         .unwrap_or(d.meridian * deg);
+    if let Some(w) = &weather {
+        for (what, opt, given, file_value) in [
+            ("latitude", "-a", lat, w.site.latitude),
+            ("longitude", "-o", lon, w.site.longitude),
+            ("meridian", "-m", mer, w.site.meridian),
+        ] {
+            if crate::weather::site_disagrees(given, file_value) {
+                rad_cli::warning(format!(
+                    "the study's {what} {given} ({opt} or the study file) is not the weather file's {file_value} ({}): the study's site is used, the weather data stand in for its climate",
+                    w.file
+                ));
+            }
+        }
+    }
     if !(-90.0..=90.0).contains(&lat) {
         return Err(format!("latitude {lat} outside -90..90 (-a)"));
     }
@@ -320,7 +344,29 @@ fn setup(c: &Cli) -> Result<Setup, String> {
         outdir,
         file,
         step,
+        weather,
     })
+}
+
+/// The weather file of -weather or the study file's `weather =` (relative to the study
+/// file), read, its warnings printed.
+fn weather_file(
+    c: &Cli,
+    file: Option<&Loaded>,
+) -> Result<Option<gendaylit_rs::weather::Weather>, String> {
+    let path = match (
+        &c.weather,
+        file.and_then(|l| l.file.weather.as_ref().map(|w| l.dir.join(w))),
+    ) {
+        (Some(p), _) => p.clone(),
+        (None, Some(p)) => p,
+        (None, None) => return Ok(None),
+    };
+    let w = gendaylit_rs::weather::read(&path.display().to_string()).map_err(|e| e.to_string())?;
+    for m in &w.warnings {
+        rad_cli::warning(m);
+    }
+    Ok(Some(w))
 }
 
 /// The command: parse, set up, run (or render one moment with -at), write everything.
@@ -444,6 +490,26 @@ pub fn run(args: Vec<String>) -> Result<(), String> {
         args: &args,
     };
     summary.push_str(&products::write_all(&ctx).map_err(|e| e.to_string())?);
+    if let Some(w) = &s.weather {
+        let glows = (s.config.sky_glow, s.config.ground_glow);
+        let (ws, notes) = crate::weather::WeatherSky::new(w, s.config.site, step, glows);
+        for n in &notes {
+            rad_cli::warning(n);
+        }
+        let clear_seconds = wall - traced;
+        let text = crate::weather_year::run(
+            &mut study,
+            ws,
+            &res.maps,
+            &s.names,
+            outdir,
+            &opts,
+            clear_seconds,
+        )
+        .map_err(|e| e.to_string())?;
+        summary.push('\n');
+        summary.push_str(&text);
+    }
     output::write_text(&outdir.join("summary.txt"), &summary).map_err(|e| e.to_string())?;
     // the run is complete: its checkpoint and step log are spent
     let _ = std::fs::remove_file(&cp);

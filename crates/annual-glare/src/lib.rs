@@ -58,6 +58,8 @@ pub mod steplog;
 pub mod study;
 pub mod studyfile;
 pub mod visibility;
+pub mod weather;
+pub mod weather_year;
 
 /// The seed paper's proposed disability-glare threshold for reflections, in cd/m2
 /// (Jakubiec & Reinhart 2014, from spot measurements of PV reflections at the control tower).

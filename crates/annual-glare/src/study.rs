@@ -60,6 +60,9 @@ pub struct StudyConfig {
     pub ground_glow: [f64; 3],
     /// Renderer options (rpict's defaults; the study uses -ab 0 as the paper's tower view).
     pub render: RenderOptions,
+    /// Weather-driven skies (gendaylit's Perez sky from a weather file) instead of
+    /// gensky's; the daylight steps stay those of gensky's sun above the horizon.
+    pub weather: Option<Arc<crate::weather::WeatherSky>>,
 }
 
 impl StudyConfig {
@@ -80,6 +83,7 @@ impl StudyConfig {
             sky_glow: SKY_GLOW,
             ground_glow: GROUND_GLOW,
             render: rtrace_rs::rpict::rpict_render_defaults(),
+            weather: None,
         }
     }
 
@@ -87,7 +91,7 @@ impl StudyConfig {
     /// belong to the same study to be resumed).
     pub fn fingerprint(&self, scenes: &[Vec<String>]) -> String {
         format!(
-            "view={} res={}x{} site={:.9},{:.9},{:.9} step={} sky={} sun={} t={} mask={} direct={} scenes={:?}",
+            "view={} res={}x{} site={:.9},{:.9},{:.9} step={} sky={} sun={} t={} mask={} direct={} scenes={:?}{}",
             self.view.to_options(),
             self.width,
             self.height,
@@ -100,8 +104,22 @@ impl StudyConfig {
             self.threshold,
             self.mask.as_ref().map_or(0, |m| m.iter().filter(|&&b| b).count()),
             self.direct,
-            scenes
+            scenes,
+            self.weather
+                .as_ref()
+                .map_or(String::new(), |w| format!(" weather={}", w.file))
         )
+    }
+
+    /// The renderer's sun and sky at a daylight step (None when gensky's sun is down, or
+    /// with weather when the file has no data for the step): gensky's sky, or the weather
+    /// file's gendaylit sky.
+    pub fn step_sun_sky(&self, step: &TimeStep) -> Option<SunSky> {
+        let sky = self.sky_at(step)?;
+        match &self.weather {
+            None => Some(self.sun_sky(&sky)),
+            Some(w) => w.sun_sky(step).map(|(ss, _)| ss),
+        }
     }
 
     /// gensky's sky at a step (None when the sun is below the horizon: no daylight step).
@@ -346,8 +364,7 @@ impl Study {
     /// The shaded pixels of a variant at one step (None at night), and the solid angle
     /// over threshold of the unmasked pixels.
     pub fn shade_step(&self, variant: usize, step: &TimeStep) -> Option<(Vec<DVec3>, f64)> {
-        let sky = self.config.sky_at(step)?;
-        let ss = self.config.sun_sky(&sky);
+        let ss = self.config.step_sun_sky(step)?;
         let v = self.variants.get(variant)?;
         let rgb = annual::shade(&v.renderer, &v.records, &ss);
         let sr = self.over_threshold(v, &rgb).map(|(_, s)| s).sum::<f64>();
@@ -501,8 +518,7 @@ impl Study {
             let results: Vec<(TimeStep, Vec<StepGlare>)> = chunk
                 .par_iter()
                 .filter_map(|step| {
-                    let sky = self.config.sky_at(step)?;
-                    let ss = self.config.sun_sky(&sky);
+                    let ss = self.config.step_sun_sky(step)?;
                     let per_variant = self
                         .variants
                         .iter()

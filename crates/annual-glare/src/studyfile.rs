@@ -38,6 +38,9 @@ pub struct StudyFile {
     pub landing_paths: Vec<LandingPathSpec>,
     /// Extra viewpoints for the visibility study: a file of `name x y z` lines.
     pub viewpoints: Option<Spanned<String>>,
+    /// A weather file (EPW, TMY3 or .wea) for a weather-driven year beside the clear-sky
+    /// year (the command line's -weather).
+    pub weather: Option<String>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

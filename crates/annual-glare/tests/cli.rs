@@ -118,3 +118,93 @@ fn bad_input_is_refused() {
         assert!(err.contains(what), "{args:?}: {err}");
     }
 }
+
+/// A whole-year .wea: 8,760 hourly records at the hours' middles, `direct` and `diffuse`
+/// W/m2 wherever gensky-like daylight could be (06:30 to 17:30), zero at night.
+fn wea_year(direct: u32, diffuse: u32) -> String {
+    let mut s = String::from(
+        "place test\nlatitude 40\nlongitude 105\ntime_zone 105\nsite_elevation 0\nweather_data_file_units 1\n",
+    );
+    let days = [31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31];
+    for (m, &n) in days.iter().enumerate() {
+        for d in 1..=n {
+            for h in 0..24 {
+                let lit = (6..18).contains(&h);
+                let (a, b) = if lit { (direct, diffuse) } else { (0, 0) };
+                s.push_str(&format!("{} {d} {h}.500 {a} {b}\n", m + 1));
+            }
+        }
+    }
+    s
+}
+
+#[test]
+fn weather_year_beside_the_clear_year() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().to_string_lossy().into_owned();
+    let tmy = repo().join("fixtures/weather/greensboro-nc-723170-tmy3.csv");
+    let tmy = tmy.to_string_lossy().into_owned();
+    let mut args: Vec<&str> = VIEW.split_whitespace().collect();
+    let design = scene("pv_array.rad");
+    // no -a -o -m: the site comes from the weather file
+    args.extend([
+        "-x", "24", "-y", "24", "-step", "60", "-out", &dir, "-weather", &tmy, &design,
+    ]);
+    let o = run(&args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(
+        !err.contains("is not the weather file's"),
+        "site taken from the file: {err}"
+    );
+    let summary = std::fs::read_to_string(out.path().join("summary.txt")).unwrap();
+    let wsr: f64 = field(&summary, "design_weather", "sr_hours")
+        .parse()
+        .unwrap();
+    let csr: f64 = field(&summary, "design", "sr_hours").parse().unwrap();
+    assert!(wsr > 0.0 && csr > 0.0, "{summary}");
+    // every daylight step of the clear year is one of beam / no beam / no data
+    let day: usize = field(&summary, "design", "daylight_steps").parse().unwrap();
+    let ws = field(&summary, "weather", "weather_steps");
+    // "N sunshine (...); N cloud (...); N without data (...)"
+    let n: Vec<usize> = ws
+        .split("; ")
+        .map(|part| part.split_whitespace().next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(n[0] + n[1] + n[2], day, "{ws}");
+    let csv = std::fs::read_to_string(out.path().join("weather_monthly.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 13, "{csv}");
+    for f in [
+        "design_weather_temporal.png",
+        "design_weather_monthly.png",
+        "design_weather_temporal.csv",
+    ] {
+        assert!(out.path().join(f).exists(), "{f}");
+    }
+    // an overcast year (no beam light, 100 W/m2 diffuse): no reflection reaches 30,000
+    // cd/m2 (the brightest overcast Perez sky at 100 W/m2 is under 10,000 cd/m2, and the
+    // panels reflect a few per cent of it), so the weather year has no glare at all
+    let wea = out.path().join("overcast.wea");
+    std::fs::write(&wea, wea_year(0, 100)).unwrap();
+    let wea = wea.to_string_lossy().into_owned();
+    let out2 = tempfile::tempdir().unwrap();
+    let dir2 = out2.path().to_string_lossy().into_owned();
+    let mut args: Vec<&str> = VIEW.split_whitespace().collect();
+    args.extend([
+        "-x", "24", "-y", "24", "-step", "60", "-out", &dir2, "-weather", &wea, &design,
+    ]);
+    let o = run(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary = std::fs::read_to_string(out2.path().join("summary.txt")).unwrap();
+    assert_eq!(
+        field(&summary, "design_weather", "sr_hours"),
+        "0.000000",
+        "{summary}"
+    );
+    assert!(
+        field(&summary, "design", "sr_hours")
+            .parse::<f64>()
+            .unwrap()
+            > 0.0
+    );
+}
