@@ -29,6 +29,16 @@ pub enum StudyError {
     Write { file: String, what: String },
     #[error("resolution {0} x {1} out of range (1..=8192)")]
     Resolution(usize, usize),
+    #[error("-ab {0}: the annual study is -ab 0 only: its renderer re-shades stored hits with the sun, the sky and the constant -av, and computes no interreflection, so -ab above 0 would be -ab 0 under another name; render chosen moments with rpict -ab {0} (e.g. the steps of the temporal map) or give -av for the indirect light")]
+    Ambient(i32),
+    #[error("{width} x {height} pixels x {samples} samples need {need_mb} MB for the stored hits and the index, over the {limit_mb} MB limit (-maxmem MB to raise it, or a lower resolution)")]
+    Memory {
+        width: usize,
+        height: usize,
+        samples: usize,
+        need_mb: u64,
+        limit_mb: u64,
+    },
 }
 
 /// The colours of gensky's usual companion glows (Radiance tutorial form; the scene file
@@ -63,6 +73,8 @@ pub struct StudyConfig {
     /// Weather-driven skies (gendaylit's Perez sky from a weather file) instead of
     /// gensky's; the daylight steps stay those of gensky's sun above the horizon.
     pub weather: Option<Arc<crate::weather::WeatherSky>>,
+    /// Refuse a study whose traced view would take more than this (MB).
+    pub max_memory_mb: u64,
 }
 
 impl StudyConfig {
@@ -84,6 +96,7 @@ impl StudyConfig {
             ground_glow: GROUND_GLOW,
             render: rtrace_rs::rpict::rpict_render_defaults(),
             weather: None,
+            max_memory_mb: available_memory_mb(),
         }
     }
 
@@ -114,11 +127,15 @@ impl StudyConfig {
     /// The renderer's sun and sky at a daylight step (None when gensky's sun is down, or
     /// with weather when the file has no data for the step): gensky's sky, or the weather
     /// file's gendaylit sky.
-    pub fn step_sun_sky(&self, step: &TimeStep) -> Option<SunSky> {
+    /// With it, the bound of the sky's radiance (per channel) the fast path needs.
+    pub fn step_sun_sky(&self, step: &TimeStep) -> Option<(SunSky, [f64; 3])> {
         let sky = self.sky_at(step)?;
         match &self.weather {
-            None => Some(self.sun_sky(&sky)),
-            Some(w) => w.sun_sky(step).map(|(ss, _)| ss),
+            None => Some((
+                self.sun_sky(&sky),
+                crate::fastpath::sky_radiance_bound(self, &sky),
+            )),
+            Some(w) => w.sun_sky(step).map(|(ss, _, bound)| (ss, bound)),
         }
     }
 
@@ -227,41 +244,28 @@ pub struct Variant {
     pub records: ViewRecords,
     /// Pixels that count: inside the mask and (unless `direct`) seeing a surface.
     pub counted: Vec<bool>,
-    /// Counted pixels that are shaded at every step, by row (rows from the top).
-    pub always: Vec<Vec<u32>>,
-    /// Counted pixels of plain diffuse surfaces, with the luminance bound factor of their
-    /// reflectance (see [`diffuse_bound`]); shaded only at steps where the bound reaches
-    /// the threshold.
-    pub bounded: Vec<(u32, f64)>,
+    /// Which pixels to shade at a step (the fast path's index).
+    pub fast: crate::fastpath::FastIndex,
 }
 
-/// Safety factor of the diffuse luminance bound (the bound is exact physics for -ab 0:
-/// reflectance x (sun radiance x sun solid angle / pi + -av); the factor covers rounding and
-/// Radiance's source sampling, so the skipping never changes a result).
-const BOUND_SAFETY: f64 = 2.0;
+/// The machine's available memory (MemAvailable of /proc/meminfo) in MB, 16 GB where it
+/// cannot be read: the default limit of a study's traced view.
+pub fn available_memory_mb() -> u64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find_map(|l| l.strip_prefix("MemAvailable:"))
+                .and_then(|v| v.split_whitespace().next()?.parse::<u64>().ok())
+        })
+        .map_or(16 * 1024, |kb| kb / 1024)
+}
 
-/// For a pixel's hit at -ab 0 with no light source but the sun: if the material is plain
-/// plastic or metal without specularity or pattern, `179 x bright(reflectance)`; a pixel's
-/// luminance is then at most this times (sun radiance x sun solid angle / pi + max -av).
-/// None: no bound (shade it every step).
-fn diffuse_bound(ren: &Renderer, rec: &rtrace_rs::annual::HitRecord) -> Option<f64> {
-    let scene = &ren.scene;
-    if ren.opts.ambounce != 0 || scene.sources.len() != 1 || rec.obj >= u32::MAX - 1 {
-        return None;
-    }
-    if rec.modifier < 0 || rec.modifier != rec.material {
-        return None; // a pattern or texture in the chain: no simple bound
-    }
-    let m = scene.objects.get(rec.material as usize)?;
-    if m.otype != "plastic" && m.otype != "metal" {
-        return None;
-    }
-    let p = m.src.as_ref()?;
-    if p.rargs.len() != 5 || p.rargs[3] != 0.0 || p.rargs[..3].iter().any(|&c| c < 0.0) {
-        return None;
-    }
-    let rgb = [p.rargs[0] as f32, p.rargs[1] as f32, p.rargs[2] as f32];
-    Some(rad_picture::luminance(rgb))
+/// Bytes a variant holds per pixel with `samples` records per pixel: the records, the
+/// fast path's index entry, solid angle, mask, and the maps' per-pixel hours and counts.
+pub fn memory_per_pixel(samples: usize) -> u64 {
+    let rec = std::mem::size_of::<annual::HitRecord>() as u64;
+    samples as u64 * (rec + crate::fastpath::BYTES_PER_RECORD) + 8 + 1 + 8 + 4
 }
 
 /// A study of one or more scene variants seen from the same view.
@@ -299,6 +303,21 @@ impl Study {
         if w == 0 || h == 0 || w > 8192 || h > 8192 {
             return Err(StudyError::Resolution(w, h));
         }
+        if config.render.ambounce != 0 {
+            return Err(StudyError::Ambient(config.render.ambounce));
+        }
+        // what the traced view and its index take per pixel, checked before allocating
+        let need = memory_per_pixel(1) * (w * h) as u64 * scenes.len().max(1) as u64;
+        let limit = config.max_memory_mb.saturating_mul(1 << 20);
+        if need > limit {
+            return Err(StudyError::Memory {
+                width: w,
+                height: h,
+                samples: 1,
+                need_mb: need.div_ceil(1 << 20),
+                limit_mb: config.max_memory_mb,
+            });
+        }
         if let Some(m) = &config.mask {
             if m.len() != w * h {
                 return Err(StudyError::Mask {
@@ -328,22 +347,7 @@ impl Study {
                     in_mask && (config.direct || surface)
                 })
                 .collect::<Vec<bool>>();
-            let mut always = vec![Vec::new(); h];
-            let mut bounded = Vec::new();
-            for p in 0..w * h {
-                if !counted[p] {
-                    continue;
-                }
-                let recs = &records.records[p * records.samples..(p + 1) * records.samples];
-                let bound = recs
-                    .iter()
-                    .map(|r| diffuse_bound(&renderer, r))
-                    .try_fold(0.0f64, |acc, b| b.map(|b| acc.max(b)));
-                match bound {
-                    Some(b) => bounded.push((p as u32, b)),
-                    None => always[p / w].push(p as u32),
-                }
-            }
+            let fast = crate::fastpath::FastIndex::build(&renderer, &records, &counted);
             variants.push(Variant {
                 name: if i == 0 {
                     "design".into()
@@ -354,8 +358,7 @@ impl Study {
                 renderer,
                 records,
                 counted,
-                always,
-                bounded,
+                fast,
             });
         }
         Ok(Study { config, variants })
@@ -364,7 +367,7 @@ impl Study {
     /// The shaded pixels of a variant at one step (None at night), and the solid angle
     /// over threshold of the unmasked pixels.
     pub fn shade_step(&self, variant: usize, step: &TimeStep) -> Option<(Vec<DVec3>, f64)> {
-        let ss = self.config.step_sun_sky(step)?;
+        let (ss, _) = self.config.step_sun_sky(step)?;
         let v = self.variants.get(variant)?;
         let rgb = annual::shade(&v.renderer, &v.records, &ss);
         let sr = self.over_threshold(v, &rgb).map(|(_, s)| s).sum::<f64>();
@@ -373,44 +376,33 @@ impl Study {
 
     /// The counted pixels over threshold at one sun and sky, shading only the pixels that
     /// can reach the threshold (the study's fast path; [`Study::shade_step`] shades all).
-    pub fn step_over(&self, v: &Variant, ss: &SunSky) -> StepGlare {
-        let w = v.records.width;
-        let per = v.records.samples;
+    pub fn step_over(&self, v: &Variant, ss: &SunSky, sky: &Sky) -> StepGlare {
+        self.step_over_bounded(
+            v,
+            ss,
+            crate::fastpath::sky_radiance_bound(&self.config, sky),
+        )
+    }
+
+    /// [`Study::step_over`] with the bound of the sky's radiance given (a weather step's
+    /// Perez sky has its own, [`crate::weather::perez_radiance_bound`]).
+    pub fn step_over_bounded(&self, v: &Variant, ss: &SunSky, skymax: [f64; 3]) -> StepGlare {
         let t = self.config.threshold;
-        // the diffuse bound of this step (sun only at -ab 0, plus the -av ambient)
-        let theta = std::f64::consts::PI / 360.0 * ss.sun_angle;
-        let omega = 2.0 * std::f64::consts::PI * (1.0 - theta.cos());
-        let av = self
-            .config
-            .render
-            .ambval
-            .iter()
-            .cloned()
-            .fold(0.0, f64::max);
-        let e = ss.sun_radiance.max_element() * omega / std::f64::consts::PI + av;
-        let mut rows = v.always.clone();
-        for &(p, b) in &v.bounded {
-            if BOUND_SAFETY * b * e > t {
-                rows[p as usize / w].push(p);
-            }
-        }
-        // the sun's sources (and virtual sources) once for all rows
+        // the sun's sources (and virtual sources) once for all pixels
         let sun = annual::sun_sources(&v.renderer, ss);
-        let mut over: Vec<(usize, f64, f64)> = rows
-            .par_iter()
-            .enumerate()
-            .filter(|(_, r)| !r.is_empty())
-            .flat_map_iter(|(row, pixels)| {
-                let mut tr = v.renderer.tracer(row as u64 + 1);
+        if !v.fast.eligible || sun.sources().len() != 1 {
+            return self.step_all(v, ss);
+        }
+        let cands = v.fast.candidates(ss, skymax, t);
+        let mut over: Vec<(usize, f64, f64)> = cands
+            .par_chunks(256)
+            .flat_map_iter(|chunk| {
+                let mut tr = v.renderer.tracer(1);
                 annual::apply_sun(&mut tr, &sun, ss);
                 let mut out = Vec::new();
-                for &p in pixels {
+                for &p in chunk {
                     let p = p as usize;
-                    let mut sum = DVec3::ZERO;
-                    for k in 0..per {
-                        sum += annual::shade_record(&mut tr, &v.records.records[p * per + k]);
-                    }
-                    let c = sum / per as f64;
+                    let c = annual::shade_pixel(&mut tr, &v.records, p);
                     let l = rad_picture::luminance([c.x as f32, c.y as f32, c.z as f32]);
                     if l > t {
                         out.push((p, v.records.solid_angle[p], l));
@@ -518,7 +510,7 @@ impl Study {
             let results: Vec<(TimeStep, Vec<StepGlare>)> = chunk
                 .par_iter()
                 .filter_map(|step| {
-                    let ss = self.config.step_sun_sky(step)?;
+                    let (ss, skymax) = self.config.step_sun_sky(step)?;
                     let per_variant = self
                         .variants
                         .iter()
@@ -526,7 +518,7 @@ impl Study {
                             if opts.shade_all {
                                 self.step_all(v, &ss)
                             } else {
-                                self.step_over(v, &ss)
+                                self.step_over_bounded(v, &ss, skymax)
                             }
                         })
                         .collect();

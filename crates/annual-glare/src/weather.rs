@@ -199,8 +199,9 @@ impl WeatherSky {
 
     /// The renderer's sun and sky at a step: None without data; with data, gendaylit's
     /// sky (its error sky, black, when it gives one), the sun only with beam light.
-    /// The second value tells whether the step has beam light.
-    pub fn sun_sky(&self, step: &TimeStep) -> Option<(SunSky, bool)> {
+    /// The second value tells whether the step has beam light, the third bounds the sky's
+    /// radiance per channel (for the study's fast path).
+    pub fn sun_sky(&self, step: &TimeStep) -> Option<(SunSky, bool, [f64; 3])> {
         let StepWeather::Measured {
             direct,
             diffuse,
@@ -214,6 +215,11 @@ impl WeatherSky {
             .compute("annual-glare");
         let sky = run.sky()?;
         let f = sky.sky_function();
+        let b = perez_radiance_bound(&f);
+        let mut bound = [0.0; 3];
+        for (c, o) in bound.iter_mut().enumerate() {
+            *o = self.sky_glow[c].abs().max(self.ground_glow[c].abs()) * b;
+        }
         let (sg, gg) = (
             DVec3::from_array(self.sky_glow),
             DVec3::from_array(self.ground_glow),
@@ -241,7 +247,27 @@ impl WeatherSky {
                 ambient: None,
             },
             beam,
+            bound,
         ))
+    }
+}
+
+/// An upper bound of perezlum.cal's `skybright` over all directions: it is a weighted
+/// mean of the ground brightness and `intersky` = A1 f1(Dz) f2(gamma), with
+/// f1 = 1 + A3 exp(A4/Dz) monotonic in Dz on [0.01, 1] (so bounded by its ends) and
+/// |f2| = |1 + A5 exp(A6 gamma) + A7 cos^2 gamma| <= 1 + |A5| max(1, exp(A6 pi)) + |A7|.
+pub fn perez_radiance_bound(f: &gendaylit_rs::PerezSkyFunction) -> f64 {
+    let c = &f.coefficients;
+    let f1 = (1.0 + c[0] * c[1].exp())
+        .abs()
+        .max((1.0 + c[0] * (c[1] / 0.01).exp()).abs());
+    let f2 = 1.0 + c[2].abs() * 1f64.max((c[3] * std::f64::consts::PI).exp()) + c[4].abs();
+    let b = (f.diffuse_normalization.abs() * f1 * f2).max(f.ground_brightness.abs());
+    // a NaN or infinite bound would switch the fast path's skipping off silently
+    if b.is_finite() {
+        b
+    } else {
+        f64::MAX
     }
 }
 
@@ -292,8 +318,21 @@ mod tests {
         assert_eq!(ws.at(&s.step(78).unwrap()), StepWeather::NoData);
         // 03:00 is far from any record (a gap of most of a year): no data
         assert_eq!(ws.at(&s.step(18).unwrap()), StepWeather::NoData);
-        let (ss, beam) = ws.sun_sky(&noon).expect("a sky");
+        let (ss, beam, bound) = ws.sun_sky(&noon).expect("a sky");
         assert!(beam && ss.sun_radiance.x > 0.0);
+        // the bound holds over a grid of directions (it is derived by hand, above)
+        let f = ss.sky.as_ref().unwrap();
+        for i in 0..=40 {
+            for j in 0..80 {
+                let (t, p) = (
+                    std::f64::consts::PI * i as f64 / 40.0,
+                    std::f64::consts::PI * j as f64 / 40.0,
+                );
+                let d = DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos());
+                let v = f(d);
+                assert!(v.x <= bound[0] && v.z <= bound[2], "{v} over {bound:?}");
+            }
+        }
     }
 
     #[test]
@@ -309,7 +348,7 @@ mod tests {
         let s = Schedule::new(60).unwrap();
         let step = s.step(171 * 24 + 12).unwrap();
         assert_eq!((step.month, step.day, step.hour), (6, 21, 12.0));
-        let (ss, beam) = ws.sun_sky(&step).expect("a sky");
+        let (ss, beam, _) = ws.sun_sky(&step).expect("a sky");
         assert!(!beam && ss.sun_radiance.x == 0.0);
         let zenith = ss.sky.as_ref().unwrap()(DVec3::Z);
         assert!(zenith.x > 0.0, "overcast sky is lit: {zenith}");
