@@ -475,11 +475,40 @@ pub fn run(args: Vec<String>) -> Result<(), String> {
     };
     let mut log =
         crate::steplog::StepLog::new(study.variants.len(), Some(s.outdir.join("steps.log")));
+    if cli.shard.is_some() && s.weather.is_some() {
+        return Err("-weather is not combined with -shard (run the weather year whole)".into());
+    }
     let res = study.run_with(&opts, &mut log).map_err(|e| e.to_string())?;
+    let clear_seconds = t0.elapsed().as_secs_f64() - traced;
     if let Some((k, n)) = cli.shard {
         return write_shard(&s.outdir, &args, &fp, k, n, &res);
     }
-    finish(&args, &s, &study, &groups, &res, &log, traced, t0)
+    finish(&args, &s, &study, &groups, &res, &log, traced, t0)?;
+    if let Some(w) = &s.weather {
+        // the weather-driven year beside the clear-sky year just written
+        let glows = (s.config.sky_glow, s.config.ground_glow);
+        let (ws, notes) = crate::weather::WeatherSky::new(w, s.config.site, s.step, glows);
+        for n in &notes {
+            rad_cli::warning(n);
+        }
+        let text = crate::weather_year::run(
+            &mut study,
+            ws,
+            &res.maps,
+            &s.names,
+            &s.outdir,
+            &opts,
+            clear_seconds,
+        )
+        .map_err(|e| e.to_string())?;
+        let path = s.outdir.join("summary.txt");
+        let mut summary = std::fs::read_to_string(&path).unwrap_or_default();
+        summary.push('\n');
+        summary.push_str(&text);
+        output::write_text(&path, &summary).map_err(|e| e.to_string())?;
+        print!("\n{text}");
+    }
+    Ok(())
 }
 
 const SHARD_MAGIC: &str = "annual-glare shard 1";
@@ -777,26 +806,6 @@ fn finish(
         args,
     };
     summary.push_str(&products::write_all(&ctx).map_err(|e| e.to_string())?);
-    if let Some(w) = &s.weather {
-        let glows = (s.config.sky_glow, s.config.ground_glow);
-        let (ws, notes) = crate::weather::WeatherSky::new(w, s.config.site, step, glows);
-        for n in &notes {
-            rad_cli::warning(n);
-        }
-        let clear_seconds = wall - traced;
-        let text = crate::weather_year::run(
-            &mut study,
-            ws,
-            &res.maps,
-            &s.names,
-            outdir,
-            &opts,
-            clear_seconds,
-        )
-        .map_err(|e| e.to_string())?;
-        summary.push('\n');
-        summary.push_str(&text);
-    }
     output::write_text(&outdir.join("summary.txt"), &summary).map_err(|e| e.to_string())?;
     // the run is complete: its checkpoint and step log are spent
     let _ = std::fs::remove_file(&cp);
