@@ -25,6 +25,7 @@ VIEW="-vta -vp -15 6.7 8 -vd 15 0 -7 -vu 0 0 1 -vh 180 -vv 180"
 SCENE=fixtures/annual/pv_array.rad
 now() { date +%s.%N; }
 
+if [ "${SCALE:-0}" != 1 ]; then
 for RES in 256 512; do
   # ours: the whole year
   t0=$(now)
@@ -56,6 +57,8 @@ for RES in 256 512; do
     $RES $RES "$ours" "$nday" "$srh" "$win" "$per" "$nref" "$year" "$(echo "$year / 3600" | bc -l)" "$(echo "$year / $ours" | bc -l)"
 done
 
+fi
+
 if [ "${ALLPIX:-0}" = 1 ]; then
   RES=128
   t0=$(now)
@@ -79,4 +82,61 @@ if [ "${ALLPIX:-0}" = 1 ]; then
   printf '128x128 hourly (%d daylight steps): ours %.2f s (sr-h %s), ours every pixel %.2f s (sr-h %s); reference %.3f s/step -> %.0f s; ratios %.0fx and %.1fx\n' \
     "$nday" "$fast" "$s1" "$all" "$s2" "$per" "$(echo "$per * $nday" | bc -l)" \
     "$(echo "$per * $nday / $fast" | bc -l)" "$(echo "$per * $nday / $all" | bc -l)"
+fi
+
+# Issue 18's cases (SCALE=1): a 1000 x 1000 perspective view filled by the PV field of
+# fixtures/annual-scale/pv_field.rad (two ashik2 panel types, every pixel but a few a
+# specular reflector) and a 1000 x 1000 fisheye of it, each a full 10-minute year, against
+# the Radiance way (gensky + oconv + rpict -ab 0 -ps 1 per step, on NREF daylight steps
+# of the study spread over the year, scaled to its daylight steps), with the fast path's
+# speed-up over -allpix (both on 4 days, 21 Mar/Jun/Sep/Dec) and peak memory
+# (/usr/bin/time -v). Usage: SCALE=1 scripts/bench-annual-glare.sh [NREF=20]
+if [ "${SCALE:-0}" = 1 ]; then
+  FIELD=fixtures/annual-scale/pv_field.rad
+  for CASE in persp fish; do
+    if [ $CASE = persp ]; then
+      V="-vtv -vp 60 -30 25 -vd 0 40 -25 -vu 0 0 1 -vh 40 -vv 30"
+    else
+      V="-vta -vp 60 -30 25 -vd 0 40 -25 -vu 0 0 1 -vh 180 -vv 180"
+    fi
+    RES=1000
+    /usr/bin/time -v "$OURS" $V -x $RES -y $RES $SITE -out "$TMP/$CASE" $FIELD > "$TMP/$CASE.txt" 2> "$TMP/$CASE.time"
+    wall=$(awk -F'\t' '$1=="wall_seconds"{print $2; exit}' "$TMP/$CASE.txt")
+    cpu=$(awk -F': ' '/User time/{u=$2} /System time/{s=$2} END{print u+s}' "$TMP/$CASE.time")
+    mem=$(awk -F': ' '/Maximum resident/{print $2/1024}' "$TMP/$CASE.time")
+    nday=$(awk -F'\t' '$1=="daylight_steps"{print $2; exit}' "$TMP/$CASE.txt")
+    srh=$(awk -F'\t' '$1=="sr_hours"{print $2; exit}' "$TMP/$CASE.txt")
+    awk -F, -v n="$NREF" -v total="$nday" '
+      NR==1 { for (i=4; i<=NF; i++) hdr[i]=$i; next }
+      { for (i=4; i<=NF; i++) if ($i != "") { k++; if (k % int(total/n) == 0 && m < n) {
+          split(hdr[i], hm, ":"); printf "%d %d %.10f\n", $2, $3, hm[1] + hm[2]/60; m++ } } }' \
+      "$TMP/$CASE/design_temporal.csv" > "$TMP/m$CASE"
+    nref=$(wc -l < "$TMP/m$CASE")
+    t0=$(now)
+    while read -r mo dy hr; do
+      "$R/gensky" $mo $dy $hr $SITE +s > "$TMP/sky.rad"
+      "$R/oconv" "$TMP/sky.rad" fixtures/annual/skyenv.rad $FIELD > "$TMP/s.oct"
+      "$R/rpict" -ab 0 -dj 0 -ps 1 -pj 0 $V -x $RES -y $RES "$TMP/s.oct" > "$TMP/s.hdr"
+    done < "$TMP/m$CASE"
+    t1=$(now)
+    per=$(echo "($t1 - $t0) / $nref" | bc -l)
+    year=$(echo "$per * $nday" | bc -l)
+    printf '%s %dx%d: ours %.1f s wall (%.1f s CPU, peak %.0f MB) for %d daylight steps (sr-h %s); reference %.2f s/step over %d steps -> %.0f s (%.1f h) for the year; ratio %.0fx (wall), load %s\n' \
+      $CASE $RES $RES "$wall" "$cpu" "$mem" "$nday" "$srh" "$per" "$nref" "$year" "$(echo "$year / 3600" | bc -l)" "$(echo "$year / $wall" | bc -l)" "$(cut -d' ' -f1 /proc/loadavg)"
+  done
+  # the fast path against -allpix: 4 days at 256 x 256 (the allpix year would take hours)
+  V="-vtv -vp 60 -30 25 -vd 0 40 -25 -vu 0 0 1 -vh 40 -vv 30"
+  for MODE in fast allpix; do
+    F=""; [ $MODE = allpix ] && F=-allpix
+    t0=$(now)
+    for D in "3 21" "6 21" "9 21" "12 21"; do
+      # one day: the study of that day only, through -shard over the 365 days of the year
+      set -- $D
+      doy=$(( $(date -d "2021-$1-$2" +%j) ))
+      "$OURS" $V -x 256 -y 256 $SITE -shard $doy/365 $F -out "$TMP/$MODE$doy" $FIELD > /dev/null
+    done
+    t1=$(now)
+    eval "t_$MODE=$(echo "$t1 - $t0" | bc -l)"
+  done
+  printf 'fast path %.1f s, -allpix %.1f s on 4 days at 256x256: speed-up %.1fx\n' "$t_fast" "$t_allpix" "$(echo "$t_allpix / $t_fast" | bc -l)"
 fi
