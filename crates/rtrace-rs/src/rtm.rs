@@ -254,6 +254,13 @@ pub(crate) fn read_binary_scene(
         for _ in 0..nf {
             rargs.push(rd.flt()?);
         }
+        // readobj stores `mod alias name target` whose mod is `inherit` or the target's
+        // own as an alias with no arguments whose modifier IS the target (readobj.c)
+        let (modifier, sargs) = if kind == "alias" && sargs.is_empty() && m != -1 {
+            (rad_parse::INHERIT.to_string(), vec![modifier])
+        } else {
+            (modifier, sargs)
+        };
         out.push(Primitive {
             modifier,
             kind: kind.to_string(),

@@ -286,7 +286,9 @@ impl Builder<'_> {
                 // `mod alias name target`: a copy of target under a new name (with `mod` as
                 // its modifier unless mod is void... Radiance: the alias takes the target's
                 // modifier if given void)
-                let target = &p.sargs[0];
+                let target = p.sargs.first().ok_or_else(|| {
+                    SceneError(format!("{}: alias \"{}\" names no target", p.loc, p.name))
+                })?;
                 let t = *last_mod.get(target).ok_or_else(|| {
                     SceneError(format!(
                         "{}: undefined alias reference \"{}\"",
