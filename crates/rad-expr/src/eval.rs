@@ -20,7 +20,26 @@ pub enum Warnings {
     Print,
     /// Only count them (see [`Evaluator::warning_count`]).
     Count,
+    /// Keep them for [`Evaluator::take_warnings`] (a tool that evaluates in parallel and
+    /// prints them in its sequential order).
+    Collect,
 }
+
+/// Functions whose values a host program computes (see [`Program::define_host_function`]).
+///
+/// `Sync`, so that an [`Evaluator`] holding one stays `Send`.
+pub trait HostFunctions: Sync {
+    /// The value of host function `index` for these argument values, or a domain error
+    /// (calcomp's `errno = EDOM`: the call warns "name(): domain error" and gives 0).
+    fn call(&self, index: u16, args: &[f64]) -> Result<f64, DomainError>;
+}
+
+/// A host function's domain error (C's `errno = EDOM` in a calcomp library function).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DomainError;
+
+/// Host functions take at most this many arguments (more are an error).
+const MAX_HOST_ARGS: usize = 8;
 
 /// Function arguments of an activation: expressions in the caller's activation, or values
 /// given by the host.
@@ -61,6 +80,8 @@ pub struct Evaluator<'p> {
     errno: Errno,
     /// Evaluating for constant folding (see [`Evaluator::fold_node`]).
     folding: bool,
+    host: Option<&'p dyn HostFunctions>,
+    collected: Vec<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -111,7 +132,16 @@ impl<'p> Evaluator<'p> {
             warning_count: 0,
             errno: Errno::None,
             folding: false,
+            host: None,
+            collected: Vec::new(),
         }
+    }
+
+    /// An evaluator whose host functions are computed by `host`.
+    pub fn with_host(prog: &'p Program, host: &'p dyn HostFunctions) -> Self {
+        let mut ev = Evaluator::new(prog);
+        ev.host = Some(host);
+        ev
     }
 
     /// The program this evaluator runs.
@@ -276,9 +306,16 @@ impl<'p> Evaluator<'p> {
 
     fn warn(&mut self, msg: &str) {
         self.warning_count += 1;
-        if self.warnings == Warnings::Print {
-            eprintln!("{msg}");
+        match self.warnings {
+            Warnings::Print => eprintln!("{msg}"),
+            Warnings::Collect => self.collected.push(msg.to_string()),
+            Warnings::Count => {}
         }
+    }
+
+    /// The warnings kept since the last call (with [`Warnings::Collect`]).
+    pub fn take_warnings(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.collected)
     }
 
     /// Account for one more level of variable or function evaluation.
@@ -395,9 +432,85 @@ impl<'p> Evaluator<'p> {
                     Callee::Param(i) => self.function_argument(act, i as usize)?,
                 };
                 let args = &prog.call_args[first_arg as usize..(first_arg + nargs) as usize];
+                let s = &prog.syms[sym as usize];
+                match (s.def, s.lib) {
+                    (Def::None, Some(Builtin::Host(index))) => {
+                        return self.host_call(index, args, act)
+                    }
+                    (Def::None, Some(Builtin::If)) if args.len() == 3 => {
+                        return self.if_call(args, act)
+                    }
+                    _ => {}
+                }
                 self.call_sym(sym, ArgList::Nodes(args), act)?
             }
         })
+    }
+
+    /// `if(c, a, b)` called from an expression with three arguments: the library call of
+    /// [`Evaluator::builtin`] without its activation record (same errno handling).
+    fn if_call(&mut self, args: &[u32], act: Option<&Activation<'_>>) -> Result<f64, ExprError> {
+        self.errno = Errno::None;
+        let v = if self.eval(args[0], act)? > 0.0 {
+            self.eval(args[1], act)?
+        } else {
+            self.eval(args[2], act)?
+        };
+        match self.errno {
+            Errno::None => Ok(v),
+            e => {
+                let what = if e == Errno::Domain {
+                    "domain"
+                } else {
+                    "range"
+                };
+                self.warn(&format!("if(): {what} error"));
+                Ok(0.0)
+            }
+        }
+    }
+
+    /// A host function called from an expression: its arguments computed in order in the
+    /// caller's activation, then the host's value, with calcomp's errno handling of
+    /// library calls (see [`Evaluator::library_call`]). A shortcut past the activation
+    /// record that defined functions need (pcomb calls `ri(1)` for every pixel).
+    fn host_call(
+        &mut self,
+        index: u16,
+        args: &[u32],
+        act: Option<&Activation<'_>>,
+    ) -> Result<f64, ExprError> {
+        let name = || self.prog.builtin_name(Builtin::Host(index)).to_string();
+        if args.len() > MAX_HOST_ARGS {
+            return Err(ExprError::new(ErrorKind::TooManyArguments(name())));
+        }
+        self.errno = Errno::None;
+        let mut vals = [0.0; MAX_HOST_ARGS];
+        for (v, &node) in vals.iter_mut().zip(args) {
+            *v = self.eval(node, act)?;
+        }
+        let Some(host) = self.host else {
+            return Err(ExprError::new(ErrorKind::UndefinedFunction(name())));
+        };
+        let v = match host.call(index, &vals[..args.len()]) {
+            Ok(v) => v,
+            Err(DomainError) => {
+                self.errno = Errno::Domain;
+                0.0
+            }
+        };
+        match self.errno {
+            Errno::None => Ok(v),
+            e => {
+                let what = if e == Errno::Domain {
+                    "domain"
+                } else {
+                    "range"
+                };
+                self.warn(&format!("{}(): {what} error", name()));
+                Ok(0.0)
+            }
+        }
     }
 
     fn call_sym(
@@ -508,7 +621,7 @@ impl<'p> Evaluator<'p> {
                 } else {
                     "range"
                 };
-                self.warn(&format!("{}(): {what} error", b.name()));
+                self.warn(&format!("{}(): {what} error", self.prog.builtin_name(b)));
                 Ok(0.0)
             }
         }
@@ -598,6 +711,31 @@ impl<'p> Evaluator<'p> {
                     Builtin::Noise3y => crate::noise::noise3(p, 1),
                     Builtin::Noise3z => crate::noise::noise3(p, 2),
                     _ => crate::noise::noise3(p, 3),
+                }
+            }
+            Builtin::Host(index) => {
+                let n = Self::nargs(act);
+                if n > MAX_HOST_ARGS {
+                    return Err(ExprError::new(ErrorKind::TooManyArguments(
+                        self.prog.builtin_name(b).to_string(),
+                    )));
+                }
+                let mut vals = [0.0; MAX_HOST_ARGS];
+                for (i, v) in vals.iter_mut().enumerate().take(n) {
+                    *v = self.argument(a, i + 1)?;
+                }
+                let Some(host) = self.host else {
+                    // folding, or an evaluator made without a host: no value yet
+                    return Err(ExprError::new(ErrorKind::UndefinedFunction(
+                        self.prog.builtin_name(b).to_string(),
+                    )));
+                };
+                match host.call(index, &vals[..n]) {
+                    Ok(v) => v,
+                    Err(DomainError) => {
+                        self.errno = Errno::Domain;
+                        0.0
+                    }
                 }
             }
             Builtin::Arg => {
