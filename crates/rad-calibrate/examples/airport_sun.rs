@@ -4,7 +4,9 @@
 //! to sr-h. Uses annual-glare's library (its study file, `sky_at`, `sun_sky`, `step_over`).
 //!
 //! cargo run --release -p rad-calibrate --example airport_sun -- \
-//!     fixtures/airport/study.toml ELEVATION_M TURBIDITY [TURBIDITY...]
+//!     [-step MINUTES] [-x W -y H] fixtures/airport/study.toml ELEVATION_M TURBIDITY...
+//!
+//! (-step, -x and -y override the study file's, as annual-glare's options do.)
 
 use std::path::Path;
 
@@ -14,7 +16,14 @@ use annual_glare::studyfile;
 use gensky_rs::{AttenuatedSun, Site, SkyParams, SunPosition};
 
 fn main() -> Result<(), String> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let mut take = |flag: &str| -> Option<usize> {
+        let i = args.iter().position(|a| a == flag)?;
+        let v = args.get(i + 1)?.parse().ok();
+        args.drain(i..(i + 2).min(args.len()));
+        v
+    };
+    let (step, xres, yres) = (take("-step"), take("-x"), take("-y"));
     if args.len() < 3 {
         return Err("usage: airport_sun STUDY.toml ELEVATION_M TURBIDITY...".into());
     }
@@ -42,11 +51,13 @@ fn main() -> Result<(), String> {
             .ok_or("bad view option")?;
     }
     view.setup().map_err(|e| e.to_string())?;
-    let [w, h] = f.resolution.unwrap_or([128, 128]);
+    let [fw, fh] = f.resolution.unwrap_or([128, 128]);
+    let (w, h) = (xres.unwrap_or(fw), yres.unwrap_or(fh));
     let mut cfg = StudyConfig::new(view, w, h);
     let site = f.site.as_ref().ok_or("no site")?;
     cfg.site = Site::from_degrees(site.latitude, site.longitude, site.meridian);
-    cfg.schedule = Schedule::new(f.step_minutes.unwrap_or(10)).map_err(|e| e.to_string())?;
+    cfg.schedule = Schedule::new(step.map(|v| v as u32).or(f.step_minutes).unwrap_or(10))
+        .map_err(|e| e.to_string())?;
     if let Some(t) = f.threshold {
         cfg.threshold = t;
     }
@@ -78,7 +89,10 @@ fn main() -> Result<(), String> {
         let Some(sky) = cfg.sky_at(&step) else {
             continue;
         };
-        before += study.step_over(variant, &cfg.sun_sky(&sky)).solid_angle() * step.hours;
+        before += study
+            .step_over(variant, &cfg.sun_sky(&sky), &sky)
+            .solid_angle()
+            * step.hours;
         for (k, &t) in turbidities.iter().enumerate() {
             let p = SkyParams {
                 sun_position: SunPosition::Time {
@@ -97,7 +111,10 @@ fn main() -> Result<(), String> {
                 ..SkyParams::default()
             };
             let Ok(sky) = p.compute() else { continue };
-            after[k] += study.step_over(variant, &cfg.sun_sky(&sky)).solid_angle() * step.hours;
+            after[k] += study
+                .step_over(variant, &cfg.sun_sky(&sky), &sky)
+                .solid_angle()
+                * step.hours;
         }
     }
     println!(
