@@ -70,6 +70,9 @@ pub struct StudyConfig {
     pub ground_glow: [f64; 3],
     /// Renderer options (rpict's defaults; the study uses -ab 0 as the paper's tower view).
     pub render: RenderOptions,
+    /// Weather-driven skies (gendaylit's Perez sky from a weather file) instead of
+    /// gensky's; the daylight steps stay those of gensky's sun above the horizon.
+    pub weather: Option<Arc<crate::weather::WeatherSky>>,
     /// Refuse a study whose traced view would take more than this (MB).
     pub max_memory_mb: u64,
 }
@@ -92,6 +95,7 @@ impl StudyConfig {
             sky_glow: SKY_GLOW,
             ground_glow: GROUND_GLOW,
             render: rtrace_rs::rpict::rpict_render_defaults(),
+            weather: None,
             max_memory_mb: available_memory_mb(),
         }
     }
@@ -100,7 +104,7 @@ impl StudyConfig {
     /// belong to the same study to be resumed).
     pub fn fingerprint(&self, scenes: &[Vec<String>]) -> String {
         format!(
-            "view={} res={}x{} site={:.9},{:.9},{:.9} step={} sky={} sun={} t={} mask={} direct={} scenes={:?}",
+            "view={} res={}x{} site={:.9},{:.9},{:.9} step={} sky={} sun={} t={} mask={} direct={} scenes={:?}{}",
             self.view.to_options(),
             self.width,
             self.height,
@@ -113,8 +117,26 @@ impl StudyConfig {
             self.threshold,
             self.mask.as_ref().map_or(0, |m| m.iter().filter(|&&b| b).count()),
             self.direct,
-            scenes
+            scenes,
+            self.weather
+                .as_ref()
+                .map_or(String::new(), |w| format!(" weather={}", w.file))
         )
+    }
+
+    /// The renderer's sun and sky at a daylight step (None when gensky's sun is down, or
+    /// with weather when the file has no data for the step): gensky's sky, or the weather
+    /// file's gendaylit sky.
+    /// With it, the bound of the sky's radiance (per channel) the fast path needs.
+    pub fn step_sun_sky(&self, step: &TimeStep) -> Option<(SunSky, [f64; 3])> {
+        let sky = self.sky_at(step)?;
+        match &self.weather {
+            None => Some((
+                self.sun_sky(&sky),
+                crate::fastpath::sky_radiance_bound(self, &sky),
+            )),
+            Some(w) => w.sun_sky(step).map(|(ss, _, bound)| (ss, bound)),
+        }
     }
 
     /// gensky's sky at a step (None when the sun is below the horizon: no daylight step).
@@ -346,8 +368,7 @@ impl Study {
     /// The shaded pixels of a variant at one step (None at night), and the solid angle
     /// over threshold of the unmasked pixels.
     pub fn shade_step(&self, variant: usize, step: &TimeStep) -> Option<(Vec<DVec3>, f64)> {
-        let sky = self.config.sky_at(step)?;
-        let ss = self.config.sun_sky(&sky);
+        let (ss, _) = self.config.step_sun_sky(step)?;
         let v = self.variants.get(variant)?;
         let rgb = annual::shade(&v.renderer, &v.records, &ss);
         let sr = self.over_threshold(v, &rgb).map(|(_, s)| s).sum::<f64>();
@@ -357,13 +378,22 @@ impl Study {
     /// The counted pixels over threshold at one sun and sky, shading only the pixels that
     /// can reach the threshold (the study's fast path; [`Study::shade_step`] shades all).
     pub fn step_over(&self, v: &Variant, ss: &SunSky, sky: &Sky) -> StepGlare {
+        self.step_over_bounded(
+            v,
+            ss,
+            crate::fastpath::sky_radiance_bound(&self.config, sky),
+        )
+    }
+
+    /// [`Study::step_over`] with the bound of the sky's radiance given (a weather step's
+    /// Perez sky has its own, [`crate::weather::perez_radiance_bound`]).
+    pub fn step_over_bounded(&self, v: &Variant, ss: &SunSky, skymax: [f64; 3]) -> StepGlare {
         let t = self.config.threshold;
         // the sun's sources (and virtual sources) once for all pixels
         let sun = annual::sun_sources(&v.renderer, ss);
         if !v.fast.eligible || sun.sources().len() != 1 {
             return self.step_all(v, ss);
         }
-        let skymax = crate::fastpath::sky_radiance_bound(&self.config, sky);
         let cands = v.fast.candidates(ss, skymax, t);
         let mut over: Vec<(usize, f64, f64)> = cands
             .par_chunks(256)
@@ -481,8 +511,7 @@ impl Study {
             let results: Vec<(TimeStep, Vec<StepGlare>)> = chunk
                 .par_iter()
                 .filter_map(|step| {
-                    let sky = self.config.sky_at(step)?;
-                    let ss = self.config.sun_sky(&sky);
+                    let (ss, skymax) = self.config.step_sun_sky(step)?;
                     let per_variant = self
                         .variants
                         .iter()
@@ -490,7 +519,7 @@ impl Study {
                             if opts.shade_all {
                                 self.step_all(v, &ss)
                             } else {
-                                self.step_over(v, &ss, &sky)
+                                self.step_over_bounded(v, &ss, skymax)
                             }
                         })
                         .collect();
