@@ -132,7 +132,7 @@ if [ "${SCALE:-0}" = 1 ]; then
     for D in "3 21" "6 21" "9 21" "12 21"; do
       # one day: the study of that day only, through -shard over the 365 days of the year
       set -- $D
-      doy=$(( $(date -d "2021-$1-$2" +%j) ))
+      doy=$((10#$(date -d "2021-$1-$2" +%j)))
       "$OURS" $V -x 256 -y 256 $SITE -shard $doy/365 $F -out "$TMP/$MODE$doy" $FIELD > /dev/null
     done
     t1=$(now)
