@@ -4,7 +4,7 @@
 //! `annual-glare [study.toml] [-vf view | -v*] [-x res] [-y res] [-a lat] [-o lon] [-m mer]
 //!  [+s|-s|-c|-u|+i|-i] [-step minutes] [-t cd/m2] [-mask picture] [-out dir] [-direct]
 //!  [-allpix] [-resume] [-ck steps] [-at MM DD HH:MM] [-compare file[,file...]]
-//!  [rendering options] [scene.rad ...]`
+//!  [-weather file.epw|.csv|.wea] [rendering options] [scene.rad ...]`
 
 use crate::accumulate::GlareMaps;
 use crate::schedule::Schedule;
@@ -34,6 +34,7 @@ struct Cli {
     max_memory_mb: Option<u64>,
     compare: Option<Vec<String>>,
     at: Option<(u32, u32, f64, bool)>,
+    weather: Option<PathBuf>,
     scene: Vec<String>,
     /// -shard K/N: (K, N), K from 1.
     shard: Option<(usize, usize)>,
@@ -181,7 +182,7 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
                 i += 4;
                 continue;
             }
-            "-mask" | "-out" | "-compare" => {
+            "-mask" | "-out" | "-compare" | "-weather" => {
                 let v = args
                     .get(i + 1)
                     .ok_or_else(|| format!("missing value for {a}"))?
@@ -189,6 +190,7 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
                 match a {
                     "-mask" => c.mask = Some(PathBuf::from(v)),
                     "-out" => c.out = Some(PathBuf::from(v)),
+                    "-weather" => c.weather = Some(PathBuf::from(v)),
                     _ => c.compare = Some(v.split(',').map(String::from).collect()),
                 }
             }
@@ -241,6 +243,8 @@ pub struct Setup {
     pub outdir: PathBuf,
     pub file: Option<Loaded>,
     pub step: u32,
+    /// The weather file read (-weather or `weather =`), for the weather-driven year.
+    pub weather: Option<gendaylit_rs::weather::Weather>,
 }
 
 fn setup(c: &Cli) -> Result<Setup, String> {
@@ -302,18 +306,38 @@ fn setup(c: &Cli) -> Result<Setup, String> {
     if xres == 0 || yres == 0 || xres > 8192 || yres > 8192 {
         return Err(format!("bad resolution {xres} x {yres} (1..8192)"));
     }
+    let weather = weather_file(c, file.as_ref())?;
     let d = Site::default();
     let deg = 180.0 / std::f64::consts::PI;
     let fs = f.and_then(|f| f.site.as_ref());
+    let ws = weather.as_ref().map(|w| &w.site);
+    // the site: the command line, the study file, else the weather file, else gensky's
     let lat = c.site[0]
         .or(fs.map(|s| s.latitude))
+        .or(ws.map(|w| w.latitude))
         .unwrap_or(d.latitude * deg);
     let lon = c.site[1]
         .or(fs.map(|s| s.longitude))
+        .or(ws.map(|w| w.longitude))
         .unwrap_or(d.longitude * deg);
     let mer = c.site[2]
         .or(fs.map(|s| s.meridian))
+        .or(ws.map(|w| w.meridian))
         .unwrap_or(d.meridian * deg);
+    if let Some(w) = &weather {
+        for (what, opt, given, file_value) in [
+            ("latitude", "-a", lat, w.site.latitude),
+            ("longitude", "-o", lon, w.site.longitude),
+            ("meridian", "-m", mer, w.site.meridian),
+        ] {
+            if crate::weather::site_disagrees(given, file_value) {
+                rad_cli::warning(format!(
+                    "the study's {what} {given} ({opt} or the study file) is not the weather file's {file_value} ({}): the study's site is used, the weather data stand in for its climate",
+                    w.file
+                ));
+            }
+        }
+    }
     if !(-90.0..=90.0).contains(&lat) {
         return Err(format!("latitude {lat} outside -90..90 (-a)"));
     }
@@ -376,7 +400,29 @@ fn setup(c: &Cli) -> Result<Setup, String> {
         outdir,
         file,
         step,
+        weather,
     })
+}
+
+/// The weather file of -weather or the study file's `weather =` (relative to the study
+/// file), read, its warnings printed.
+fn weather_file(
+    c: &Cli,
+    file: Option<&Loaded>,
+) -> Result<Option<gendaylit_rs::weather::Weather>, String> {
+    let path = match (
+        &c.weather,
+        file.and_then(|l| l.file.weather.as_ref().map(|w| l.dir.join(w))),
+    ) {
+        (Some(p), _) => p.clone(),
+        (None, Some(p)) => p,
+        (None, None) => return Ok(None),
+    };
+    let w = gendaylit_rs::weather::read(&path.display().to_string()).map_err(|e| e.to_string())?;
+    for m in &w.warnings {
+        rad_cli::warning(m);
+    }
+    Ok(Some(w))
 }
 
 /// The command: parse, set up, run (or render one moment with -at), write everything.
@@ -429,11 +475,40 @@ pub fn run(args: Vec<String>) -> Result<(), String> {
     };
     let mut log =
         crate::steplog::StepLog::new(study.variants.len(), Some(s.outdir.join("steps.log")));
+    if cli.shard.is_some() && s.weather.is_some() {
+        return Err("-weather is not combined with -shard (run the weather year whole)".into());
+    }
     let res = study.run_with(&opts, &mut log).map_err(|e| e.to_string())?;
+    let clear_seconds = t0.elapsed().as_secs_f64() - traced;
     if let Some((k, n)) = cli.shard {
         return write_shard(&s.outdir, &args, &fp, k, n, &res);
     }
-    finish(&args, &s, &study, &groups, &res, &log, traced, t0)
+    finish(&args, &s, &study, &groups, &res, &log, traced, t0)?;
+    if let Some(w) = &s.weather {
+        // the weather-driven year beside the clear-sky year just written
+        let glows = (s.config.sky_glow, s.config.ground_glow);
+        let (ws, notes) = crate::weather::WeatherSky::new(w, s.config.site, s.step, glows);
+        for n in &notes {
+            rad_cli::warning(n);
+        }
+        let text = crate::weather_year::run(
+            &mut study,
+            ws,
+            &res.maps,
+            &s.names,
+            &s.outdir,
+            &opts,
+            clear_seconds,
+        )
+        .map_err(|e| e.to_string())?;
+        let path = s.outdir.join("summary.txt");
+        let mut summary = std::fs::read_to_string(&path).unwrap_or_default();
+        summary.push('\n');
+        summary.push_str(&text);
+        output::write_text(&path, &summary).map_err(|e| e.to_string())?;
+        print!("\n{text}");
+    }
+    Ok(())
 }
 
 const SHARD_MAGIC: &str = "annual-glare shard 1";
