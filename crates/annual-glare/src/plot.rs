@@ -5,7 +5,7 @@ use crate::accumulate::GlareMaps;
 use falsecolor_rs::font::{self, psign, Font, SignStyle};
 use image::{Rgb, RgbImage};
 
-const MONTHS: [&str; 12] = [
+pub(crate) const MONTHS: [&str; 12] = [
     "Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec",
 ];
 const BLACK: [u8; 3] = [0, 0, 0];
@@ -131,6 +131,38 @@ impl Canvas {
         }
     }
 
+    /// The axes of a day x time-of-day map whose plot area is `pw` x `ph` at (`left`, `top`),
+    /// `sx` pixels a day: months along the bottom ("day of year" `label_dy` below the plot),
+    /// hours every 3 up the side, "time of day" above.
+    pub fn day_hour_axes(&mut self, left: i64, top: i64, pw: i64, ph: i64, sx: i64, label_dy: i64) {
+        let mut d0 = 0i64;
+        for (m, &n) in crate::schedule::MONTH_DAYS.iter().enumerate() {
+            let x = left + d0 * sx;
+            self.rect(x, top + ph, 1, 6, BLACK);
+            self.text(
+                MONTHS[m],
+                x + (n as i64 * sx) / 2,
+                top + ph + 8,
+                14,
+                Align::Centre,
+            );
+            d0 += n as i64;
+        }
+        self.text(
+            "day of year",
+            left + pw / 2,
+            top + ph + label_dy,
+            16,
+            Align::Centre,
+        );
+        for h in (0..=24).step_by(3) {
+            let y = top + ph - (h * ph) / 24;
+            self.rect(left - 6, y, 6, 1, BLACK);
+            self.text(&format!("{h:02}:00"), left - 9, y - 7, 14, Align::Right);
+        }
+        self.text("time of day", 8, top - 26, 16, Align::Left);
+    }
+
     pub fn frame(&mut self, x: i64, y: i64, w: i64, h: i64) {
         self.rect(x - 1, y - 1, w + 2, 1, BLACK);
         self.rect(x - 1, y + h, w + 2, 1, BLACK);
@@ -230,34 +262,7 @@ pub fn temporal_png(maps: &GlareMaps, title: &str, scale: Option<f64>) -> Canvas
     }
     c.frame(left, top, pw, ph);
     c.text(title, left + 60, 8, 20, Align::Left);
-    // months along the bottom
-    let mut d0 = 0i64;
-    for (m, &n) in crate::schedule::MONTH_DAYS.iter().enumerate() {
-        let x = left + d0 * sx;
-        c.rect(x, top + ph, 1, 6, BLACK);
-        c.text(
-            MONTHS[m],
-            x + (n as i64 * sx) / 2,
-            top + ph + 8,
-            14,
-            Align::Centre,
-        );
-        d0 += n as i64;
-    }
-    c.text(
-        "day of year",
-        left + pw / 2,
-        top + ph + 32,
-        16,
-        Align::Centre,
-    );
-    // hours up the side
-    for h in (0..=24).step_by(3) {
-        let y = top + ph - (h * ph) / 24;
-        c.rect(left - 6, y, 6, 1, BLACK);
-        c.text(&format!("{h:02}:00"), left - 9, y - 7, 14, Align::Right);
-    }
-    c.text("time of day", 8, top - 26, 16, Align::Left);
+    c.day_hour_axes(left, top, pw, ph, sx, 32);
     c.legend(left + pw + 25, top, ph, max, "sr", fmt_sr);
     c
 }

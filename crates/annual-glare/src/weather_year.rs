@@ -11,7 +11,7 @@ use std::sync::Arc;
 use crate::accumulate::GlareMaps;
 use crate::output;
 use crate::plot::{self, Align, Canvas};
-use crate::schedule::{month_day, Schedule, MONTH_DAYS};
+use crate::schedule::{month_day, Schedule};
 use crate::study::{RunOptions, Study, StudyError};
 use crate::weather::{StepWeather, WeatherSky};
 
@@ -91,9 +91,7 @@ fn ratio(a: f64, b: f64) -> String {
     }
 }
 
-const MONTHS: [&str; 12] = [
-    "Jan", "Feb", "Mar", "Apr", "May", "Jun", "Jul", "Aug", "Sep", "Oct", "Nov", "Dec",
-];
+use crate::plot::MONTHS;
 const BEAM: [u8; 3] = [255, 255, 255];
 const NO_BEAM: [u8; 3] = [150, 172, 204];
 const NO_DATA: [u8; 3] = [236, 160, 160];
@@ -127,32 +125,7 @@ pub fn temporal_png(maps: &GlareMaps, classes: &[StepClass], title: &str, scale:
     }
     c.frame(left, top, pw, ph);
     c.text(title, left + 40, 8, 20, Align::Left);
-    let mut d0 = 0i64;
-    for (m, &n) in MONTH_DAYS.iter().enumerate() {
-        let x = left + d0 * sx;
-        c.rect(x, top + ph, 1, 6, [0, 0, 0]);
-        c.text(
-            MONTHS[m],
-            x + (n as i64 * sx) / 2,
-            top + ph + 8,
-            14,
-            Align::Centre,
-        );
-        d0 += n as i64;
-    }
-    c.text(
-        "day of year",
-        left + pw / 2,
-        top + ph + 28,
-        16,
-        Align::Centre,
-    );
-    for h in (0..=24).step_by(3) {
-        let y = top + ph - (h * ph) / 24;
-        c.rect(left - 6, y, 6, 1, [0, 0, 0]);
-        c.text(&format!("{h:02}:00"), left - 9, y - 7, 14, Align::Right);
-    }
-    c.text("time of day", 8, top - 26, 16, Align::Left);
+    c.day_hour_axes(left, top, pw, ph, sx, 28);
     c.legend(left + pw + 25, top, ph, scale, "sr", plot::fmt_sr);
     // the key to the background colours
     let ky = top + ph + 56;
