@@ -14,6 +14,8 @@
 //! unit and are merged into the shared [`Ambient`] in the fixed order of the work units
 //! at the end of the pass. So the result depends on the pass/work-unit decomposition,
 //! which the caller keeps independent of the thread count, and never on scheduling.
+//! A lookup also skips values made later in the reference's order of filling
+//! ([`AmbientHit::order`]: rpict's scan order), as 6.0a could not have had them yet.
 //! Radiance itself fills the cache in scan order; values therefore differ from the
 //! reference in their noise, not in their expectation. How many values the cache ends
 //! up with depends on that order, though: a value made where the cache is empty
@@ -193,6 +195,10 @@ pub struct AmbientHit<'a> {
     pub seed: u64,
     /// Modifier (material) name of the surface hit, for the -ae/-ai lists.
     pub modifier: Option<&'a str>,
+    /// Where the primary ray of this path comes in the order the reference fills its
+    /// cache (rpict: the pixel's place in scan order); values made later in that order
+    /// are not used here, see [`Ambient::multambient`]. `u64::MAX`: every value is.
+    pub order: u64,
 }
 
 /// The result of an ambient ray: its colour (not yet multiplied by the coefficient) and
@@ -262,6 +268,8 @@ struct StoredValue {
     /// n x u, the frame's v axis.
     v_ax: DVec3,
     v: AmbientValue,
+    /// The [`AmbientHit::order`] of the path that made the value (0: read from a file).
+    order: u64,
 }
 
 const NIL: u32 = u32::MAX;
@@ -326,7 +334,7 @@ impl AmbientTree {
         self.vals.is_empty()
     }
 
-    fn insert(&mut self, geo: &CacheGeometry, av: AmbientValue) {
+    fn insert(&mut self, geo: &CacheGeometry, av: AmbientValue, order: u64) {
         let n = decodedir(av.ndir);
         let u = decodedir(av.udir);
         let mut at = 0usize;
@@ -368,6 +376,7 @@ impl AmbientTree {
             u,
             v_ax: n.cross(u),
             v: av,
+            order,
         });
         // Keep the list sorted by level, then by decreasing weight (sumambient relies on it).
         let mut prev = NIL;
@@ -435,7 +444,8 @@ struct AmbientFile {
 pub struct AmbientLocal {
     tree: AmbientTree,
     logsum: LogSum,
-    made: Vec<AmbientValue>,
+    /// The values made, in the order they were made, with their paths' order.
+    made: Vec<(AmbientValue, u64)>,
     scratch: Vec<Vec<HemiSample>>,
     /// ambHessian's row buffers, reused.
     hess_rows: Vec<[f64; 3]>,
@@ -548,7 +558,7 @@ impl Ambient {
             let data = std::fs::read(name).map_err(|_| ferr("cannot open ambient file"))?;
             let (vals, good_len) = parse_ambient_file(&data).map_err(|m| ferr(&m))?;
             for v in vals {
-                self.tree.insert(&self.geo, v);
+                self.tree.insert(&self.geo, v, 0);
                 self.logsum.add(&v.val);
             }
             let f = std::fs::OpenOptions::new().append(true).open(name);
@@ -639,8 +649,8 @@ impl Ambient {
             Ok(g) => g,
             Err(p) => p.into_inner(),
         };
-        for v in &local.made {
-            self.tree.insert(&self.geo, *v);
+        for (v, order) in &local.made {
+            self.tree.insert(&self.geo, *v, *order);
             self.logsum.add(&v.val);
             if let Some(f) = file.as_mut() {
                 let mut buf = [0u8; AMBVALSIZ];
@@ -668,6 +678,15 @@ impl Ambient {
     /// Radiance's `multambient`: multiply `aval` (the diffuse reflectance seen by the
     /// ambient, incl. any specular below -st) by the ambient irradiance/pi at `hit`.
     /// `nrm` is the perturbed normal (equal to `hit.normal` without texture).
+    ///
+    /// Only values made at or before `hit.order` are interpolated: 6.0a's rpict fills
+    /// its cache in scan order, so a pixel never sees a value made for a pixel below it
+    /// or to its right. Our passes make values out of that order (a seeding grid, the
+    /// shared rows of the strips first); used, such values put the interpolation's
+    /// seams elsewhere than 6.0a's, e.g. along the lower edges of the shadows under PV
+    /// rows, where a value from the sunlit ground below reached into the shadow
+    /// (issue 17; fixtures/ambient-error). The values a pass makes are still
+    /// merged only at its end, so the result does not depend on the threads.
     pub fn multambient<T: AmbientTracer>(
         &self,
         tracer: &mut T,
@@ -848,6 +867,10 @@ impl Ambient {
             if sv.lvl > al || (sv.lvl == al && sv.weight < wlim) {
                 break;
             }
+            // Not yet made in the reference's order (see multambient).
+            if sv.order > r.order {
+                continue;
+            }
             let w = sv.n;
             let d = w.dot(r.normal);
             if d <= 0.0 {
@@ -925,9 +948,9 @@ impl Ambient {
             corral: res.corral,
         };
         let local = tracer.ambient_local();
-        local.tree.insert(&self.geo, av);
+        local.tree.insert(&self.geo, av, r.order);
         local.logsum.add(&av.val);
-        local.made.push(av);
+        local.made.push((av, r.order));
         // Texture: the perturbed normal departs from the surface normal (6.0a's test).
         if rn.dot(r.normal) < 0.9999 {
             let stored = local.tree.vals.last().map(|s| (s.u, s.n));
@@ -2484,6 +2507,7 @@ mod tests {
             ambient_level: 0,
             seed,
             modifier: None,
+            order: u64::MAX,
         }
     }
 
@@ -2621,6 +2645,46 @@ mod tests {
         // gradient of sample points clamped at 1200 units moves it by ~1e-3/1200 at most.
         assert!((a1[1] - 1.0).abs() < 1e-9);
         assert!((a1[1] - a2[1]).abs() < 1e-6, "{a1:?} {a2:?}");
+    }
+
+    #[test]
+    fn cache_skips_values_made_later_in_the_order_of_filling() {
+        // 6.0a's rpict fills its cache in scan order: a pixel cannot use a value made
+        // for a pixel after it (issue 17's seams). A value made at order 50 is not
+        // used at order 49 (a new one is computed: 121 more rays, see above) and is
+        // used at 50 and after (no rays); merged into the shared cache, the values
+        // keep their orders; a lookup at u64::MAX (rtrace's) may use every value.
+        let amb = Ambient::new(params(0.1, 128), DVec3::splat(-10.0), 20.0, "").unwrap();
+        let mut t = Dome {
+            sky: 1.0,
+            ground: 0.0,
+            local: AmbientLocal::new(),
+            rays: 0,
+        };
+        let at = |order: u64, x: f64| {
+            let mut h = hit(DVec3::Z, order.wrapping_add(1));
+            h.point = DVec3::new(x, 0.0, 0.0);
+            h.order = order;
+            h
+        };
+        let mut a = [1.0; 3];
+        amb.multambient(&mut t, &mut a, &at(50, 0.0), DVec3::Z);
+        assert_eq!((t.rays, t.local.len()), (121, 1));
+        amb.multambient(&mut t, &mut a, &at(51, 0.001), DVec3::Z);
+        amb.multambient(&mut t, &mut a, &at(50, 0.001), DVec3::Z);
+        assert_eq!((t.rays, t.local.len()), (121, 1));
+        amb.multambient(&mut t, &mut a, &at(49, 0.001), DVec3::Z);
+        assert_eq!((t.rays, t.local.len()), (242, 2));
+        // The value made at 49 serves order 49 from now on.
+        amb.multambient(&mut t, &mut a, &at(49, 0.002), DVec3::Z);
+        assert_eq!(t.rays, 242);
+        // Merged into the shared cache the orders stay with the values.
+        let mut amb = amb;
+        amb.merge(std::mem::take(&mut t.local)).unwrap();
+        amb.multambient(&mut t, &mut a, &at(48, 0.0), DVec3::Z);
+        assert_eq!(t.rays, 363);
+        amb.multambient(&mut t, &mut a, &at(u64::MAX, 0.0), DVec3::Z);
+        assert_eq!(t.rays, 363);
     }
 
     #[test]
@@ -2965,6 +3029,7 @@ mod hesscmp {
                 ambient_level: 0,
                 seed: 0,
                 modifier: None,
+                order: u64::MAX,
             };
             let mut uv_old = [ux, uy];
             let (ra_o, pg_o) = old_amb_hessian(&sa, ns, &hit, &mut uv_old, true, true, 100.0);

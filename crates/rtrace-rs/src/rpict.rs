@@ -409,6 +409,8 @@ pub struct Frame<'a> {
     /// Sources narrower than the sample spacing, drawn in after sampling (rpict -dv).
     srcdraw: SourceDraw,
     rays: AtomicU64,
+    /// The ambient order number of the top left pixel (AmbientEngine::frame_orders).
+    order_base: u64,
 }
 
 type Rgbf = [f32; 3];
@@ -594,6 +596,9 @@ struct Strip<'f, 'r> {
     t: Tracer<'r>,
     /// The frame's -pt as a quick test of colours certainly not different.
     quiet: QuietTest,
+    /// Seeding the cache: the values made come before every pixel of the frame, as
+    /// those of an overture run (rad's) or an ambient file would for 6.0a's rpict.
+    seeding: bool,
 }
 
 impl<'a> Frame<'a> {
@@ -633,6 +638,7 @@ impl<'a> Frame<'a> {
             last_view: None,
             srcdraw,
             rays: AtomicU64::new(0),
+            order_base: engine.map_or(0, |e| e.frame_orders((hres * vres).max(0) as u64)),
         }
     }
 
@@ -658,6 +664,7 @@ impl<'a> Frame<'a> {
             frame: self,
             t: self.ren.tracer(self.seed),
             quiet: QuietTest::new(self.maxdiff),
+            seeding: false,
         }
     }
 
@@ -697,6 +704,7 @@ impl<'a> Frame<'a> {
     /// `y_bot`, only to fill the ambient cache.
     fn seed_cache(&self, y_top: i64, y_bot: i64, x0: i64, x1: i64, spacing: i64) {
         let mut s = self.strip();
+        s.seeding = true;
         // Rows spacing/2, spacing/2 + spacing, ... from the top of the picture.
         let from_top = self.vres - 1 - y_top;
         let k = (from_top - spacing / 2).max(0).div_euclid(spacing);
@@ -770,6 +778,11 @@ impl<'a> Frame<'a> {
             // made fewer values but a patch of shadowed ground on the PV fisheye 85-90 %
             // too bright in half of the -u+ runs at -ab 2 (mean error 2.17 % against
             // the reference rpict's 1.93 %; with this grid alone 1.96 %).
+            // The grid's values are usable everywhere (an overture run's, made before
+            // the frame); every other value only by the pixels after its own in scan
+            // order, 6.0a's order of filling: the shared rows first let a value from
+            // the sunlit ground under a shadow reach up into it, bright seams along
+            // the shadows' lower edges (issue 17, scripts/rpict-ambient-error.sh).
             let half = self.hres / 2;
             let halves = [(rows_top, 0, 0, half), (rows_top, 0, half, self.hres)];
             self.run_pass_collect(&halves, |&(t, b, x0, x1)| self.seed_cache(t, b, x0, x1, 8))?;
@@ -1330,7 +1343,14 @@ impl Strip<'_, '_> {
             dir = d / l;
         }
         if f.ren.ambient.keeps_path_state() {
-            AmbientEngine::begin_path(&mut self.t, seed);
+            // 6.0a's rpict fills the cache in scan order, top row first, left to right.
+            // The seeding grid's values count as made before the frame (see `seeding`).
+            let order = if self.seeding {
+                f.order_base
+            } else {
+                f.order_base + ((f.vres - 1 - y) * f.hres + x) as u64
+            };
+            AmbientEngine::begin_path_at(&mut self.t, seed, order);
         } else {
             AmbientEngine::seed_path_rng(&mut self.t, seed);
         }

@@ -24,7 +24,6 @@ use std::sync::{Arc, RwLock};
 /// oconv's margin around the scene's bounding box (oconv.c OMARGIN).
 const OMARGIN: f64 = 1e-5;
 
-#[derive(Default)]
 struct UnitState {
     shared: Option<Arc<Ambient>>,
     local: Option<Box<AmbientLocal>>,
@@ -32,7 +31,24 @@ struct UnitState {
     level: u32,
     path_seed: u64,
     path_rno0: u64,
+    /// The path's place in the order of filling (AmbientHit::order).
+    path_order: u64,
     in_unit: bool,
+}
+
+impl Default for UnitState {
+    fn default() -> Self {
+        UnitState {
+            shared: None,
+            local: None,
+            level: 0,
+            path_seed: 0,
+            path_rno0: 0,
+            // A path started outside begin_path_at may use every value.
+            path_order: u64::MAX,
+            in_unit: false,
+        }
+    }
 }
 
 thread_local! {
@@ -42,6 +58,9 @@ thread_local! {
 /// The ambient engine shared by all threads of a rendering.
 pub struct AmbientEngine {
     shared: RwLock<Arc<Ambient>>,
+    /// The first order number of the next frame (rpict -S sequences: the values of
+    /// earlier frames come before every pixel of a later one).
+    next_order: std::sync::atomic::AtomicU64,
 }
 
 /// The renderer-side handle (the renderer owns a `Box<dyn AmbientCalc>`; rpict keeps the
@@ -105,6 +124,7 @@ impl AmbientEngine {
         let amb = Ambient::new(ambient_params(opts), org, size, header.trim_end())?;
         Ok(Arc::new(AmbientEngine {
             shared: RwLock::new(Arc::new(amb)),
+            next_order: std::sync::atomic::AtomicU64::new(1),
         }))
     }
 
@@ -151,15 +171,31 @@ impl AmbientEngine {
     /// Start a primary ray's path: its random numbers come from `seed` alone, and the
     /// tracer's own generator is reseeded from it, so a pixel's value never depends on
     /// which thread renders it or what it rendered before.
+    /// The path may use every value in the cache.
     pub fn begin_path(t: &mut Tracer, seed: u64) {
+        Self::begin_path_at(t, seed, u64::MAX);
+    }
+
+    /// [`Self::begin_path`] for a path at `order` in the reference's order of filling
+    /// (rpict: [`Self::frame_orders`]' base plus the pixel's place in scan order): the
+    /// path uses only values made by paths at or before it.
+    pub fn begin_path_at(t: &mut Tracer, seed: u64, order: u64) {
         Self::seed_path_rng(t, seed);
         let rno0 = t.nrays;
         UNIT.with(|u| {
             let mut u = u.borrow_mut();
             u.path_seed = seed;
             u.path_rno0 = rno0;
+            u.path_order = order;
             u.level = 0;
         });
+    }
+
+    /// Reserve `n` order numbers for a frame's pixels; returns the first. Frames
+    /// rendered later get later numbers.
+    pub fn frame_orders(&self, n: u64) -> u64 {
+        self.next_order
+            .fetch_add(n.max(1), std::sync::atomic::Ordering::Relaxed)
     }
 
     /// The tracer's generator reseeded for the path from `seed` (what [`Self::begin_path`]
@@ -295,7 +331,7 @@ impl AmbientTracer for Bridge<'_, '_, '_> {
 impl AmbientCalc for AmbientHook {
     fn mult_ambient(&self, t: &mut Tracer, aval: &mut Color, r: &Ray, nrm: DVec3) {
         let engine = &self.0;
-        let (shared, local, level, seed) = UNIT.with(|u| {
+        let (shared, local, level, seed, order) = UNIT.with(|u| {
             let mut u = u.borrow_mut();
             if u.shared.is_none() || !u.in_unit {
                 // Outside the pass protocol: a private, never-merged overlay per thread.
@@ -305,7 +341,7 @@ impl AmbientCalc for AmbientHook {
             }
             let local = u.local.take().unwrap_or_default();
             let seed = mix(u.path_seed, r.rno.wrapping_sub(u.path_rno0));
-            (u.shared.clone(), local, u.level, seed)
+            (u.shared.clone(), local, u.level, seed, u.path_order)
         });
         let Some(shared) = shared else {
             return;
@@ -329,6 +365,7 @@ impl AmbientCalc for AmbientHook {
             ambient_level: level,
             seed,
             modifier,
+            order,
         };
         let mut bridge = Bridge {
             t,
