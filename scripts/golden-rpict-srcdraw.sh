@@ -1,5 +1,5 @@
 #!/bin/bash
-# Regenerate the rpict drawsources golden (fixtures/golden/rpict/pv_sun_vta_ps4.*) with the
+# Regenerate the rpict drawsources goldens (fixtures/golden/rpict/pv_sun_vta_ps4.*, pv_sun_edge*.*) with the
 # reference Radiance 6.0a: a 200x200 fisheye (no pixel jitter, so that the sample positions
 # are rpict's own) with the 0.5-degree gensky sun in view, at
 # rpict's default adaptive sampling (-ps 4), where only rpict's drawsources pass puts the
@@ -23,3 +23,27 @@ opts="-vta -vp -7.8 -0.1 6.6 -vd 0.652658 -0.109559 0.3 -vu 0 0 1 -vh 180 -vv 18
   echo "options: $opts"
 } > "$OUT/$name.cmd"
 echo "golden $name done" >&2
+
+# The sun's outline at pixel-row edges (issue 17): 384 x 384 -vta fisheyes of the PV
+# array at -ps 1 -pj 0, each row drawn by its own drawsources() call. The reference is
+# built with reciprocal math: its drawsources() tests `(double)ymax/vres < y` as
+# `ymax*(1/vres) < y`, and 209*(1/384) is one unit in the last place below 209/384, so
+# where the outline's top corner pokes into row 209 (174 from the top) alone, the
+# vertices clipped to that row's lower edge reset ymax to 208 and 6.0a leaves the row
+# undrawn (sun_edge0 and sun_edge3); sun_edge6's outline has two vertices there, the last
+# of them the corner, and the row is drawn.
+edge_opts="-vta -vp -7.8 -0.1 6.6 -vd -0.605007 -0.793167 -0.069662 -vu 0.320 -0.037 1 -vh 180 -vv 180 -x 384 -y 384 -ps 1 -pj 0 -dj 0 -ds 0 -ss 0 -ab 0"
+for k in 0 3 6; do
+    name=pv_sun_edge$k
+    "$R/oconv" "sun_edge$k.rad" skyenv_uniform.rad pv_array.rad > "$tmp/edge$k.oct"
+    # shellcheck disable=SC2086
+    "$R/rpict" $edge_opts "$tmp/edge$k.oct" > "$OUT/$name.hdr"
+    {
+        echo "# in fixtures/scenes-rpict, RAYPATH=.:\$RADIANCE_REF_LIB, Radiance 6.0a"
+        echo "oconv sun_edge$k.rad skyenv_uniform.rad pv_array.rad > pv_edge$k.oct"
+        echo "rpict $edge_opts pv_edge$k.oct > $name.hdr"
+        echo "scene: pv_edge$k.oct"
+        echo "options: $edge_opts"
+    } > "$OUT/$name.cmd"
+    echo "golden $name done" >&2
+done

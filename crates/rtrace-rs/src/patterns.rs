@@ -47,6 +47,14 @@ pub struct FuncEnv {
     loaded: HashSet<String>,
     data: HashMap<String, Arc<DataArray>>,
     pictures: HashMap<String, Arc<[DataArray; 3]>>,
+    /// Expressions compiled since the last function file was loaded, by context and text
+    /// (`context NUL text`): a scene of many texfuncs of one file (a smoothed mesh
+    /// converted to polygons has one per triangle) compiles each distinct one once. A
+    /// file loaded may change what a name resolves to, so loading one clears this.
+    compiled: HashMap<String, ExprId>,
+    /// Transform arguments of modifiers parsed so far: (inverse, forward).
+    transforms: HashMap<Vec<String>, (FuncXf, FuncXf)>,
+    key: String,
 }
 
 impl FuncEnv {
@@ -86,6 +94,9 @@ impl FuncEnv {
             loaded: HashSet::new(),
             data: HashMap::new(),
             pictures: HashMap::new(),
+            compiled: HashMap::new(),
+            transforms: HashMap::new(),
+            key: String::new(),
         }
     }
 
@@ -112,6 +123,7 @@ impl FuncEnv {
             self.prog.set_context("");
             r?;
             self.loaded.insert(file.to_string());
+            self.compiled.clear();
         }
         Ok(())
     }
@@ -129,8 +141,19 @@ impl FuncEnv {
         self.prog.set_context(&ctx);
         let mut ids = Vec::new();
         for e in exprs {
+            self.key.clear();
+            self.key.push_str(&ctx);
+            self.key.push('\0');
+            self.key.push_str(e);
+            if let Some(&id) = self.compiled.get(&self.key) {
+                ids.push(id);
+                continue;
+            }
             match self.prog.compile_expr(e, origin) {
-                Ok(id) => ids.push(id),
+                Ok(id) => {
+                    self.compiled.insert(self.key.clone(), id);
+                    ids.push(id)
+                }
                 Err(err) => {
                     self.prog.set_context("");
                     return Err(err.to_string());
@@ -177,6 +200,20 @@ impl FuncEnv {
             }
         }
         n.unwrap_or(1)
+    }
+
+    /// The inverse and forward transforms of a modifier's transform arguments, each
+    /// distinct list parsed once.
+    fn transform_pair(&mut self, args: &[String]) -> Result<(FuncXf, FuncXf), String> {
+        if let Some(&t) = self.transforms.get(args) {
+            return Ok(t);
+        }
+        let t = (
+            FuncXf::inverse_of_args(args)?,
+            FuncXf::forward_of_args(args)?,
+        );
+        self.transforms.insert(args.to_vec(), t);
+        Ok(t)
     }
 
     /// A data file, read once (Radiance getdata()).
@@ -540,11 +577,12 @@ pub fn build_ctx(
         &p.sargs,
         exprs.iter().copied().max().unwrap_or(0).max(file) + 1,
     );
+    let (xf, fwd) = env.transform_pair(xargs)?;
     Ok(FuncCtx {
         exprs: ids,
         funcs: fids,
-        xf: FuncXf::inverse_of_args(xargs)?,
-        fwd: FuncXf::forward_of_args(xargs)?,
+        xf,
+        fwd,
         rargs: p.rargs.clone(),
     })
 }

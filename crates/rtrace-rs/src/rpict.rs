@@ -647,6 +647,18 @@ impl<'a> Frame<'a> {
         (hstep, ystep)
     }
 
+    /// rpict render()'s bar (first row, rows) whose base row is `y`: its rows go up to
+    /// the base row before, `ystep` above, but the last bar ends at row 0 and is shorter.
+    fn bar_of_base(&self, y: i64) -> (i64, i64) {
+        let (_, ystep) = self.steps();
+        let rest = (self.vres - 1) % ystep;
+        if y == 0 && rest != 0 {
+            (0, rest)
+        } else {
+            (y, ystep)
+        }
+    }
+
     /// Rows per work unit: a multiple of the vertical sample step.
     fn strip_rows(&self) -> i64 {
         let (_, ystep) = self.steps();
@@ -1028,7 +1040,7 @@ impl<'a> Frame<'a> {
                         let mut dz = vec![z.clone()];
                         // rpict never draws into the picture's top row.
                         if y < self.vres - 1 {
-                            st.draw_sources(&mut d, &mut dz, y);
+                            st.draw_sources(&mut d, &mut dz, y, self.bar_of_base(y));
                         }
                         drawn = d.pop().unwrap_or_default();
                         drawn_z = dz.pop().unwrap_or_default();
@@ -1644,16 +1656,31 @@ impl Strip<'_, '_> {
         }
     }
 
-    /// rpict drawsources() over rows `y0 .. y0 + bar.len()` (`bar[0]` is row `y0`).
-    fn draw_sources(&mut self, bar: &mut [Vec<Rgbf>], zbar: &mut [Vec<f32>], y0: i64) {
+    /// rpict drawsources() on its bar of rows `ypos .. ypos + ystep`, into the rows
+    /// `first .. first + bar.len()` of it that are given (`bar[0]` is row `first`).
+    fn draw_sources(
+        &mut self,
+        bar: &mut [Vec<Rgbf>],
+        zbar: &mut [Vec<f32>],
+        first: i64,
+        (ypos, ystep): (i64, i64),
+    ) {
         let f = self.frame;
         if f.srcdraw.is_empty() {
             return;
         }
         let z = if f.use_z { Some(zbar) } else { None };
-        let n = bar.len() as i64;
-        f.srcdraw
-            .draw(&mut self.t, &f.view, f.hres, f.vres, bar, z, y0, n);
+        f.srcdraw.draw(
+            &mut self.t,
+            &f.view,
+            f.hres,
+            f.vres,
+            bar,
+            z,
+            first,
+            ypos,
+            ystep,
+        );
     }
 
     /// A shared row: rpict's fillscanline at row `y`, the `index`-th sampled row of the
@@ -1682,7 +1709,7 @@ impl Strip<'_, '_> {
         // rpict never draws into the picture's top row (drawsources covers each block
         // but its first row).
         if y < f.vres - 1 {
-            self.draw_sources(&mut drawn, &mut drawn_z, y);
+            self.draw_sources(&mut drawn, &mut drawn_z, y, f.bar_of_base(y));
         }
         BoundaryRow {
             row,
@@ -1762,10 +1789,11 @@ impl Strip<'_, '_> {
             if ypos == y_bot {
                 // The shared row gets its sources in its own copy (`drawn`).
                 if ys > 1 {
-                    self.draw_sources(&mut bar[1..ys], &mut zbar[1..ys], ypos + 1);
+                    let c_bar = (ypos, ystep);
+                    self.draw_sources(&mut bar[1..ys], &mut zbar[1..ys], ypos + 1, c_bar);
                 }
             } else {
-                self.draw_sources(&mut bar[..ys], &mut zbar[..ys], ypos);
+                self.draw_sources(&mut bar[..ys], &mut zbar[..ys], ypos, (ypos, ystep));
             }
             for i in (1..=ys).rev() {
                 put(&bar[i], &zbar[i]);
@@ -2611,7 +2639,7 @@ mod tests {
             bar.swap(0, ys);
             st.fillscanline::<false>(&mut bar[0], &mut [], &mut sd, &mut nc, ypos, hstep, None);
             st.fillscanbar::<false>(&mut bar, &mut zbar, ypos, ystep);
-            st.draw_sources(&mut bar[..ys], &mut zbar[..ys], ypos);
+            st.draw_sources(&mut bar[..ys], &mut zbar[..ys], ypos, (ypos, ystep));
             for i in (1..=ys).rev() {
                 out.push(bar[i].clone());
             }

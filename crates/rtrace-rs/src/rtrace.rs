@@ -977,6 +977,10 @@ pub fn main(argv: &[String]) -> Result<(), String> {
     if st.warnings && (partial || (counted && vcount > 0)) {
         crate::rtrace::diagnostics::warning("unexpected EOF on input");
     }
+    // The scene goes with the process, as Radiance's does: freeing a large one object by
+    // object costs a good part of building it (the suite's inst.oct, 10,000 texfuncs).
+    drop(tracers);
+    std::mem::forget(ren);
     Ok(())
 }
 

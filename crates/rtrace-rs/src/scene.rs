@@ -215,6 +215,12 @@ struct Builder<'a> {
     /// innermost first, as transform arguments (empty at the top level).
     mod_xf: Vec<String>,
     load_mesh: &'a MeshLoader<'a>,
+    /// Octree files read so far, parsed once however often they are placed.
+    parsed: HashMap<String, Arc<Vec<Primitive>>>,
+    /// The first load of each octree file: (its first object, its object count, its
+    /// group), so that a second load for another transform, whose objects are the same
+    /// in the same order, reuses the BVH with the object numbers shifted.
+    first_load: HashMap<String, (usize, usize, u32)>,
 }
 
 /// Text patterns: no transform arguments of their own, but Radiance's do_text() takes the
@@ -635,26 +641,41 @@ impl Builder<'_> {
         if self.loading.iter().any(|f| f == file) || self.loading.len() > 16 {
             return Err(SceneError(format!("{file}: instance recursion")));
         }
-        let path = find_scene_file(file)
-            .ok_or_else(|| SceneError(format!("cannot find octree file \"{file}\"")))?;
-        let (mut prims, _) =
-            crate::scene_input::load_scene_arg(&path).map_err(|e| SceneError(e.to_string()))?;
-        let takes = prims.iter().any(|p| sees_instance_xf(&p.kind));
-        if !xf_args.is_empty() {
-            for p in &mut prims {
+        let parsed = match self.parsed.get(file) {
+            Some(p) => p.clone(),
+            None => {
+                let path = find_scene_file(file)
+                    .ok_or_else(|| SceneError(format!("cannot find octree file \"{file}\"")))?;
+                let (prims, _) = crate::scene_input::load_scene_arg(&path)
+                    .map_err(|e| SceneError(e.to_string()))?;
+                let prims = Arc::new(prims);
+                self.parsed.insert(file.to_string(), prims.clone());
+                prims
+            }
+        };
+        let takes = parsed.iter().any(|p| sees_instance_xf(&p.kind));
+        let placed;
+        let prims: &[Primitive] = if xf_args.is_empty() {
+            &parsed
+        } else {
+            let mut copy = parsed.as_ref().clone();
+            for p in &mut copy {
                 if TAKES_TRANSFORM.contains(&p.kind.as_str()) {
                     p.sargs.extend(["-i".to_string(), "1".to_string()]);
                     p.sargs.extend(xf_args.iter().cloned());
                 }
             }
-        }
+            placed = copy;
+            &placed
+        };
         self.loading.push(file.to_string());
         let first = self.objects.len();
         let npend = self.pending.len();
         let mut names = HashMap::new();
         let outer = std::mem::replace(&mut self.mod_xf, xf_args.to_vec());
+        self.objects.reserve(prims.len());
         let loaded = self
-            .add_prims(&prims, &mut names)
+            .add_prims(prims, &mut names)
             .and_then(|s| self.resolve_materials(first).map(|_| s))
             .and_then(|s| self.load_pending(npend).map(|nested| (s, nested)));
         self.mod_xf = outer;
@@ -664,14 +685,39 @@ impl Builder<'_> {
         if depends {
             self.group_needs_xf.insert(file.to_string());
         }
-        let g = build_group(
-            &self.objects,
-            &self.instances,
-            &self.meshes,
-            &self.groups,
-            &surfaces,
-        );
+        let count = self.objects.len() - first;
+        let g = match self.first_load.get(file) {
+            // The same file placed again for another transform: the same surfaces in the
+            // same order (no instances among them, whose targets could differ), so the
+            // same tree over object numbers shifted by the distance between the loads.
+            Some(&(first0, count0, gid))
+                if count == count0
+                    && self.groups[gid as usize]
+                        .prims
+                        .iter()
+                        .all(|&c| c & INST_BIT == 0) =>
+            {
+                let g0 = &self.groups[gid as usize];
+                let shift = (first - first0) as u32;
+                Group {
+                    prims: g0.prims.iter().map(|&c| c + shift).collect(),
+                    bvh: g0.bvh.clone(),
+                    lo: g0.lo,
+                    hi: g0.hi,
+                }
+            }
+            _ => build_group(
+                &self.objects,
+                &self.instances,
+                &self.meshes,
+                &self.groups,
+                &surfaces,
+            ),
+        };
         let id = self.groups.len() as u32;
+        self.first_load
+            .entry(file.to_string())
+            .or_insert((first, count, id));
         self.groups.push(g);
         let key = if depends { key } else { format!("{file}\0") };
         self.group_ids.insert(key, id);
@@ -787,6 +833,8 @@ impl Scene {
             loading: Vec::new(),
             mod_xf: Vec::new(),
             load_mesh,
+            parsed: HashMap::new(),
+            first_load: HashMap::new(),
         };
         let mut names = HashMap::new();
         let surfaces = b.add_prims(prims, &mut names)?;

@@ -289,8 +289,11 @@ impl SourceDraw {
         self.polys.is_empty()
     }
 
-    /// Draw the listed sources into rows `y0 .. y0 + pic.len()` (Radiance row numbers,
-    /// `pic[0]` is row `y0`) of a `hres` x `vres` picture (Radiance drawsources).
+    /// Draw the listed sources into rows `first_row .. first_row + pic.len()` (Radiance
+    /// row numbers, `pic[0]` is row `first_row`) of a `hres` x `vres` picture, as
+    /// Radiance drawsources() draws them into its bar of rows `y0 .. y0 + ysiz` (the
+    /// outline is clipped to the whole bar, and its bounding box found there, even where
+    /// the rows given are only part of it).
     /// `zbf`, when given (rpict -z), holds the rows' distances and is updated where a
     /// source is nearer.
     #[allow(clippy::too_many_arguments)]
@@ -302,6 +305,7 @@ impl SourceDraw {
         vres: i64,
         pic: &mut [Vec<Rgbf>],
         mut zbf: Option<&mut [Vec<f32>]>,
+        first_row: i64,
         y0: i64,
         ysiz: i64,
     ) {
@@ -323,25 +327,35 @@ impl SourceDraw {
             if nsv == 0 {
                 continue;
             }
-            // Bounding box of the clipped outline, in pixels.
+            // Bounding box of the clipped outline, in pixels. The reference rpict 6.0a
+            // is built with reciprocal math: drawsources() tests `(double)ymax/vres <
+            // y` as `ymax * (1/vres) < y`. Where y0 * (1/vres) is one unit in the last
+            // place below y0/vres (row 209 of 384, for one), the outline's vertices
+            // clipped to the bar's lower edge pass the test and set ymax to y0 - 1, and a
+            // bar whose highest vertex is in its first row (each row at -ps 1) is left
+            // undrawn when such a vertex comes last. Followed here for every bound.
+            let (rhr, rvr) = (1.0 / hr, 1.0 / vr);
             let (mut xmin, mut xmax) = (x0 + xsiz, x0);
             let (mut ymin, mut ymax) = (y0 + ysiz, y0);
             for p in &spoly[..nsv] {
-                if xmin as f64 / hr > p[0] {
+                if xmin as f64 * rhr > p[0] {
                     xmin = (p[0] * hr + FTINY) as i64;
                 }
-                if (xmax as f64 / hr) < p[0] {
+                if (xmax as f64 * rhr) < p[0] {
                     xmax = (p[0] * hr - FTINY) as i64;
                 }
-                if ymin as f64 / vr > p[1] {
+                if ymin as f64 * rvr > p[1] {
                     ymin = (p[1] * vr + FTINY) as i64;
                 }
-                if (ymax as f64 / vr) < p[1] {
+                if (ymax as f64 * rvr) < p[1] {
                     ymax = (p[1] * vr - FTINY) as i64;
                 }
             }
             let (xmin, xmax) = (xmin.max(0), xmax.min(hres - 1));
-            let (ymin, ymax) = (ymin.max(y0), ymax.min(y0 + nrows - 1));
+            let (ymin, ymax) = (
+                ymin.max(y0).max(first_row),
+                ymax.min(y0 + ysiz - 1).min(first_row + nrows - 1),
+            );
             let src = &t.srcs[sp.sn];
             let spot = if src.sflags & SSPOT != 0 {
                 src.spot
@@ -382,7 +396,7 @@ impl SourceDraw {
                         continue; // missed or blocked
                     }
                     let w = poly_area(&ppoly, npv) * hr * vr;
-                    let (row, col) = ((y - y0) as usize, x as usize);
+                    let (row, col) = ((y - first_row) as usize, x as usize);
                     let scol = [sr.rcol.x as f32, sr.rcol.y as f32, sr.rcol.z as f32];
                     let px = &mut pic[row][col];
                     let nearer = match zbf.as_deref_mut() {

@@ -4,7 +4,7 @@
 
 mod rpict_support;
 
-use rad_picture::Picture;
+use rad_picture::{luminance, Picture};
 use rpict_support::{golden_dir, render_with, scene_files, solid_angle_over};
 use rtrace_rs::rpict::{parse_args, Command};
 
@@ -57,4 +57,35 @@ fn small_sun_is_drawn_at_default_pixel_sampling() {
 fn no_sun_is_drawn_without_direct_visibility() {
     let (_, ours) = golden_and_ours("pv_sun_vta_ps4", &["-dv-"]);
     assert_eq!(solid_angle_over(&ours, 1e6), 0.0);
+}
+
+/// Issue 17's held-out difference: a sun whose outline pokes into the row above its
+/// pixels. 6.0a's drawsources() skips that row where `y*(1/vres)` is below `y/vres` (its
+/// build's reciprocal math, see scripts/golden-rpict-srcdraw.sh) and ours brightened it.
+/// Every pixel of the three 384 x 384 fisheyes is compared; the tolerance, 0.5 % in
+/// luminance, is below the RGBE mantissa step (0.4 % to 0.8 %), so only a pixel computed
+/// otherwise can exceed it. Before the fix 147,455 and 147,454 of the 147,456 pixels of
+/// sun_edge0 and sun_edge3 were identical: ours had 4.5e7, and 9.1e7 and 6.4e6 cd/m2 in
+/// row 174 where 6.0a has the sky (2,009).
+#[test]
+fn sun_outline_at_pixel_row_edges_is_drawn_as_6_0a_draws_it() {
+    for name in ["pv_sun_edge0", "pv_sun_edge3", "pv_sun_edge6"] {
+        let (reference, ours) = golden_and_ours(name, &[]);
+        assert_eq!(
+            (ours.width, ours.height),
+            (reference.width, reference.height)
+        );
+        let mut differ = Vec::new();
+        for y in 0..reference.height {
+            for x in 0..reference.width {
+                let (a, b) = (luminance(reference.get(x, y)), luminance(ours.get(x, y)));
+                if (a - b).abs() > 0.005 * a.max(b) {
+                    differ.push((x, y, a, b));
+                }
+            }
+        }
+        let n = reference.width * reference.height;
+        eprintln!("{name}: {} of {n} pixels identical", n - differ.len());
+        assert!(differ.is_empty(), "{name}: (x, row, 6.0a, ours) {differ:?}");
+    }
 }

@@ -28,6 +28,9 @@ pub fn scene_files(oct: &str) -> Vec<String> {
         "pv.oct" => &["sky_jun21_10h.rad", "skyenv.rad", "pv_array.rad"],
         "room_u.oct" => &["sun_jun21_10h.rad", "skyenv_uniform.rad", "room.rad"],
         "pv_u.oct" => &["sun_jun21_10h.rad", "skyenv_uniform.rad", "pv_array.rad"],
+        "pv_edge0.oct" => &["sun_edge0.rad", "skyenv_uniform.rad", "pv_array.rad"],
+        "pv_edge3.oct" => &["sun_edge3.rad", "skyenv_uniform.rad", "pv_array.rad"],
+        "pv_edge6.oct" => &["sun_edge6.rad", "skyenv_uniform.rad", "pv_array.rad"],
         other => panic!("unknown golden octree {other}"),
     };
     names

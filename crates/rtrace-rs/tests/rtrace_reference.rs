@@ -199,3 +199,16 @@ fn bad_prism_arguments_are_reported() {
         );
     }
 }
+
+/// Thin light sources at small -ds (scripts/golden-rtrace-thin.sh): a plus-shaped light
+/// polygon, whose sampling square (Radiance setflatss()) has no partition centre on its
+/// thin arms at -ds .05 and below, so both give it no direct light there, and crossing
+/// thin quads and cylinders, partitioned along their length. At -u- (6.0a's orientation
+/// of the square is random at its default -u+, see the script) every record matches.
+#[test]
+fn thin_crossing_lights_at_small_ds_match_reference() {
+    for name in ["thin_ds05", "thin_ds02", "thin_ds01"] {
+        let (o, r) = run_golden(name);
+        assert_eq!(count_mismatches(&o, &r, DET_TOL), 0, "{name}");
+    }
+}
