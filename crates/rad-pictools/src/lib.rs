@@ -1,5 +1,5 @@
 //! Radiance's picture filters and summing tool as drop-ins: [`pcomb`] (combine pictures
-//! through .cal expressions), [`total`] (sum up columns), and the shared reading of input pictures ([`input`]) with
+//! through .cal expressions), [`pfilt`] (anti-alias, resize and expose), [`total`] (sum up columns), and the shared reading of input pictures ([`input`]) with
 //! their header lines as Radiance's tools echo them.
 //!
 //! Each binary is a thin `main` over [`pcomb::run`] and its siblings, which take the
@@ -8,6 +8,7 @@
 
 pub mod input;
 pub mod pcomb;
+pub mod pfilt;
 pub mod total;
 
 use std::fmt;
@@ -45,9 +46,12 @@ pub fn main_with(body: impl FnOnce() -> Result<(), ToolError>) -> std::process::
         Err(e) => {
             use std::io::Write;
             let mut err = std::io::stderr().lock();
-            let _ = err.write_all(e.message.as_bytes());
-            if !e.message.ends_with('\n') {
-                let _ = err.write_all(b"\n");
+            // an empty message: the tool has printed its warnings and only exits non-zero
+            if !e.message.is_empty() {
+                let _ = err.write_all(e.message.as_bytes());
+                if !e.message.ends_with('\n') {
+                    let _ = err.write_all(b"\n");
+                }
             }
             std::process::ExitCode::from(e.status)
         }
