@@ -11,6 +11,7 @@ fn exe(tool: &str) -> &'static str {
     match tool {
         "pcomb" => env!("CARGO_BIN_EXE_pcomb"),
         "total" => env!("CARGO_BIN_EXE_total"),
+        "pfilt" => env!("CARGO_BIN_EXE_pfilt"),
         _ => panic!("no binary for {tool}"),
     }
 }
@@ -37,4 +38,20 @@ fn pcomb_matches_reference_goldens() {
 fn total_matches_reference_goldens() {
     let n = check_goldens("total", &exe, &|_| Stderr::Exact);
     assert!(n >= 40, "only {n} total goldens");
+}
+
+#[test]
+fn pfilt_matches_reference_goldens() {
+    // Every case byte for byte, stderr and exit status exact: the filters follow 6.0a's
+    // compiled order of floating point operations (src/pfilt/kernel.rs), so no tolerance.
+    let n = check_goldens("pfilt", &exe, &|_| Stderr::Exact);
+    assert!(n >= 70, "only {n} pfilt goldens");
+}
+
+#[test]
+#[ignore = "6 s of CPU: run by scripts/bench-pictools.sh"]
+fn pfilt_matches_reference_on_an_output_over_2_pow_28_pixels() {
+    // 16400 x 16400 from a 5 x 3 picture, streamed row by row as 6.0a does
+    let n = check_goldens("pfilt-big", &exe, &|_| Stderr::Exact);
+    assert_eq!(n, 1);
 }
