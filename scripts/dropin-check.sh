@@ -8,9 +8,10 @@
 #   numbers within a stated tolerance (illuminances, mean luminance, DGP),
 #   pictures by Radiance's own render-test criterion (pfilt -1 -r 1 to 128 pixels, then
 #   radcompare -rel 0.007 -rms 0.1 -max 1.5).
-# pcomb, total, vwrays and genbox are ours in our run; the reference tools left in it are
-# rad (the driver), pfilt (which rad calls, and which this check uses to reduce pictures
-# before comparing them), and mkillum and rcontrib, which read the octrees our oconv made.
+# pcomb, pfilt (also the one rad calls), total, vwrays and genbox are ours in our run; the
+# reference tools left in it are rad (the driver), and mkillum and rcontrib, which read the
+# octrees our oconv made. (The comparison below reduces both runs' pictures with the
+# reference pfilt: the judge stays the reference.)
 # Exit status 0 when everything agrees. Usage: scripts/dropin-check.sh [workdir]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -18,7 +19,7 @@ cd "$root"
 eval "$(../shared/tools/radiance-ref)"
 REF=$RADIANCE_REF_BIN
 OURS=${DROPIN_BIN:-${CARGO_TARGET_DIR:-$root/target}/release}
-for b in gensky xform getbbox oconv getinfo rtrace rcalc rpict pvalue evalglare radcompare; do
+for b in gensky xform getbbox oconv getinfo rtrace rcalc rpict pvalue evalglare radcompare pcomb pfilt total vwrays genbox; do
   [ -x "$OURS/$b" ] || { echo "dropin-check: $OURS/$b missing (cargo build --release --workspace)" >&2; exit 2; }
 done
 W=${1:-$(mktemp -d)}
@@ -65,6 +66,10 @@ pvalue -h -H -d -b fisheye.hdr | total -m > mean.txt
 evalglare fisheye.hdr > glare.txt
 pcomb -e 'lo=if(li(1)*WE-3000,1,0)' fisheye.hdr > bright.hdr
 pvalue -h -H -d -b bright.hdr | total > bright.txt
+# pfilt on a picture both runs make identically: two passes, stars, Gaussian, threshold
+pcomb -x 80 -y 60 -e 'h=if(2.5-((x-50)^2+(y-40)^2),1,0);ro=if(h,8000,.02+.001*x);go=if(h,7000,.03);bo=.05' > sun.hdr
+pfilt -x /2 -y /2 -r .6 -n 8 sun.hdr | pvalue -h -H -d > pfilt-stars.txt
+pfilt -1 -e +1 -m .3 -x 30 -y 30 sun.hdr | pvalue -h -H -d > pfilt-thresh.txt
 genbox frame box 0.4 0.3 2 -b 0.02 > box.rad
 genbox frame post 0.1 0.1 1.1 -r 0.02 > post.rad
 vwrays -fa -x 16 -y 16 -vf fisheye.hdr > rays.txt
@@ -113,6 +118,7 @@ run "$W/ref" "$REF:$PATH"
 run "$W/ours" "$OURS:$REF:$PATH"
 
 fail=0
+echo "reference tools in our run: rad, mkillum, rcontrib (all else ours, pfilt included)"
 same() {  # FILE: identical text
   if cmp -s "$W/ref/$1" "$W/ours/$1"; then echo "same       $1"; else
     echo "DIFFERENT  $1"; diff "$W/ref/$1" "$W/ours/$1" | head -5 || true; fail=1; fi
@@ -138,6 +144,8 @@ same bbox.txt
 same cube.txt
 close lux.txt 0.005       # -ab 0 without jitter at these points: issue 7's 0.5 %
 same size.txt
+same pfilt-stars.txt
+same pfilt-thresh.txt
 same box.rad
 same post.rad
 same rays.txt

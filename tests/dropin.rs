@@ -45,6 +45,6 @@ fn radiance_script_runs_unchanged_with_our_binaries() {
         text.lines()
             .filter(|l| !l.starts_with("work files"))
             .count(),
-        18
+        21
     );
 }

@@ -1,8 +1,9 @@
-//! Live cross-checks of pcomb against the reference Radiance (skipped, with a notice,
-//! when RADIANCE_REF_BIN is unset): random expressions over the picture functions
-//! (ri gi bi li with random offsets, x y, S T Dx ..., le pa), random -s/-c/-o and output
-//! sizes, on the test pictures; stdout (without the time lines) and stderr must be
-//! identical.
+//! Live cross-checks of pcomb and pfilt against the reference Radiance (skipped, with a
+//! notice, when RADIANCE_REF_BIN is unset). pcomb: random expressions over the picture
+//! functions (ri gi bi li with random offsets, x y, S T Dx ..., le pa), random -s/-c/-o
+//! and output sizes, on the test pictures. pfilt: random combinations of its options
+//! (sizes, filters, passes, exposures, aspect, stars) on pfilt's golden pictures. Stdout
+//! (without the time lines), stderr and the exit status must be identical.
 
 #[path = "common/golden.rs"]
 mod golden;
@@ -71,9 +72,13 @@ fn expression(rng: &mut Rng, depth: usize, nfiles: usize) -> String {
 }
 
 fn run(exe: &str, args: &[String]) -> (Vec<u8>, Vec<u8>, bool) {
+    run_as(exe, "pcomb", args)
+}
+
+fn run_as(exe: &str, tool: &str, args: &[String]) -> (Vec<u8>, Vec<u8>, bool) {
     let out = tempfile::NamedTempFile::new().unwrap();
     let res = Command::new(exe)
-        .arg0("pcomb")
+        .arg0(tool)
         .args(args)
         .current_dir(golden::repo_root())
         .stdin(Stdio::null())
@@ -154,6 +159,123 @@ fn pcomb_matches_reference_on_random_expressions() {
                     .chars()
                     .take(200)
                     .collect::<String>()
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {cases} differ:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+/// A random pfilt command line (options and one picture).
+fn pfilt_options(rng: &mut Rng) -> Vec<String> {
+    let q = "fixtures/golden/pfilt/pictures";
+    let pictures = [
+        format!("{q}/sun.hdr"),
+        format!("{q}/odd.hdr"),
+        format!("{q}/aspect.hdr"),
+        format!("{q}/exposed.hdr"),
+        format!("{q}/cyl360.hdr"),
+        format!("{q}/fisheye.hdr"),
+        "fixtures/pictures/grad.hdr".to_string(),
+        "fixtures/pictures/orient5.hdr".to_string(),
+        "fixtures/pictures/xyze.hdr".to_string(),
+        "fixtures/pictures/render-vta.hdr".to_string(),
+    ];
+    let mut a: Vec<String> = Vec::new();
+    let mut push = |v: &[String]| a.extend_from_slice(v);
+    let s = |x: &str| x.to_string();
+    // sizes: reductions keep at least 11 output rows, so that -m's window (orad up to 9
+    // at -r .8) fits (6.0a indexes before its buffer below that)
+    let reduce = rng.below(5) < 3;
+    match rng.below(5) {
+        0 => {}
+        1 | 2 => {
+            let k = ["1.5", "2", "3"][rng.below(3)];
+            push(&[s("-x"), format!("/{k}"), s("-y"), format!("/{k}")]);
+        }
+        3 => push(&[
+            s("-x"),
+            format!("{}", 12 + rng.below(40)),
+            s("-y"),
+            format!("{}", 12 + rng.below(30)),
+        ]),
+        _ => push(&[
+            s("-x"),
+            format!("{}", 70 + rng.below(60)),
+            s("-y"),
+            format!("/{}", ["0.7", "0.5", "1"][rng.below(3)]),
+        ]),
+    }
+    let filter = rng.below(6);
+    let threshold = filter == 2 && reduce;
+    match filter {
+        0 | 1 => push(&[s("-r"), format!("{}", 0.4 + rng.below(12) as f64 / 10.0)]),
+        2 if reduce => push(&[
+            s("-m"),
+            format!("{}", 0.2 + rng.below(5) as f64 / 10.0),
+            s("-r"),
+            format!("{}", 0.5 + rng.below(4) as f64 / 10.0),
+        ]),
+        3 => push(&[s("-r"), s(".7"), s("-b")]),
+        _ => {}
+    }
+    if rng.below(3) == 0 {
+        push(&[s("-1")]);
+    }
+    match rng.below(5) {
+        0 => push(&[s("-e"), format!("{}", 0.1 + rng.below(40) as f64 / 7.0)]),
+        1 => push(&[s("-e"), format!("{:+}", rng.below(9) as f64 / 2.0 - 2.0)]),
+        2 => push(&[
+            s(["-er", "-eg", "-eb"][rng.below(3)]),
+            format!("{}", 0.3 + rng.below(20) as f64 / 10.0),
+        ]),
+        _ => {}
+    }
+    // -p could leave -m fewer rows than its window (6.0a crashes there; see README)
+    match rng.below(5) {
+        0 if !threshold => push(&[s("-p"), format!("{}", 0.5 + rng.below(16) as f64 / 10.0)]),
+        1 => push(&[s("-c")]),
+        _ => {}
+    }
+    if rng.below(3) == 0 {
+        push(&[s("-n"), format!("{}", 2 + rng.below(10))]);
+        if rng.below(2) == 0 {
+            push(&[s("-h"), format!("{}", 1 + rng.below(200))]);
+        }
+        if rng.below(3) == 0 {
+            push(&[s("-s"), format!("{}", 1e-5 * (1 + rng.below(100)) as f64)]);
+        }
+        if rng.below(3) == 0 {
+            push(&[s("-a")]);
+        }
+    }
+    a.push(pictures[rng.below(pictures.len())].clone());
+    a
+}
+
+#[test]
+fn pfilt_matches_reference_on_random_options() {
+    let Some(bin) = reference() else { return };
+    let reference = format!("{bin}/pfilt");
+    let ours = env!("CARGO_BIN_EXE_pfilt");
+    let mut rng = Rng(0x5eed_0f17);
+    let mut failures = Vec::new();
+    let cases = 80;
+    for case in 0..cases {
+        let args = pfilt_options(&mut rng);
+        let r = run_as(&reference, "pfilt", &args);
+        let o = run_as(ours, "pfilt", &args);
+        if r != o {
+            failures.push(format!(
+                "case {case}: pfilt {}: stdout same {}, stderr {:?} vs ours {:?}",
+                args.join(" "),
+                r.0 == o.0,
+                String::from_utf8_lossy(&r.1),
+                String::from_utf8_lossy(&o.1)
             ));
         }
     }

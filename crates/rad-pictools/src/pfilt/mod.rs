@@ -137,7 +137,7 @@ fn parse_options(argv: &[String], prog: &str) -> Result<(Options, usize), ToolEr
                     atof(v)
                 };
                 // 6.0a's compiled test also refuses NaN
-                if !(d >= 1e-20) || d > 1e20 {
+                if !(1e-20..=1e20).contains(&d) {
                     return Err(ToolError::new(format!("{prog}: exposure out of range")));
                 }
                 let channels: &[usize] = match a.get(2) {
@@ -273,8 +273,7 @@ fn read_header(data: &[u8], echo: &mut Vec<u8>) -> (HeaderInfo, usize) {
             info.ncomp = atoi(v);
         } else if text.starts_with("WAVELENGTH_SPLITS=") {
             // only spectral pictures use it, and those we refuse
-        } else if let Some(fmt) = rad_picture::header::format_value(text.trim_end_matches('\n'))
-        {
+        } else if let Some(fmt) = rad_picture::header::format_value(text.trim_end_matches('\n')) {
             info.wrong_format = false;
             info.spectral = false;
             match fmt {
@@ -322,7 +321,23 @@ fn read_resolution(data: &[u8], pos: usize) -> Option<(Resolution, usize)> {
 
 /// Run pfilt with its whole command line (`argv[0]` first), writing the picture to `out`.
 pub fn run(argv: &[String], out: &mut dyn Write) -> Result<(), ToolError> {
-    let r = run_inner(argv, out);
+    let r = run_inner(argv, None, out, None);
+    finish(argv, out, r)
+}
+
+/// pfilt on `picture` as its standard input (the fuzz target's entry), refusing outputs
+/// of more than `max_output_pixels` (so that a fuzzed `-x 99999` stays quick).
+pub fn run_on_bytes(
+    argv: &[String],
+    picture: &[u8],
+    out: &mut dyn Write,
+    max_output_pixels: u64,
+) -> Result<(), ToolError> {
+    let r = run_inner(argv, Some(picture), out, Some(max_output_pixels));
+    finish(argv, out, r)
+}
+
+fn finish(argv: &[String], out: &mut dyn Write, r: Result<(), ToolError>) -> Result<(), ToolError> {
     let flushed = out.flush();
     r?;
     flushed.map_err(|e| ToolError::new(format!("{}: write error: {e}", progname(argv))))
@@ -332,7 +347,12 @@ fn write_err(prog: &str) -> impl Fn(std::io::Error) -> ToolError + '_ {
     move |e| ToolError::new(format!("{prog}: write error in pass2: {e}"))
 }
 
-fn run_inner(argv: &[String], out: &mut dyn Write) -> Result<(), ToolError> {
+fn run_inner(
+    argv: &[String],
+    stdin: Option<&[u8]>,
+    out: &mut dyn Write,
+    max_output_pixels: Option<u64>,
+) -> Result<(), ToolError> {
     let prog = progname(argv);
     let (mut o, first) = parse_options(argv, &prog)?;
     if o.lamp_type.is_some() {
@@ -340,7 +360,9 @@ fn run_inner(argv: &[String], out: &mut dyn Write) -> Result<(), ToolError> {
             "{prog}: fatal - -t (colour balance from lamp.tab) is not supported by this pfilt"
         )));
     }
-    let data = if first == argv.len() {
+    let data = if let (Some(bytes), true) = (stdin, first == argv.len()) {
+        bytes.to_vec()
+    } else if first == argv.len() {
         let mut v = Vec::new();
         std::io::Read::read_to_end(&mut std::io::stdin().lock(), &mut v).map_err(|e| {
             ToolError::new(format!("{prog}: fatal - cannot read standard input: {e}"))
@@ -420,6 +442,13 @@ fn run_inner(argv: &[String], out: &mut dyn Write) -> Result<(), ToolError> {
         }
     }
     let (ncols, mut nrows) = (o.ncols, o.nrows);
+    if let Some(max) = max_output_pixels {
+        if ncols as i64 * nrows as i64 > max as i64 {
+            return Err(ToolError::new(format!(
+                "{prog}: fatal - {ncols} x {nrows} is over the limit of {max} pixels"
+            )));
+        }
+    }
     let x_c = ncols as f64 / xres as f64;
     let mut y_r = nrows as f64 / yres as f64;
     if ncols as i64 > MAX_SCANLINE || xres as i64 > MAX_SCANLINE {
@@ -440,7 +469,8 @@ fn run_inner(argv: &[String], out: &mut dyn Write) -> Result<(), ToolError> {
         let mut p = pos;
         let mut colrs = Vec::with_capacity(xres as usize);
         let mut planes = Planes::default();
-        for i in 0..yres {
+        let nscans = yres;
+        for i in 0..nscans {
             colrs.clear();
             if decode_scanline_with(&data, &mut p, xres as usize, &mut colrs, &mut planes).is_err()
             {
@@ -494,8 +524,7 @@ fn run_inner(argv: &[String], out: &mut dyn Write) -> Result<(), ToolError> {
         *e = (*e as f64 * s) as f32;
     }
     let sum_sq = xres as f64 * xres as f64 + yres as f64 * yres as f64;
-    let spread_factor =
-        (o.spread / (kernel::rgb_bright(exposure) * o.hotlvl)) * (sum_sq * 0.25);
+    let spread_factor = (o.spread / (kernel::rgb_bright(exposure) * o.hotlvl)) * (sum_sq * 0.25);
 
     // scan2init: the filter's radii, then the rest of the header
     if ncols == 0 || nrows == 0 {
@@ -520,8 +549,8 @@ fn run_inner(argv: &[String], out: &mut dyn Write) -> Result<(), ToolError> {
         yrad: ybrad,
         wrap,
     };
-    // 6.0a tests `thresh > FTINY` as `!(thresh <= FTINY)`
-    let threshold = !(o.thresh <= FTINY);
+    // 6.0a's compiled `thresh > FTINY` also holds for NaN
+    let threshold = o.thresh > FTINY || o.thresh.is_nan();
     let mut gauss = None;
     let mut orad = 0i32;
     if rad > FTINY {
@@ -556,7 +585,7 @@ fn run_inner(argv: &[String], out: &mut dyn Write) -> Result<(), ToolError> {
         } else {
             y_r / x_c
         };
-        if d < 0.995 || d > 1.005 {
+        if !(0.995..=1.005).contains(&d) {
             tail.extend_from_slice(
                 format!("PIXASPECT={}\n", rad_cli::cfmt::fmt_f(d, 6)).as_bytes(),
             );
@@ -598,7 +627,9 @@ fn run_inner(argv: &[String], out: &mut dyn Write) -> Result<(), ToolError> {
     };
     let mut sink = |bytes: &[u8]| out.write_all(bytes).map_err(&werr);
     let truncated = match (&gauss, threshold) {
-        (Some(gauss), true) => threshold_pass(&g, gauss, o.thresh, orad, info.bright, reader, &mut sink)?,
+        (Some(gauss), true) => {
+            threshold_pass(&g, gauss, o.thresh, orad, info.bright, reader, &mut sink)?
+        }
         _ => filter_pass(&g, gauss.as_ref(), reader, &mut sink)?,
     };
     if let Some(y) = truncated {
@@ -723,7 +754,9 @@ fn filter_pass(
         }
         let first_fresh = reader.next - nfresh as i64;
         // convert the new scanlines in parallel
-        let mut rows: Vec<Vec<Pixel>> = (0..nfresh).map(|_| spare.pop().unwrap_or_default()).collect();
+        let mut rows: Vec<Vec<Pixel>> = (0..nfresh)
+            .map(|_| spare.pop().unwrap_or_default())
+            .collect();
         rows.par_iter_mut()
             .zip(fresh[..nfresh].par_iter())
             .enumerate()
@@ -837,16 +870,28 @@ fn threshold_pass(
         while next_sync <= r + orad && next_sync < nrows {
             let ybot = centre(next_sync, g.yres, g.nrows);
             let slot = (next_sync as usize) % obarsize;
-            for c in 0..ncols {
-                let p = g.box_filter(&row_of, centre(c as i64, g.xres, g.ncols), ybot, c as i32, next_sync as i32);
-                grey[slot][c] = bright.of(p) as f32;
+            for (c, v) in grey[slot].iter_mut().enumerate() {
+                let xcent = centre(c as i64, g.xres, g.ncols);
+                let p = g.box_filter(&row_of, xcent, ybot, c as i32, next_sync as i32);
+                *v = bright.of(p) as f32;
             }
             outbar[slot].iter_mut().for_each(|p| *p = [0.0; 3]);
             next_sync += 1;
         }
         for c in 0..ncols {
             let xcent = centre(c as i64, g.xres, g.ncols);
-            filt.filter(g, gauss, bright, &row_of, &grey, &mut outbar, xcent, ycent as i32, c as i32, r as i32);
+            filt.filter(
+                g,
+                gauss,
+                bright,
+                &row_of,
+                &grey,
+                &mut outbar,
+                xcent,
+                ycent as i32,
+                c as i32,
+                r as i32,
+            );
         }
         if r - orad >= 0 {
             emit(&outbar[((r - orad) as usize) % obarsize], sink)?;
