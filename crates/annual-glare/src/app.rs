@@ -235,8 +235,116 @@ fn words(s: &str) -> Vec<String> {
     s.split_whitespace().map(String::from).collect()
 }
 
+/// Apply view option words to a view (`what` names the view in messages).
+fn apply_view_words(view: &mut rad_picture::View, w: &[String], what: &str) -> Result<(), String> {
+    let mut i = 0;
+    while i < w.len() {
+        match view
+            .parse_option(&w[i..])
+            .map_err(|e| format!("{what}{e}"))?
+        {
+            Some(n) => i += n,
+            None => return Err(format!("{what}bad view option '{}'", w[i])),
+        }
+    }
+    Ok(())
+}
+
+/// The study's views, each named (the names name the views' folders): with -vf given more
+/// than once on the command line, one view per -vf (the -v options before the first -vf
+/// for all of them, those after a -vf for its view), named after the view files; else
+/// the study file's views (all of them) or rpict's default view, each with the command
+/// line's view options applied after it.
+fn views_of(c: &Cli, file: Option<&Loaded>) -> Result<Vec<(String, rad_picture::View)>, String> {
+    let w = &c.view_words;
+    let vf_at: Vec<usize> = (0..w.len()).filter(|&i| w[i] == "-vf").collect();
+    let mut out: Vec<(String, rad_picture::View)> = Vec::new();
+    if vf_at.len() >= 2 {
+        let mut seen: Vec<&str> = Vec::new();
+        for (j, &i) in vf_at.iter().enumerate() {
+            let end = vf_at.get(j + 1).copied().unwrap_or(w.len());
+            let path = w.get(i + 1).map_or("", String::as_str);
+            let stem = std::path::Path::new(path)
+                .file_stem()
+                .map_or(String::new(), |s| s.to_string_lossy().into_owned());
+            let name: String = stem
+                .chars()
+                .map(|ch| {
+                    if ch.is_ascii_alphanumeric() || ch == '_' || ch == '-' {
+                        ch
+                    } else {
+                        '_'
+                    }
+                })
+                .collect();
+            if name.is_empty() {
+                return Err(format!("-vf {path}: no file name to name the view after"));
+            }
+            if let Some(k) = out.iter().position(|(n, _)| *n == name) {
+                return Err(format!(
+                    "two views named '{name}' (-vf {} and -vf {path}): the views are named after their files' names, which must differ",
+                    seen[k]
+                ));
+            }
+            let mut view = rad_picture::View::default();
+            apply_view_words(&mut view, &w[..vf_at[0]], "")?;
+            apply_view_words(&mut view, &w[i..end], &format!("view '{name}': "))?;
+            seen.push(path);
+            out.push((name, view));
+        }
+    } else {
+        let listed: Vec<(String, String, &studyfile::ViewSpec)> = match file {
+            Some(l) if !l.views.is_empty() => l
+                .views
+                .iter()
+                .zip(&l.view_places)
+                .map(|((n, v), p)| (n.clone(), p.clone(), v))
+                .collect(),
+            _ => Vec::new(),
+        };
+        if listed.is_empty() {
+            let mut view = rad_picture::View::default();
+            apply_view_words(&mut view, w, "")?;
+            out.push(("view".into(), view));
+        }
+        for (name, place, v) in listed {
+            let what = format!("{place}: view '{name}': ");
+            let mut view = rad_picture::View::default();
+            if let Some(vf) = &v.file {
+                let p = file.map_or(PathBuf::from(vf), |l| l.dir.join(vf));
+                view.read_view_file(&p.display().to_string())
+                    .map_err(|e| format!("{what}{e}"))?;
+            }
+            if let Some(o) = &v.options {
+                apply_view_words(&mut view, &words(o), &what)?;
+            }
+            apply_view_words(&mut view, w, &what)?;
+            out.push((name, view));
+        }
+    }
+    let default_view = vf_at.len() < 2 && file.is_none_or(|l| l.views.is_empty());
+    for (name, view) in &mut out {
+        if default_view {
+            view.setup().map_err(|e| e.to_string())?;
+            continue;
+        }
+        let place = file
+            .and_then(|l| {
+                let i = l.views.iter().position(|(n, _)| n == name)?;
+                l.view_places.get(i).cloned()
+            })
+            .map_or(String::new(), |p| format!("{p}: "));
+        view.setup()
+            .map_err(|e| format!("{place}view '{name}': {e}"))?;
+    }
+    Ok(out)
+}
+
 /// The study as the command line and the study file give it.
+#[derive(Clone)]
 pub struct Setup {
+    /// The views (name, view), at least one; `config.view` is the first.
+    pub views: Vec<(String, rad_picture::View)>,
     pub config: StudyConfig,
     pub names: Vec<String>,
     pub scenes: Vec<Vec<String>>,
@@ -253,40 +361,8 @@ fn setup(c: &Cli) -> Result<Setup, String> {
         None => None,
     };
     let f = file.as_ref().map(|l| &l.file);
-    let mut view = rad_picture::View::default();
-    if let Some(l) = &file {
-        if let Some((name, v)) = l.views.first() {
-            if let Some(vf) = &v.file {
-                let p = l.dir.join(vf);
-                view.read_view_file(&p.display().to_string())
-                    .map_err(|e| format!("view '{name}': {e}"))?;
-            }
-            if let Some(o) = &v.options {
-                let w = words(o);
-                let mut i = 0;
-                while i < w.len() {
-                    match view
-                        .parse_option(&w[i..])
-                        .map_err(|e| format!("view '{name}': {e}"))?
-                    {
-                        Some(n) => i += n,
-                        None => return Err(format!("view '{name}': bad view option '{}'", w[i])),
-                    }
-                }
-            }
-        }
-    }
-    let mut i = 0;
-    while i < c.view_words.len() {
-        match view
-            .parse_option(&c.view_words[i..])
-            .map_err(|e| e.to_string())?
-        {
-            Some(n) => i += n,
-            None => break,
-        }
-    }
-    view.setup().map_err(|e| e.to_string())?;
+    let views = views_of(c, file.as_ref())?;
+    let view = views[0].1.clone();
     let mut render = rtrace_rs::rpict::rpict_render_defaults();
     let mut rw = f
         .and_then(|f| f.render.as_deref())
@@ -394,6 +470,7 @@ fn setup(c: &Cli) -> Result<Setup, String> {
         .or(f.and_then(|f| f.out.as_ref()).map(PathBuf::from))
         .unwrap_or(PathBuf::from("."));
     Ok(Setup {
+        views,
         config: cfg,
         names,
         scenes,
@@ -425,6 +502,88 @@ fn weather_file(
     Ok(Some(w))
 }
 
+/// One view of the study: its setup (its view as `config.view`, its output folder), its
+/// traced study and its reflector groups.
+struct ViewJob {
+    setup: Setup,
+    study: Study,
+    groups: Vec<crate::groups::GroupMap>,
+}
+
+/// Each view's setup: the study's, with the view as `config.view` and, when the study has
+/// several views, the folder `outdir/NAME` for its files.
+fn view_setups(s: &Setup) -> Vec<Setup> {
+    let multi = s.views.len() > 1;
+    s.views
+        .iter()
+        .map(|(name, view)| {
+            let mut v = s.clone();
+            v.config.view = view.clone();
+            v.views = vec![(name.clone(), view.clone())];
+            if multi {
+                v.outdir = s.outdir.join(name);
+            }
+            v
+        })
+        .collect()
+}
+
+/// Load the scenes once and trace every view in them (the memory of all the views checked
+/// before anything is loaded).
+fn trace_jobs(s: &Setup) -> Result<Vec<ViewJob>, String> {
+    Study::check(&s.config, s.scenes.len() * s.views.len()).map_err(|e| e.to_string())?;
+    let renderers = crate::study::load_scenes(&s.config, &s.scenes).map_err(|e| e.to_string())?;
+    view_setups(s)
+        .into_iter()
+        .map(|vs| {
+            let mut study = Study::with_renderers(vs.config.clone(), &s.scenes, &renderers)
+                .map_err(|e| e.to_string())?;
+            for (v, n) in study.variants.iter_mut().zip(&s.names) {
+                v.name = n.clone();
+            }
+            let groups = products::variant_groups(&study, vs.file.as_ref());
+            Ok(ViewJob {
+                setup: vs,
+                study,
+                groups,
+            })
+        })
+        .collect()
+}
+
+/// The study's fingerprint: its view's, or its views' joined (a checkpoint's and a
+/// shard's "study" line).
+fn study_fingerprint(s: &Setup) -> String {
+    view_setups(s)
+        .iter()
+        .map(|v| v.config.fingerprint(&v.scenes))
+        .collect::<Vec<_>>()
+        .join(" ;; ")
+}
+
+/// Refuse to write over another study's checkpoint, or an unfinished run without -resume.
+fn check_checkpoint(vs: &Setup, resume: bool) -> Result<(), String> {
+    let cp = vs.outdir.join("checkpoint.txt");
+    if !cp.exists() {
+        return Ok(());
+    }
+    let fp = vs.config.fingerprint(&vs.scenes);
+    let text = std::fs::read_to_string(&cp).unwrap_or_default();
+    if text.lines().nth(1) != Some(fp.as_str()) {
+        return Err(format!(
+            "{} holds the checkpoint of another study (view, site, step, threshold or scenes differ): choose another -out directory or remove it",
+            cp.display()
+        ));
+    }
+    if !resume {
+        return Err(format!(
+            "{} holds an unfinished run of this study: give -resume to continue it, or remove it",
+            cp.display()
+        ));
+    }
+    Ok(())
+}
+
 /// The command: parse, set up, run (or render one moment with -at), write everything.
 pub fn run(args: Vec<String>) -> Result<(), String> {
     if args.first().map(String::as_str) == Some("merge") {
@@ -432,40 +591,61 @@ pub fn run(args: Vec<String>) -> Result<(), String> {
     }
     let cli = parse_cli(&args)?;
     let s = setup(&cli)?;
+    let multi = s.views.len() > 1;
+    if multi && s.weather.is_some() {
+        return Err(format!(
+            "the weather-driven year (-weather or the study file's weather) runs one view, this study has {}: run it view by view",
+            s.views.len()
+        ));
+    }
+    if cli.shard.is_some() && s.weather.is_some() {
+        return Err("-weather is not combined with -shard (run the weather year whole)".into());
+    }
     std::fs::create_dir_all(&s.outdir)
         .map_err(|e| format!("cannot make output directory {}: {e}", s.outdir.display()))?;
-    let cp = s.outdir.join("checkpoint.txt");
-    let fp = s.config.fingerprint(&s.scenes);
-    if cli.at.is_none() && cp.exists() {
-        let text = std::fs::read_to_string(&cp).unwrap_or_default();
-        let same = text.lines().nth(1) == Some(fp.as_str());
-        if !same {
-            return Err(format!(
-                "{} holds the checkpoint of another study (view, site, step, threshold or scenes differ): choose another -out directory or remove it",
-                cp.display()
-            ));
-        }
-        if !cli.resume {
-            return Err(format!(
-                "{} holds an unfinished run of this study: give -resume to continue it, or remove it",
-                cp.display()
-            ));
+    if cli.at.is_none() {
+        for vs in view_setups(&s) {
+            check_checkpoint(&vs, cli.resume)?;
         }
     }
     let t0 = std::time::Instant::now();
-    let mut study = Study::new(s.config.clone(), &s.scenes).map_err(|e| e.to_string())?;
-    for (v, n) in study.variants.iter_mut().zip(&s.names) {
-        v.name = n.clone();
-    }
+    let mut jobs = trace_jobs(&s)?;
     let traced = t0.elapsed().as_secs_f64();
-    let groups = products::variant_groups(&study, s.file.as_ref());
-    if let Some((m, d, h, solar)) = cli.at {
-        return crate::moment::render(&study, &s.outdir, m, d, h, solar).map_err(|e| e.to_string());
+    for j in &jobs {
+        std::fs::create_dir_all(&j.setup.outdir).map_err(|e| {
+            format!(
+                "cannot make output directory {}: {e}",
+                j.setup.outdir.display()
+            )
+        })?;
     }
-    products::check_reflectors_visible(&study, &groups)?;
+    if let Some((m, d, h, solar)) = cli.at {
+        for j in &jobs {
+            crate::moment::render(&j.study, &j.setup.outdir, m, d, h, solar)
+                .map_err(|e| e.to_string())?;
+        }
+        return Ok(());
+    }
+    if multi {
+        // a view that sees no reflector is told, the study refused only if none does
+        let mut blind = 0;
+        for j in &jobs {
+            if let Err(e) = products::check_reflectors_visible(&j.study, &j.groups) {
+                rad_cli::warning(format!("view '{}': {e}", j.setup.views[0].0));
+                blind += 1;
+            }
+        }
+        if blind == jobs.len() {
+            return Err(
+                "no view sees a reflector (no pixel of a specular surface or of a group): check the views and the scene".into(),
+            );
+        }
+    } else {
+        products::check_reflectors_visible(&jobs[0].study, &jobs[0].groups)?;
+    }
     let opts = RunOptions {
         progress: true,
-        checkpoint: Some(cp.clone()),
+        checkpoint: None,
         checkpoint_every: cli.every.unwrap_or(500),
         resume: cli.resume,
         steps: cli
@@ -473,28 +653,48 @@ pub fn run(args: Vec<String>) -> Result<(), String> {
             .map(|(k, n)| shard_range(s.config.schedule.len(), k, n)),
         shade_all: cli.shade_all,
     };
-    let mut log =
-        crate::steplog::StepLog::new(study.variants.len(), Some(s.outdir.join("steps.log")));
-    if cli.shard.is_some() && s.weather.is_some() {
-        return Err("-weather is not combined with -shard (run the weather year whole)".into());
-    }
-    let res = study.run_with(&opts, &mut log).map_err(|e| e.to_string())?;
+    let mut logs: Vec<crate::steplog::StepLog> = jobs
+        .iter()
+        .map(|j| {
+            crate::steplog::StepLog::new(
+                j.study.variants.len(),
+                Some(j.setup.outdir.join("steps.log")),
+            )
+        })
+        .collect();
+    let results = {
+        let mut runs: Vec<crate::study::ViewRun> = jobs
+            .iter()
+            .zip(logs.iter_mut())
+            .map(|(j, log)| crate::study::ViewRun {
+                study: &j.study,
+                checkpoint: Some(j.setup.outdir.join("checkpoint.txt")),
+                sink: log,
+            })
+            .collect();
+        crate::study::run_views(&mut runs, &opts).map_err(|e| e.to_string())?
+    };
     let clear_seconds = t0.elapsed().as_secs_f64() - traced;
     if let Some((k, n)) = cli.shard {
-        return write_shard(&s.outdir, &args, &fp, k, n, &res);
+        return write_shard(&s, &args, k, n, &jobs, &results);
     }
-    finish(&args, &s, &study, &groups, &res, &log, traced, t0)?;
+    for ((j, res), log) in jobs.iter().zip(&results).zip(&logs) {
+        finish(&args, &j.setup, &j.study, &j.groups, res, log, traced, t0)?;
+    }
+    if multi {
+        print!("{}", write_ranking(&s, &jobs, &results)?);
+    }
     if let Some(w) = &s.weather {
-        // the weather-driven year beside the clear-sky year just written
+        // the weather-driven year beside the clear-sky year just written (one view)
         let glows = (s.config.sky_glow, s.config.ground_glow);
         let (ws, notes) = crate::weather::WeatherSky::new(w, s.config.site, s.step, glows);
         for n in &notes {
             rad_cli::warning(n);
         }
         let text = crate::weather_year::run(
-            &mut study,
+            &mut jobs[0].study,
             ws,
-            &res.maps,
+            &results[0].maps,
             &s.names,
             &s.outdir,
             &opts,
@@ -511,33 +711,56 @@ pub fn run(args: Vec<String>) -> Result<(), String> {
     Ok(())
 }
 
+/// The ranking of a study's views by the sr-h of its first variant (the design):
+/// ranking.csv, summary.txt, summary.json and ranking.png in the study's folder; returns
+/// the summary's text.
+fn write_ranking(
+    s: &Setup,
+    jobs: &[ViewJob],
+    results: &[crate::study::StudyResult],
+) -> Result<String, String> {
+    let rows: Vec<crate::ranking::ViewRow> = jobs
+        .iter()
+        .zip(results)
+        .map(|(j, r)| {
+            crate::ranking::ViewRow::new(&j.setup.views[0].0, &j.setup.config.view, &r.maps)
+        })
+        .collect();
+    crate::ranking::write(&s.outdir, &s.names, s.config.threshold, rows).map_err(|e| e.to_string())
+}
+
 const SHARD_MAGIC: &str = "annual-glare shard 1";
 
-/// A finished shard: its part of the study's maps (with the study and the part), next to
-/// its step log, for `annual-glare merge`.
+/// A finished shard: its part of the study's maps (with the study and the part; of every
+/// view in turn when the study has several), next to each view's step log, for
+/// `annual-glare merge`.
 fn write_shard(
-    outdir: &std::path::Path,
+    s: &Setup,
     args: &[String],
-    fp: &str,
     k: usize,
     n: usize,
-    res: &crate::study::StudyResult,
+    jobs: &[ViewJob],
+    results: &[crate::study::StudyResult],
 ) -> Result<(), String> {
+    let daylight = results.first().map_or(0, |r| r.daylight_steps);
     let mut t = format!(
-        "{SHARD_MAGIC}\nargs\t{}\nstudy\t{fp}\npart {k} {n}\ndaylight {}\nvariants {}\n",
+        "{SHARD_MAGIC}\nargs\t{}\nstudy\t{}\npart {k} {n}\ndaylight {daylight}\nvariants {}\n",
         study_args(args).join("\t"),
-        res.daylight_steps,
-        res.maps.len()
+        study_fingerprint(s),
+        results.iter().map(|r| r.maps.len()).sum::<usize>()
     );
-    for m in &res.maps {
-        m.write_text(&mut t);
+    for r in results {
+        for m in &r.maps {
+            m.write_text(&mut t);
+        }
     }
-    let path = outdir.join("shard.txt");
+    let path = s.outdir.join("shard.txt");
     output::write_text(&path, &t).map_err(|e| e.to_string())?;
-    let _ = std::fs::remove_file(outdir.join("checkpoint.txt"));
+    for j in jobs {
+        let _ = std::fs::remove_file(j.setup.outdir.join("checkpoint.txt"));
+    }
     println!(
-        "annual-glare: shard {k}/{n} done ({} daylight steps): {}",
-        res.daylight_steps,
+        "annual-glare: shard {k}/{n} done ({daylight} daylight steps): {}",
         path.display()
     );
     Ok(())
@@ -668,7 +891,7 @@ pub fn merge(args: &[String]) -> Result<(), String> {
     study_cmd.insert(0, "-out".into());
     let cli = parse_cli(&study_cmd)?;
     let s = setup(&cli)?;
-    if s.config.fingerprint(&s.scenes) != first_study {
+    if study_fingerprint(&s) != first_study {
         return Err(format!(
             "merge: the study of {} no longer matches its scene files or options",
             first_dir.display()
@@ -677,44 +900,73 @@ pub fn merge(args: &[String]) -> Result<(), String> {
     std::fs::create_dir_all(&s.outdir)
         .map_err(|e| format!("cannot make output directory {}: {e}", s.outdir.display()))?;
     let t0 = std::time::Instant::now();
-    let mut study = Study::new(s.config.clone(), &s.scenes).map_err(|e| e.to_string())?;
-    for (v, name) in study.variants.iter_mut().zip(&s.names) {
-        v.name = name.clone();
-    }
+    let jobs = trace_jobs(&s)?;
     let traced = t0.elapsed().as_secs_f64();
-    let groups = products::variant_groups(&study, s.file.as_ref());
     let sched = s.config.schedule;
-    let mut maps: Vec<GlareMaps> = study
-        .variants
+    let (w, h) = (s.config.width, s.config.height);
+    let mut maps: Vec<Vec<GlareMaps>> = jobs
         .iter()
-        .map(|_| GlareMaps::new(&sched, s.config.width, s.config.height))
+        .map(|j| {
+            j.study
+                .variants
+                .iter()
+                .map(|_| GlareMaps::new(&sched, w, h))
+                .collect()
+        })
         .collect();
     let mut daylight = 0;
-    let mut logtext = String::new();
+    let mut logtext = vec![String::new(); jobs.len()];
     for p in &parts {
         let mut lines = p.text[p.body.min(p.text.len())..].lines();
-        for m in maps.iter_mut() {
-            let mut part = GlareMaps::new(&sched, s.config.width, s.config.height);
+        for m in maps.iter_mut().flatten() {
+            let mut part = GlareMaps::new(&sched, w, h);
             part.read_text(&mut lines)
                 .map_err(|e| format!("{}/shard.txt: {e}", p.dir.display()))?;
             m.merge(&part)
                 .map_err(|e| format!("merge: {}: {e}", p.dir.display()))?;
         }
         daylight += p.daylight;
-        let log = std::fs::read_to_string(p.dir.join("steps.log"))
-            .map_err(|e| format!("{}/steps.log: {e}", p.dir.display()))?;
-        logtext.push_str(&log);
+        for (j, text) in jobs.iter().zip(logtext.iter_mut()) {
+            // each view's log where its run wrote it: the shard's folder, or the view's
+            let rel = j
+                .setup
+                .outdir
+                .strip_prefix(&s.outdir)
+                .unwrap_or(&j.setup.outdir);
+            let f = p.dir.join(rel).join("steps.log");
+            let log = std::fs::read_to_string(&f).map_err(|e| format!("{}: {e}", f.display()))?;
+            text.push_str(&log);
+        }
     }
-    let logpath = s.outdir.join("steps.log");
-    output::write_text(&logpath, &logtext).map_err(|e| e.to_string())?;
-    let mut log = crate::steplog::StepLog::new(study.variants.len(), Some(logpath));
-    crate::study::StepSink::resume(&mut log, usize::MAX).map_err(|e| e.to_string())?;
-    let res = crate::study::StudyResult {
-        maps,
-        daylight_steps: daylight,
-        resumed_from: 0,
-    };
-    finish(&study_cmd, &s, &study, &groups, &res, &log, traced, t0)
+    let mut results = Vec::new();
+    let mut logs = Vec::new();
+    for ((j, text), maps) in jobs.iter().zip(&logtext).zip(maps) {
+        std::fs::create_dir_all(&j.setup.outdir).map_err(|e| {
+            format!(
+                "cannot make output directory {}: {e}",
+                j.setup.outdir.display()
+            )
+        })?;
+        let logpath = j.setup.outdir.join("steps.log");
+        output::write_text(&logpath, text).map_err(|e| e.to_string())?;
+        let mut log = crate::steplog::StepLog::new(j.study.variants.len(), Some(logpath));
+        crate::study::StepSink::resume(&mut log, usize::MAX).map_err(|e| e.to_string())?;
+        logs.push(log);
+        results.push(crate::study::StudyResult {
+            maps,
+            daylight_steps: daylight,
+            resumed_from: 0,
+        });
+    }
+    for ((j, res), log) in jobs.iter().zip(&results).zip(&logs) {
+        finish(
+            &study_cmd, &j.setup, &j.study, &j.groups, res, log, traced, t0,
+        )?;
+    }
+    if jobs.len() > 1 {
+        print!("{}", write_ranking(&s, &jobs, &results)?);
+    }
+    Ok(())
 }
 
 /// Write every result file of a finished study.

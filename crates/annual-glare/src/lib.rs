@@ -54,6 +54,7 @@ pub mod moment;
 pub mod output;
 pub mod plot;
 pub mod products;
+pub mod ranking;
 pub mod report;
 pub mod schedule;
 pub mod steplog;

@@ -241,7 +241,8 @@ impl StepSink for NoSink {
 pub struct Variant {
     pub name: String,
     pub files: Vec<String>,
-    pub renderer: Renderer,
+    /// The scene, shared by every view of a study of several views.
+    pub renderer: Arc<Renderer>,
     pub records: ViewRecords,
     /// Pixels that count: inside the mask and (unless `direct`) seeing a surface.
     pub counted: Vec<bool>,
@@ -267,6 +268,23 @@ pub fn available_memory_mb() -> u64 {
 pub fn memory_per_pixel(samples: usize) -> u64 {
     let rec = std::mem::size_of::<annual::HitRecord>() as u64;
     samples as u64 * (rec + crate::fastpath::BYTES_PER_RECORD) + 8 + 1 + 8 + 4
+}
+
+/// Load each variant's scene (with the annual sun) into a renderer of `config`'s options.
+pub fn load_scenes(
+    config: &StudyConfig,
+    scenes: &[Vec<String>],
+) -> Result<Vec<Arc<Renderer>>, StudyError> {
+    scenes
+        .iter()
+        .map(|files| {
+            let prims = rtrace_rs::scene_input::load_files(files)
+                .map_err(|e| StudyError::Scene(e.to_string()))?;
+            let scene =
+                annual::scene_with_sun(&prims).map_err(|e| StudyError::Scene(e.to_string()))?;
+            Ok(Arc::new(Renderer::new(scene, config.render.clone())))
+        })
+        .collect()
 }
 
 /// A study of one or more scene variants seen from the same view.
@@ -300,6 +318,14 @@ pub struct StudyResult {
 impl Study {
     /// Load and trace each variant (each a list of scene files, as rpict's oconv input).
     pub fn new(config: StudyConfig, scenes: &[Vec<String>]) -> Result<Study, StudyError> {
+        Self::check(&config, scenes.len())?;
+        let renderers = load_scenes(&config, scenes)?;
+        Study::with_renderers(config, scenes, &renderers)
+    }
+
+    /// The checks made before anything is loaded: resolution, -ab, the memory the traced
+    /// view would take (`variants` of them), the mask's size.
+    pub fn check(config: &StudyConfig, variants: usize) -> Result<(), StudyError> {
         let (w, h) = (config.width, config.height);
         if w == 0 || h == 0 || w > 8192 || h > 8192 {
             return Err(StudyError::Resolution(w, h));
@@ -308,7 +334,7 @@ impl Study {
             return Err(StudyError::Ambient(config.render.ambounce));
         }
         // what the traced view and its index take per pixel, checked before allocating
-        let need = memory_per_pixel(1) * (w * h) as u64 * scenes.len().max(1) as u64;
+        let need = memory_per_pixel(1) * (w * h) as u64 * variants.max(1) as u64;
         let limit = config.max_memory_mb.saturating_mul(1 << 20);
         if need > limit {
             return Err(StudyError::Memory {
@@ -327,13 +353,21 @@ impl Study {
                 });
             }
         }
+        Ok(())
+    }
+
+    /// Trace the view of `config` in scenes already loaded ([`load_scenes`], one renderer
+    /// per variant): the views of a study of several views share the renderers.
+    pub fn with_renderers(
+        config: StudyConfig,
+        scenes: &[Vec<String>],
+        renderers: &[Arc<Renderer>],
+    ) -> Result<Study, StudyError> {
+        Self::check(&config, scenes.len())?;
+        let (w, h) = (config.width, config.height);
         let mut variants = Vec::new();
-        for (i, files) in scenes.iter().enumerate() {
-            let prims = rtrace_rs::scene_input::load_files(files)
-                .map_err(|e| StudyError::Scene(e.to_string()))?;
-            let scene =
-                annual::scene_with_sun(&prims).map_err(|e| StudyError::Scene(e.to_string()))?;
-            let renderer = Renderer::new(scene, config.render.clone());
+        for (i, (files, renderer)) in scenes.iter().zip(renderers).enumerate() {
+            let renderer = Arc::clone(renderer);
             let records = annual::trace_view(&renderer, &config.view, w, h, 1);
             let counted = (0..w * h)
                 .map(|p| {
@@ -388,9 +422,21 @@ impl Study {
     /// [`Study::step_over`] with the bound of the sky's radiance given (a weather step's
     /// Perez sky has its own, [`crate::weather::perez_radiance_bound`]).
     pub fn step_over_bounded(&self, v: &Variant, ss: &SunSky, skymax: [f64; 3]) -> StepGlare {
-        let t = self.config.threshold;
         // the sun's sources (and virtual sources) once for all pixels
         let sun = annual::sun_sources(&v.renderer, ss);
+        self.step_over_sun(v, ss, skymax, &sun)
+    }
+
+    /// [`Study::step_over_bounded`] with the sun's sources made ([`annual::sun_sources`]
+    /// of the variant's renderer): the views of a study share them at a step.
+    pub fn step_over_sun(
+        &self,
+        v: &Variant,
+        ss: &SunSky,
+        skymax: [f64; 3],
+        sun: &annual::SunSources,
+    ) -> StepGlare {
+        let t = self.config.threshold;
         if !v.fast.eligible || sun.sources().len() != 1 {
             return self.step_all(v, ss);
         }
@@ -399,7 +445,7 @@ impl Study {
             .par_chunks(256)
             .flat_map_iter(|chunk| {
                 let mut tr = v.renderer.tracer(1);
-                annual::apply_sun(&mut tr, &sun, ss);
+                annual::apply_sun(&mut tr, sun, ss);
                 let mut out = Vec::new();
                 for &p in chunk {
                     let p = p as usize;
@@ -470,96 +516,174 @@ impl Study {
         opts: &RunOptions,
         sink: &mut dyn StepSink,
     ) -> Result<StudyResult, StudyError> {
-        let sched = self.config.schedule;
-        let range = opts.steps.clone().unwrap_or(0..sched.len());
-        let scenes: Vec<Vec<String>> = self.variants.iter().map(|v| v.files.clone()).collect();
-        let fp = self.config.fingerprint(&scenes);
-        let mut maps: Vec<GlareMaps> = self
-            .variants
-            .iter()
-            .map(|_| GlareMaps::new(&sched, self.config.width, self.config.height))
-            .collect();
-        let mut next = range.start;
-        let mut resumed_from = range.start;
-        if opts.resume {
-            if let Some(cp) = &opts.checkpoint {
-                if cp.exists() {
-                    let (n, m) = crate::checkpoint::read(cp, &fp, &sched, &self.config)?;
-                    if m.len() == maps.len() {
-                        next = n.max(range.start);
-                        resumed_from = next;
-                        maps = m;
-                        sink.resume(next)?;
-                    }
-                }
+        let mut runs = [ViewRun {
+            study: self,
+            checkpoint: opts.checkpoint.clone(),
+            sink,
+        }];
+        let mut res = run_views(&mut runs, opts)?;
+        Ok(res.remove(0))
+    }
+}
+
+/// One view of a run of several ([`run_views`]): its study, its checkpoint file, and
+/// what hears its steps.
+pub struct ViewRun<'a> {
+    pub study: &'a Study,
+    pub checkpoint: Option<PathBuf>,
+    pub sink: &'a mut dyn StepSink,
+}
+
+/// Run the year (or `opts.steps`) for several views of the same study (the same site,
+/// sky, schedule, threshold and scenes; each view's study made by
+/// [`Study::with_renderers`] from the same renderers): each daylight step's sun and sky
+/// (gensky, the sky's bound) and the sun's light sources of each variant are made once
+/// for all the views. `opts.checkpoint` is not used: each view has its own
+/// ([`ViewRun::checkpoint`]), and with `opts.resume` each view resumes from its own.
+pub fn run_views(runs: &mut [ViewRun], opts: &RunOptions) -> Result<Vec<StudyResult>, StudyError> {
+    let Some(first) = runs.first() else {
+        return Ok(Vec::new());
+    };
+    let base = first.study;
+    let sched = base.config.schedule;
+    let range = opts.steps.clone().unwrap_or(0..sched.len());
+    let scenes: Vec<Vec<String>> = base.variants.iter().map(|v| v.files.clone()).collect();
+    let fps: Vec<String> = runs
+        .iter()
+        .map(|r| r.study.config.fingerprint(&scenes))
+        .collect();
+    let mut maps: Vec<Vec<GlareMaps>> = runs
+        .iter()
+        .map(|r| {
+            r.study
+                .variants
+                .iter()
+                .map(|_| GlareMaps::new(&sched, r.study.config.width, r.study.config.height))
+                .collect()
+        })
+        .collect();
+    // where each view starts: the range's start, or its checkpoint's next step
+    let mut starts = vec![range.start; runs.len()];
+    if opts.resume {
+        for (i, r) in runs.iter_mut().enumerate() {
+            let Some(cp) = &r.checkpoint else { continue };
+            if !cp.exists() {
+                continue;
+            }
+            let (n, m) = crate::checkpoint::read(cp, &fps[i], &sched, &r.study.config)?;
+            if m.len() == maps[i].len() {
+                starts[i] = n.max(range.start);
+                maps[i] = m;
+                r.sink.resume(starts[i])?;
             }
         }
-        // the daylight steps still to do, with their skies (cheap: gensky arithmetic)
-        let todo: Vec<TimeStep> = (next..range.end).filter_map(|i| sched.step(i)).collect();
-        let bar = progress_bar(opts.progress, todo.len() as u64);
-        let every = if opts.checkpoint_every == 0 {
-            500
-        } else {
-            opts.checkpoint_every
-        };
-        let mut daylight = 0usize;
-        let mut since = 0usize;
-        // Steps in batches: within a batch, steps run in parallel (each shading in
-        // parallel over rows as well; rayon balances the two levels on both cores).
-        let batch = 64usize;
-        for chunk in todo.chunks(batch) {
-            let results: Vec<(TimeStep, Vec<StepGlare>)> = chunk
-                .par_iter()
-                .filter_map(|step| {
-                    let (ss, skymax) = self.config.step_sun_sky(step)?;
-                    let per_variant = self
-                        .variants
-                        .iter()
-                        .map(|v| {
-                            if opts.shade_all {
-                                self.step_all(v, &ss)
-                            } else {
-                                self.step_over_bounded(v, &ss, skymax)
-                            }
+    }
+    let next0 = starts.iter().copied().min().unwrap_or(range.start);
+    // the daylight steps still to do (cheap: gensky arithmetic)
+    let todo: Vec<TimeStep> = (next0..range.end).filter_map(|i| sched.step(i)).collect();
+    let bar = progress_bar(opts.progress, todo.len() as u64);
+    let every = if opts.checkpoint_every == 0 {
+        500
+    } else {
+        opts.checkpoint_every
+    };
+    let mut daylight = vec![0usize; runs.len()];
+    let mut since = 0usize;
+    let mut next = next0;
+    let studies: Vec<&Study> = runs.iter().map(|r| r.study).collect();
+    // Steps in batches: within a batch, steps run in parallel (each shading in
+    // parallel over rows as well; rayon balances the two levels on both cores).
+    let batch = 64usize;
+    for chunk in todo.chunks(batch) {
+        type PerView = Vec<Option<Vec<StepGlare>>>;
+        let results: Vec<(TimeStep, PerView)> = chunk
+            .par_iter()
+            .filter_map(|step| {
+                // one sky and one set of sun sources per variant for all the views
+                let (ss, skymax) = base.config.step_sun_sky(step)?;
+                let suns: Vec<annual::SunSources> = base
+                    .variants
+                    .iter()
+                    .map(|v| annual::sun_sources(&v.renderer, &ss))
+                    .collect();
+                let per_view = studies
+                    .iter()
+                    .zip(&starts)
+                    .map(|(study, &start)| {
+                        (step.index >= start).then(|| {
+                            study
+                                .variants
+                                .iter()
+                                .enumerate()
+                                .map(|(k, v)| {
+                                    if opts.shade_all {
+                                        study.step_all(v, &ss)
+                                    } else if Arc::ptr_eq(&v.renderer, &base.variants[k].renderer) {
+                                        study.step_over_sun(v, &ss, skymax, &suns[k])
+                                    } else {
+                                        study.step_over_bounded(v, &ss, skymax)
+                                    }
+                                })
+                                .collect()
                         })
-                        .collect();
-                    Some((*step, per_variant))
-                })
-                .collect();
-            for (step, per_variant) in results {
-                daylight += 1;
-                since += 1;
-                for (k, (m, over)) in maps.iter_mut().zip(per_variant).enumerate() {
-                    sink.step(k, &step, &over);
+                    })
+                    .collect();
+                Some((*step, per_view))
+            })
+            .collect();
+        for (step, per_view) in results {
+            since += 1;
+            for (i, per_variant) in per_view.into_iter().enumerate() {
+                let Some(per_variant) = per_variant else {
+                    continue;
+                };
+                daylight[i] += 1;
+                for (k, (m, over)) in maps[i].iter_mut().zip(per_variant).enumerate() {
+                    runs[i].sink.step(k, &step, &over);
                     m.mark_daylight(&step);
                     let sr: f64 = over.pixels.iter().map(|p| p.1).sum();
                     m.record_hazard(&step, sr, over.corneal_irradiance);
                     m.record(&step, over.pixels);
                 }
             }
-            if let Some(last) = chunk.last() {
-                next = last.index + 1;
-            }
-            bar.inc(chunk.len() as u64);
-            if since >= every {
-                since = 0;
-                if let Some(cp) = &opts.checkpoint {
-                    sink.checkpoint(next)?;
-                    crate::checkpoint::write(cp, &fp, next, &maps)?;
-                }
-            }
         }
-        bar.finish_and_clear();
-        if let Some(cp) = &opts.checkpoint {
-            sink.checkpoint(next)?;
-            crate::checkpoint::write(cp, &fp, next, &maps)?;
+        if let Some(last) = chunk.last() {
+            next = last.index + 1;
         }
-        Ok(StudyResult {
+        bar.inc(chunk.len() as u64);
+        if since >= every {
+            since = 0;
+            write_checkpoints(runs, &fps, next, &maps)?;
+        }
+    }
+    bar.finish_and_clear();
+    write_checkpoints(runs, &fps, next, &maps)?;
+    Ok(maps
+        .into_iter()
+        .zip(daylight)
+        .zip(starts)
+        .map(|((maps, daylight_steps), resumed_from)| StudyResult {
             maps,
-            daylight_steps: daylight,
+            daylight_steps,
             resumed_from,
         })
+        .collect())
+}
+
+/// Each view's checkpoint up to (not including) step index `next`, its sink told first.
+fn write_checkpoints(
+    runs: &mut [ViewRun],
+    fps: &[String],
+    next: usize,
+    maps: &[Vec<GlareMaps>],
+) -> Result<(), StudyError> {
+    for (i, r) in runs.iter_mut().enumerate() {
+        if let Some(cp) = &r.checkpoint {
+            r.sink.checkpoint(next)?;
+            crate::checkpoint::write(cp, &fps[i], next, &maps[i])?;
+        }
     }
+    Ok(())
 }
 
 fn progress_bar(show: bool, len: u64) -> indicatif::ProgressBar {

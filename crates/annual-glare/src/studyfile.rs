@@ -1,6 +1,7 @@
-//! The study file (`annual-glare study.toml`): site, view, resolution, step, sky, threshold,
-//! scene files, named variants, reflector groups and the viewpoints of the visibility
-//! study, read with serde + toml. Unknown keys and wrong types are refused with the file and
+//! The study file (`annual-glare study.toml`): site, views (named views, lists of points
+//! with directions, rings of directions around an eye point), resolution, step, sky,
+//! threshold, scene files, named variants, reflector groups and the viewpoints of the
+//! visibility study, read with serde + toml. Unknown keys and wrong types are refused with the file and
 //! line; scene files are resolved against the study file's directory and must exist.
 
 use serde::Deserialize;
@@ -14,9 +15,14 @@ pub struct StudyFile {
     /// The study's name (summary and report title).
     pub name: Option<String>,
     pub site: Option<SiteSpec>,
-    /// Named views; a study runs one view (the first in the file's order).
+    /// Named views (in the order of their names); a study runs every view of the file:
+    /// these, then `view_points`, then `view_rings`.
     #[serde(default)]
     pub views: toml::Table,
+    /// Views given as a point and a direction each (`[[view_points]]`).
+    pub view_points: Option<Spanned<Vec<ViewPointSpec>>>,
+    /// Views around an eye point (`[[view_rings]]`): N directions each.
+    pub view_rings: Option<Spanned<Vec<ViewRingSpec>>>,
     /// Resolution [x, y].
     pub resolution: Option<[usize; 2]>,
     pub step_minutes: Option<u32>,
@@ -58,6 +64,33 @@ pub struct SiteSpec {
 pub struct ViewSpec {
     pub options: Option<String>,
     pub file: Option<String>,
+}
+
+/// A view at a point looking along a direction; `options` gives the rest (view type,
+/// angles, up vector) as rpict's options, "-vtv -vh 40 -vv 30" (rpict's defaults without).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViewPointSpec {
+    pub name: Spanned<String>,
+    pub point: Spanned<[f64; 3]>,
+    pub direction: Spanned<[f64; 3]>,
+    pub options: Option<String>,
+}
+
+/// `count` views from one eye point, their directions `360 / count` degrees apart in
+/// azimuth from `azimuth` (degrees from north, clockwise: the x axis is east, y north), at
+/// `elevation` degrees above the horizon; the views are named `NAME_AZIMUTH` (degrees).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ViewRingSpec {
+    pub name: Spanned<String>,
+    pub point: Spanned<[f64; 3]>,
+    pub count: Spanned<i64>,
+    #[serde(default)]
+    pub azimuth: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub elevation: Option<Spanned<f64>>,
+    pub options: Option<String>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -106,8 +139,12 @@ fn default_top() -> f64 {
 pub struct Loaded {
     pub file: StudyFile,
     pub dir: PathBuf,
-    /// (name, view) in the file's order.
+    /// (name, view) in the file's order: the named views, then the lists' views (whose
+    /// options end with their -vp and -vd).
     pub views: Vec<(String, ViewSpec)>,
+    /// Where each view of `views` is given (`file:line`, or the file for a named view),
+    /// for messages about it.
+    pub view_places: Vec<String>,
     /// (name, scene files) per variant, shared files first; at least one ("design").
     pub variants: Vec<(String, Vec<String>)>,
     pub viewpoints: Option<PathBuf>,
@@ -157,17 +194,7 @@ pub fn parse(text: &str, name: &str, dir: &Path) -> Result<Loaded, String> {
             ));
         }
     }
-    let mut views = Vec::new();
-    for (k, v) in &file.views {
-        let spec: ViewSpec = v
-            .clone()
-            .try_into()
-            .map_err(|e: toml::de::Error| format!("{name}: view '{k}': {}", e.message()))?;
-        if spec.options.is_none() && spec.file.is_none() {
-            return Err(format!("{name}: view '{k}' needs options or file"));
-        }
-        views.push((k.clone(), spec));
-    }
+    let (views, view_places) = views_of(&file, text, name)?;
     let shared = file
         .scene
         .iter()
@@ -231,10 +258,187 @@ pub fn parse(text: &str, name: &str, dir: &Path) -> Result<Loaded, String> {
     Ok(Loaded {
         dir: dir.to_path_buf(),
         views,
+        view_places,
         variants,
         viewpoints,
         file,
     })
+}
+
+/// A name that names files: letters, digits, '_' and '-'.
+fn file_name_ok(n: &str) -> bool {
+    !n.is_empty()
+        && n.len() <= 100
+        && n.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
+/// A number for a view option: as short as it is exact (Rust's shortest round trip).
+fn num_word(x: f64) -> String {
+    format!("{x:?}")
+}
+
+/// Every view of the study file, checked: names (unique, usable as folder names), points
+/// and directions (finite, a direction not zero), ring counts (at least 1). Returns the
+/// views and where each is given.
+type Views = (Vec<(String, ViewSpec)>, Vec<String>);
+fn views_of(file: &StudyFile, text: &str, name: &str) -> Result<Views, String> {
+    let at = |s: &std::ops::Range<usize>| format!("{name}:{}", line_of(text, s.start));
+    let mut views: Vec<(String, ViewSpec)> = Vec::new();
+    let mut places: Vec<String> = Vec::new();
+    let add = |views: &mut Vec<(String, ViewSpec)>,
+               places: &mut Vec<String>,
+               vname: String,
+               spec: ViewSpec,
+               place: String|
+     -> Result<(), String> {
+        if !file_name_ok(&vname) {
+            return Err(format!(
+                "{place}: view name '{vname}': letters, digits, '_' and '-' only (it names the view's folder)"
+            ));
+        }
+        if let Some(i) = views.iter().position(|(n, _)| *n == vname) {
+            return Err(format!(
+                "{place}: two views named '{vname}' (the other at {})",
+                places[i]
+            ));
+        }
+        views.push((vname, spec));
+        places.push(place);
+        Ok(())
+    };
+    for (k, v) in &file.views {
+        // a named view's line: where its table is opened (the table keeps no spans)
+        let place = text
+            .find(&format!("views.{k}"))
+            .map_or(name.to_string(), |o| format!("{name}:{}", line_of(text, o)));
+        let spec: ViewSpec = v
+            .clone()
+            .try_into()
+            .map_err(|e: toml::de::Error| format!("{place}: view '{k}': {}", e.message()))?;
+        if spec.options.is_none() && spec.file.is_none() {
+            return Err(format!("{place}: view '{k}' needs options or file"));
+        }
+        add(&mut views, &mut places, k.clone(), spec, place)?;
+    }
+    let finite = |v: &Spanned<[f64; 3]>, what: &str| -> Result<[f64; 3], String> {
+        let x = *v.get_ref();
+        if x.iter().any(|c| !c.is_finite()) {
+            return Err(format!(
+                "{}: {what} [{}, {}, {}]: three finite numbers expected",
+                at(&v.span()),
+                x[0],
+                x[1],
+                x[2]
+            ));
+        }
+        Ok(x)
+    };
+    let opts = |o: &Option<String>| o.as_deref().map_or(String::new(), |o| format!("{o} "));
+    if let Some(list) = &file.view_points {
+        if list.get_ref().is_empty() {
+            return Err(format!(
+                "{}: view_points is an empty list (give [[view_points]] tables with name, point and direction)",
+                at(&list.span())
+            ));
+        }
+        for p in list.get_ref() {
+            let place = at(&p.name.span());
+            let vp = finite(&p.point, "point")?;
+            let vd = finite(&p.direction, "direction")?;
+            let len = (vd[0] * vd[0] + vd[1] * vd[1] + vd[2] * vd[2]).sqrt();
+            if len.is_nan() || len <= 1e-9 || len.is_infinite() {
+                return Err(format!(
+                    "{}: direction [{}, {}, {}] of view '{}' has no length: a direction the view looks along expected",
+                    at(&p.direction.span()),
+                    vd[0],
+                    vd[1],
+                    vd[2],
+                    p.name.get_ref()
+                ));
+            }
+            let options = format!(
+                "{}-vp {} {} {} -vd {} {} {}",
+                opts(&p.options),
+                num_word(vp[0]),
+                num_word(vp[1]),
+                num_word(vp[2]),
+                num_word(vd[0]),
+                num_word(vd[1]),
+                num_word(vd[2])
+            );
+            let spec = ViewSpec {
+                options: Some(options),
+                file: None,
+            };
+            add(
+                &mut views,
+                &mut places,
+                p.name.get_ref().clone(),
+                spec,
+                place,
+            )?;
+        }
+    }
+    if let Some(list) = &file.view_rings {
+        if list.get_ref().is_empty() {
+            return Err(format!(
+                "{}: view_rings is an empty list (give [[view_rings]] tables with name, point and count)",
+                at(&list.span())
+            ));
+        }
+        for r in list.get_ref() {
+            let vp = finite(&r.point, "point")?;
+            let count = *r.count.get_ref();
+            if !(1..=3600).contains(&count) {
+                return Err(format!(
+                    "{}: count {count} of view ring '{}': 1 to 3600 views expected",
+                    at(&r.count.span()),
+                    r.name.get_ref()
+                ));
+            }
+            let angle = |a: &Option<Spanned<f64>>, what: &str, lim: f64| -> Result<f64, String> {
+                let Some(a) = a else { return Ok(0.0) };
+                let x = *a.get_ref();
+                if !x.is_finite() || x.abs() > lim {
+                    return Err(format!(
+                        "{}: {what} {x}: degrees from -{lim} to {lim} expected",
+                        at(&a.span())
+                    ));
+                }
+                Ok(x)
+            };
+            let az0 = angle(&r.azimuth, "azimuth", 360.0)?;
+            let el = angle(&r.elevation, "elevation", 89.0)?.to_radians();
+            for i in 0..count {
+                let az = (az0 + 360.0 * i as f64 / count as f64).rem_euclid(360.0);
+                let label = if (az - az.round()).abs() < 1e-9 {
+                    format!("{:03}", az.round() as i64 % 360)
+                } else {
+                    format!("{az:05.1}").replace('.', "p")
+                };
+                let (sa, ca) = az.to_radians().sin_cos();
+                let vd = [sa * el.cos(), ca * el.cos(), el.sin()];
+                let options = format!(
+                    "{}-vp {} {} {} -vd {} {} {}",
+                    opts(&r.options),
+                    num_word(vp[0]),
+                    num_word(vp[1]),
+                    num_word(vp[2]),
+                    num_word(vd[0]),
+                    num_word(vd[1]),
+                    num_word(vd[2])
+                );
+                let spec = ViewSpec {
+                    options: Some(options),
+                    file: None,
+                };
+                let vname = format!("{}_{label}", r.name.get_ref());
+                add(&mut views, &mut places, vname, spec, at(&r.name.span()))?;
+            }
+        }
+    }
+    Ok((views, places))
 }
 
 /// Whether `name` matches a glob with `*` (any run) and `?` (one character).

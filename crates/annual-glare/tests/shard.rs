@@ -135,3 +135,84 @@ fn bad_shard_values_are_refused() {
         assert!(!o.status.success() && e.contains("bad -shard"), "{v}: {e}");
     }
 }
+
+/// Every file under `dir` (relative paths, sorted).
+fn tree(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push(p.strip_prefix(dir).unwrap().to_path_buf());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn shards_of_a_study_of_two_views_split_the_year_for_both_and_merge_exactly() {
+    let d = tempfile::tempdir().unwrap();
+    let mut views = Vec::new();
+    for (i, v) in [
+        "-vta -vp -15 6.7 8 -vd 15 0 -7 -vu 0 0 1 -vh 180 -vv 180",
+        "-vtv -vp -12 2 6 -vd 12 4 -5 -vu 0 0 1 -vh 60 -vv 60",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let p = d.path().join(format!("view{i}.vf"));
+        std::fs::write(&p, format!("rview {v}\n")).unwrap();
+        views.push("-vf".to_string());
+        views.push(p.to_string_lossy().into_owned());
+    }
+    let args = |out: &Path, extra: &[&str]| {
+        let mut a = vec!["-out".to_string(), out.to_string_lossy().into_owned()];
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a.extend(views.iter().cloned());
+        a.extend(
+            "-x 16 -y 16 -a 40 -o 105 -m 105 -step 60"
+                .split_whitespace()
+                .map(String::from),
+        );
+        a.push(
+            repo()
+                .join("fixtures/annual/pv_array.rad")
+                .to_string_lossy()
+                .into_owned(),
+        );
+        a
+    };
+    let one = d.path().join("one");
+    let o = bin().args(args(&one, &[])).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let shards: Vec<PathBuf> = (1..=3).map(|k| d.path().join(format!("s{k}"))).collect();
+    for (k, s) in shards.iter().enumerate() {
+        let part = format!("{}/3", k + 1);
+        let o = bin().args(args(s, &["-shard", &part])).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let merged = d.path().join("merged");
+    let o = bin()
+        .arg("merge")
+        .arg("-out")
+        .arg(&merged)
+        .args(&shards)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let names = tree(&one);
+    assert_eq!(names, tree(&merged), "the same files");
+    assert!(names.iter().any(|n| n.starts_with("view1")), "{names:?}");
+    assert!(names.contains(&PathBuf::from("ranking.csv")), "{names:?}");
+    for n in &names {
+        assert!(
+            masked(&one.join(n)) == masked(&merged.join(n)),
+            "{n:?} differs"
+        );
+    }
+}
