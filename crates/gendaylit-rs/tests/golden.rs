@@ -2,9 +2,8 @@
 //! (scripts/golden-gendaylit.sh): every recorded argument set must give the same standard
 //! output, standard error and exit status, character for character.
 
-use std::path::PathBuf;
-
 use gendaylit_rs::cli;
+use rad_testkit::{golden_dir, read_jsonl};
 
 struct Case {
     args: Vec<String>,
@@ -13,27 +12,10 @@ struct Case {
     stderr: String,
 }
 
-/// The committed goldens, or GENDAYLIT_GOLDEN_DIR (a wider set from the same script).
-fn fixtures() -> PathBuf {
-    match std::env::var_os("GENDAYLIT_GOLDEN_DIR") {
-        Some(d) => PathBuf::from(d),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/golden/gendaylit"),
-    }
-}
-
 fn load_cases() -> Vec<Case> {
-    let read = |name: &str| {
-        let path = fixtures().join(name);
-        let text =
-            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        text.lines()
-            .enumerate()
-            .map(|(n, l)| {
-                serde_json::from_str::<serde_json::Value>(l)
-                    .unwrap_or_else(|e| panic!("{}:{}: {e}", path.display(), n + 1))
-            })
-            .collect::<Vec<_>>()
-    };
+    // The committed goldens, or GENDAYLIT_GOLDEN_DIR (a wider set from the same script).
+    let dir = golden_dir("GENDAYLIT_GOLDEN_DIR", "gendaylit");
+    let read = |name: &str| read_jsonl(&dir.join(name));
     let (cases, outputs) = (read("cases.jsonl"), read("outputs.jsonl"));
     assert_eq!(
         cases.len(),

@@ -4,81 +4,64 @@
 //! GENDAYLIT_LIVE_SEED the stream.
 
 use std::os::unix::process::CommandExt;
-use std::path::PathBuf;
 use std::process::Command;
 
 use gendaylit_rs::cli;
+use rad_testkit::{reference_bin, Rng};
 
-fn reference_bin() -> Option<PathBuf> {
-    match std::env::var_os("RADIANCE_REF_BIN") {
-        Some(b) => Some(PathBuf::from(b)),
-        None => {
-            eprintln!(
-                "RADIANCE_REF_BIN unset: skipping live cross-check against the reference gendaylit"
-            );
-            None
-        }
-    }
-}
-
-/// xorshift64*: a fixed, dependency-free stream of test inputs.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-    fn num(&mut self, lo: f64, hi: f64) -> String {
-        let digits = (self.next() * 4.0) as usize;
-        format!("{:.*}", digits, self.range(lo, hi))
-    }
+/// A number in [lo, hi) printed with 0 to 3 decimals, as users write them.
+fn num(r: &mut Rng, lo: f64, hi: f64) -> String {
+    let digits = (r.uniform() * 4.0) as usize;
+    format!("{:.*}", digits, r.range(lo, hi))
 }
 
 fn random_args(r: &mut Rng) -> Vec<String> {
     let mut a: Vec<String> = Vec::new();
-    if r.next() < 0.15 {
-        a.extend(["-ang".into(), r.num(-5.0, 92.0), r.num(-180.0, 180.0)]);
+    if r.uniform() < 0.15 {
+        a.extend(["-ang".into(), num(r, -5.0, 92.0), num(r, -180.0, 180.0)]);
     } else {
-        a.push(format!("{}", 1 + (r.next() * 12.0) as i32));
-        a.push(format!("{}", 1 + (r.next() * 28.0) as i32));
-        let h = r.num(3.0, 21.0);
-        a.push(if r.next() < 0.25 { format!("+{h}") } else { h });
+        a.push(format!("{}", 1 + (r.uniform() * 12.0) as i32));
+        a.push(format!("{}", 1 + (r.uniform() * 28.0) as i32));
+        let h = num(r, 3.0, 21.0);
+        a.push(if r.uniform() < 0.25 {
+            format!("+{h}")
+        } else {
+            h
+        });
     }
-    let form = (r.next() * 5.0) as u32;
+    let form = (r.uniform() * 5.0) as u32;
     match form {
-        0 => a.extend(["-W".into(), r.num(-20.0, 1050.0), r.num(-5.0, 450.0)]),
-        1 => a.extend(["-L".into(), r.num(0.0, 115000.0), r.num(0.0, 55000.0)]),
-        2 => a.extend(["-G".into(), r.num(0.0, 950.0), r.num(0.0, 450.0)]),
-        3 => a.extend(["-E".into(), r.num(0.0, 1150.0)]),
-        _ => a.extend(["-P".into(), r.num(0.9, 12.1), r.num(0.0, 0.65)]),
+        0 => a.extend(["-W".into(), num(r, -20.0, 1050.0), num(r, -5.0, 450.0)]),
+        1 => a.extend(["-L".into(), num(r, 0.0, 115000.0), num(r, 0.0, 55000.0)]),
+        2 => a.extend(["-G".into(), num(r, 0.0, 950.0), num(r, 0.0, 450.0)]),
+        3 => a.extend(["-E".into(), num(r, 0.0, 1150.0)]),
+        _ => a.extend(["-P".into(), num(r, 0.9, 12.1), num(r, 0.0, 0.65)]),
     }
     let lon = r.range(-180.0, 180.0);
     a.extend([
         "-a".into(),
-        r.num(-66.0, 66.0),
+        num(r, -66.0, 66.0),
         "-o".into(),
         format!("{lon:.2}"),
     ]);
     a.extend(["-m".into(), format!("{}", 15.0 * (lon / 15.0).round())]);
-    if r.next() < 0.3 {
-        a.extend(["-y".into(), format!("{}", 1950 + (r.next() * 100.0) as i32)]);
+    if r.uniform() < 0.3 {
+        a.extend([
+            "-y".into(),
+            format!("{}", 1950 + (r.uniform() * 100.0) as i32),
+        ]);
     }
-    if r.next() < 0.3 {
-        a.extend(["-O".into(), format!("{}", (r.next() * 3.0) as i32)]);
+    if r.uniform() < 0.3 {
+        a.extend(["-O".into(), format!("{}", (r.uniform() * 3.0) as i32)]);
     }
-    if r.next() < 0.2 {
-        a.extend(["-i".into(), r.num(5.0, 120.0)]);
+    if r.uniform() < 0.2 {
+        a.extend(["-i".into(), num(r, 5.0, 120.0)]);
     }
-    if r.next() < 0.2 {
-        a.extend(["-d".into(), r.num(-45.0, 45.0)]);
+    if r.uniform() < 0.2 {
+        a.extend(["-d".into(), num(r, -45.0, 45.0)]);
     }
     for (opt, p) in [("-s", 0.08), ("-w", 0.08), ("-C", 0.08)] {
-        if r.next() < p {
+        if r.uniform() < p {
             a.push(opt.into());
         }
     }
@@ -87,7 +70,9 @@ fn random_args(r: &mut Rng) -> Vec<String> {
 
 #[test]
 fn gendaylit_matches_live_reference_on_random_command_lines() {
-    let Some(bin) = reference_bin() else { return };
+    let Some(bin) = reference_bin("the live cross-check against the reference gendaylit") else {
+        return;
+    };
     let n: usize = std::env::var("GENDAYLIT_LIVE_N")
         .ok()
         .and_then(|v| v.parse().ok())

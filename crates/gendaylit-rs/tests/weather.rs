@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 
 use gendaylit_rs::weather::{self, Format};
+use rad_testkit::Rng;
 
 fn fixture(name: &str) -> String {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -234,20 +235,6 @@ fn wrong_field_counts_text_and_disorder_are_file_line_errors() {
         "x.wea:8: expected month day hour direct diffuse, found 4 fields"
     );
     assert!(weather::parse("x", "").is_err() && weather::parse("x", "hello").is_err());
-}
-
-/// xorshift64*: a fixed stream for the mutations below.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
 }
 
 /// A poor man's fuzzing (cargo-fuzz's target fuzz/fuzz_targets/weather.rs does this at

@@ -2,9 +2,8 @@
 //! every recorded argument set must give the same standard output, standard error and
 //! exit status, character for character.
 
-use std::path::PathBuf;
-
 use gensky_rs::cli;
+use rad_testkit::{golden_dir, read_jsonl};
 
 struct Case {
     args: Vec<String>,
@@ -14,32 +13,20 @@ struct Case {
 }
 
 /// The committed goldens, or GENSKY_GOLDEN_DIR (a wider set from the same script).
-fn fixtures() -> PathBuf {
-    match std::env::var_os("GENSKY_GOLDEN_DIR") {
-        Some(d) => PathBuf::from(d),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/golden/gensky-rs"),
-    }
-}
-
 fn load_cases() -> Vec<Case> {
-    let path = fixtures().join("cases.jsonl");
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    text.lines()
-        .enumerate()
-        .map(|(n, line)| {
-            let v: serde_json::Value = serde_json::from_str(line)
-                .unwrap_or_else(|e| panic!("{}:{}: {e}", path.display(), n + 1));
-            Case {
-                args: v["args"]
-                    .as_array()
-                    .expect("args array")
-                    .iter()
-                    .map(|a| a.as_str().expect("string arg").to_string())
-                    .collect(),
-                status: v["status"].as_i64().expect("status"),
-                stdout: v["stdout"].as_str().expect("stdout").to_string(),
-                stderr: v["stderr"].as_str().expect("stderr").to_string(),
-            }
+    let path = golden_dir("GENSKY_GOLDEN_DIR", "gensky-rs").join("cases.jsonl");
+    read_jsonl(&path)
+        .iter()
+        .map(|v| Case {
+            args: v["args"]
+                .as_array()
+                .expect("args array")
+                .iter()
+                .map(|a| a.as_str().expect("string arg").to_string())
+                .collect(),
+            status: v["status"].as_i64().expect("status"),
+            stdout: v["stdout"].as_str().expect("stdout").to_string(),
+            stderr: v["stderr"].as_str().expect("stderr").to_string(),
         })
         .collect()
 }

@@ -8,52 +8,24 @@ use std::process::{Command, Stdio};
 
 use gensky_rs::{cli, SkyFunction};
 use glam::DVec3;
-
-fn reference_bin() -> Option<PathBuf> {
-    match std::env::var_os("RADIANCE_REF_BIN") {
-        Some(b) => Some(PathBuf::from(b)),
-        None => {
-            eprintln!(
-                "RADIANCE_REF_BIN unset: skipping live cross-check against the reference Radiance"
-            );
-            None
-        }
-    }
-}
-
-/// xorshift64*: a fixed, dependency-free stream of test inputs.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-    fn pick<'a>(&mut self, items: &[&'a str]) -> &'a str {
-        items[((self.next() * items.len() as f64) as usize).min(items.len() - 1)]
-    }
-}
+use rad_testkit::{reference_bin, Rng};
 
 fn random_args(r: &mut Rng) -> Vec<String> {
     let mut a = Vec::new();
-    if r.next() < 0.1 {
+    if r.uniform() < 0.1 {
         a.push("-ang".to_string());
         a.push(format!("{:.2}", r.range(-10.0, 95.0)));
         a.push(format!("{:.1}", r.range(-180.0, 180.0)));
     } else {
-        a.push(format!("{}", 1 + (r.next() * 12.0) as i32));
-        a.push(format!("{}", 1 + (r.next() * 28.0) as i32));
+        a.push(format!("{}", 1 + (r.uniform() * 12.0) as i32));
+        a.push(format!("{}", 1 + (r.uniform() * 28.0) as i32));
         let h = r.range(0.0, 24.0);
-        let word = match (r.next() * 4.0) as i32 {
+        let word = match (r.uniform() * 4.0) as i32 {
             0 => format!("+{h:.3}"),
             1 => format!(
                 "{}:{:02}{}",
                 h as i32,
-                (r.next() * 60.0) as i32,
+                (r.uniform() * 60.0) as i32,
                 r.pick(&["", "EST", "CET", "jst", "NZDT"])
             ),
             _ => format!("{h:.2}"),
@@ -65,10 +37,10 @@ fn random_args(r: &mut Rng) -> Vec<String> {
     let lon = r.range(-180.0, 180.0);
     a.extend(["-o".to_string(), format!("{lon:.2}")]);
     a.extend(["-m".to_string(), format!("{}", 15.0 * (lon / 15.0).round())]);
-    if r.next() < 0.4 {
+    if r.uniform() < 0.4 {
         a.extend([
             "-y".to_string(),
-            format!("{}", 1950 + (r.next() * 101.0) as i32),
+            format!("{}", 1950 + (r.uniform() * 101.0) as i32),
         ]);
     }
     for (opt, hi) in [
@@ -79,7 +51,7 @@ fn random_args(r: &mut Rng) -> Vec<String> {
         ("-r", 9e6),
         ("-R", 900.0),
     ] {
-        if r.next() < 0.15 {
+        if r.uniform() < 0.15 {
             a.extend([opt.to_string(), format!("{:.3}", r.range(0.0, hi))]);
         }
     }
@@ -88,7 +60,9 @@ fn random_args(r: &mut Rng) -> Vec<String> {
 
 #[test]
 fn gensky_matches_live_reference_on_fresh_random_command_lines() {
-    let Some(bin) = reference_bin() else { return };
+    let Some(bin) = reference_bin("the live cross-check against the reference Radiance") else {
+        return;
+    };
     let mut r = Rng(0x9e37_79b9_7f4a_7c15 ^ 4);
     for _ in 0..300 {
         let args = random_args(&mut r);
@@ -119,7 +93,9 @@ fn gensky_matches_live_reference_on_fresh_random_command_lines() {
 
 #[test]
 fn project_skybright_cal_matches_native_through_reference_rcalc() {
-    let Some(bin) = reference_bin() else { return };
+    let Some(bin) = reference_bin("the live cross-check against the reference Radiance") else {
+        return;
+    };
     let mut r = Rng(0x1234_5678_9abc_def1);
     let mut rows = Vec::new();
     for i in 0..1200 {

@@ -4,35 +4,9 @@
 //! reference's prints for them, in random scanline orientations and options.
 
 use rad_picture::Picture;
+use rad_testkit::{reference_bin, Rng};
 use std::os::unix::process::CommandExt;
 use std::process::{Command, Stdio};
-
-fn reference() -> Option<String> {
-    match std::env::var("RADIANCE_REF_BIN") {
-        Ok(b) if !b.is_empty() => Some(b),
-        _ => {
-            eprintln!("skipping live reference checks: RADIANCE_REF_BIN is not set");
-            None
-        }
-    }
-}
-
-/// A small deterministic generator (xorshift64*), so failures can be replayed.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545F4914F6CDD1D)
-    }
-    fn uniform(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
 
 /// Random values with runs (so run-length coding has work), zeros, negatives, and a
 /// wide dynamic range.
@@ -94,7 +68,10 @@ fn pixel_offset(bytes: &[u8]) -> usize {
 
 #[test]
 fn random_pictures_encode_and_print_as_the_reference() {
-    let Some(rbin) = reference() else { return };
+    let Some(rbin) = reference_bin("the live pvalue checks") else {
+        return;
+    };
+    let rbin = rbin.display();
     let ref_pvalue = format!("{rbin}/pvalue");
     let our_pvalue = env!("CARGO_BIN_EXE_pvalue");
     let dir = tempfile::tempdir().unwrap();
