@@ -72,8 +72,10 @@ make_shims() { # binaries-dir shim-dir: each binary logs its name, then runs; ra
         n=$(basename "$b")
         [ -f "$b" ] && [ -x "$b" ] || continue
         case "$n" in radcompare|*.d|*.so) continue ;; esac
-        printf '#!/bin/sh\n[ -n "${SUITE_LOG:-}" ] && echo %s >> "$SUITE_LOG"\nexec "%s" "$@"\n' \
-            "$n" "$b" > "$2/$n"
+        # exec -a keeps argv[0] the bare name, as a PATH lookup gives it: tools that echo
+        # their command line (genbox's "# genbox ..." header) must not see the shim's path.
+        printf '#!/bin/bash\n[ -n "${SUITE_LOG:-}" ] && echo %s >> "$SUITE_LOG"\nexec -a %s "%s" "$@"\n' \
+            "$n" "$n" "$b" > "$2/$n"
         chmod +x "$2/$n"
     done
 }
