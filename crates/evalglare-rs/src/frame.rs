@@ -21,6 +21,16 @@ pub fn luminance(c: &[f32; 3]) -> f64 {
     rad_picture::luminance(*c)
 }
 
+/// Radiance's `luminance()` as evalglare 3.06's binary (a `-ffast-math` build) computes it in
+/// `add_pixel_to_gs` and `split_pixel_from_gs`: 179 * (green + (red + blue)). The last bit
+/// decides on which pixel a source centre on a pixel edge lands (the 3-pixel column source
+/// of the photograph at `-b 1500 -L ...`: 510.99999999999994 there, 511.00000000000006 with
+/// the plain order).
+#[inline]
+pub fn source_luminance(c: &[f32; 3]) -> f64 {
+    WHTEFFICACY * (CIE_GF * c[1] as f64 + (CIE_RF * c[0] as f64 + CIE_BF * c[2] as f64))
+}
+
 /// One glare source record (pictool's `glareinfo` row).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Source {
@@ -134,11 +144,11 @@ impl Frame {
     pub fn add_pixel(&mut self, x: usize, y: usize, gsn: i32) {
         let i = self.idx(x, y);
         let act_omega = self.omega[i];
-        // The reference binary (a fast-math build) sums the luminance terms of this function
-        // in the order green + (red + blue) and groups the mean positions as
-        // (pos * lum) * omega; both reproduced, since a source centre on a pixel edge
-        // truncates to one pixel or the other on the last bit.
-        let act_lum = self.lum(i);
+        // The reference binary (a fast-math build) groups the mean positions here as
+        // (pos * lum) * omega and (x * omega) * lum; reproduced with its luminance order
+        // (`source_luminance`), since a source centre on a pixel edge truncates to one pixel
+        // or the other on the last bit.
+        let act_lum = source_luminance(&self.color[i]);
         let s = &mut self.src[gsn as usize];
         s.npix += 1.0;
         let old_posx = s.av_posx;
@@ -176,7 +186,7 @@ impl Frame {
         let i = self.idx(x, y);
         let old = self.gsn[i] as usize;
         let act_omega = self.omega[i];
-        let act_lum = self.lum(i);
+        let act_lum = source_luminance(&self.color[i]);
         let s = &mut self.src[old];
         s.npix -= 1.0;
         let old_posx = s.av_posx;
@@ -186,9 +196,11 @@ impl Frame {
         s.av_omega = new_omega;
         let old_lum = s.av_lum;
         s.av_lum = (old_lum * old_omega - act_lum * act_omega) / new_omega;
-        let den = old_lum * old_omega - act_lum * act_omega;
-        s.av_posx = (old_posx * old_lum * old_omega - x as f64 * act_lum * act_omega) / den;
-        s.av_posy = (old_posy * old_lum * old_omega - y as f64 * act_lum * act_omega) / den;
+        // evalglare 3.06's binary groups these as (pos * omega) * lum (its machine code of
+        // split_pixel_from_gs), not as written in its source.
+        let den = old_omega * old_lum - act_omega * act_lum;
+        s.av_posx = (old_posx * old_omega * old_lum - x as f64 * act_omega * act_lum) / den;
+        s.av_posy = (old_posy * old_omega * old_lum - y as f64 * act_omega * act_lum) / den;
         self.add_pixel(x, y, new_gsn);
     }
 
