@@ -404,12 +404,12 @@ impl Grid<'_> {
             return 0.0;
         };
         let n = [n0, n1, n2, n3];
-        let mut ang = 0.0;
-        for i in 0..4 {
-            let a = dot(&n[i], &n[(i + 1) % 4]).acos().abs();
-            ang += PI - a;
-        }
-        ang -= 2.0 * PI;
+        let a: [f64; 4] = std::array::from_fn(|i| dot(&n[i], &n[(i + 1) % 4]).acos());
+        // pictool sums `ang += M_PI - a` four times and subtracts 2 pi; evalglare 3.06's
+        // binary (a -ffast-math build) folds that into 4 pi - (a0 + a1) - (a2 + a3) - 2 pi.
+        // The last bits of a pixel's solid angle decide on which pixel the weighted centre
+        // of a source lying along one row or column lands.
+        let ang = ((4.0 * PI - (a[0] + a[1])) - (a[2] + a[3])) - 2.0 * PI;
         if (ang > 2.0 * PI) || ang < 0.0 {
             eprintln!(
                 "Normal error in pict_get_sangle {} {} {}",
