@@ -188,7 +188,7 @@ fn cut_view(f: &mut Frame, kind: i64, postype: i32) -> Result<(), EvalError> {
                 f.color[i] = [0.0; 3];
                 continue;
             }
-            let a = crate::geometry::angles(&f.view.vdir, &f.view.vup, &f.dir[i]);
+            let a = crate::geometry::angles(&f.view.vdir, &f.view.vup, &f.angle_dir[i]);
             if kind == 3 {
                 let lum = f.lum(i);
                 let nl = lum / posindex_at(f, i, 0) as f64;
@@ -1118,7 +1118,7 @@ pub fn evaluate(
                 }
                 n += 1;
                 let c = f.pixel_at(s.av_posx, s.av_posy);
-                let sigma = crate::geometry::sigma_of(&f.view.vdir, &f.dir[c]);
+                let sigma = crate::geometry::sigma_of(&f.view.vdir, &f.angle_dir[c]);
                 let teta = 180.0 / 3.1415927 * dot(&f.view.vdir, &f.dir[c]).acos();
                 let mut lveil_cie = 10.0 * s.eglare / (teta * teta + 0.0000000000000001);
                 if let Some(t) = opts.disability_thresh {

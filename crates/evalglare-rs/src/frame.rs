@@ -57,7 +57,13 @@ pub struct Frame {
     /// Colours (grey after loading, coloured by the checkfile marking), index `x*ny + y`.
     pub color: Vec<[f32; 3]>,
     pub omega: Vec<f64>,
+    /// pictool's cached pixel directions (`pict_get_cached_dir`), made with the view as
+    /// `setview` left it.
     pub dir: Vec<V3>,
+    /// The directions pictool's angle functions compute afresh (`pict_get_dir` inside
+    /// `pict_get_sigma`, `pict_get_hangle` ...), with the view's vdir settled by their
+    /// normalisations; equal to `dir` unless settling changed vdir's last bits.
+    pub angle_dir: Vec<V3>,
     /// The centre ray exists (pictool's angle functions succeed).
     pub ray_ok: Vec<bool>,
     /// pictool `pict_is_validpixel`: in front for angular fisheyes, positive solid angle.
@@ -70,7 +76,7 @@ pub struct Frame {
 impl Frame {
     /// Build the caches for a view (pictool `pict_update_evalglare_caches`) and turn the
     /// picture grey (each channel = luminance / 179), as pictool does on reading.
-    pub fn new(nx: usize, ny: usize, view: EvalView, mut color: Vec<[f32; 3]>) -> Frame {
+    pub fn new(nx: usize, ny: usize, mut view: EvalView, mut color: Vec<[f32; 3]>) -> Frame {
         let grid = Grid {
             view: &view,
             nx,
@@ -97,6 +103,19 @@ impl Frame {
                     }
                 }
             });
+        let angle_dir = if view.settle() {
+            let settled = Grid {
+                view: &view,
+                nx,
+                ny,
+            };
+            (0..n)
+                .into_par_iter()
+                .map(|i| settled.dir(i / ny, i % ny).unwrap_or([0.0; 3]))
+                .collect()
+        } else {
+            dir.clone()
+        };
         let angular = view.kind == ViewKind::Angular;
         let valid: Vec<bool> = (0..n)
             .into_par_iter()
@@ -110,6 +129,7 @@ impl Frame {
             color,
             omega,
             dir,
+            angle_dir,
             ray_ok,
             valid,
             gsn: vec![0; n],

@@ -35,15 +35,19 @@ pub fn cross(a: &V3, b: &V3) -> V3 {
 
 /// Radiance's `normalize()` (fvect.c): near unit length it uses a first-order
 /// approximation instead of a square root; returns the old length (0 leaves `v` alone).
+/// In the arithmetic of evalglare 3.06's binary (a -ffast-math build): the squared length
+/// summed as x^2 + (y^2 + z^2) and the approximation as (d + 1) * 0.5. pictool normalises
+/// the view direction on every angle call, so its fixed point, and from it every pixel
+/// direction and solid angle, depends on these last bits.
 #[inline]
 pub fn normalize(v: &mut V3) -> f64 {
-    let mut d = dot(v, v);
+    let mut d = v[0] * v[0] + (v[1] * v[1] + v[2] * v[2]);
     if d == 0.0 {
         return 0.0;
     }
     let len;
     if d <= 1.0 + FTINY && d >= 1.0 - FTINY {
-        len = 0.5 + 0.5 * d;
+        len = (d + 1.0) * 0.5;
         d = 2.0 - len;
     } else {
         len = d.sqrt();
@@ -235,13 +239,25 @@ impl EvalView {
         }
         self.hn2 *= self.hn2;
         self.vn2 *= self.vn2;
-        // pictool's angle functions normalise vdir and vup in place on every call; doing it
-        // a few more times here reaches the fixed point they settle on.
-        for _ in 0..3 {
+        Ok(())
+    }
+
+    /// pictool's angle functions (`pict_get_hangle`, `pict_get_sigma` ...) normalise the
+    /// view's vdir and vup in place on every call, after the pixel caches were made with
+    /// the vectors `setup` left; this reaches the fixed point those calls settle on.
+    /// Returns whether vdir changed (the rays of later pictool calls then differ from the
+    /// cached ones in the last bits).
+    pub fn settle(&mut self) -> bool {
+        let before = self.vdir;
+        for _ in 0..8 {
+            let (d, u) = (self.vdir, self.vup);
             normalize(&mut self.vdir);
             normalize(&mut self.vup);
+            if d == self.vdir && u == self.vup {
+                break;
+            }
         }
-        Ok(())
+        before != self.vdir
     }
 
     /// Radiance's `viewray()` direction for image coordinates `x, y` in [0,1] from the

@@ -67,6 +67,26 @@ pub fn eval_view(v: &rad_picture::View) -> Result<EvalView, &'static str> {
     Ok(e)
 }
 
+/// The header's view as its lines give it, before `setview`: evalglare's pictool sets up
+/// the -vd vector as written (normalised once), and a view already normalised by
+/// rad-picture and scaled back by its length differs from it in the last bits.
+fn raw_header_view(lines: &[String]) -> Option<rad_picture::View> {
+    let mut view: Option<rad_picture::View> = None;
+    for line in lines.iter().skip(1) {
+        if line.starts_with("VIEW=") {
+            let mut v = view.clone().unwrap_or_default();
+            v.parse_view_line(line).ok()?;
+            view = Some(v);
+        } else if rad_picture::view::is_view_line(line) && !line.starts_with('#') {
+            let mut v = view.clone().unwrap_or_default();
+            if v.scan_view_lenient(line) > 0 {
+                view = Some(v);
+            }
+        }
+    }
+    view
+}
+
 /// Read a picture (`-` = stdin) into pictool's layout: bottom row first, column-major,
 /// colours divided by the exposure as pictool does (float times 1/exposure).
 ///
@@ -154,7 +174,12 @@ pub fn input_from_picture(pic: &Picture, name: &str) -> Result<Input, IoError> {
     if !finite {
         return Err(IoError::NonFinite(name.to_string()));
     }
-    let view = pic.header.view.as_ref().and_then(|v| eval_view(v).ok());
+    let view = pic
+        .header
+        .view
+        .as_ref()
+        .and_then(|_| raw_header_view(&pic.header.lines))
+        .and_then(|v| eval_view(&v).ok());
     Ok(Input {
         nx,
         ny,

@@ -11,7 +11,7 @@ use crate::geometry::{angles, sigma_of};
 
 /// Position index of pixel (x, y) (evalglare `get_posindex`, a float).
 pub fn posindex_at(frame: &Frame, i: usize, postype: i32) -> f32 {
-    let a = angles(&frame.view.vdir, &frame.view.vup, &frame.dir[i]);
+    let a = angles(&frame.view.vdir, &frame.view.vup, &frame.angle_dir[i]);
     posindex_from(a.phi, a.sigma, a.tau, postype)
 }
 
@@ -79,7 +79,7 @@ pub fn counted_sources(frame: &Frame, postype: i32) -> Vec<Counted> {
             pos: source_posindex(frame, s, postype) as f64,
             sigma: sigma_of(
                 &frame.view.vdir,
-                &frame.dir[frame.pixel_at(s.av_posx, s.av_posy)],
+                &frame.angle_dir[frame.pixel_at(s.av_posx, s.av_posy)],
             ),
         })
         .collect()

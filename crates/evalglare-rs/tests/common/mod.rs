@@ -54,6 +54,10 @@ pub fn compare_output(ours: &str, reference: &str) -> Result<(), String> {
             if skip.contains(&k) {
                 continue;
             }
+            if x == y {
+                // identical text (also "-nan", which 3.06 prints for an empty zone's std)
+                continue;
+            }
             match (x.parse::<f64>(), y.parse::<f64>()) {
                 (Ok(u), Ok(v)) => {
                     let ok = (u - v).abs() <= 1e-4 || (u - v).abs() <= 1e-3 * v.abs();
