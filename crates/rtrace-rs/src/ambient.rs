@@ -682,11 +682,10 @@ impl Ambient {
     /// Only values made at or before `hit.order` are interpolated: 6.0a's rpict fills
     /// its cache in scan order, so a pixel never sees a value made for a pixel below it
     /// or to its right. Our passes make values out of that order (a seeding grid, the
-    /// shared rows of the strips first); used, such values put the interpolation's
-    /// seams elsewhere than 6.0a's, e.g. along the lower edges of the shadows under PV
-    /// rows, where a value from the sunlit ground below reached into the shadow
-    /// (issue 17; fixtures/ambient-error). The values a pass makes are still
-    /// merged only at its end, so the result does not depend on the threads.
+    /// shared rows of the strips first); used before their turn, such values leak
+    /// where 6.0a's do not, e.g. through a PV row's support beam onto the shadowed
+    /// ground behind it (issue 17; fixtures/ambient-error). The values a pass makes
+    /// are still merged only at its end, so the result does not depend on the threads.
     pub fn multambient<T: AmbientTracer>(
         &self,
         tracer: &mut T,

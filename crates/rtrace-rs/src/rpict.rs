@@ -596,9 +596,6 @@ struct Strip<'f, 'r> {
     t: Tracer<'r>,
     /// The frame's -pt as a quick test of colours certainly not different.
     quiet: QuietTest,
-    /// Seeding the cache: the values made come before every pixel of the frame, as
-    /// those of an overture run (rad's) or an ambient file would for 6.0a's rpict.
-    seeding: bool,
 }
 
 impl<'a> Frame<'a> {
@@ -676,7 +673,6 @@ impl<'a> Frame<'a> {
             frame: self,
             t: self.ren.tracer(self.seed),
             quiet: QuietTest::new(self.maxdiff),
-            seeding: false,
         }
     }
 
@@ -716,7 +712,6 @@ impl<'a> Frame<'a> {
     /// `y_bot`, only to fill the ambient cache.
     fn seed_cache(&self, y_top: i64, y_bot: i64, x0: i64, x1: i64, spacing: i64) {
         let mut s = self.strip();
-        s.seeding = true;
         // Rows spacing/2, spacing/2 + spacing, ... from the top of the picture.
         let from_top = self.vres - 1 - y_top;
         let k = (from_top - spacing / 2).max(0).div_euclid(spacing);
@@ -790,11 +785,13 @@ impl<'a> Frame<'a> {
             // made fewer values but a patch of shadowed ground on the PV fisheye 85-90 %
             // too bright in half of the -u+ runs at -ab 2 (mean error 2.17 % against
             // the reference rpict's 1.93 %; with this grid alone 1.96 %).
-            // The grid's values are usable everywhere (an overture run's, made before
-            // the frame); every other value only by the pixels after its own in scan
-            // order, 6.0a's order of filling: the shared rows first let a value from
-            // the sunlit ground under a shadow reach up into it, bright seams along
-            // the shadows' lower edges (issue 17, scripts/rpict-ambient-error.sh).
+            // A value, of the grid too, serves only the pixels after its own in scan
+            // order, 6.0a's order of filling: used by the pixels before it, a grid
+            // value on the ground in front of a PV row's support beam reached through
+            // the beam to the shadowed ground behind it, 2.5 times too bright (the
+            // corral ignores occluders nearer than -ar's spacing times -aa; 6.0a's
+            // rtrace fed the rays in this order does the same; issue 17,
+            // scripts/rpict-ambient-error.sh, view pv_fisheye).
             let half = self.hres / 2;
             let halves = [(rows_top, 0, 0, half), (rows_top, 0, half, self.hres)];
             self.run_pass_collect(&halves, |&(t, b, x0, x1)| self.seed_cache(t, b, x0, x1, 8))?;
@@ -1356,12 +1353,7 @@ impl Strip<'_, '_> {
         }
         if f.ren.ambient.keeps_path_state() {
             // 6.0a's rpict fills the cache in scan order, top row first, left to right.
-            // The seeding grid's values count as made before the frame (see `seeding`).
-            let order = if self.seeding {
-                f.order_base
-            } else {
-                f.order_base + ((f.vres - 1 - y) * f.hres + x) as u64
-            };
+            let order = f.order_base + ((f.vres - 1 - y) * f.hres + x) as u64;
             AmbientEngine::begin_path_at(&mut self.t, seed, order);
         } else {
             AmbientEngine::seed_path_rng(&mut self.t, seed);
