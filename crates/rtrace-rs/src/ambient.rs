@@ -2618,16 +2618,22 @@ mod tests {
         assert_ne!(run(5), run(6));
     }
 
-    #[test]
-    fn cache_reuses_values_near_a_computed_one() {
-        // Second lookup 1 mm away on the same plane must come from the cache (no rays).
+    /// A cache at -aa .1 -ad 128 in a 20 m cube under a uniform sky of radiance 1.
+    fn open_sky_cache() -> (Ambient, Dome) {
         let amb = Ambient::new(params(0.1, 128), DVec3::splat(-10.0), 20.0, "").unwrap();
-        let mut t = Dome {
+        let t = Dome {
             sky: 1.0,
             ground: 0.0,
             local: AmbientLocal::new(),
             rays: 0,
         };
+        (amb, t)
+    }
+
+    #[test]
+    fn cache_reuses_values_near_a_computed_one() {
+        // Second lookup 1 mm away on the same plane must come from the cache (no rays).
+        let (amb, mut t) = open_sky_cache();
         let mut a1 = [1.0; 3];
         amb.multambient(&mut t, &mut a1, &hit(DVec3::Z, 1), DVec3::Z);
         let rays = t.rays;
@@ -2653,13 +2659,7 @@ mod tests {
         // used at order 49 (a new one is computed: 121 more rays, see above) and is
         // used at 50 and after (no rays); merged into the shared cache, the values
         // keep their orders; a lookup at u64::MAX (rtrace's) may use every value.
-        let amb = Ambient::new(params(0.1, 128), DVec3::splat(-10.0), 20.0, "").unwrap();
-        let mut t = Dome {
-            sky: 1.0,
-            ground: 0.0,
-            local: AmbientLocal::new(),
-            rays: 0,
-        };
+        let (amb, mut t) = open_sky_cache();
         let at = |order: u64, x: f64| {
             let mut h = hit(DVec3::Z, order.wrapping_add(1));
             h.point = DVec3::new(x, 0.0, 0.0);
