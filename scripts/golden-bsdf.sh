@@ -13,7 +13,7 @@ B=fixtures/bsdf
 G=fixtures/golden/bsdf
 S=fixtures/scenes-bsdf
 mkdir -p "$G"
-export RAYPATH=.:$B:$S:$RADIANCE_REF_LIB
+export RAYPATH=.:$PWD/$B:$PWD/$S:$RADIANCE_REF_LIB
 export PATH=$RADIANCE_REF_BIN:$PATH   # bsdf2klems and bsdf2ttree run wrapBSDF, rttree_reduce
 
 if [ "${GEN:-1}" = 1 ]; then

@@ -32,6 +32,7 @@
 pub mod ambient;
 pub mod annual;
 pub mod brdf;
+pub mod bsdf_mat;
 pub mod bvh_cache;
 pub mod datafile;
 pub mod datapatterns;

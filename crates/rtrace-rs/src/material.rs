@@ -320,12 +320,7 @@ pub fn build(
             Box::new(Antimatter { mods, first })
         }
         "prism1" | "prism2" => Box::new(crate::prism::Director::build(p, funcs)?),
-        "BSDF" | "aBSDF" => {
-            return Err(format!(
-                "modifier type \"{}\" is not supported yet by this rtrace",
-                p.kind
-            ))
-        }
+        "BSDF" | "aBSDF" => Box::new(crate::bsdf_mat::BsdfMat::build(p, funcs)?),
         other => return Err(format!("unknown object type \"{other}\"")),
     })
 }

@@ -47,6 +47,8 @@ pub struct FuncEnv {
     loaded: HashSet<String>,
     data: HashMap<String, Arc<DataArray>>,
     pictures: HashMap<String, Arc<[DataArray; 3]>>,
+    /// BSDF files, read once (Radiance's loadBSDF cache).
+    pub(crate) bsdfs: HashMap<String, Arc<rad_bsdf::Bsdf>>,
 }
 
 impl FuncEnv {
@@ -86,6 +88,7 @@ impl FuncEnv {
             loaded: HashSet::new(),
             data: HashMap::new(),
             pictures: HashMap::new(),
+            bsdfs: HashMap::new(),
         }
     }
 

@@ -1,0 +1,280 @@
+//! The BSDF and aBSDF materials against the reference Radiance 6.0a rtrace: the goldens of
+//! scripts/golden-bsdf.sh on the scenes of fixtures/scenes-bsdf (eight panes of the
+//! fixture BSDF files seen from both sides, aBSDF panes with their through peaks, a BSDF
+//! proxy with a thickness, a room lit through two BSDF windows at -ab 1). Deterministic
+//! sets are compared record by record; sampled sets by their means within the noise of
+//! both renderers. Bad BSDF files must stop rtrace with 6.0a's message, never a panic.
+
+mod common;
+
+use common::{count_mismatches, repo};
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
+
+/// 0.1 %: the deterministic sets agree to 3e-4 (6.0a's Klems Lambertian parts come out
+/// 0.03 % below pi x the matrix minimum, ours at it), well inside this.
+const DET_BSDF_TOL: f64 = 0.001;
+
+fn scenes() -> PathBuf {
+    repo().join("fixtures/scenes-bsdf")
+}
+
+fn raypath() -> String {
+    format!(".:{}", repo().join("fixtures/bsdf").display())
+}
+
+/// A golden's command: rtrace options, scene, rays file and its repeat count.
+struct Cmd {
+    opts: Vec<String>,
+    scene: String,
+    rays: String,
+    repeat: usize,
+}
+
+fn golden_cmd(name: &str) -> Cmd {
+    let text =
+        std::fs::read_to_string(repo().join(format!("fixtures/golden/bsdf/{name}.cmd"))).unwrap();
+    // "oconv SCENE > NAME.oct; rtrace -h- OPTS NAME.oct < RAYS xN"
+    let (oconv, rt) = text.trim().split_once("; ").unwrap();
+    let scene = oconv.split_whitespace().nth(1).unwrap().to_string();
+    let (args, input) = rt.split_once(" < ").unwrap();
+    let mut opts: Vec<String> = args.split_whitespace().skip(1).map(String::from).collect();
+    opts.pop();
+    let (rays, rep) = input.split_once(" x").unwrap();
+    Cmd {
+        opts,
+        scene,
+        rays: rays.to_string(),
+        repeat: rep.parse().unwrap(),
+    }
+}
+
+/// Our rtrace on golden `name` (its rays repeated as the golden's were).
+fn run_ours(name: &str) -> String {
+    let c = golden_cmd(name);
+    let rays = std::fs::read_to_string(scenes().join(&c.rays)).unwrap();
+    let input = rays.repeat(c.repeat);
+    let mut args = c.opts.clone();
+    args.push(c.scene.clone());
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+        .current_dir(scenes())
+        .env("RAYPATH", raypath())
+        .args(&args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let feeder = std::thread::spawn(move || {
+        use std::io::Write;
+        let _ = stdin.write_all(input.as_bytes());
+    });
+    let out = child.wait_with_output().unwrap();
+    feeder.join().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "rtrace failed for {name}: {err}");
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn det(name: &str) {
+    let ours = run_ours(name);
+    let reference =
+        std::fs::read_to_string(repo().join(format!("fixtures/golden/bsdf/{name}.out"))).unwrap();
+    assert_eq!(
+        count_mismatches(&ours, &reference, DET_BSDF_TOL),
+        0,
+        "{name}"
+    );
+}
+
+/// Compare the per-ray means of a sampled golden: |ours - 6.0a| within 4.5 combined
+/// standard errors (both renderers' spread over the repeats) plus 0.5 % of the value
+/// (systematic differences of the sampling itself: 6.0a orders a tensor tree's cells along
+/// a Hilbert curve, we in tree order); returns the worst deviation in standard errors.
+fn sampled(name: &str) -> f64 {
+    let c = golden_cmd(name);
+    let ours = run_ours(name);
+    let rows: Vec<Vec<f64>> = ours
+        .lines()
+        .map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect())
+        .collect();
+    let stats =
+        std::fs::read_to_string(repo().join(format!("fixtures/golden/bsdf/{name}.stats"))).unwrap();
+    let n = stats.lines().count();
+    assert_eq!(rows.len(), n * c.repeat, "{name}: record count");
+    let mut worst: f64 = 0.0;
+    let mut bad = 0;
+    for (i, line) in stats.lines().enumerate() {
+        let r: Vec<f64> = line
+            .split_whitespace()
+            .map(|w| w.parse().unwrap())
+            .collect();
+        for ch in 0..3 {
+            let (m_ref, se_ref) = (r[2 * ch], r[2 * ch + 1]);
+            let v: Vec<f64> = (0..c.repeat).map(|k| rows[k * n + i][ch]).collect();
+            let (m, se) = common::mean_se(v.iter().copied());
+            let se_both = (se * se + se_ref * se_ref).sqrt();
+            let dev = (m - m_ref).abs();
+            if dev > 4.5 * se_both + 0.005 * m_ref.abs() + 1e-6 {
+                bad += 1;
+                eprintln!(
+                    "{name} ray {} channel {ch}: 6.0a {m_ref} +- {se_ref}, ours {m} +- {se}",
+                    i + 1
+                );
+            }
+            if se_both > 0.0 {
+                worst = worst.max(dev / se_both);
+            }
+        }
+    }
+    assert_eq!(bad, 0, "{name}: means outside the noise");
+    eprintln!("{name}: worst deviation {worst:.2} standard errors");
+    worst
+}
+
+#[test]
+fn bsdf_panes_direct_and_diffuse_match_reference_radiance() {
+    det("glazing_det");
+}
+
+#[test]
+fn bsdf_panes_without_back_faces_match_reference_radiance() {
+    det("glazing_back_det");
+}
+
+#[test]
+fn absdf_through_peaks_and_thick_proxy_match_reference_radiance() {
+    det("absdf_det");
+}
+
+#[test]
+fn bsdf_sampled_reflection_and_transmission_match_reference_within_noise() {
+    sampled("glazing_sampled");
+}
+
+#[test]
+fn absdf_sampled_match_reference_within_noise() {
+    sampled("absdf_sampled");
+}
+
+#[test]
+fn room_through_bsdf_windows_at_ab1_matches_reference_within_noise() {
+    sampled("room_irradiance");
+    sampled("room_view");
+}
+
+/// Our rtrace on a one-pane scene made of BSDF file `file` (in fixtures/bsdf/bad);
+/// returns (success, stderr).
+fn run_bad(file: &str) -> (bool, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = format!(
+        "void light l 0 0 3 9 9 9\nl sphere s 0 0 4 0 0 5 .5\nvoid BSDF m 6 0 {file} 0 1 0 . 0 0\nm polygon p 0 0 12 -1 -1 0 1 -1 0 1 1 0 -1 1 0\n"
+    );
+    std::fs::write(dir.path().join("bad.rad"), scene).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+        .current_dir(repo().join("fixtures/bsdf/bad"))
+        .env("RAYPATH", ".")
+        .args(["-h", "-ab", "0"])
+        .arg(dir.path().join("bad.rad"))
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(
+        !err.contains("panicked"),
+        "rtrace panicked on {file}: {err}"
+    );
+    (out.status.success(), err)
+}
+
+#[test]
+fn bad_bsdf_files_stop_rtrace_with_the_message_of_radiance_60a() {
+    let text = std::fs::read_to_string(repo().join("fixtures/golden/bsdf/bad.err")).unwrap();
+    for line in text.lines() {
+        let (file, msg) = line.split_once(": rtrace: ").unwrap();
+        let (ok, err) = run_bad(file);
+        if let Some(m) = msg.strip_prefix("fatal - ") {
+            assert!(!ok, "{file}: rtrace succeeded");
+            // an XML syntax error names ezxml's fault in 6.0a, roxmltree's here: the class,
+            // the file and the line prefix must agree
+            let want = m.split(" [error near line").next().unwrap();
+            assert!(err.contains(want), "{file}: {err} (6.0a: {m})");
+        } else {
+            assert!(ok, "{file}: {err}");
+            assert!(
+                err.contains(msg.strip_prefix("warning - ").unwrap()),
+                "{file}: {err}"
+            );
+        }
+    }
+    let (ok, err) = run_bad("nowhere.xml");
+    assert!(
+        !ok && err.contains("cannot find BSDF file \"nowhere.xml\""),
+        "{err}"
+    );
+}
+
+#[test]
+fn bsdf_material_argument_errors_are_reported() {
+    let dir = tempfile::tempdir().unwrap();
+    for (scene, want) in [
+        ("void BSDF m 3 0 clear_klems.xml 0 0 0\n", "bad # arguments"),
+        (
+            "void BSDF m 6 0 clear_klems.xml 0 1 0 . 0 2 1 1\n",
+            "bad # arguments",
+        ),
+        (
+            "void aBSDF m 5 WINDOW6BSDFt.xml 0 1 0 . 0 0\n",
+            "missing IncidentDataStructure",
+        ),
+    ] {
+        let f = dir.path().join("m.rad");
+        std::fs::write(&f, format!("{scene}m polygon p 0 0 9 0 0 0 1 0 0 0 1 0\n")).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_rtrace"))
+            .current_dir(repo().join("fixtures/bsdf"))
+            .env("RAYPATH", ".")
+            .args(["-h", "-ab", "0"])
+            .arg(&f)
+            .stdin(Stdio::null())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && err.contains(want) && !err.contains("panicked"),
+            "{scene}: {err}"
+        );
+    }
+}
+
+/// Live: our rtrace and the reference's on the deterministic panes, now (skips without
+/// the reference).
+#[test]
+fn live_bsdf_panes_match_reference_rtrace() {
+    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
+        eprintln!("RADIANCE_REF_BIN not set: live BSDF comparison skipped");
+        return;
+    };
+    let c = golden_cmd("glazing_det");
+    let lib = std::env::var("RADIANCE_REF_LIB").unwrap_or_default();
+    let dir = tempfile::tempdir().unwrap();
+    let oct = dir.path().join("g.oct");
+    let st = Command::new(format!("{bin}/oconv"))
+        .current_dir(scenes())
+        .arg(&c.scene)
+        .stdout(std::fs::File::create(&oct).unwrap())
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let out = Command::new(format!("{bin}/rtrace"))
+        .current_dir(scenes())
+        .env("RAYPATH", format!("{}:{lib}", raypath()))
+        .args(&c.opts)
+        .arg(&oct)
+        .stdin(std::fs::File::open(scenes().join(&c.rays)).unwrap())
+        .output()
+        .unwrap();
+    let reference = String::from_utf8(out.stdout).unwrap();
+    let ours = run_ours("glazing_det");
+    assert_eq!(count_mismatches(&ours, &reference, DET_BSDF_TOL), 0);
+}
