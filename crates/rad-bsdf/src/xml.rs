@@ -234,6 +234,30 @@ fn note_negatives(sd: &mut Bsdf, n: usize) {
     }
 }
 
+/// Keep a component read for channel `ch` (Visible) in its slot, noting its negative
+/// values; a colour channel's is only noted.
+fn keep<T>(
+    sd: &mut Bsdf,
+    slots: &mut [Option<T>; 4],
+    colour: &mut bool,
+    (ch, which, neg): (u8, Which, usize),
+    item: T,
+) {
+    if ch == 0 {
+        note_negatives(sd, neg);
+        slots[which as usize] = Some(item);
+    } else {
+        *colour = true;
+    }
+}
+
+fn colour_warning(sd: &mut Bsdf, colour: bool, what: &str) {
+    if colour {
+        sd.warnings
+            .push(format!("BSDF \"{}\": {what} not used (Y only)", sd.name));
+    }
+}
+
 fn load_tree(sd: &mut Bsdf, layer: Node) -> Result<(), BsdfError> {
     let ids = incident_structure(sd, layer)?;
     let ndim = if ids.eq_ignore_ascii_case("TensorTree3") {
@@ -286,20 +310,10 @@ fn load_tree(sd: &mut Bsdf, layer: Node) -> Result<(), BsdfError> {
                     BsdfError::format(e)
                 }
             })?;
-            if ch == 0 {
-                note_negatives(sd, neg);
-                trees[which as usize] = Some(tree);
-            } else {
-                colour = true;
-            }
+            keep(sd, &mut trees, &mut colour, (ch, which, neg), tree);
         }
     }
-    if colour {
-        sd.warnings.push(format!(
-            "BSDF \"{}\": CIE-u/CIE-v colour trees not used (Y only)",
-            sd.name
-        ));
-    }
+    colour_warning(sd, colour, "CIE-u/CIE-v colour trees");
     let [rf, rb, tf, tb] = trees;
     let mk = |t: Option<Tree>, side: TreeSide, lamb: &mut f64| -> Option<Df> {
         let mut t = t?;
@@ -483,20 +497,10 @@ fn load_matrix(sd: &mut Bsdf, layer: Node) -> Result<(), BsdfError> {
                     m.values[k] = v;
                 }
             }
-            if ch == 0 {
-                note_negatives(sd, neg);
-                mats[which as usize] = Some(m);
-            } else {
-                colour = true;
-            }
+            keep(sd, &mut mats, &mut colour, (ch, which, neg), m);
         }
     }
-    if colour {
-        sd.warnings.push(format!(
-            "BSDF \"{}\": CIE-X/CIE-Z colour matrices not used (Y only)",
-            sd.name
-        ));
-    }
+    colour_warning(sd, colour, "CIE-X/CIE-Z colour matrices");
     let [rf, rb, tf, tb] = mats;
     let mk = |m: Option<Matrix>, lamb: &mut f64| -> Option<Df> {
         let mut m = m?;
