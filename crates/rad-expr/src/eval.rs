@@ -382,6 +382,17 @@ impl<'p> Evaluator<'p> {
         Ok(self.inputs.get(n as usize - 1).copied().unwrap_or(0.0))
     }
 
+    /// [`Evaluator::eval`] of an operand, with a number's value taken in place (most
+    /// operands of pcomb's per-pixel expressions are numbers; a call costs more than it).
+    #[inline(always)]
+    fn operand(&mut self, n: u32, act: Option<&Activation<'_>>) -> Result<f64, ExprError> {
+        match self.prog.nodes[n as usize] {
+            Node::Num(v) => Ok(v),
+            Node::Var(s) => self.var_value(s),
+            _ => self.eval(n, act),
+        }
+    }
+
     fn eval(&mut self, n: u32, act: Option<&Activation<'_>>) -> Result<f64, ExprError> {
         let prog = self.prog;
         Ok(match prog.nodes[n as usize] {
@@ -389,23 +400,23 @@ impl<'p> Evaluator<'p> {
             Node::Var(s) => self.var_value(s)?,
             Node::Param(i) => self.argument(act, i as usize)?,
             Node::Chan(c) => self.channel(i64::from(c))?,
-            Node::Neg(a) => -self.eval(a, act)?,
+            Node::Neg(a) => -self.operand(a, act)?,
             // Radiance 6 sums from 0 (observable only as -0 + -0 giving 0, which rcalc prints
             // for '$1=x+w;x=-0;w=-0')
-            Node::Add(a, b) => (0.0 + self.eval(a, act)?) + self.eval(b, act)?,
-            Node::Sub(a, b) => self.eval(a, act)? - self.eval(b, act)?,
-            Node::Mul(a, b) => self.eval(a, act)? * self.eval(b, act)?,
+            Node::Add(a, b) => (0.0 + self.operand(a, act)?) + self.operand(b, act)?,
+            Node::Sub(a, b) => self.operand(a, act)? - self.operand(b, act)?,
+            Node::Mul(a, b) => self.operand(a, act)? * self.operand(b, act)?,
             Node::Div(a, b) => {
                 // calexpr.c edivi: the divisor first; zero warns, sets errno and gives the
                 // divisor itself (Radiance 6, built with -ffast-math, returns d, so 1/-0 is
                 // -0, and a NaN divisor compares equal to zero: "Division by zero", -nan).
-                let d = self.eval(b, act)?;
+                let d = self.operand(b, act)?;
                 if fast_math_eq(d, 0.0) {
                     self.warn("Division by zero");
                     self.errno = Errno::Range;
                     return Ok(d);
                 }
-                self.eval(a, act)? / d
+                self.operand(a, act)? / d
             }
             Node::Pow(a, b) => {
                 // calexpr.c epow: errno is cleared before the operands are computed; if they
@@ -414,8 +425,8 @@ impl<'p> Evaluator<'p> {
                 // The exponent is computed before the base (gcc's order for pow's arguments,
                 // observable when a library call in one clears errno set by the other).
                 self.errno = Errno::None;
-                let y = self.eval(b, act)?;
-                let x = self.eval(a, act)?;
+                let y = self.operand(b, act)?;
+                let x = self.operand(a, act)?;
                 if self.errno != Errno::None {
                     self.warn("Illegal power");
                     return Ok(0.0);
@@ -451,10 +462,10 @@ impl<'p> Evaluator<'p> {
     /// [`Evaluator::builtin`] without its activation record (same errno handling).
     fn if_call(&mut self, args: &[u32], act: Option<&Activation<'_>>) -> Result<f64, ExprError> {
         self.errno = Errno::None;
-        let v = if self.eval(args[0], act)? > 0.0 {
-            self.eval(args[1], act)?
+        let v = if self.operand(args[0], act)? > 0.0 {
+            self.operand(args[1], act)?
         } else {
-            self.eval(args[2], act)?
+            self.operand(args[2], act)?
         };
         match self.errno {
             Errno::None => Ok(v),
@@ -487,7 +498,7 @@ impl<'p> Evaluator<'p> {
         self.errno = Errno::None;
         let mut vals = [0.0; MAX_HOST_ARGS];
         for (v, &node) in vals.iter_mut().zip(args) {
-            *v = self.eval(node, act)?;
+            *v = self.operand(node, act)?;
         }
         let Some(host) = self.host else {
             return Err(ExprError::new(ErrorKind::UndefinedFunction(name())));
