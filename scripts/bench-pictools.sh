@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The picture tools against the reference Radiance 6.0a in the same run (best of 3 wall
-# times, both cores available to both):
+# and of 3 CPU times, user + system from /usr/bin/time; both cores available to both):
 #   pcomb:  a 4096 x 4096 picture through the seed paper's threshold
 #           (pixels over 30,000 cd/m2 kept, the rest black)
 #   pfilt:  -x /4 -y /4 -r .6 of the same picture
 #   vwrays: vwrays -ff | rtrace -ff of 1M rays (1000 x 1000 fisheye) on a small scene
-# and whether the outputs are identical (pixels compared without the header's time lines).
+# and whether the outputs are identical (pixels compared without the header's time lines);
+# then pfilt's ignored golden test (an output over 2^28 pixels, about 6 s of CPU).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 eval "$(../shared/tools/radiance-ref)"
@@ -16,11 +17,16 @@ cargo build -q --release -p rad-pictools -p rad-picture -p rtrace-rs
 O=$CARGO_TARGET_DIR/release
 W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
 "$R/pfilt" -1 -x 4096 -y 4096 -r 1 fixtures/pictures/evalglare-fisheye-2003-11-04.hdr > "$W/big.hdr"
-best() { local b=1e9; for _ in 1 2 3; do local s e; s=$(date +%s.%N); "$@"; e=$(date +%s.%N); b=$(echo "$e - $s" | bc -l | awk -v b="$b" '{print ($1<b)?$1:b}'); done; echo "$b"; }
+# best CMD...: "wall cpu", each the least of 3 runs
+best() { local w=1e9 c=1e9; for _ in 1 2 3; do /usr/bin/time -f '%e %U %S' -o "$W/t" "$@";
+  read -r e u s < "$W/t"; w=$(awk -v a="$e" -v b="$w" 'BEGIN{print (a<b)?a:b}');
+  c=$(awk -v a="$u" -v s="$s" -v b="$c" 'BEGIN{x=a+s; print (x<b)?x:b}'); done; echo "$w $c"; }
 # the pixels after the resolution line (headers differ in argv[0] and the time)
 pixels() { sed '1,/^-Y /d' "$1" | md5sum | cut -c1-32; }
-row() { printf '%-46s ref %7.3f s  ours %7.3f s  ratio %5.2f  %s\n' "$1" "$2" "$3" "$(echo "$2 / $3" | bc -l)" "$4"; }
-echo "wall seconds, best of 3; ratio = reference / ours (above 1: ours faster); load: $(cut -d' ' -f1-3 /proc/loadavg)"
+row() { set -- "$1" $2 $3 "$4"   # name, ref wall, ref cpu, ours wall, ours cpu, same
+  printf '%-40s wall ref %6.2f ours %6.2f (%4.2fx)  cpu ref %6.2f ours %6.2f (%4.2fx)  %s\n' "$1" "$2" "$4" \
+    "$(echo "$2 / $4" | bc -l)" "$3" "$5" "$(echo "$3 / $5" | bc -l)" "$6"; }
+echo "seconds, best of 3; ratio = reference / ours (above 1: ours faster); load: $(cut -d' ' -f1-3 /proc/loadavg)"
 if [ -x "$O/pcomb" ]; then
   T='ro=if(li(1)*WE-30000,ri(1),0);go=if(li(1)*WE-30000,gi(1),0);bo=if(li(1)*WE-30000,bi(1),0)'
   r=$(best sh -c "\"$R/pcomb\" -e '$T' \"$W/big.hdr\" > \"$W/ref.hdr\"")
@@ -44,3 +50,5 @@ if [ -x "$O/vwrays" ]; then
   same=$(cmp -s <("$R/vwrays" -ff $V -x 1000 -y 1000) <("$O/vwrays" -ff $V -x 1000 -y 1000) && echo "rays identical" || echo "rays DIFFERENT")
   row "vwrays -ff | rtrace -ff, $((rays / 24)) rays" "$r" "$o" "$same"
 fi
+# pfilt's golden over 2^28 output pixels (ignored in the normal test run: about 6 s of CPU)
+cargo test -q --release -p rad-pictools --test golden -- --ignored 2>&1 | grep -E 'test result|FAILED|panicked' || true
