@@ -163,7 +163,8 @@ impl PictureFunctions {
         // a new pixel: what the caches hold is stale (pcomb's eclock)
         // (a load and a store, not fetch_add: each thread has its own context, and a
         // locked add per pixel costs more than the rest of move_to)
-        ctx.pixel.store(ctx.pixel.load(Relaxed).wrapping_add(1), Relaxed);
+        ctx.pixel
+            .store(ctx.pixel.load(Relaxed).wrapping_add(1), Relaxed);
         ev.set(self.x, xpos as f64);
         ev.set(self.y, ypos as f64);
     }
