@@ -47,6 +47,8 @@ pub struct FuncEnv {
     loaded: HashSet<String>,
     data: HashMap<String, Arc<DataArray>>,
     pictures: HashMap<String, Arc<[DataArray; 3]>>,
+    /// BSDF files, read once (Radiance's loadBSDF cache).
+    pub(crate) bsdfs: HashMap<String, Arc<rad_bsdf::Bsdf>>,
     /// Expressions compiled since the last function file was loaded, by context and text
     /// (`context NUL text`): a scene of many texfuncs of one file (a smoothed mesh
     /// converted to polygons has one per triangle) compiles each distinct one once. A
@@ -94,6 +96,7 @@ impl FuncEnv {
             loaded: HashSet::new(),
             data: HashMap::new(),
             pictures: HashMap::new(),
+            bsdfs: HashMap::new(),
             compiled: HashMap::new(),
             transforms: HashMap::new(),
             key: String::new(),
