@@ -177,7 +177,9 @@ impl Geometry {
         if offs != 0 && !self.wrap {
             return None;
         }
-        Some((x + offs) as usize)
+        // a window wider than the picture wraps more than once (6.0a reads outside its
+        // scanline there)
+        Some((x + offs).rem_euclid(self.xres as i64) as usize)
     }
 
     /// pf3.c's dobox: the mean of the input pixels under output pixel (`c`, `r`), centred
@@ -446,7 +448,7 @@ impl Threshold {
                 if k < 0 {
                     continue;
                 }
-                self.ring_sum[k as usize] += gscan[(cc + offs) as usize];
+                self.ring_sum[k as usize] += gscan[(cc + offs).rem_euclid(ncols) as usize];
                 self.ring_weight[k as usize] += 1;
             }
         }
@@ -650,7 +652,7 @@ impl Threshold {
                 let w = self.weights.get(i).copied().unwrap_or(0.0);
                 i += 1;
                 let f = (norm * w as f64) as f32;
-                let dst = &mut scan[(c + offs) as usize];
+                let dst = &mut scan[(c + offs).rem_euclid(ncols) as usize];
                 for j in 0..3 {
                     dst[j] += pval[j] * f;
                 }

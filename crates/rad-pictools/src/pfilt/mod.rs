@@ -575,7 +575,7 @@ fn run_inner(
     let barsize = (g.yrad as i64) * 2 + 1;
     let obarsize = if threshold { orad as i64 * 2 + 1 } else { 0 };
     // 6.0a's mallocs of negative sizes fail; huge windows we refuse the same way
-    if barsize <= 0 || ncols < 0 || obarsize < 0 || orad as i64 > (1 << 14) {
+    if barsize <= 0 || ncols < 0 || obarsize < 0 || orad as i64 > (1 << 10) {
         return Err(ToolError::new(format!("{prog}: out of memory")));
     }
     let mut tail = Vec::new();
