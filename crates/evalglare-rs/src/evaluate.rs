@@ -98,6 +98,22 @@ impl fmt::Display for EvalError {
     }
 }
 
+impl EvalError {
+    /// The text evalglare 3.06 writes to stderr for this error, newline (or none) included.
+    pub fn stderr_text(&self) -> String {
+        match self {
+            // pictool's pict_update_view line, then evalglare's words without a newline
+            EvalError::InvalidView(m) => {
+                format!("pict_update_view: {m}\nerror: invalid view specified")
+            }
+            EvalError::TaskOutside | EvalError::BadCutType => self.to_string(),
+            EvalError::PatchNeedsAngular => format!("{self} \n"),
+            EvalError::MaskAndZones => format!(" {self}\n"),
+            _ => format!("{self}\n"),
+        }
+    }
+}
+
 impl std::error::Error for EvalError {}
 
 const PI_EG: f64 = 3.1415927;
@@ -280,8 +296,16 @@ pub fn evaluate(
             return Err(EvalError::IncompleteUserView);
         }
         let mut v = uv.view.clone();
+        if uv.unknown_type {
+            // setview's checks before its switch on the type, then "unknown view type";
+            // the angular limits (360 degrees) are the loosest of the switch's.
+            v.kind = ViewKind::Angular;
+        }
         v.setup()
             .map_err(|m| EvalError::InvalidView(m.to_string()))?;
+        if uv.unknown_type {
+            return Err(EvalError::InvalidView("unknown view type".to_string()));
+        }
         // pictool greys the picture again when the caches are rebuilt for the new view.
         regrey = true;
         v

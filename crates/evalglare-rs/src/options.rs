@@ -119,6 +119,9 @@ pub struct UserView {
     pub has_type: bool,
     pub has_horiz: bool,
     pub has_vert: bool,
+    /// `-vt` with a letter Radiance's setview does not know (getviewopt takes any): the
+    /// view then fails with "unknown view type".
+    pub unknown_type: bool,
 }
 
 impl Default for Options {
@@ -174,6 +177,8 @@ pub enum Command {
     Evaluate(Box<Options>),
     /// `-v` alone: print the release name (evalglare then exits with status 1).
     Version,
+    /// `-a age`: 3.06 prints "age factor not supported any more" on stdout, status 1.
+    AgeRefused,
 }
 
 /// The release this crate reproduces, as `evalglare -v` prints it.
@@ -284,8 +289,14 @@ pub fn view_option(v: &mut UserView, args: &[&str]) -> Option<usize> {
                 b'h' => ViewKind::Hemispherical,
                 b'a' => ViewKind::Angular,
                 b's' => ViewKind::Planisphere,
-                _ => return None,
+                c if c.is_ascii_whitespace() => return None,
+                _ => {
+                    v.unknown_type = true;
+                    v.has_type = true;
+                    return Some(0);
+                }
             };
+            v.unknown_type = false;
             v.has_type = true;
             Some(0)
         }
@@ -377,6 +388,7 @@ pub fn parse(args: &[String]) -> Result<Command, OptionError> {
         has_type: false,
         has_horiz: false,
         has_vert: false,
+        unknown_type: false,
     };
     let mut got_view = false;
     let mut c = Cursor { args, i: 0 };
@@ -391,9 +403,9 @@ pub fn parse(args: &[String]) -> Result<Command, OptionError> {
         let letter = a.as_bytes().get(1).copied().unwrap_or(0);
         match letter {
             b'a' => {
-                return Err(OptionError::Unsupported(
-                    "age factor not supported any more".into(),
-                ))
+                // 3.06 reads the age, then refuses it on standard output.
+                c.value(&a, "age")?;
+                return Ok(Command::AgeRefused);
             }
             b'A' => {
                 o.mask = Some(c.value(&a, "mask picture")?);
@@ -545,7 +557,11 @@ pub fn parse(args: &[String]) -> Result<Command, OptionError> {
                 if a.as_bytes()[2] != b'f' {
                     return Err(OptionError::Usage(a));
                 }
-                let f = c.value(&a, "view file")?;
+                // Without a name 3.06 passes NULL to viewfile, which reports it as a bad
+                // view file "(null)".
+                let f = c
+                    .value(&a, "view file")
+                    .map_err(|_| OptionError::ViewFile("bad view file \"(null)\"".into()))?;
                 read_view_file(&mut uv, &f)?;
                 // A view file may set any part; evalglare only checks the result.
                 uv.has_type = true;

@@ -55,7 +55,7 @@ fn run_case(name: &str) -> Result<(), String> {
     }
     let opts = match parse(&args).map_err(|e| e.to_string())? {
         Command::Evaluate(o) => o,
-        Command::Version => return Err("version".into()),
+        _ => return Err("not an evaluation".into()),
     };
     let pic = opts.picture.clone().ok_or("no picture")?;
     let input = read_input(&pic).map_err(|e| e.to_string())?;

@@ -1,7 +1,7 @@
 //! evalglare: glare sources and glare indices of an HDR picture (evalglare 3.06's command line).
 
 use evalglare_rs::io::{read_input, write_picture};
-use evalglare_rs::options::{parse, Command, RELEASENAME};
+use evalglare_rs::options::{parse, Command, OptionError, RELEASENAME, USAGE};
 use evalglare_rs::{evaluate, reflected};
 use rad_cli::cfmt::fmt_f;
 use std::io::Write;
@@ -15,7 +15,22 @@ fn main() -> ExitCode {
             println!("{RELEASENAME} ");
             return ExitCode::from(1);
         }
+        Ok(Command::AgeRefused) => {
+            println!("age factor not supported any more ");
+            return ExitCode::from(1);
+        }
         Ok(Command::Evaluate(o)) => o,
+        // 3.06's words: the usage text alone, "progname: ..." for view files.
+        Err(OptionError::Usage(_)) => {
+            eprintln!("{}", USAGE.replacen("evalglare", &progname(&argv), 1));
+            return ExitCode::from(1);
+        }
+        Err(OptionError::ViewFile(m)) => {
+            eprintln!("{}: {m}", progname(&argv));
+            return ExitCode::from(1);
+        }
+        // An option without its value (3.06 crashes) or with a value that is no number
+        // (3.06 takes atof's 0): refused, in Radiance's style.
         Err(e) => return rad_cli::fatal(e),
     };
     // The command line as evalglare records it in the pictures it writes.
@@ -28,29 +43,38 @@ fn main() -> ExitCode {
     cline.push_str(RELEASENAME);
     cline.push('\n');
 
+    // 3.06 reads the mask while it reads the options (a failure is reported and it goes
+    // on), then refuses masking with zones, then reads the picture.
+    let mask_read = opts.mask.as_ref().map(|m| {
+        let r = read_input(m);
+        if let Err(e) = &r {
+            let _ = message(e, true);
+        }
+        r
+    });
+    if opts.mask.is_some() && opts.zones > 0 {
+        return message(evalglare_rs::EvalError::MaskAndZones.stderr_text(), false);
+    }
     let picture = opts.picture.clone().unwrap_or_else(|| "-".to_string());
     let input = match read_input(&picture) {
         Ok(i) => i,
         Err(e) => return message(e, true),
     };
-    let mask = match &opts.mask {
-        Some(m) => match read_input(m) {
-            Ok(i) => Some(i),
-            Err(e) => {
-                // 3.06 goes on with its 512 x 512 default picture as the mask, which
-                // then has another size than the picture (unless it is 512 x 512)
-                let _ = message(&e, true);
-                let main = (input.nx, input.ny);
-                if main != (512, 512) {
-                    let size = evalglare_rs::EvalError::MaskSize {
-                        main,
-                        mask: (512, 512),
-                    };
-                    return mask_size_message(size);
-                }
-                return ExitCode::from(1);
+    let mask = match mask_read {
+        Some(Ok(i)) => Some(i),
+        Some(Err(_)) => {
+            // 3.06 goes on with its 512 x 512 default picture as the mask, which then has
+            // another size than the picture (unless it is 512 x 512)
+            let main = (input.nx, input.ny);
+            if main != (512, 512) {
+                let size = evalglare_rs::EvalError::MaskSize {
+                    main,
+                    mask: (512, 512),
+                };
+                return mask_size_message(size);
             }
-        },
+            return ExitCode::from(1);
+        }
         None => None,
     };
     let reflected_input = if opts.reflected {
@@ -62,10 +86,7 @@ fn main() -> ExitCode {
         Ok(r) => r,
         // 3.06 ends "task position outside picture!! exit..." without a newline
         Err(e @ evalglare_rs::EvalError::MaskSize { .. }) => return mask_size_message(e),
-        Err(e) => {
-            let newline = !matches!(e, evalglare_rs::EvalError::TaskOutside);
-            return message(e, newline);
-        }
+        Err(e) => return message(e.stderr_text(), false),
     };
     let mut out = std::io::stdout().lock();
     let _ = out.write_all(report.stdout.as_bytes());
@@ -160,6 +181,13 @@ fn message(e: impl std::fmt::Display, newline: bool) -> ExitCode {
         let _ = writeln!(err);
     }
     ExitCode::from(1)
+}
+
+/// evalglare's program name as 3.06 takes it from argv[0] (fixargv0: the file name
+/// without its directory).
+fn progname(argv: &[String]) -> String {
+    let a0 = argv.first().map(String::as_str).unwrap_or("evalglare");
+    a0.rsplit('/').next().unwrap_or(a0).to_string()
 }
 
 /// 3.06's mask size error: two lines on stderr, the two sizes on stdout.
