@@ -64,6 +64,8 @@ pub enum EvalError {
     BadCutType,
     MissingOutputFile(&'static str),
     Empty,
+    /// A picture of the multi-image mode (-Q) that cannot be read or does not fit.
+    Multi(String),
 }
 
 impl fmt::Display for EvalError {
@@ -94,6 +96,7 @@ impl fmt::Display for EvalError {
                 write!(f, "option {o} writes a picture: give its name with -c")
             }
             EvalError::Empty => write!(f, "error: picture has no pixels"),
+            EvalError::Multi(m) => write!(f, "evalglare: fatal - -Q: {m}"),
         }
     }
 }
@@ -379,6 +382,19 @@ pub fn evaluate(
     let mut avlum = 0.0;
     f.new_source();
     let mut igs: i32 = 0;
+
+    if let Some(images) = &opts.multi_images {
+        let stdout = crate::multi::evaluate_multi(&mut f, images, opts, search_pix)?;
+        if let Some(file) = &opts.checkfile {
+            files.push((file.clone(), out_pic(&f)));
+        }
+        return Ok(Report {
+            stdout,
+            files,
+            status: 0,
+            sources: Vec::new(),
+        });
+    }
 
     if opts.cut_view == 2 {
         cut_view(&mut f, opts.cut_view_type, opts.posindex_type)?;

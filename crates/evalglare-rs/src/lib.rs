@@ -16,7 +16,6 @@
 //!    pixel (only the printed direction, Sigma, teta and Lveil of that source change); on
 //!    -vth pictures, pixels whose corners lie exactly on the fisheye circle may be counted
 //!    differently, and a merge decision on an exact radius tie may go the other way;
-//!  * -Q (multi-image mode) is not implemented and refused with a message;
 //!  * pictures smaller than 21 pixels: evalglare reads outside the picture to size its
 //!    search radius; here the radius check reports "less than 1 pixel" instead;
 //!  * a wide picture is not read beyond its width in the peak search (evalglare bounds x by
@@ -42,6 +41,7 @@ pub mod frame;
 pub mod geometry;
 pub mod io;
 pub mod metrics;
+pub mod multi;
 pub mod options;
 pub mod reflected;
 pub mod stats;

@@ -71,6 +71,8 @@ pub struct Options {
     pub patch: Option<(f64, i64)>,
     /// View given on the command line.
     pub user_view: Option<UserView>,
+    /// -Q: the multi-image mode's pictures (None: the ordinary evaluation).
+    pub multi_images: Option<Vec<MultiImage>>,
     /// Added by this project: reflected-glare metric (-RG), its threshold (-RL), mask (-RM).
     pub reflected: bool,
     pub reflected_threshold: f64,
@@ -110,6 +112,17 @@ pub enum ImageCorrection {
         lum: f64,
         file: String,
     },
+}
+
+/// One picture of the multi-image mode (`-Q`): where its lower left pixel goes in the
+/// main picture (pictool's x from the left, y from the bottom) and its scale factors (the
+/// first is 1, the picture as it is).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MultiImage {
+    pub name: String,
+    pub x: i64,
+    pub y: i64,
+    pub scales: Vec<f64>,
 }
 
 /// A view from the command line, with which of the required parts were given.
@@ -166,6 +179,7 @@ impl Default for Options {
             reflected: false,
             reflected_threshold: 30000.0,
             reflected_mask: None,
+            multi_images: None,
             picture: None,
         }
     }
@@ -537,9 +551,28 @@ pub fn parse(args: &[String]) -> Result<Command, OptionError> {
                 o.patch = Some((angle, mode));
             }
             b'Q' => {
-                return Err(OptionError::Unsupported(
-                    "the multi-image mode -Q is not supported by this evalglare".into(),
-                ))
+                // -Q nimages nscans, then per image: picture x y and nscans scale factors;
+                // each image is evaluated as it is (scale 1) and once per factor.
+                let n = c.int(&a)?;
+                let scans = c.int(&a)?;
+                if n < 0 || scans < 0 {
+                    return Err(OptionError::Unsupported(format!(
+                        "{a}: negative number of images or scans ({n} {scans})"
+                    )));
+                }
+                let mut images = Vec::new();
+                for _ in 0..n {
+                    let name = c.value(&a, "picture")?;
+                    let x = c.int(&a)?;
+                    let y = c.int(&a)?;
+                    let mut scales = vec![1.0];
+                    for _ in 0..scans {
+                        scales.push(c.real(&a)?);
+                    }
+                    images.push(MultiImage { name, x, y, scales });
+                }
+                o.multi_images = Some(images);
+                o.output = 3;
             }
             b'R' if a == "-RG" => o.reflected = true,
             b'R' if a == "-RL" => {
