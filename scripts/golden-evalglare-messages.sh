@@ -55,4 +55,14 @@ g stdin-picture file $R evalglare -d
 g stdin-no-view file $P/tiny.hdr evalglare
 g second-picture-ignored file - evalglare $R $P/nonexistent.hdr
 g option-after-picture-ignored file - evalglare $R -Z
+# Pictures that end early (the row of the failing scanline), and one whose resolution
+# line is not one.
+head -c 3000 fixtures/glare/room-vta.hdr > $M/truncated.hdr
+printf '#?RADIANCE\nVIEW= -vta -vh 180 -vv 180\n\n+Y 20 +X 30\n' > $M/no-pixels-up.hdr
+printf '#?RADIANCE\nVIEW= -vta -vh 180 -vv 180\n\n-Y 20 +X 30\nabc' > $M/short-pixels.hdr
+printf '#?RADIANCE\nVIEW= -vta -vh 180 -vv 180\n\nnonsense\n' > $M/no-resolution.hdr
+g truncated file - evalglare -d $M/truncated.hdr
+g no-pixels-bottom-up file - evalglare $M/no-pixels-up.hdr
+g short-pixels file - evalglare $M/short-pixels.hdr
+g no-resolution file - evalglare $M/no-resolution.hdr
 echo "evalglare messages: $(wc -l < "$G/manifest.tsv") goldens"

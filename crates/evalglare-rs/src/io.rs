@@ -105,6 +105,11 @@ pub fn read_input(path: &str) -> Result<Input, IoError> {
             .map_err(|_| IoError::Picture(format!("Can't open {path}")))?
     };
     let name = if path == "-" { "<stdin>" } else { path };
+    read_input_bytes(data, name)
+}
+
+/// [`read_input`] on a picture already in memory (`name` for messages).
+pub fn read_input_bytes(data: Vec<u8>, name: &str) -> Result<Input, IoError> {
     match Picture::from_bytes(&data, name) {
         Ok(pic) => input_from_picture(&pic, name),
         Err(rad_picture::PictureError::View { .. }) => {
@@ -115,9 +120,37 @@ pub fn read_input(path: &str) -> Result<Input, IoError> {
             inp.view = None;
             Ok(inp)
         }
-        // evalglare 3.06 reports any picture it cannot read (no header, no resolution
-        // line, short pixels, an empty standard input) by its source line, as here
+        // evalglare 3.06 reports a picture it cannot read by pictool's row of the scanline
+        // that failed (rows count from the bottom for -Y pictures); without a resolution it
+        // names the last row of its default 512 x 512 picture
+        Err(rad_picture::PictureError::Pixels { scanline, .. }) => {
+            let row = match resolution_rows(&data) {
+                Some((true, rows)) => rows.saturating_sub(1 + scanline),
+                Some((false, _)) => scanline,
+                None => 511,
+            };
+            Err(IoError::Picture(format!("error reading line {row}")))
+        }
         Err(_) => Err(IoError::Picture("error reading line 511".to_string())),
+    }
+}
+
+/// From a picture's resolution line (`-Y 20 +X 30`): whether rows run downwards and how
+/// many scanlines there are, as pictool orders them.
+fn resolution_rows(data: &[u8]) -> Option<(bool, usize)> {
+    let end = data.windows(2).position(|w| w == b"\n\n")? + 2;
+    let line = data[end..].split(|&c| c == b'\n').next()?;
+    let words: Vec<&str> = std::str::from_utf8(line).ok()?.split_whitespace().collect();
+    if words.len() < 4 {
+        return None;
+    }
+    let (first, n1, second, n2) = (words[0], words[1], words[2], words[3]);
+    let (n1, n2): (usize, usize) = (n1.parse().ok()?, n2.parse().ok()?);
+    match first {
+        "-Y" => Some((true, n1)),
+        "+Y" => Some((false, n1)),
+        // X-major pictures: pictool swaps the sizes to read them Y-major.
+        _ => Some((second == "-Y", n2)),
     }
 }
 

@@ -10,17 +10,17 @@
 //! irradiance and the ocular-hazard class of Ho et al. (2011), as a pure function for the
 //! annual study.
 //!
-//! Known differences from the reference binary (evalglare 3.06 as built in pyradiance 1.3.1,
-//! a `-ffast-math` build whose operation order differs from its source):
-//!  * ties: a source centre that lies exactly on a pixel edge may truncate to the other
-//!    pixel (only the printed direction, Sigma, teta and Lveil of that source change); on
-//!    -vth pictures, pixels whose corners lie exactly on the fisheye circle may be counted
-//!    differently, and a merge decision on an exact radius tie may go the other way;
+//! The reference is the evalglare 3.06 binary of pyradiance 1.3.1, a `-ffast-math` build:
+//! where the last bit of a double decides (a source centre on a pixel edge), the arithmetic
+//! follows its machine code, not its source. Known differences (see the README):
+//!  * -vth views: 3.06 takes the view size's sine with glibc's vector sine, so its -vth
+//!    pixel directions differ from these in the last bits;
 //!  * pictures smaller than 21 pixels: evalglare reads outside the picture to size its
 //!    search radius; here the radius check reports "less than 1 pixel" instead;
 //!  * a wide picture is not read beyond its width in the peak search (evalglare bounds x by
 //!    the height there);
-//!  * NaN or infinite pixel values are refused with a message instead of printing nan.
+//!  * NaN or infinite pixel values, values that are not numbers, and -Q pictures that do not
+//!    fit are refused with a message (3.06 prints nan, takes 0, or crashes).
 //!
 //! ```
 //! use evalglare_rs::reflected::{ho_retinal, hazard_class, OcularHazard};

@@ -11,5 +11,5 @@ fn evalglare_messages_match_3_06() {
         &|_| env!("CARGO_BIN_EXE_evalglare"),
         &|_| golden::Stderr::Exact,
     );
-    assert!(n >= 43, "only {n} evalglare message goldens");
+    assert!(n >= 47, "only {n} evalglare message goldens");
 }
