@@ -64,6 +64,8 @@ pub enum EvalError {
     BadCutType,
     MissingOutputFile(&'static str),
     Empty,
+    /// A picture of the multi-image mode (-Q) that cannot be read or does not fit.
+    Multi(String),
 }
 
 impl fmt::Display for EvalError {
@@ -94,6 +96,23 @@ impl fmt::Display for EvalError {
                 write!(f, "option {o} writes a picture: give its name with -c")
             }
             EvalError::Empty => write!(f, "error: picture has no pixels"),
+            EvalError::Multi(m) => write!(f, "evalglare: fatal - -Q: {m}"),
+        }
+    }
+}
+
+impl EvalError {
+    /// The text evalglare 3.06 writes to stderr for this error, newline (or none) included.
+    pub fn stderr_text(&self) -> String {
+        match self {
+            // pictool's pict_update_view line, then evalglare's words without a newline
+            EvalError::InvalidView(m) => {
+                format!("pict_update_view: {m}\nerror: invalid view specified")
+            }
+            EvalError::TaskOutside | EvalError::BadCutType => self.to_string(),
+            EvalError::PatchNeedsAngular => format!("{self} \n"),
+            EvalError::MaskAndZones => format!(" {self}\n"),
+            _ => format!("{self}\n"),
         }
     }
 }
@@ -280,8 +299,16 @@ pub fn evaluate(
             return Err(EvalError::IncompleteUserView);
         }
         let mut v = uv.view.clone();
+        if uv.unknown_type {
+            // setview's checks before its switch on the type, then "unknown view type";
+            // the angular limits (360 degrees) are the loosest of the switch's.
+            v.kind = ViewKind::Angular;
+        }
         v.setup()
             .map_err(|m| EvalError::InvalidView(m.to_string()))?;
+        if uv.unknown_type {
+            return Err(EvalError::InvalidView("unknown view type".to_string()));
+        }
         // pictool greys the picture again when the caches are rebuilt for the new view.
         regrey = true;
         v
@@ -355,6 +382,19 @@ pub fn evaluate(
     let mut avlum = 0.0;
     f.new_source();
     let mut igs: i32 = 0;
+
+    if let Some(images) = &opts.multi_images {
+        let stdout = crate::multi::evaluate_multi(&mut f, images, opts, search_pix)?;
+        if let Some(file) = &opts.checkfile {
+            files.push((file.clone(), out_pic(&f)));
+        }
+        return Ok(Report {
+            stdout,
+            files,
+            status: 0,
+            sources: Vec::new(),
+        });
+    }
 
     if opts.cut_view == 2 {
         cut_view(&mut f, opts.cut_view_type, opts.posindex_type)?;
