@@ -104,6 +104,7 @@ fn sampled(name: &str) -> f64 {
     let n = stats.lines().count();
     assert_eq!(rows.len(), n * c.repeat, "{name}: record count");
     let mut worst: f64 = 0.0;
+    let mut worst_rel: f64 = 0.0;
     let mut bad = 0;
     for (i, line) in stats.lines().enumerate() {
         let r: Vec<f64> = line
@@ -123,13 +124,18 @@ fn sampled(name: &str) -> f64 {
                     i + 1
                 );
             }
-            if se_both > 0.0 {
+            // (the worst in standard errors among the rays that are noisy at all)
+            if se_both > 1e-4 * m_ref.abs() {
                 worst = worst.max(dev / se_both);
             }
+            worst_rel = worst_rel.max(dev / m_ref.abs().max(1e-6));
         }
     }
     assert_eq!(bad, 0, "{name}: means outside the noise");
-    eprintln!("{name}: worst deviation {worst:.2} standard errors");
+    eprintln!(
+        "{name}: worst deviation {worst:.2} standard errors, {:.2} % of the value",
+        100.0 * worst_rel
+    );
     worst
 }
 
