@@ -53,6 +53,7 @@ pub mod rtm;
 pub mod rtrace;
 pub mod scene;
 pub mod scene_input;
+pub mod shadow_cache;
 pub mod source;
 pub mod srcdraw;
 pub mod text;

@@ -28,6 +28,10 @@ pub struct RenderOptions {
     /// (an option of this project, off by default: the reference 6.0a binaries are built
     /// without Radiance's DISPERSE; see [`crate::dispersion`]).
     pub disperse: bool,
+    /// -dS: 6.0a's shadow cache (srcobstr.c), an option of this project, off by default:
+    /// with it results at -dc below 1 follow 6.0a's but depend on the order rays are
+    /// traced in (see [`crate::shadow_cache`]).
+    pub shadow_cache: bool,
     /// -me: medium extinction.
     pub cextinction: [f64; 3],
     /// -ma: medium albedo.
@@ -83,6 +87,7 @@ impl Default for RenderOptions {
             directvis: true,
             srcsizerat: 0.2,
             disperse: false,
+            shadow_cache: false,
             cextinction: [0.0; 3],
             salbedo: [0.0; 3],
             seccg: 0.0,
@@ -212,6 +217,10 @@ impl RenderOptions {
                 }
                 b'H' => {
                     self.disperse = bool_opt(a, 3, self.disperse)?;
+                    Ok(Some(0))
+                }
+                b'S' => {
+                    self.shadow_cache = bool_opt(a, 3, self.shadow_cache)?;
                     Ok(Some(0))
                 }
                 b's' => {

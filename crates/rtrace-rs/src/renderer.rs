@@ -96,6 +96,11 @@ pub struct Renderer {
     track_ancestry: bool,
     /// The light sources named by mists, whose in-scattering rays carry.
     pub(crate) scatter: crate::mist::ScatterSources,
+    /// `-dS+`: every source's shadow cache as 6.0a's initial rays fill it (each tracer
+    /// starts from a copy), see [`crate::shadow_cache`].
+    pub(crate) obs_init: Option<Vec<Option<crate::shadow_cache::ObsCache>>>,
+    /// The modifier names antimatter lists (never cached as blockers).
+    pub(crate) obs_clipped: Vec<String>,
 }
 
 /// One contribution candidate in direct().
@@ -135,6 +140,8 @@ pub struct Tracer<'r> {
     /// starts with spawn_into, which sets the whole record, so it needs no copy of the
     /// shaded ray first (None while a direct() holds it).
     source_ray: Option<Box<Ray>>,
+    /// This tracer's shadow caches (`-dS+`), one per source.
+    pub(crate) obs: Option<Vec<Option<crate::shadow_cache::ObsCache>>>,
 }
 
 impl Renderer {
@@ -182,6 +189,8 @@ impl Renderer {
             relays: Vec::new(),
             track_ancestry,
             scatter,
+            obs_init: None,
+            obs_clipped: Vec::new(),
         };
         // sources seen in mirrors (Radiance markvirtuals() after marksources())
         let warnings = crate::virtuals::mark_virtuals(&mut ren);
@@ -204,6 +213,7 @@ impl Renderer {
             sky: None,
             ambient_override: None,
             source_ray: None,
+            obs: self.obs_init.clone(),
         }
     }
 
@@ -675,6 +685,13 @@ impl<'r> Tracer<'r> {
                         == 0,
                 ..Default::default()
             };
+            // -dS+: 6.0a asks its shadow cache first; a blocked source gets no
+            // coefficient and drops out of the contributions -dt and -dc weigh
+            if si.np == 1 && self.obs.is_some() && self.cached_blocked(&sr) {
+                order.push(cnt.len() as u32);
+                cnt.push(c);
+                continue;
+            }
             c.coef = f(sr.dir, si.dom);
             c.brt = intens(c.coef) as f32;
             if c.brt > 0.0 {
@@ -763,6 +780,14 @@ impl<'r> Tracer<'r> {
                     self.raycont(shadow);
                     if bright(shadow.rcol) <= FTINY {
                         blocked = true;
+                        // -dS+: the blocker of a source sampled once joins the cache
+                        let alone = |k: usize| cnt[k].sno != c.sno;
+                        if self.obs.is_some()
+                            && (ci == 0 || alone(ci - 1))
+                            && (ci + 1 >= ncnts || alone(ci + 1))
+                        {
+                            self.note_blocker(shadow);
+                        }
                     } else {
                         self.rayparticipate(shadow);
                         val = shadow.rcol * shadow.rcoef;

@@ -2267,10 +2267,13 @@ pub fn run(o: RpictOptions) -> Result<(), RpictError> {
     } else {
         None
     };
-    let ren = match &engine {
+    let mut ren = match &engine {
         Some(e) => Renderer::with_ambient(scene, ropts.clone(), Box::new(AmbientHook(e.clone()))),
         None => Renderer::new(scene, ropts.clone()),
     };
+    if ren.opts.shadow_cache {
+        ren.enable_shadow_cache(crate::shadow_cache::octree_cube(&oct, &prims).map_err(err)?);
+    }
     let mut header_base = String::from("#?RADIANCE\n");
     for l in &oct_header {
         if l.starts_with("#?") || l.starts_with("FORMAT=") || l.is_empty() {

@@ -689,10 +689,13 @@ pub fn main(argv: &[String]) -> Result<(), String> {
     } else {
         None
     };
-    let ren = match &engine {
+    let mut ren = match &engine {
         Some(e) => Renderer::with_ambient(scene, ro, Box::new(AmbientHook(e.clone()))),
         None => Renderer::new(scene, ro),
     };
+    if ren.opts.shadow_cache {
+        ren.enable_shadow_cache(crate::shadow_cache::octree_cube(&octname, &prims)?);
+    }
     let stdout = std::io::stdout();
     let mut out = BufWriter::with_capacity(1 << 16, stdout.lock());
     let werr = |e: std::io::Error| format!("write error: {e}");

@@ -212,3 +212,21 @@ fn thin_crossing_lights_at_small_ds_match_reference() {
         assert_eq!(count_mismatches(&o, &r, DET_TOL), 0, "{name}");
     }
 }
+
+/// 6.0a's shadow cache behind `-dS+` (scripts/golden-rtrace-shadcache.sh): at -dc .5
+/// -dt .03 the reference skips shadow tests its cache decides, so ours differs without
+/// the cache (13 of 304 records by more than DET_TOL when measured) and less with it
+/// (8 of 304). The bounds are those counts: the option must not make it worse, and the
+/// cache must keep the records it brought to the reference's.
+#[test]
+fn shadow_cache_option_follows_reference_at_half_certainty() {
+    let (o, r) = run_golden("mats_dc05");
+    let without = count_mismatches(&o, &r, DET_TOL);
+    let (o, r) = run_golden_with("mats_dc05", &["-dS+"]);
+    let with = count_mismatches(&o, &r, DET_TOL);
+    eprintln!("records differing: {without} without the cache, {with} with -dS+");
+    assert!(
+        with <= 8 && with < without,
+        "{with} with -dS+, {without} without"
+    );
+}
