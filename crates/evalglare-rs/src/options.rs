@@ -71,6 +71,8 @@ pub struct Options {
     pub patch: Option<(f64, i64)>,
     /// View given on the command line.
     pub user_view: Option<UserView>,
+    /// -Q: the multi-image mode's pictures (None: the ordinary evaluation).
+    pub multi_images: Option<Vec<MultiImage>>,
     /// Added by this project: reflected-glare metric (-RG), its threshold (-RL), mask (-RM).
     pub reflected: bool,
     pub reflected_threshold: f64,
@@ -112,6 +114,17 @@ pub enum ImageCorrection {
     },
 }
 
+/// One picture of the multi-image mode (`-Q`): where its lower left pixel goes in the
+/// main picture (pictool's x from the left, y from the bottom) and its scale factors (the
+/// first is 1, the picture as it is).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MultiImage {
+    pub name: String,
+    pub x: i64,
+    pub y: i64,
+    pub scales: Vec<f64>,
+}
+
 /// A view from the command line, with which of the required parts were given.
 #[derive(Debug, Clone)]
 pub struct UserView {
@@ -119,6 +132,9 @@ pub struct UserView {
     pub has_type: bool,
     pub has_horiz: bool,
     pub has_vert: bool,
+    /// `-vt` with a letter Radiance's setview does not know (getviewopt takes any): the
+    /// view then fails with "unknown view type".
+    pub unknown_type: bool,
 }
 
 impl Default for Options {
@@ -163,6 +179,7 @@ impl Default for Options {
             reflected: false,
             reflected_threshold: 30000.0,
             reflected_mask: None,
+            multi_images: None,
             picture: None,
         }
     }
@@ -174,6 +191,8 @@ pub enum Command {
     Evaluate(Box<Options>),
     /// `-v` alone: print the release name (evalglare then exits with status 1).
     Version,
+    /// `-a age`: 3.06 prints "age factor not supported any more" on stdout, status 1.
+    AgeRefused,
 }
 
 /// The release this crate reproduces, as `evalglare -v` prints it.
@@ -284,8 +303,14 @@ pub fn view_option(v: &mut UserView, args: &[&str]) -> Option<usize> {
                 b'h' => ViewKind::Hemispherical,
                 b'a' => ViewKind::Angular,
                 b's' => ViewKind::Planisphere,
-                _ => return None,
+                c if c.is_ascii_whitespace() => return None,
+                _ => {
+                    v.unknown_type = true;
+                    v.has_type = true;
+                    return Some(0);
+                }
             };
+            v.unknown_type = false;
             v.has_type = true;
             Some(0)
         }
@@ -377,6 +402,7 @@ pub fn parse(args: &[String]) -> Result<Command, OptionError> {
         has_type: false,
         has_horiz: false,
         has_vert: false,
+        unknown_type: false,
     };
     let mut got_view = false;
     let mut c = Cursor { args, i: 0 };
@@ -391,9 +417,9 @@ pub fn parse(args: &[String]) -> Result<Command, OptionError> {
         let letter = a.as_bytes().get(1).copied().unwrap_or(0);
         match letter {
             b'a' => {
-                return Err(OptionError::Unsupported(
-                    "age factor not supported any more".into(),
-                ))
+                // 3.06 reads the age, then refuses it on standard output.
+                c.value(&a, "age")?;
+                return Ok(Command::AgeRefused);
             }
             b'A' => {
                 o.mask = Some(c.value(&a, "mask picture")?);
@@ -525,9 +551,28 @@ pub fn parse(args: &[String]) -> Result<Command, OptionError> {
                 o.patch = Some((angle, mode));
             }
             b'Q' => {
-                return Err(OptionError::Unsupported(
-                    "the multi-image mode -Q is not supported by this evalglare".into(),
-                ))
+                // -Q nimages nscans, then per image: picture x y and nscans scale factors;
+                // each image is evaluated as it is (scale 1) and once per factor.
+                let n = c.int(&a)?;
+                let scans = c.int(&a)?;
+                if n < 0 || scans < 0 {
+                    return Err(OptionError::Unsupported(format!(
+                        "{a}: negative number of images or scans ({n} {scans})"
+                    )));
+                }
+                let mut images = Vec::new();
+                for _ in 0..n {
+                    let name = c.value(&a, "picture")?;
+                    let x = c.int(&a)?;
+                    let y = c.int(&a)?;
+                    let mut scales = vec![1.0];
+                    for _ in 0..scans {
+                        scales.push(c.real(&a)?);
+                    }
+                    images.push(MultiImage { name, x, y, scales });
+                }
+                o.multi_images = Some(images);
+                o.output = 3;
             }
             b'R' if a == "-RG" => o.reflected = true,
             b'R' if a == "-RL" => {
@@ -545,7 +590,11 @@ pub fn parse(args: &[String]) -> Result<Command, OptionError> {
                 if a.as_bytes()[2] != b'f' {
                     return Err(OptionError::Usage(a));
                 }
-                let f = c.value(&a, "view file")?;
+                // Without a name 3.06 passes NULL to viewfile, which reports it as a bad
+                // view file "(null)".
+                let f = c
+                    .value(&a, "view file")
+                    .map_err(|_| OptionError::ViewFile("bad view file \"(null)\"".into()))?;
                 read_view_file(&mut uv, &f)?;
                 // A view file may set any part; evalglare only checks the result.
                 uv.has_type = true;
