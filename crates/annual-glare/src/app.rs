@@ -3,7 +3,7 @@
 //!
 //! `annual-glare [study.toml] [-vf view | -v*] [-x res] [-y res] [-a lat] [-o lon] [-m mer]
 //!  [+s|-s|-c|-u|+i|-i] [-step minutes] [-t cd/m2] [-mask picture] [-out dir] [-direct]
-//!  [-allpix] [-resume] [-ck steps] [-at MM DD HH:MM] [-compare file[,file...]]
+//!  [-allpix] [-compact] [-maxmem MB] [-shard K/N] [-resume] [-ck steps] [-at MM DD HH:MM] [-compare file[,file...]]
 //!  [-weather file.epw|.csv|.wea] [rendering options] [scene.rad ...]`
 
 use crate::accumulate::GlareMaps;
@@ -30,6 +30,7 @@ struct Cli {
     resume: bool,
     direct: bool,
     shade_all: bool,
+    compact: bool,
     every: Option<usize>,
     max_memory_mb: Option<u64>,
     compare: Option<Vec<String>>,
@@ -195,6 +196,7 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
                 }
             }
             "-allpix" => c.shade_all = true,
+            "-compact" => c.compact = true,
             "-direct" => c.direct = true,
             "-resume" => c.resume = true,
             "+s" | "-s" | "+i" | "-i" | "-c" | "-u" => c.sky = Some(a.to_string()),
@@ -212,7 +214,16 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
         }
         let takes_value = !matches!(
             a,
-            "-allpix" | "-direct" | "-resume" | "+s" | "-s" | "+i" | "-i" | "-c" | "-u"
+            "-allpix"
+                | "-compact"
+                | "-direct"
+                | "-resume"
+                | "+s"
+                | "-s"
+                | "+i"
+                | "-i"
+                | "-c"
+                | "-u"
         );
         i += if takes_value { 2 } else { 1 };
     }
@@ -448,6 +459,7 @@ fn setup(c: &Cli) -> Result<Setup, String> {
     if let Some(m) = c.max_memory_mb {
         cfg.max_memory_mb = m;
     }
+    cfg.compact = c.compact;
     if let Some(m) = &c.mask {
         cfg.mask = Some(read_mask(m, xres, yres).map_err(|e| e.to_string())?);
     }
@@ -1030,13 +1042,7 @@ fn finish(
         );
         plot::temporal_png(maps, &title, Some(temporal_max))
             .save(&outdir.join(format!("{name}_temporal.png")))?;
-        let bg = noon
-            .and_then(|st| study.shade_step(k, &st))
-            .map(|(rgb, _)| {
-                rgb.iter()
-                    .map(|c| rad_picture::luminance([c.x as f32, c.y as f32, c.z as f32]))
-                    .collect::<Vec<f64>>()
-            });
+        let bg = noon.and_then(|st| study.luminance_step(k, &st));
         let title = format!("{name}: hours over {threshold} cd/m2 per pixel");
         plot::spatial_png(maps, bg.as_deref(), &title, Some(hours_max))
             .save(&outdir.join(format!("{name}_hours.png")))?;

@@ -50,13 +50,16 @@ use std::f64::consts::PI;
 /// Multiplies every bound (covers rounding in the bound's own arithmetic and the f32
 /// luminance of the shaded colour; the terms are exact upper bounds before it).
 const SAFETY: f64 = 1.02;
-/// Angle added to the sun's radius (radians): the mirror and escape directions are stored
-/// as f32 (1e-7 rad) and angles near zero come from acos of a dot product (at most
-/// sqrt(2 x 1e-7) = 4.5e-4 rad off).
-const MARGIN: f64 = 2e-3;
-/// Cells on the sphere: rows of equal polar angle, columns of equal azimuth.
-const CELL_ROWS: usize = 60;
-const CELL_COLS: usize = 120;
+/// Angle added to the sun's radius (radians): angles near zero come from acos of a dot
+/// product (at most sqrt(2 x 1e-7) = 4.5e-4 rad off) and the mirror and escape
+/// directions are stored packed, each within [`QERR`] of its exact value.
+const MARGIN: f64 = 2e-3 + QERR;
+/// The largest angle (radians) between a direction and its packed form (16-bit
+/// octahedral coordinates: about 5e-5 at worst); a record whose packing is further off
+/// is not indexed (it is shaded at every step), so the margin holds for every record.
+const QERR: f64 = 2e-4;
+/// Cells on the sphere: squares of the octahedral map, `1 << CELL_BITS` a side.
+const CELL_BITS: u32 = 6;
 
 /// How a record's direct term falls off with the angle from its mirror direction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -70,32 +73,120 @@ enum LobeKind {
 }
 
 /// The index's bytes per record (an entry and, for escaping rays, one direction).
-pub const BYTES_PER_RECORD: u64 = std::mem::size_of::<Lobe>() as u64 + 16;
+pub const BYTES_PER_RECORD: u64 = std::mem::size_of::<Lobe>() as u64 + 8;
 
-/// One indexed record.
+/// One indexed record, packed: its coefficients are bfloat16 rounded up (so each stays a
+/// bound), its mirror direction octahedral; what its material (and for ashik2 its surface
+/// frame) shares with other records is in [`Mat`].
 #[derive(Debug, Clone, Copy)]
 struct Lobe {
     pixel: u32,
-    kind: LobeKind,
-    /// Mirror direction.
-    m: [f32; 3],
+    /// Mirror direction ([`oct_encode`]).
+    m: [u16; 2],
     /// Luminance (cd/m2) that needs no light: the probe's value.
-    k0: f32,
+    k0: u16,
     /// Weights of the escaping rays per channel (times the sky radiance).
-    w: [f32; 3],
-    /// Diffuse and specular coefficients of the direct term (times sun radiance x solid
-    /// angle x 179, the specular one times the lobe's fall-off).
-    kd: f32,
-    ks: f32,
+    w: [u16; 3],
+    /// Specular coefficient of the direct term (times sun radiance x solid angle x 179 x
+    /// the lobe's fall-off).
+    ks: u16,
+    /// ashik2: the specular colour with Fresnel.
+    scol: u16,
+    mat: u32,
+}
+
+/// What records of one material (and, for ashik2, one surface frame) share.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Mat {
+    kind: LobeKind,
+    /// Diffuse coefficient of the direct term.
+    kd: f64,
     /// ashik2: the smallest exponent; Ward: alpha^2.
-    shape: f32,
-    /// ashik2: the (turned) surface normal and the tangent of the exponent `nu`
-    /// (ashikhmin.c's u), the two exponents, the specular colour with Fresnel.
-    n: [f32; 3],
-    u: [f32; 3],
-    nu: f32,
-    nv: f32,
-    scol: f32,
+    shape: f64,
+    /// ashik2: the (turned) surface normal, the tangent of the exponent `nu` (ashikhmin.c's
+    /// u), the two exponents.
+    n: DVec3,
+    u: DVec3,
+    nu: f64,
+    nv: f64,
+}
+
+impl Mat {
+    fn key(&self) -> [u64; 12] {
+        let b = |x: f64| x.to_bits();
+        [
+            self.kind as u64,
+            b(self.kd),
+            b(self.shape),
+            b(self.n.x),
+            b(self.n.y),
+            b(self.n.z),
+            b(self.u.x),
+            b(self.u.y),
+            b(self.u.z),
+            b(self.nu),
+            b(self.nv),
+            0,
+        ]
+    }
+}
+
+/// bfloat16 of a non-negative value, rounded up (the stored value is never below it).
+fn bf16_up(x: f32) -> u16 {
+    let x = if x.is_nan() {
+        f32::INFINITY
+    } else {
+        x.max(0.0)
+    };
+    let bits = x.to_bits();
+    let hi = (bits >> 16) as u16;
+    if bits & 0xffff != 0 && hi < 0x7f80 {
+        hi + 1
+    } else {
+        hi
+    }
+}
+
+fn bf16(v: u16) -> f64 {
+    f32::from_bits((v as u32) << 16) as f64
+}
+
+/// Octahedral coordinates of a unit direction, 16 bits each.
+fn oct_encode(d: DVec3) -> [u16; 2] {
+    let l1 = d.x.abs() + d.y.abs() + d.z.abs();
+    let (mut x, mut y) = if l1 > 0.0 {
+        (d.x / l1, d.y / l1)
+    } else {
+        (0.0, 0.0)
+    };
+    if d.z < 0.0 {
+        let (ox, oy) = (x, y);
+        x = (1.0 - oy.abs()) * ox.signum();
+        y = (1.0 - ox.abs()) * oy.signum();
+    }
+    let q = |v: f64| ((v.clamp(-1.0, 1.0) + 1.0) * 0.5 * 65535.0).round() as u16;
+    [q(x), q(y)]
+}
+
+fn oct_decode(c: [u16; 2]) -> DVec3 {
+    let x = c[0] as f64 / 65535.0 * 2.0 - 1.0;
+    let y = c[1] as f64 / 65535.0 * 2.0 - 1.0;
+    let z = 1.0 - x.abs() - y.abs();
+    let (x, y) = if z < 0.0 {
+        ((1.0 - y.abs()) * x.signum(), (1.0 - x.abs()) * y.signum())
+    } else {
+        (x, y)
+    };
+    DVec3::new(x, y, z).normalize()
+}
+
+/// The packed direction of `d` when it is within [`QERR`] of `d` (the angle from the
+/// cross and dot products, exact near zero).
+fn pack_dir(d: DVec3) -> Option<[u16; 2]> {
+    let c = oct_encode(d);
+    let e = oct_decode(c);
+    let err = d.cross(e).length().atan2(d.dot(e));
+    (err < QERR).then_some(c)
 }
 
 /// The ashik2 lobe of a record for the tighter per-record bound: normal, u tangent, nu,
@@ -130,7 +221,12 @@ struct Cell {
 /// fixed normal is an isometry).
 #[derive(Debug, Clone)]
 struct Sub {
-    lobe: Lobe,
+    mat: Mat,
+    /// The members' mean mirror direction and the largest coefficients.
+    m: DVec3,
+    k0: f64,
+    w: DVec3,
+    scol: f64,
     radius: f64,
     first: usize,
     count: usize,
@@ -146,14 +242,15 @@ pub struct FastIndex {
     /// Counted pixels shaded at every step (records the bound does not cover).
     pub always: Vec<u32>,
     lobes: Vec<Lobe>,
+    mats: Vec<Mat>,
     cells: Vec<Cell>,
     subs: Vec<Sub>,
     /// Per kind, the largest coefficients of all its cells (None: no cell of the kind),
     /// and the largest cell radius.
     global: [Option<Cell>; 3],
     max_radius: f64,
-    /// Escaping rays: (pixel, direction).
-    escapes: Vec<(u32, [f32; 3])>,
+    /// Escaping rays: (pixel, packed direction).
+    escapes: Vec<(u32, [u16; 2])>,
     escape_cells: Vec<Cell>,
 }
 
@@ -338,47 +435,36 @@ fn lum(c: DVec3) -> f64 {
     179.0 * (0.265 * c.x + 0.670 * c.y + 0.065 * c.z)
 }
 
-fn f3(d: DVec3) -> [f32; 3] {
-    [d.x as f32, d.y as f32, d.z as f32]
-}
-
-fn d3(d: [f32; 3]) -> DVec3 {
-    DVec3::new(d[0] as f64, d[1] as f64, d[2] as f64)
-}
-
-fn cell_of(d: DVec3) -> usize {
-    let th = d.z.clamp(-1.0, 1.0).acos();
-    let ph = d.y.atan2(d.x) + PI;
-    let r = ((th / PI * CELL_ROWS as f64) as usize).min(CELL_ROWS - 1);
-    let c = ((ph / (2.0 * PI) * CELL_COLS as f64) as usize).min(CELL_COLS - 1);
-    r * CELL_COLS + c
+/// The cell of a packed direction: its square of the octahedral map.
+fn cell_of_code(c: [u16; 2]) -> usize {
+    let shift = 16 - CELL_BITS;
+    ((c[0] >> shift) as usize) << CELL_BITS | (c[1] >> shift) as usize
 }
 
 fn angle(a: DVec3, b: DVec3) -> f64 {
     a.dot(b).clamp(-1.0, 1.0).acos()
 }
 
-/// Group items by (kind, cell of their direction) into cells with bounds.
+/// Group items, sorted by (kind, cell), into cells with bounds.
 fn build_cells<T>(
-    items: &mut [T],
+    items: &[T],
     dir: impl Fn(&T) -> DVec3,
-    kind: impl Fn(&T) -> LobeKind,
+    key: impl Fn(&T) -> (LobeKind, usize),
     fold: impl Fn(&mut Cell, &T),
 ) -> Vec<Cell> {
-    items.sort_by_key(|x| (kind(x), cell_of(dir(x))));
     let mut cells = Vec::new();
     let mut i = 0;
     while i < items.len() {
-        let key = (kind(&items[i]), cell_of(dir(&items[i])));
+        let k = key(&items[i]);
         let mut j = i;
         let mut sum = DVec3::ZERO;
-        while j < items.len() && (kind(&items[j]), cell_of(dir(&items[j]))) == key {
+        while j < items.len() && key(&items[j]) == k {
             sum += dir(&items[j]);
             j += 1;
         }
         let centre = sum.try_normalize().unwrap_or(dir(&items[i]));
         let mut cell = Cell {
-            kind: key.0,
+            kind: k.0,
             centre,
             radius: 0.0,
             first: i,
@@ -387,7 +473,7 @@ fn build_cells<T>(
             w: [0.0; 3],
             kd: 0.0,
             ks: 0.0,
-            shape: if key.0 == LobeKind::Ashik {
+            shape: if k.0 == LobeKind::Ashik {
                 f64::INFINITY
             } else {
                 0.0
@@ -480,11 +566,12 @@ pub fn sky_radiance_bound(cfg: &crate::study::StudyConfig, sky: &gensky_rs::Sky)
 /// rho = delta / cos(angle(s, v) / 2) from the half vector of the sun's centre (the
 /// normalisation of s + v at most doubles a change of delta over |s + v|), so each
 /// component is at least its value at the centre less rho; l.h >= cos((angle(s, v) +
-/// delta) / 2) and >= the hemisphere bound.
+/// delta) / 2). `m` is the mirror direction (of a record, or a group's centre with `half`
+/// widened by the group's radius: for the same normal, reflection is an isometry, so the
+/// view direction moves as far as the mirror direction does).
 #[inline]
-fn ashik_lobe(l: &Lobe, s: DVec3, half: f64, group: bool) -> f64 {
-    let n = d3(l.n);
-    let m = d3(l.m);
+fn ashik_lobe(mat: &Mat, m: DVec3, scol: f64, s: DVec3, half: f64) -> f64 {
+    let n = mat.n;
     let v = n * (2.0 * n.dot(m)) - m;
     let delta = half + MARGIN;
     // cos and sin of angle(s, v) / 2 from the dot product; cos((angle + delta) / 2) by
@@ -493,28 +580,20 @@ fn ashik_lobe(l: &Lobe, s: DVec3, half: f64, group: bool) -> f64 {
     let c2 = (0.5 * (1.0 + sv)).sqrt();
     let s2 = (0.5 * (1.0 - sv)).sqrt();
     let (sd, cd) = (0.5 * delta).min(PI / 2.0).sin_cos();
-    let pdot = n.dot(v).clamp(0.0, 1.0);
-    // the hemisphere bound cos(pi/4 + acos(pdot)/2) = sin(asin(pdot)/2)... as
-    // sqrt((1 - cos(pi/2 + acos(pdot))) / 2) = sqrt((1 - sqrt(1 - pdot^2)) / 2)
-    let lh_hemi = (0.5 * (1.0 - (1.0 - pdot * pdot).max(0.0).sqrt()))
-        .max(0.0)
-        .sqrt();
     // (angle + delta) / 2 < pi / 2 for sure when the angle is under pi / 2 and delta < 1
     let inside = (sv > 0.0 && delta < 1.0) || 0.5 * (sv.acos() + delta) < PI / 2.0;
-    let lh_cone = if inside { c2 * cd - s2 * sd } else { 0.0 };
-    // a group's centre has its own pdot, not its members': the cone bound only
-    let lh = if group { lh_cone } else { lh_cone.max(lh_hemi) };
+    let lh = if inside { c2 * cd - s2 * sd } else { 0.0 };
     if c2 <= 1e-6 || lh <= 1e-6 {
         return f64::INFINITY;
     }
     let hs = (s + v) / (2.0 * c2);
     let rho = delta / c2;
-    let u = d3(l.u);
+    let u = mat.u;
     let t = n.cross(u);
     let au = (u.dot(hs).abs() - rho).max(0.0);
     let av = (t.dot(hs).abs() - rho).max(0.0);
-    let (nu, nv) = (l.nu as f64, l.nv as f64);
-    l.scol as f64 * ((nu + 1.0) * (nv + 1.0)).sqrt() / (8.0 * PI * lh)
+    let (nu, nv) = (mat.nu, mat.nv);
+    scol * ((nu + 1.0) * (nv + 1.0)).sqrt() / (8.0 * PI * lh)
         * (-0.5 * (nu * au * au + nv * av * av)).exp()
 }
 
@@ -528,6 +607,7 @@ impl FastIndex {
                 .filter(|&p| counted[p as usize])
                 .collect(),
             lobes: Vec::new(),
+            mats: Vec::new(),
             cells: Vec::new(),
             subs: Vec::new(),
             global: [None, None, None],
@@ -539,20 +619,26 @@ impl FastIndex {
 
     /// Build the index of a variant's records (probe shadings in parallel).
     pub fn build(ren: &Renderer, rec: &ViewRecords, counted: &[bool]) -> FastIndex {
-        let mut f = Self::build_index(ren, rec, counted);
-        f.reflector_pixels = (0..counted.len())
-            .filter(|&p| {
-                counted[p]
-                    && rec.records[p * rec.samples..(p + 1) * rec.samples]
-                        .iter()
-                        .any(|r| !plain_diffuse(ren, r))
-            })
-            .count();
-        f
+        let per = rec.samples;
+        let records_of = |p: usize, out: &mut Vec<annual::HitRecord>| {
+            out.clear();
+            out.extend_from_slice(&rec.records[p * per..(p + 1) * per]);
+        };
+        Self::build_from(ren, rec.width, rec.height, &records_of, counted)
     }
 
-    fn build_index(ren: &Renderer, rec: &ViewRecords, counted: &[bool]) -> FastIndex {
+    /// [`FastIndex::build`] reading each pixel's records through `records_of` (which fills
+    /// the vector with them: the stored records, or the pixel traced again), rows a few at
+    /// a time so that nothing but the index grows with the view.
+    pub fn build_from(
+        ren: &Renderer,
+        width: usize,
+        height: usize,
+        records_of: &(dyn Fn(usize, &mut Vec<annual::HitRecord>) + Sync),
+        counted: &[bool],
+    ) -> FastIndex {
         use rayon::prelude::*;
+        use std::collections::HashMap;
         let o = &ren.opts;
         let eligible = o.ambounce == 0
             && o.cextinction.iter().all(|&c| c == 0.0)
@@ -561,110 +647,175 @@ impl FastIndex {
             && o.dstrsrc <= 1.0
             && ren.scene.sources.len() == 1
             && scene_materials_ok(ren);
-        if !eligible {
-            return FastIndex::shade_all(counted);
-        }
-        let per = rec.samples;
-        let w = rec.width;
+        let w = width;
         let none = annual::no_sources();
         let (dark, unit) = (probe_sky(0.0, true), probe_sky(1.0, false));
-        // per row: indexed lobes, escapes, and the pixels to shade always
-        type RowOut = (Vec<Lobe>, Vec<(u32, [f32; 3])>, Vec<u32>);
-        let rows: Vec<RowOut> = (0..rec.height)
-            .into_par_iter()
-            .map(|row| {
-                let mut t0 = ren.tracer(1);
-                annual::apply_sun(&mut t0, &none, &dark);
-                let mut t1 = ren.tracer(1);
-                annual::apply_sun(&mut t1, &none, &unit);
-                let mut lobes = Vec::new();
-                let mut escapes = Vec::new();
-                let mut always = Vec::new();
-                for (p, _) in counted
-                    .iter()
-                    .enumerate()
-                    .skip(row * w)
-                    .take(w)
-                    .filter(|c| *c.1)
-                {
-                    let mut ok = true;
-                    let (nl, ne) = (lobes.len(), escapes.len());
-                    for k in 0..per {
-                        let r = &rec.records[p * per + k];
-                        let Some(((kind, kd, ks, shape), aniso)) = material_bound(ren, r) else {
-                            ok = false;
-                            break;
-                        };
-                        ESCAPED.with(|e| e.borrow_mut().clear());
-                        let (a, spawned) = annual::probe_record(&mut t0, rec, p, k);
-                        let esc: Vec<DVec3> = ESCAPED.with(|e| e.borrow().clone());
-                        if spawned != esc.len() as u64 || !a.is_finite() {
-                            ok = false; // a spawned ray hit a surface (or was not traced)
-                            break;
+        // per row: indexed lobes (their `mat` an index into the row's materials), the
+        // row's materials, escapes, the pixels to shade always, the reflector pixels
+        struct RowOut {
+            lobes: Vec<Lobe>,
+            mats: Vec<Mat>,
+            escapes: Vec<(u32, [u16; 2])>,
+            always: Vec<u32>,
+            reflectors: usize,
+        }
+        let row_out = |row: usize| -> RowOut {
+            let mut t0 = ren.tracer(1);
+            annual::apply_sun(&mut t0, &none, &dark);
+            let mut t1 = ren.tracer(1);
+            annual::apply_sun(&mut t1, &none, &unit);
+            let mut out = RowOut {
+                lobes: Vec::new(),
+                mats: Vec::new(),
+                escapes: Vec::new(),
+                always: Vec::new(),
+                reflectors: 0,
+            };
+            let mut recs = Vec::new();
+            for p in row * w..(row + 1) * w {
+                if !counted.get(p).copied().unwrap_or(false) {
+                    continue;
+                }
+                records_of(p, &mut recs);
+                if recs.iter().any(|r| !plain_diffuse(ren, r)) {
+                    out.reflectors += 1;
+                }
+                if !eligible {
+                    out.always.push(p as u32);
+                    continue;
+                }
+                let mut ok = true;
+                let (nl, ne) = (out.lobes.len(), out.escapes.len());
+                for (k, r) in recs.iter().enumerate() {
+                    let Some(((kind, kd, ks, shape), aniso)) = material_bound(ren, r) else {
+                        ok = false;
+                        break;
+                    };
+                    ESCAPED.with(|e| e.borrow_mut().clear());
+                    let (a, spawned) = annual::probe_hit(&mut t0, r, p, k);
+                    let esc: Vec<DVec3> = ESCAPED.with(|e| e.borrow().clone());
+                    if spawned != esc.len() as u64 || !a.is_finite() {
+                        ok = false; // a spawned ray hit a surface (or was not traced)
+                        break;
+                    }
+                    let (b, _) = annual::probe_hit(&mut t1, r, p, k);
+                    let wgt = (b - a).max(DVec3::ZERO);
+                    let n = if r.rod < 0.0 { -r.ron } else { r.ron };
+                    let m = r.dir + n * (2.0 * r.rod.abs());
+                    let m = m.try_normalize().unwrap_or(n);
+                    let Some(mc) = pack_dir(m) else {
+                        ok = false;
+                        break;
+                    };
+                    let mat = Mat {
+                        kind,
+                        kd,
+                        shape,
+                        n: aniso.map_or(DVec3::ZERO, |x| x.0),
+                        u: aniso.map_or(DVec3::ZERO, |x| x.1),
+                        nu: aniso.map_or(0.0, |x| x.2),
+                        nv: aniso.map_or(0.0, |x| x.3),
+                    };
+                    let mi = match out.mats.iter().rposition(|x| *x == mat) {
+                        Some(i) => i,
+                        None => {
+                            out.mats.push(mat);
+                            out.mats.len() - 1
                         }
-                        let (b, _) = annual::probe_record(&mut t1, rec, p, k);
-                        let wgt = (b - a).max(DVec3::ZERO);
-                        let n = if r.rod < 0.0 { -r.ron } else { r.ron };
-                        let m = r.dir + n * (2.0 * r.rod.abs());
-                        let m = m.try_normalize().unwrap_or(n);
-                        lobes.push(Lobe {
-                            pixel: p as u32,
-                            kind,
-                            m: f3(m),
-                            k0: (lum(a.max(DVec3::ZERO)) * 1.000_01) as f32,
-                            w: [wgt.x as f32, wgt.y as f32, wgt.z as f32],
-                            kd: kd as f32,
-                            ks: ks as f32,
-                            shape: shape as f32,
-                            n: aniso.map_or([0.0; 3], |x| f3(x.0)),
-                            u: aniso.map_or([0.0; 3], |x| f3(x.1)),
-                            nu: aniso.map_or(0.0, |x| x.2 as f32),
-                            nv: aniso.map_or(0.0, |x| x.3 as f32),
-                            scol: aniso.map_or(0.0, |x| x.4 as f32),
-                        });
-                        for d in esc {
-                            escapes.push((p as u32, f3(d)));
+                    };
+                    out.lobes.push(Lobe {
+                        pixel: p as u32,
+                        m: mc,
+                        k0: bf16_up((lum(a.max(DVec3::ZERO)) * 1.000_01) as f32),
+                        w: [
+                            bf16_up(wgt.x as f32),
+                            bf16_up(wgt.y as f32),
+                            bf16_up(wgt.z as f32),
+                        ],
+                        ks: bf16_up(ks as f32),
+                        scol: bf16_up(aniso.map_or(0.0, |x| x.4) as f32),
+                        mat: mi as u32,
+                    });
+                    for d in esc {
+                        match pack_dir(d) {
+                            Some(c) => out.escapes.push((p as u32, c)),
+                            None => ok = false,
                         }
                     }
                     if !ok {
-                        lobes.truncate(nl);
-                        escapes.truncate(ne);
-                        always.push(p as u32);
+                        break;
                     }
                 }
-                (lobes, escapes, always)
-            })
-            .collect();
-        let mut lobes = Vec::new();
+                if !ok {
+                    out.lobes.truncate(nl);
+                    out.escapes.truncate(ne);
+                    out.always.push(p as u32);
+                }
+            }
+            out
+        };
+        let mut lobes: Vec<Lobe> = Vec::new();
+        let mut mats: Vec<Mat> = Vec::new();
+        let mut mat_of: HashMap<[u64; 12], u32> = HashMap::new();
         let mut escapes = Vec::new();
         let mut always = Vec::new();
-        for (l, e, a) in rows {
-            lobes.extend(l);
-            escapes.extend(e);
-            always.extend(a);
+        let mut reflector_pixels = 0;
+        // rows in chunks: each chunk's rows in parallel, then appended in order
+        const CHUNK: usize = 64;
+        for c0 in (0..height).step_by(CHUNK) {
+            let rows: Vec<RowOut> = (c0..(c0 + CHUNK).min(height))
+                .into_par_iter()
+                .map(row_out)
+                .collect();
+            for r in rows {
+                let remap: Vec<u32> = r
+                    .mats
+                    .iter()
+                    .map(|m| {
+                        *mat_of.entry(m.key()).or_insert_with(|| {
+                            mats.push(*m);
+                            (mats.len() - 1) as u32
+                        })
+                    })
+                    .collect();
+                lobes.extend(r.lobes.into_iter().map(|mut l| {
+                    l.mat = remap[l.mat as usize];
+                    l
+                }));
+                escapes.extend(r.escapes);
+                always.extend(r.always);
+                reflector_pixels += r.reflectors;
+            }
         }
-        // f32 rounding of the stored coefficients is covered by SAFETY (relative 1e-7)
-        // the order of the ashik2 groups inside the cells (a stable sort by the cell
-        // below keeps it)
-        let group_key = |l: &Lobe| {
-            let b = |x: [f32; 3]| x.map(f32::to_bits);
-            (b(l.n), b(l.u), l.nu.to_bits(), l.nv.to_bits())
-        };
-        lobes.sort_by_key(|l| (l.kind, cell_of(d3(l.m)), group_key(l)));
+        if !eligible {
+            return FastIndex {
+                reflector_pixels,
+                ..FastIndex::shade_all(counted)
+            };
+        }
+        lobes.shrink_to_fit();
+        escapes.shrink_to_fit();
+        // by kind, cell, then material (and surface frame): the ashik2 groups below
+        let key = |l: &Lobe| (mats[l.mat as usize].kind, cell_of_code(l.m));
+        lobes.sort_unstable_by_key(|l| {
+            let (k, c) = key(l);
+            (k as u64) << 48 | (c as u64) << 32 | l.mat as u64
+        });
         let mut cells = build_cells(
-            &mut lobes,
-            |l| d3(l.m),
-            |l| l.kind,
+            &lobes,
+            |l| oct_decode(l.m),
+            key,
             |c, l| {
-                c.k0 = c.k0.max(l.k0 as f64);
+                let mat = &mats[l.mat as usize];
+                c.k0 = c.k0.max(bf16(l.k0));
                 for i in 0..3 {
-                    c.w[i] = c.w[i].max(l.w[i] as f64);
+                    c.w[i] = c.w[i].max(bf16(l.w[i]));
                 }
-                c.kd = c.kd.max(l.kd as f64);
-                c.ks = c.ks.max(l.ks as f64);
-                c.shape = match l.kind {
-                    LobeKind::Ashik => c.shape.min(l.shape as f64),
-                    _ => c.shape.max(l.shape as f64),
+                c.kd = c.kd.max(mat.kd);
+                c.ks = c.ks.max(bf16(l.ks));
+                c.shape = match mat.kind {
+                    LobeKind::Ashik => c.shape.min(mat.shape),
+                    _ => c.shape.max(mat.shape),
                 };
             },
         );
@@ -673,38 +824,43 @@ impl FastIndex {
             c.sub_first = subs.len();
             let mut i = c.first;
             while i < c.first + c.count {
-                let key = group_key(&lobes[i]);
+                let mi = lobes[i].mat;
                 let mut j = i;
                 let mut sum = DVec3::ZERO;
-                while j < c.first + c.count && group_key(&lobes[j]) == key {
-                    sum += d3(lobes[j].m);
+                while j < c.first + c.count && lobes[j].mat == mi {
+                    sum += oct_decode(lobes[j].m);
                     j += 1;
                 }
-                let centre = sum.try_normalize().unwrap_or(d3(lobes[i].m));
-                let mut g = lobes[i];
-                g.m = f3(centre);
-                let mut radius = 0.0f64;
-                for l in &lobes[i..j] {
-                    // the angle to the stored (f32) centre, which the bound uses
-                    radius = radius.max(angle(d3(g.m), d3(l.m)));
-                    g.k0 = g.k0.max(l.k0);
-                    for k in 0..3 {
-                        g.w[k] = g.w[k].max(l.w[k]);
-                    }
-                    g.kd = g.kd.max(l.kd);
-                    g.scol = g.scol.max(l.scol);
-                }
-                subs.push(Sub {
-                    lobe: g,
-                    radius,
+                let centre = sum.try_normalize().unwrap_or(oct_decode(lobes[i].m));
+                let mut g = Sub {
+                    mat: mats[mi as usize],
+                    m: centre,
+                    k0: 0.0,
+                    w: DVec3::ZERO,
+                    scol: 0.0,
+                    radius: 0.0,
                     first: i,
                     count: j - i,
-                });
+                };
+                for l in &lobes[i..j] {
+                    g.radius = g.radius.max(angle(centre, oct_decode(l.m)));
+                    g.k0 = g.k0.max(bf16(l.k0));
+                    g.w =
+                        g.w.max(DVec3::new(bf16(l.w[0]), bf16(l.w[1]), bf16(l.w[2])));
+                    g.scol = g.scol.max(bf16(l.scol));
+                }
+                subs.push(g);
                 i = j;
             }
             c.sub_count = subs.len() - c.sub_first;
         }
-        let escape_cells = build_cells(&mut escapes, |e| d3(e.1), |_| LobeKind::None, |_, _| {});
+        escapes.sort_unstable_by_key(|e| (cell_of_code(e.1), e.0));
+        let escape_cells = build_cells(
+            &escapes,
+            |e| oct_decode(e.1),
+            |e| (LobeKind::None, cell_of_code(e.1)),
+            |_, _| {},
+        );
         let mut global: [Option<Cell>; 3] = [None, None, None];
         let mut max_radius = 0.0f64;
         for c in &cells {
@@ -723,11 +879,12 @@ impl FastIndex {
         }
         FastIndex {
             eligible: true,
-            reflector_pixels: 0,
+            reflector_pixels,
             global,
             max_radius,
             always,
             lobes,
+            mats,
             cells,
             subs,
             escapes,
@@ -807,19 +964,15 @@ impl FastIndex {
             }
             if c.kind == LobeKind::Ashik {
                 for g in &self.subs[c.sub_first..c.sub_first + c.sub_count] {
-                    let l = &g.lobe;
-                    let w = DVec3::new(l.w[0] as f64, l.w[1] as f64, l.w[2] as f64);
-                    let wide = ashik_lobe(l, s, half + g.radius, true);
-                    let b = SAFETY * (l.k0 as f64 + lum(w * sky) + e * (l.kd as f64 + wide));
+                    let wide = ashik_lobe(&g.mat, g.m, g.scol, s, half + g.radius);
+                    let b = SAFETY * (g.k0 + lum(g.w * sky) + e * (g.mat.kd + wide));
                     if b <= threshold {
                         continue;
                     }
                     for l in &self.lobes[g.first..g.first + g.count] {
-                        let w = DVec3::new(l.w[0] as f64, l.w[1] as f64, l.w[2] as f64);
-                        let b = SAFETY
-                            * (l.k0 as f64
-                                + lum(w * sky)
-                                + e * (l.kd as f64 + ashik_lobe(l, s, half, false)));
+                        let w = DVec3::new(bf16(l.w[0]), bf16(l.w[1]), bf16(l.w[2]));
+                        let lobe = ashik_lobe(&g.mat, oct_decode(l.m), bf16(l.scol), s, half);
+                        let b = SAFETY * (bf16(l.k0) + lum(w * sky) + e * (g.mat.kd + lobe));
                         if b > threshold {
                             out.push(l.pixel);
                         }
@@ -828,17 +981,10 @@ impl FastIndex {
                 continue;
             }
             for l in &self.lobes[c.first..c.first + c.count] {
-                let w = DVec3::new(l.w[0] as f64, l.w[1] as f64, l.w[2] as f64);
-                let a = angle(s, d3(l.m));
-                let b = bound(
-                    l.kind,
-                    l.k0 as f64,
-                    w,
-                    l.kd as f64,
-                    l.ks as f64,
-                    l.shape as f64,
-                    a,
-                );
+                let mat = &self.mats[l.mat as usize];
+                let w = DVec3::new(bf16(l.w[0]), bf16(l.w[1]), bf16(l.w[2]));
+                let a = angle(s, oct_decode(l.m));
+                let b = bound(mat.kind, bf16(l.k0), w, mat.kd, bf16(l.ks), mat.shape, a);
                 if b > threshold {
                     out.push(l.pixel);
                 }
@@ -850,7 +996,7 @@ impl FastIndex {
                 continue;
             }
             for &(p, d) in &self.escapes[c.first..c.first + c.count] {
-                if angle(s, d3(d)) <= half + MARGIN {
+                if angle(s, oct_decode(d)) <= half + MARGIN {
                     out.push(p);
                 }
             }

@@ -26,13 +26,14 @@ impl GroupMap {
     pub fn new(v: &Variant, specs: &[GroupSpec]) -> (GroupMap, Vec<String>) {
         let scene = &v.renderer.scene;
         let n = v.records.width * v.records.height;
-        let per = v.records.samples;
+        let mut recs = Vec::new();
         let groups = object_groups(scene, specs);
         let of_object = |obj: usize| groups.get(obj).copied().unwrap_or(NONE);
         let mut pixel_group = vec![NONE; n];
         let mut pixels = vec![0usize; specs.len()];
         for (p, g) in pixel_group.iter_mut().enumerate() {
-            let r = &v.records.records[p * per];
+            v.records_of(p, &mut recs);
+            let r = &recs[0];
             if r.obj < u32::MAX - 1 {
                 *g = of_object(r.obj as usize);
                 if *g != NONE {

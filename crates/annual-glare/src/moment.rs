@@ -63,7 +63,7 @@ pub fn render(
     let ev = evalglare_rs::io::eval_view(&cfg.view).map_err(|e| StudyError::View(e.to_string()))?;
     let geom = evalglare_rs::reflected::ReflectedGeometry::new(&ev, cfg.width, cfg.height);
     for v in &study.variants {
-        let rgb = rtrace_rs::annual::shade(&v.renderer, &v.records, &ss);
+        let rgb = v.shade_all(&ss);
         let mut pic = rad_picture::Picture::new(cfg.width, cfg.height);
         pic.header.push_line(format!(
             "annual-glare -at {month} {day} {}{:02}:{:02}: variant {}",

@@ -73,8 +73,12 @@ pub struct StudyConfig {
     /// Weather-driven skies (gendaylit's Perez sky from a weather file) instead of
     /// gensky's; the daylight steps stay those of gensky's sun above the horizon.
     pub weather: Option<Arc<crate::weather::WeatherSky>>,
-    /// Refuse a study whose traced view would take more than this (MB).
+    /// Refuse a study whose traced view would take more than this (MB); a view whose
+    /// stored hits would take more is run compact ([`Variant::compact`]) when that fits.
     pub max_memory_mb: u64,
+    /// Keep no hits (trace a pixel again when a step shades it) even when they would fit
+    /// (-compact).
+    pub compact: bool,
 }
 
 impl StudyConfig {
@@ -97,6 +101,7 @@ impl StudyConfig {
             render: rtrace_rs::rpict::rpict_render_defaults(),
             weather: None,
             max_memory_mb: available_memory_mb(),
+            compact: false,
         }
     }
 
@@ -248,6 +253,91 @@ pub struct Variant {
     pub counted: Vec<bool>,
     /// Which pixels to shade at a step (the fast path's index).
     pub fast: crate::fastpath::FastIndex,
+    /// Compact: `records` holds no hits and no solid angles (only the view's size); a
+    /// pixel that a step shades is traced again from this view (the same ray and the same
+    /// hit: tracing a primary ray is deterministic), its solid angle computed again, and
+    /// only the hits of the pixels shaded at every step are kept.
+    pub compact: Option<CompactHits>,
+}
+
+/// The view of a compact variant and the hits it keeps.
+pub struct CompactHits {
+    pub view: rad_picture::View,
+    /// The pixels whose hits are kept (sorted), and their hits.
+    kept_pixels: Vec<u32>,
+    kept: Vec<annual::HitRecord>,
+}
+
+impl Variant {
+    /// The records (sub-samples) of pixel `p`, into `out`.
+    pub fn records_of(&self, p: usize, out: &mut Vec<annual::HitRecord>) {
+        out.clear();
+        let r = &self.records;
+        match &self.compact {
+            None => out.extend_from_slice(&r.records[p * r.samples..(p + 1) * r.samples]),
+            Some(c) => match c.kept_pixels.binary_search(&(p as u32)) {
+                Ok(i) => out.push(c.kept[i]),
+                Err(_) => out.push(annual::trace_record(
+                    &self.renderer,
+                    &c.view,
+                    r.width,
+                    r.height,
+                    1,
+                    p % r.width,
+                    p / r.width,
+                    0,
+                )),
+            },
+        }
+    }
+
+    /// The solid angle (sr) of pixel `p`.
+    pub fn solid_angle(&self, p: usize) -> f64 {
+        let r = &self.records;
+        match &self.compact {
+            None => r.solid_angle[p],
+            Some(c) => {
+                rad_picture::pixel_solid_angle(&c.view, r.width, r.height, p % r.width, p / r.width)
+            }
+        }
+    }
+
+    /// Shade pixel `p` with a prepared tracer (`buf` for its records).
+    pub fn shade_pixel(
+        &self,
+        tr: &mut rtrace_rs::renderer::Tracer,
+        p: usize,
+        buf: &mut Vec<annual::HitRecord>,
+    ) -> DVec3 {
+        if self.compact.is_none() {
+            return annual::shade_pixel(tr, &self.records, p);
+        }
+        self.records_of(p, buf);
+        annual::shade_pixel_records(tr, buf, p)
+    }
+
+    /// Every pixel shaded for one sun and sky ([`annual::shade`]), mapped by `f` (rows
+    /// from the top).
+    pub fn shade_all_map<T: Send>(&self, ss: &SunSky, f: impl Fn(DVec3) -> T + Sync) -> Vec<T> {
+        let w = self.records.width;
+        let sun = annual::sun_sources(&self.renderer, ss);
+        (0..self.records.height)
+            .into_par_iter()
+            .flat_map_iter(|row| {
+                let mut t = self.renderer.tracer(row as u64 + 1);
+                annual::apply_sun(&mut t, &sun, ss);
+                let mut buf = Vec::new();
+                (row * w..(row + 1) * w)
+                    .map(|p| f(self.shade_pixel(&mut t, p, &mut buf)))
+                    .collect::<Vec<T>>()
+            })
+            .collect()
+    }
+
+    /// Every pixel shaded for one sun and sky (rows from the top).
+    pub fn shade_all(&self, ss: &SunSky) -> Vec<DVec3> {
+        self.shade_all_map(ss, |c| c)
+    }
 }
 
 /// The machine's available memory (MemAvailable of /proc/meminfo) in MB, 16 GB where it
@@ -268,6 +358,11 @@ pub fn available_memory_mb() -> u64 {
 pub fn memory_per_pixel(samples: usize) -> u64 {
     let rec = std::mem::size_of::<annual::HitRecord>() as u64;
     samples as u64 * (rec + crate::fastpath::BYTES_PER_RECORD) + 8 + 1 + 8 + 4
+}
+
+/// [`memory_per_pixel`] of a compact variant: the index entry, mask, the maps.
+pub fn memory_per_pixel_compact(samples: usize) -> u64 {
+    samples as u64 * crate::fastpath::BYTES_PER_RECORD + 1 + 8 + 4
 }
 
 /// Load each variant's scene (with the annual sun) into a renderer of `config`'s options.
@@ -326,6 +421,13 @@ impl Study {
     /// The checks made before anything is loaded: resolution, -ab, the memory the traced
     /// view would take (`variants` of them), the mask's size.
     pub fn check(config: &StudyConfig, variants: usize) -> Result<(), StudyError> {
+        Self::storage(config, variants).map(|_| ())
+    }
+
+    /// [`Study::check`], and whether the hits are kept (false) or the view runs compact
+    /// (true: -compact, or the stored hits would not fit in the memory limit and the
+    /// compact index does).
+    pub fn storage(config: &StudyConfig, variants: usize) -> Result<bool, StudyError> {
         let (w, h) = (config.width, config.height);
         if w == 0 || h == 0 || w > 8192 || h > 8192 {
             return Err(StudyError::Resolution(w, h));
@@ -334,8 +436,15 @@ impl Study {
             return Err(StudyError::Ambient(config.render.ambounce));
         }
         // what the traced view and its index take per pixel, checked before allocating
-        let need = memory_per_pixel(1) * (w * h) as u64 * variants.max(1) as u64;
+        let pixels = (w * h) as u64 * variants.max(1) as u64;
         let limit = config.max_memory_mb.saturating_mul(1 << 20);
+        let full = memory_per_pixel(1) * pixels;
+        let compact = config.compact || full > limit;
+        let need = if compact {
+            memory_per_pixel_compact(1) * pixels
+        } else {
+            full
+        };
         if need > limit {
             return Err(StudyError::Memory {
                 width: w,
@@ -353,7 +462,7 @@ impl Study {
                 });
             }
         }
-        Ok(())
+        Ok(compact)
     }
 
     /// Trace the view of `config` in scenes already loaded ([`load_scenes`], one renderer
@@ -363,26 +472,59 @@ impl Study {
         scenes: &[Vec<String>],
         renderers: &[Arc<Renderer>],
     ) -> Result<Study, StudyError> {
-        Self::check(&config, scenes.len())?;
+        let compact = Self::storage(&config, scenes.len())?;
         let (w, h) = (config.width, config.height);
         let mut variants = Vec::new();
         for (i, (files, renderer)) in scenes.iter().zip(renderers).enumerate() {
             let renderer = Arc::clone(renderer);
-            let records = annual::trace_view(&renderer, &config.view, w, h, 1);
-            let counted = (0..w * h)
-                .map(|p| {
-                    let in_mask = config
-                        .mask
-                        .as_ref()
-                        .is_none_or(|m| m.get(p).copied().unwrap_or(false));
-                    // obj < u32::MAX - 1: the primary ray hit a surface of the scene
-                    let surface = records.records[p * records.samples..(p + 1) * records.samples]
-                        .iter()
-                        .any(|r| r.obj < u32::MAX - 1);
-                    in_mask && (config.direct || surface)
-                })
-                .collect::<Vec<bool>>();
-            let fast = crate::fastpath::FastIndex::build(&renderer, &records, &counted);
+            let in_mask = |p: usize| {
+                config
+                    .mask
+                    .as_ref()
+                    .is_none_or(|m| m.get(p).copied().unwrap_or(false))
+            };
+            // obj < u32::MAX - 1: the primary ray hit a surface of the scene
+            let surface = |r: &annual::HitRecord| r.obj < u32::MAX - 1;
+            let (records, counted, fast, compact) = if compact {
+                let view = &config.view;
+                let trace =
+                    |p: usize| annual::trace_record(&renderer, view, w, h, 1, p % w, p / w, 0);
+                let counted: Vec<bool> = (0..w * h)
+                    .into_par_iter()
+                    .map(|p| in_mask(p) && (config.direct || surface(&trace(p))))
+                    .collect();
+                let records_of = |p: usize, out: &mut Vec<annual::HitRecord>| {
+                    out.clear();
+                    out.push(trace(p));
+                };
+                let fast =
+                    crate::fastpath::FastIndex::build_from(&renderer, w, h, &records_of, &counted);
+                let kept_pixels = fast.always.clone();
+                let kept = kept_pixels.par_iter().map(|&p| trace(p as usize)).collect();
+                let records = ViewRecords {
+                    width: w,
+                    height: h,
+                    samples: 1,
+                    records: Vec::new(),
+                    solid_angle: Vec::new(),
+                };
+                let c = CompactHits {
+                    view: view.clone(),
+                    kept_pixels,
+                    kept,
+                };
+                (records, counted, fast, Some(c))
+            } else {
+                let records = annual::trace_view(&renderer, &config.view, w, h, 1);
+                let counted = (0..w * h)
+                    .map(|p| {
+                        let rs = &records.records[p * records.samples..(p + 1) * records.samples];
+                        in_mask(p) && (config.direct || rs.iter().any(surface))
+                    })
+                    .collect::<Vec<bool>>();
+                let fast = crate::fastpath::FastIndex::build(&renderer, &records, &counted);
+                (records, counted, fast, None)
+            };
             variants.push(Variant {
                 name: if i == 0 {
                     "design".into()
@@ -394,6 +536,7 @@ impl Study {
                 records,
                 counted,
                 fast,
+                compact,
             });
         }
         Ok(Study { config, variants })
@@ -404,9 +547,18 @@ impl Study {
     pub fn shade_step(&self, variant: usize, step: &TimeStep) -> Option<(Vec<DVec3>, f64)> {
         let (ss, _) = self.config.step_sun_sky(step)?;
         let v = self.variants.get(variant)?;
-        let rgb = annual::shade(&v.renderer, &v.records, &ss);
+        let rgb = v.shade_all(&ss);
         let sr = self.over_threshold(v, &rgb).map(|(_, s)| s).sum::<f64>();
         Some((rgb, sr))
+    }
+
+    /// The luminance (cd/m2) of every pixel of a variant at one step (None at night).
+    pub fn luminance_step(&self, variant: usize, step: &TimeStep) -> Option<Vec<f64>> {
+        let (ss, _) = self.config.step_sun_sky(step)?;
+        let v = self.variants.get(variant)?;
+        Some(v.shade_all_map(&ss, |c| {
+            rad_picture::luminance([c.x as f32, c.y as f32, c.z as f32])
+        }))
     }
 
     /// The counted pixels over threshold at one sun and sky, shading only the pixels that
@@ -447,12 +599,13 @@ impl Study {
                 let mut tr = v.renderer.tracer(1);
                 annual::apply_sun(&mut tr, sun, ss);
                 let mut out = Vec::new();
+                let mut buf = Vec::new();
                 for &p in chunk {
                     let p = p as usize;
-                    let c = annual::shade_pixel(&mut tr, &v.records, p);
+                    let c = v.shade_pixel(&mut tr, p, &mut buf);
                     let l = rad_picture::luminance([c.x as f32, c.y as f32, c.z as f32]);
                     if l > t {
-                        out.push((p, v.records.solid_angle[p], l));
+                        out.push((p, v.solid_angle(p), l));
                     }
                 }
                 out
@@ -469,7 +622,7 @@ impl Study {
 
     /// [`Study::step_over`] shading every pixel of the view.
     pub fn step_all(&self, v: &Variant, ss: &SunSky) -> StepGlare {
-        let rgb = annual::shade(&v.renderer, &v.records, ss);
+        let rgb = v.shade_all(ss);
         let pixels: Vec<(usize, f64)> = self.over_threshold(v, &rgb).collect();
         let luminances: Vec<f64> = pixels
             .iter()
@@ -501,7 +654,7 @@ impl Study {
         rgb.iter().enumerate().filter_map(move |(i, c)| {
             let keep = v.counted.get(i).copied().unwrap_or(false);
             let l = rad_picture::luminance([c.x as f32, c.y as f32, c.z as f32]);
-            (keep && l > t).then(|| (i, v.records.solid_angle[i]))
+            (keep && l > t).then(|| (i, v.solid_angle(i)))
         })
     }
 

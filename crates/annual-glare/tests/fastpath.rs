@@ -2,7 +2,8 @@
 //! ashik2 in several orientations, a glass facade, a mirror, a patterned surface, the
 //! fixture's PV array) and rendering options (-st 0: ashik2 and metal sample their lobes;
 //! -dr 0: the mirror makes no virtual suns and its reflection sees the sun itself; -dj:
-//! jittered sun samples), the maps of a study are equal bit for bit.
+//! jittered sun samples), the maps of a study are equal bit for bit; and so are those of
+//! the compact store (no hits kept, each shaded pixel traced again, -compact).
 
 use annual_glare::study::{RunOptions, Study, StudyConfig};
 use gensky_rs::Site;
@@ -48,7 +49,20 @@ tinted polygon box 0 0 12 16 10 0 18 10 0 18 10 2 16 10 2
 /// A study at 20-minute steps; `threshold` lower than the paper's puts more pixels near
 /// it, where a bound that was not conservative would show.
 fn study(scene: &str, vopts: &str, render: &str, res: usize, threshold: f64) -> Study {
+    study_stored(scene, vopts, render, res, threshold, false)
+}
+
+/// [`study`] keeping no hits when `compact` (every shaded pixel traced again).
+fn study_stored(
+    scene: &str,
+    vopts: &str,
+    render: &str,
+    res: usize,
+    threshold: f64,
+    compact: bool,
+) -> Study {
     let mut cfg = StudyConfig::new(view(vopts), res, res);
+    cfg.compact = compact;
     cfg.threshold = threshold;
     cfg.site = Site::from_degrees(40.0, 105.0, 105.0);
     cfg.schedule = annual_glare::schedule::Schedule::new(20).unwrap();
@@ -159,4 +173,93 @@ fn pv_array_fisheye_and_tilted_views_fast_equals_allpix() {
         let (srh, _) = compare(&s, &DAYS);
         assert!(srh > 0.0, "{vopts}: glare on these days");
     }
+}
+
+/// The maps of one day as the run gives them (temporal, pixel hours, sr-h, irradiance,
+/// hazard), to compare two runs bit for bit.
+type DayMaps = (Vec<f64>, Vec<f64>, f64, (f64, f64), [f64; 3]);
+fn day_maps(s: &Study, day: usize, shade_all: bool) -> DayMaps {
+    let spd = s.config.schedule.steps_per_day() as usize;
+    let r = s
+        .run(&RunOptions {
+            steps: Some(day * spd..(day + 1) * spd),
+            shade_all,
+            ..RunOptions::default()
+        })
+        .unwrap();
+    let m = &r.maps[0];
+    (
+        m.temporal_map().to_vec(),
+        m.pixel_hours_map().to_vec(),
+        m.total_sr_hours(),
+        m.peak_irradiance(),
+        m.hazard_hours(),
+    )
+}
+
+#[test]
+fn compact_store_equals_stored_hits_and_allpix() {
+    let (_d, f) = site_file();
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let pv = repo
+        .join("fixtures/annual/pv_array.rad")
+        .to_string_lossy()
+        .into_owned();
+    let cases = [
+        // the fallback (virtual suns: every pixel shaded, each traced again)
+        (f.as_str(), SITE_VIEW, "-ab 0", 24, 5000.0),
+        // the fast path with sampled lobes (escaping rays) and a patterned surface
+        (f.as_str(), SITE_VIEW, "-ab 0 -dr 0 -st 0", 32, 5000.0),
+        (
+            pv.as_str(),
+            "-vta -vp -15 6.7 8 -vd 15 0 -7 -vu 0 0 1 -vh 180 -vv 180",
+            "-ab 0 -dj 0",
+            40,
+            30_000.0,
+        ),
+    ];
+    for (scene, vopts, render, res, t) in cases {
+        let full = study_stored(scene, vopts, render, res, t, false);
+        let compact = study_stored(scene, vopts, render, res, t, true);
+        assert!(compact.variants[0].compact.is_some() && full.variants[0].compact.is_none());
+        assert_eq!(
+            compact.variants[0].fast.indexed(),
+            full.variants[0].fast.indexed(),
+            "{render}: the same index"
+        );
+        let mut srh = 0.0;
+        for d in [79, 171, 354] {
+            let a = day_maps(&full, d, true);
+            assert!(
+                day_maps(&compact, d, false) == a,
+                "{render}: day {d}, compact fast path"
+            );
+            assert!(
+                day_maps(&compact, d, true) == a,
+                "{render}: day {d}, compact -allpix"
+            );
+            srh += a.2;
+        }
+        assert!(srh > 0.0, "{render}: glare on these days");
+    }
+}
+
+#[test]
+fn compact_store_is_chosen_when_the_hits_do_not_fit() {
+    // 96 x 96 pixels: 1.73 MB stored, 0.40 MB compact (memory_per_pixel and
+    // memory_per_pixel_compact: 197 and 45 bytes a pixel)
+    let (_d, f) = site_file();
+    let px = 96 * 96;
+    assert_eq!(annual_glare::study::memory_per_pixel(1) * px, 1_815_552);
+    assert_eq!(
+        annual_glare::study::memory_per_pixel_compact(1) * px,
+        414_720
+    );
+    let mut cfg = StudyConfig::new(view(SITE_VIEW), 96, 96);
+    cfg.max_memory_mb = 1;
+    let s = Study::new(cfg.clone(), &[vec![f.clone()]]).unwrap();
+    assert!(s.variants[0].compact.is_some());
+    cfg.max_memory_mb = 2;
+    let s = Study::new(cfg, &[vec![f]]).unwrap();
+    assert!(s.variants[0].compact.is_none());
 }

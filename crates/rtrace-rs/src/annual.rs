@@ -123,56 +123,13 @@ pub fn trace_view(
 ) -> ViewRecords {
     let n = n.max(1);
     let per = n * n;
-    let scene = &ren.scene;
     let records: Vec<HitRecord> = (0..height)
         .into_par_iter()
         .flat_map_iter(|row| {
             let mut out = Vec::with_capacity(width * per);
             for col in 0..width {
                 for k in 0..per {
-                    let (sx, sy) = ((k % n) as f64 + 0.5, (k / n) as f64 + 0.5);
-                    let x = (col as f64 + sx / n as f64) / width as f64;
-                    let y = 1.0 - (row as f64 + sy / n as f64) / height as f64;
-                    out.push(match view.ray(x, y) {
-                        None => HitRecord {
-                            org: DVec3::ZERO,
-                            dir: DVec3::ZERO,
-                            obj: NO_RAY,
-                            rot: 0.0,
-                            rop: DVec3::ZERO,
-                            ron: DVec3::ZERO,
-                            rod: 0.0,
-                            uv: [0.0; 2],
-                            modifier: -1,
-                            material: -1,
-                        },
-                        Some((o, d)) => {
-                            let mut r = ren.primary_ray(o, d, 0.0);
-                            let hit = scene.intersect(&mut r);
-                            let obj = match (hit, r.ro) {
-                                (true, HitObj::Obj(i)) => i,
-                                _ => NO_HIT,
-                            };
-                            let (modifier, material) = if obj < NO_RAY {
-                                let ob = &scene.objects[obj as usize];
-                                (ob.modifier, ob.material)
-                            } else {
-                                (-1, -1)
-                            };
-                            HitRecord {
-                                org: o,
-                                dir: d,
-                                obj,
-                                rot: r.rot,
-                                rop: r.rop,
-                                ron: r.ron,
-                                rod: r.rod,
-                                uv: r.uv,
-                                modifier,
-                                material,
-                            }
-                        }
-                    });
+                    out.push(trace_record(ren, view, width, height, n, col, row, k));
                 }
             }
             out
@@ -191,6 +148,67 @@ pub fn trace_view(
         samples: per,
         records,
         solid_angle,
+    }
+}
+
+/// The record of sub-sample `k` (of `n x n`) of pixel (`col`, `row`) of [`trace_view`]:
+/// the same ray and the same hit every time (tracing a primary ray is deterministic), so
+/// a caller that keeps no records can trace a pixel again when it needs it.
+#[allow(clippy::too_many_arguments)]
+pub fn trace_record(
+    ren: &Renderer,
+    view: &rad_picture::View,
+    width: usize,
+    height: usize,
+    n: usize,
+    col: usize,
+    row: usize,
+    k: usize,
+) -> HitRecord {
+    let n = n.max(1);
+    let scene = &ren.scene;
+    let (sx, sy) = ((k % n) as f64 + 0.5, (k / n) as f64 + 0.5);
+    let x = (col as f64 + sx / n as f64) / width as f64;
+    let y = 1.0 - (row as f64 + sy / n as f64) / height as f64;
+    match view.ray(x, y) {
+        None => HitRecord {
+            org: DVec3::ZERO,
+            dir: DVec3::ZERO,
+            obj: NO_RAY,
+            rot: 0.0,
+            rop: DVec3::ZERO,
+            ron: DVec3::ZERO,
+            rod: 0.0,
+            uv: [0.0; 2],
+            modifier: -1,
+            material: -1,
+        },
+        Some((o, d)) => {
+            let mut r = ren.primary_ray(o, d, 0.0);
+            let hit = scene.intersect(&mut r);
+            let obj = match (hit, r.ro) {
+                (true, HitObj::Obj(i)) => i,
+                _ => NO_HIT,
+            };
+            let (modifier, material) = if obj < NO_RAY {
+                let ob = &scene.objects[obj as usize];
+                (ob.modifier, ob.material)
+            } else {
+                (-1, -1)
+            };
+            HitRecord {
+                org: o,
+                dir: d,
+                obj,
+                rot: r.rot,
+                rop: r.rop,
+                ron: r.ron,
+                rod: r.rod,
+                uv: r.uv,
+                modifier,
+                material,
+            }
+        }
     }
 }
 
@@ -299,12 +317,21 @@ pub fn record_seed(p: usize, k: usize) -> u64 {
 /// [`record_seed`]); the mean of the sub-samples.
 pub fn shade_pixel(t: &mut crate::renderer::Tracer, rec: &ViewRecords, p: usize) -> Color {
     let per = rec.samples;
+    shade_pixel_records(t, &rec.records[p * per..(p + 1) * per], p)
+}
+
+/// [`shade_pixel`] of pixel `p` whose records (its sub-samples) the caller holds.
+pub fn shade_pixel_records(
+    t: &mut crate::renderer::Tracer,
+    records: &[HitRecord],
+    p: usize,
+) -> Color {
     let mut sum = Color::ZERO;
-    for k in 0..per {
+    for (k, r) in records.iter().enumerate() {
         t.rng = crate::renderer::Rng::new(record_seed(p, k));
-        sum += shade_record(t, &rec.records[p * per + k]);
+        sum += shade_record(t, r);
     }
-    sum / per as f64
+    sum / records.len().max(1) as f64
 }
 
 /// A tracer's sources for a probe without any light source (see [`probe_record`]).
@@ -326,9 +353,19 @@ pub fn probe_record(
     p: usize,
     k: usize,
 ) -> (Color, u64) {
+    probe_hit(t, &rec.records[p * rec.samples + k], p, k)
+}
+
+/// [`probe_record`] of record `k` of pixel `p` that the caller holds.
+pub fn probe_hit(
+    t: &mut crate::renderer::Tracer,
+    rec: &HitRecord,
+    p: usize,
+    k: usize,
+) -> (Color, u64) {
     t.rng = crate::renderer::Rng::new(record_seed(p, k));
     let n0 = t.nrays;
-    let c = shade_record(t, &rec.records[p * rec.samples + k]);
+    let c = shade_record(t, rec);
     (c, t.nrays - n0)
 }
 
