@@ -20,10 +20,9 @@ pub struct GlareMaps {
     height: usize,
     /// Solid angle over threshold (sr), `days x steps_per_day`, row = day of year.
     temporal: Vec<f64>,
-    /// Hours over threshold per pixel, row-major from the top of the view
-    /// (`pixel_steps` x the step length).
-    pixel_hours: Vec<f64>,
-    /// Steps over threshold per pixel.
+    /// Steps over threshold per pixel, row-major from the top of the view (the hours over
+    /// threshold are these times the step length, made when asked for: a large view
+    /// holds 4 bytes a pixel, not 12).
     pixel_steps: Vec<u32>,
     /// The length of a step in hours.
     step_hours: f64,
@@ -63,7 +62,6 @@ impl GlareMaps {
             width,
             height,
             temporal: vec![0.0; 365 * steps_per_day],
-            pixel_hours: vec![0.0; width * height],
             pixel_steps: vec![0; width * height],
             step_hours: f64::from(schedule.step_minutes()) / 60.0,
             daylight: vec![false; 365 * steps_per_day],
@@ -83,7 +81,6 @@ impl GlareMaps {
         for (pixel, solid_angle) in over {
             if let Some(n) = self.pixel_steps.get_mut(pixel) {
                 *n += 1;
-                self.pixel_hours[pixel] = *n as f64 * self.step_hours;
                 omega += solid_angle;
             }
         }
@@ -122,7 +119,6 @@ impl GlareMaps {
         }
         for (i, &n) in other.pixel_steps.iter().enumerate() {
             self.pixel_steps[i] += n;
-            self.pixel_hours[i] = self.pixel_steps[i] as f64 * self.step_hours;
         }
         for k in 0..3 {
             self.hazard_steps[k] += other.hazard_steps[k];
@@ -219,8 +215,9 @@ impl GlareMaps {
     }
 
     /// The whole spatial map, hours per pixel, rows from the top.
-    pub fn pixel_hours_map(&self) -> &[f64] {
-        &self.pixel_hours
+    pub fn pixel_hours_map(&self) -> Vec<f64> {
+        let h = self.step_hours;
+        self.pixel_steps.iter().map(|&n| n as f64 * h).collect()
     }
 
     /// Serialise (the checkpoint format): a line of sizes and the total, then the
@@ -247,8 +244,8 @@ impl GlareMaps {
         for d in &self.daylight {
             out.push_str(if *d { "1\n" } else { "0\n" });
         }
-        for v in &self.pixel_hours {
-            let _ = writeln!(out, "{v:e}");
+        for &n in &self.pixel_steps {
+            let _ = writeln!(out, "{:e}", n as f64 * self.step_hours);
         }
     }
 
@@ -296,12 +293,9 @@ impl GlareMaps {
         for i in 0..self.daylight.len() {
             self.daylight[i] = num("daylight")? != 0.0;
         }
-        for i in 0..self.pixel_hours.len() {
-            self.pixel_hours[i] = num("pixel")?;
-        }
         let h = self.step_hours;
-        for (n, &v) in self.pixel_steps.iter_mut().zip(&self.pixel_hours) {
-            *n = (v / h).round().max(0.0) as u32;
+        for i in 0..self.pixel_steps.len() {
+            self.pixel_steps[i] = (num("pixel")? / h).round().max(0.0) as u32;
         }
         Ok(())
     }
@@ -325,7 +319,7 @@ impl GlareMaps {
         if col >= self.width || row >= self.height {
             return 0.0;
         }
-        self.pixel_hours[row * self.width + col]
+        self.pixel_steps[row * self.width + col] as f64 * self.step_hours
     }
 
     pub fn width(&self) -> usize {

@@ -1018,7 +1018,11 @@ fn finish(
             .fold(0.0, f64::max)
     };
     let temporal_max = top(&|m| m.temporal_map());
-    let hours_max = top(&|m| m.pixel_hours_map());
+    let hours_max = res
+        .maps
+        .iter()
+        .flat_map(|m| m.pixel_hours_map())
+        .fold(0.0, f64::max);
     let outdir = &s.outdir;
     let mut backgrounds = Vec::new();
     for (k, maps) in res.maps.iter().enumerate() {

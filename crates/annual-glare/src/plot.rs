@@ -277,7 +277,7 @@ pub fn spatial_png(
     scale: Option<f64>,
 ) -> Canvas {
     hours_png(
-        maps.pixel_hours_map(),
+        &maps.pixel_hours_map(),
         maps.width(),
         maps.height(),
         background,
@@ -303,20 +303,26 @@ pub fn hours_png(
     let max = scale.unwrap_or_else(|| hours.iter().cloned().fold(0.0, f64::max));
     // grey background: log luminance between its 1st and 99th decile-ish extremes
     let bg = background.map(|b| {
-        let logs: Vec<f64> = b.iter().map(|&l| (l.max(1e-3)).log10()).collect();
-        let mut sorted = logs.clone();
-        sorted.sort_by(|a, b| a.total_cmp(b));
-        let lo = sorted.get(sorted.len() / 50).copied().unwrap_or(0.0);
-        let hi = sorted.get(sorted.len() * 49 / 50).copied().unwrap_or(1.0);
-        (logs, lo, (hi - lo).max(1e-6))
+        let log = |l: f64| (l.max(1e-3)).log10();
+        // the 2nd and 98th percentiles (as the sorted list's entries), selected in place
+        // on a copy rather than a full sort
+        let mut v: Vec<f64> = b.iter().map(|&l| log(l)).collect();
+        let at = |v: &mut Vec<f64>, i: usize| -> Option<f64> {
+            (i < v.len()).then(|| *v.select_nth_unstable_by(i, |a, b| a.total_cmp(b)).1)
+        };
+        let n = v.len();
+        let lo = at(&mut v, n / 50).unwrap_or(0.0);
+        let hi = at(&mut v, n * 49 / 50).unwrap_or(1.0);
+        drop(v);
+        (log, lo, (hi - lo).max(1e-6))
     });
     for y in 0..h {
         for x in 0..w {
             let i = y * w + x;
             let col = if hours[i] > 0.0 {
                 palette(hours[i] / max)
-            } else if let Some((logs, lo, span)) = &bg {
-                let g = (40.0 + 150.0 * ((logs[i] - lo) / span).clamp(0.0, 1.0)) as u8;
+            } else if let (Some((log, lo, span)), Some(b)) = (&bg, background) {
+                let g = (40.0 + 150.0 * ((log(b[i]) - lo) / span).clamp(0.0, 1.0)) as u8;
                 [g, g, g]
             } else {
                 BLACK

@@ -145,22 +145,25 @@ pub fn steps_csv(study: &Study, records: &[StepRecord]) -> String {
     s
 }
 
-/// Hours over threshold per pixel for each month (12 maps, rows from the top).
-pub fn monthly_hours(study: &Study, records: &[StepRecord]) -> Vec<Vec<f64>> {
+/// Hours over threshold per pixel in month `month` (0-based; rows from the top): one
+/// month at a time, so that a large view holds one map, not twelve.
+pub fn monthly_hours(study: &Study, records: &[StepRecord], month: usize) -> Vec<f64> {
     let n = study.config.width * study.config.height;
-    let mut maps = vec![vec![0.0; n]; 12];
+    let mut map = vec![0.0; n];
     for r in records {
         let Some(step) = study.config.schedule.step(r.index) else {
             continue;
         };
-        let m = (step.month as usize).clamp(1, 12) - 1;
+        if (step.month as usize).clamp(1, 12) - 1 != month {
+            continue;
+        }
         for &(p, _, _) in &r.pixels {
-            if let Some(h) = maps[m].get_mut(p as usize) {
+            if let Some(h) = map.get_mut(p as usize) {
                 *h += step.hours;
             }
         }
     }
-    maps
+    map
 }
 
 /// The directly visible sun of a variant: (sr-h, hours). A step counts when the sun's
@@ -245,24 +248,20 @@ pub fn write_all(ctx: &Context) -> Result<String, StudyError> {
                 what: e,
             })
     };
-    let monthly: Vec<Vec<Vec<f64>>> = ctx
+    let month_max = ctx
         .log
         .records
         .iter()
-        .map(|r| monthly_hours(study, r))
-        .collect();
-    let month_max = monthly
-        .iter()
-        .flatten()
-        .flatten()
-        .copied()
+        .flat_map(|r| (0..12).map(move |m| (r, m)))
+        .map(|(r, m)| monthly_hours(study, r, m).into_iter().fold(0.0, f64::max))
         .fold(0.0, f64::max);
     let mut text = String::new();
     let mut summaries = Vec::new();
     for (k, name) in ctx.names.iter().enumerate() {
         let records = &ctx.log.records[k];
         wr(&format!("{name}_steps.csv"), &steps_csv(study, records))?;
-        for (m, hours) in monthly[k].iter().enumerate() {
+        for m in 0..12 {
+            let hours = &monthly_hours(study, records, m);
             let mut pic = rad_picture::Picture::new(w, h);
             pic.header.push_line(format!(
                 "annual-glare: pixel values are hours over threshold in month {}",

@@ -354,15 +354,15 @@ pub fn available_memory_mb() -> u64 {
 }
 
 /// Bytes a variant holds per pixel with `samples` records per pixel: the records, the
-/// fast path's index entry, solid angle, mask, and the maps' per-pixel hours and counts.
+/// fast path's index entry, solid angle, mask, and the maps' per-pixel counts.
 pub fn memory_per_pixel(samples: usize) -> u64 {
     let rec = std::mem::size_of::<annual::HitRecord>() as u64;
-    samples as u64 * (rec + crate::fastpath::BYTES_PER_RECORD) + 8 + 1 + 8 + 4
+    samples as u64 * (rec + crate::fastpath::BYTES_PER_RECORD) + 8 + 1 + 4
 }
 
 /// [`memory_per_pixel`] of a compact variant: the index entry, mask, the maps.
 pub fn memory_per_pixel_compact(samples: usize) -> u64 {
-    samples as u64 * crate::fastpath::BYTES_PER_RECORD + 1 + 8 + 4
+    samples as u64 * crate::fastpath::BYTES_PER_RECORD + 1 + 4
 }
 
 /// Load each variant's scene (with the annual sun) into a renderer of `config`'s options.

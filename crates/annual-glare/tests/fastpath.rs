@@ -246,14 +246,14 @@ fn compact_store_equals_stored_hits_and_allpix() {
 
 #[test]
 fn compact_store_is_chosen_when_the_hits_do_not_fit() {
-    // 96 x 96 pixels: 1.73 MB stored, 0.40 MB compact (memory_per_pixel and
-    // memory_per_pixel_compact: 197 and 45 bytes a pixel)
+    // 96 x 96 pixels: 1.66 MB stored, 0.33 MB compact (memory_per_pixel and
+    // memory_per_pixel_compact: 189 and 37 bytes a pixel)
     let (_d, f) = site_file();
     let px = 96 * 96;
-    assert_eq!(annual_glare::study::memory_per_pixel(1) * px, 1_815_552);
+    assert_eq!(annual_glare::study::memory_per_pixel(1) * px, 1_741_824);
     assert_eq!(
         annual_glare::study::memory_per_pixel_compact(1) * px,
-        414_720
+        340_992
     );
     let mut cfg = StudyConfig::new(view(SITE_VIEW), 96, 96);
     cfg.max_memory_mb = 1;
