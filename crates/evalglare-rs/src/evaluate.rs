@@ -1525,8 +1525,11 @@ fn first_scan_patches(
     let angle_h = f.view.horiz;
     let pdx = (nx as f64 / angle_h * patch_angle).floor() as i64;
     let pdy = (ny as f64 / angle_v * patch_angle).floor() as i64;
-    let nx_patch = (angle_v / patch_angle).floor() as i64 + 1;
-    let ny_patch = (angle_h / patch_angle).floor() as i64 + 1;
+    // A patch angle far below a pixel would make more patches than pixels (3.06 allocates
+    // them all); each side of the grid is capped at the picture's larger side.
+    let cap = nx.max(ny) as f64 + 1.0;
+    let nx_patch = (angle_v / patch_angle).floor().min(cap) as i64 + 1;
+    let ny_patch = (angle_h / patch_angle).floor().min(cap) as i64 + 1;
     let y_offset = (pdy as f64 / 2.0).floor() as i64;
     let x_offset = (pdx as f64 / 2.0).floor() as i64;
     let mut ix_offset = 0;

@@ -548,6 +548,13 @@ pub fn parse(args: &[String]) -> Result<Command, OptionError> {
             b'z' => {
                 let angle = c.real(&a)?;
                 let mode = c.int(&a)?;
+                // 3.06 divides by the patch angle and sizes its patch grid from it: a
+                // non-positive angle makes it loop or crash; refused here.
+                if !(angle > 0.0 && angle.is_finite()) {
+                    return Err(OptionError::Unsupported(format!(
+                        "{a}: patch angle must be positive, not {angle}"
+                    )));
+                }
                 o.patch = Some((angle, mode));
             }
             b'Q' => {
