@@ -273,9 +273,20 @@ fn file_name_ok(n: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
-/// A number for a view option: as short as it is exact (Rust's shortest round trip).
-fn num_word(x: f64) -> String {
-    format!("{x:?}")
+/// A view at `vp` looking along `vd`: the entry's other options, then -vp and -vd (the
+/// numbers as short as they are exact: Rust's shortest round trip).
+fn point_view(options: &Option<String>, vp: [f64; 3], vd: [f64; 3]) -> ViewSpec {
+    let mut o = options
+        .as_deref()
+        .map_or(String::new(), |o| format!("{o} "));
+    o.push_str(&format!(
+        "-vp {:?} {:?} {:?} -vd {:?} {:?} {:?}",
+        vp[0], vp[1], vp[2], vd[0], vd[1], vd[2]
+    ));
+    ViewSpec {
+        options: Some(o),
+        file: None,
+    }
 }
 
 /// Every view of the study file, checked: names (unique, usable as folder names), points
@@ -334,7 +345,6 @@ fn views_of(file: &StudyFile, text: &str, name: &str) -> Result<Views, String> {
         }
         Ok(x)
     };
-    let opts = |o: &Option<String>| o.as_deref().map_or(String::new(), |o| format!("{o} "));
     if let Some(list) = &file.view_points {
         if list.get_ref().is_empty() {
             return Err(format!(
@@ -357,20 +367,7 @@ fn views_of(file: &StudyFile, text: &str, name: &str) -> Result<Views, String> {
                     p.name.get_ref()
                 ));
             }
-            let options = format!(
-                "{}-vp {} {} {} -vd {} {} {}",
-                opts(&p.options),
-                num_word(vp[0]),
-                num_word(vp[1]),
-                num_word(vp[2]),
-                num_word(vd[0]),
-                num_word(vd[1]),
-                num_word(vd[2])
-            );
-            let spec = ViewSpec {
-                options: Some(options),
-                file: None,
-            };
+            let spec = point_view(&p.options, vp, vd);
             add(
                 &mut views,
                 &mut places,
@@ -419,20 +416,7 @@ fn views_of(file: &StudyFile, text: &str, name: &str) -> Result<Views, String> {
                 };
                 let (sa, ca) = az.to_radians().sin_cos();
                 let vd = [sa * el.cos(), ca * el.cos(), el.sin()];
-                let options = format!(
-                    "{}-vp {} {} {} -vd {} {} {}",
-                    opts(&r.options),
-                    num_word(vp[0]),
-                    num_word(vp[1]),
-                    num_word(vp[2]),
-                    num_word(vd[0]),
-                    num_word(vd[1]),
-                    num_word(vd[2])
-                );
-                let spec = ViewSpec {
-                    options: Some(options),
-                    file: None,
-                };
+                let spec = point_view(&r.options, vp, vd);
                 let vname = format!("{}_{label}", r.name.get_ref());
                 add(&mut views, &mut places, vname, spec, at(&r.name.span()))?;
             }
