@@ -182,6 +182,96 @@ impl Geometry {
         Some((x + offs).rem_euclid(self.xres as i64) as usize)
     }
 
+    /// The input pixels of rows `y0 ..= y1` and columns `x0 ..= x1`, as pf3.c's dobox,
+    /// dogauss and dothresh walk them: rows above the picture are skipped and the first
+    /// row below it ends the walk; `row(y)` may skip a row, end the walk, or give what
+    /// `pixel` needs of it; columns wrap as [`Geometry::column`] says (or are skipped);
+    /// `pixel(state, x, column)` may end its row ([`Step::Stop`]).
+    #[inline(always)]
+    fn walk<R>(
+        &self,
+        (y0, y1): (i64, i64),
+        (x0, x1): (i64, i64),
+        mut row: impl FnMut(i64) -> Step<R>,
+        mut pixel: impl FnMut(&R, i64, usize) -> Step<()>,
+    ) {
+        let mut y = y0;
+        while y <= y1 {
+            if y < 0 {
+                y += 1;
+                continue;
+            }
+            if y >= self.yres as i64 {
+                break;
+            }
+            let state = match row(y) {
+                Step::Skip => {
+                    y += 1;
+                    continue;
+                }
+                Step::Stop => break,
+                Step::Take(state) => state,
+            };
+            let mut x = x0;
+            while x <= x1 {
+                if let Some(col) = self.column(x) {
+                    if let Step::Stop = pixel(&state, x, col) {
+                        break;
+                    }
+                }
+                x += 1;
+            }
+            y += 1;
+        }
+    }
+
+    /// The input pixels under output pixel (`c`, `r`), centred on input (`xcent`,
+    /// `ycent`): pf3.c's box of dobox and dothresh, the pixels whose centre offset
+    /// from the output pixel's, in output pixels, is in [-0.5, 0.5) on both axes.
+    /// `row(y)` gives what `pixel` needs of input scanline `y`.
+    #[inline(always)]
+    fn walk_box<R>(
+        &self,
+        (xcent, ycent): (i64, i64),
+        (c, r): (i32, i32),
+        mut row: impl FnMut(i64) -> R,
+        mut pixel: impl FnMut(&R, i64, usize),
+    ) {
+        let y_off = -0.5 - r as f64;
+        let x_off = -0.5 - c as f64;
+        // 6.0a: `y_r*y - (r+.5)` computed as y*y_r + (-0.5-r), the same number
+        let offset = |v: i64, scale: f64, off: f64, cent: i64| {
+            let d = if scale < 1.0 {
+                v as f64 * scale + off
+            } else {
+                (v - cent) as f64
+            };
+            if d < -0.5 {
+                Step::Skip
+            } else if d >= 0.5 {
+                Step::Stop
+            } else {
+                Step::Take(())
+            }
+        };
+        self.walk(
+            (ycent + 1 - self.ybrad as i64, ycent + self.ybrad as i64),
+            (xcent + 1 - self.xbrad as i64, xcent + self.xbrad as i64),
+            |y| match offset(y, self.y_r, y_off, ycent) {
+                Step::Take(()) => Step::Take(row(y)),
+                Step::Skip => Step::Skip,
+                Step::Stop => Step::Stop,
+            },
+            |state, x, col| {
+                let step = offset(x, self.x_c, x_off, xcent);
+                if let Step::Take(()) = step {
+                    pixel(state, x, col);
+                }
+                step
+            },
+        );
+    }
+
     /// pf3.c's dobox: the mean of the input pixels under output pixel (`c`, `r`), centred
     /// on input (`xcent`, `ycent`). `row(y)` gives input scanline `y`.
     pub fn box_filter<'a>(
@@ -194,59 +284,13 @@ impl Geometry {
     ) -> Pixel {
         let mut wsum = 0i64;
         let mut csum = [0f32; 3];
-        let (xcent, ycent) = (xcent as i64, ycent as i64);
-        let y_off = -0.5 - r as f64;
-        let x_off = -0.5 - c as f64;
-        let mut y = ycent + 1 - self.ybrad as i64;
-        while y <= ycent + self.ybrad as i64 {
-            if y < 0 {
-                y += 1;
-                continue;
+        self.walk_box((xcent as i64, ycent as i64), (c, r), row, |scan, _, col| {
+            wsum += 1;
+            let p = scan[col];
+            for j in 0..3 {
+                csum[j] += p[j];
             }
-            if y >= self.yres as i64 {
-                break;
-            }
-            // 6.0a: `y_r*y - (r+.5)` computed as y*y_r + (-0.5-r), the same number
-            let d = if self.y_r < 1.0 {
-                y as f64 * self.y_r + y_off
-            } else {
-                (y - ycent) as f64
-            };
-            if d < -0.5 {
-                y += 1;
-                continue;
-            }
-            if d >= 0.5 {
-                break;
-            }
-            let scan = row(y);
-            let mut x = xcent + 1 - self.xbrad as i64;
-            while x <= xcent + self.xbrad as i64 {
-                let Some(col) = self.column(x) else {
-                    x += 1;
-                    continue;
-                };
-                let d = if self.x_c < 1.0 {
-                    x as f64 * self.x_c + x_off
-                } else {
-                    (x - xcent) as f64
-                };
-                if d < -0.5 {
-                    x += 1;
-                    continue;
-                }
-                if d >= 0.5 {
-                    break;
-                }
-                wsum += 1;
-                let p = scan[col];
-                for j in 0..3 {
-                    csum[j] += p[j];
-                }
-                x += 1;
-            }
-            y += 1;
-        }
+        });
         if wsum > 1 {
             let f = (1.0 / wsum as f64) as f32;
             for v in &mut csum {
@@ -255,6 +299,14 @@ impl Geometry {
         }
         csum
     }
+}
+
+/// What a window walk does with a row or a pixel: pass it by, stop (the rest of the
+/// row, or the walk), or take it (with what is known of it).
+enum Step<T> {
+    Skip,
+    Stop,
+    Take(T),
 }
 
 /// The Gaussian filter (pfilt -r) and its table (pf3.c's initmask and lookgauss).
@@ -336,24 +388,14 @@ impl Gaussian {
         let (xcent, ycent) = (xcent as i64, ycent as i64);
         let y_off = -0.5 - r as f64;
         let x_off = -0.5 - c as f64;
-        let mut y = ycent - g.yrad as i64;
-        while y <= ycent + g.yrad as i64 {
-            if y < 0 {
-                y += 1;
-                continue;
-            }
-            if y >= g.yres as i64 {
-                break;
-            }
-            let dy = (g.y_r * (y as f64 + 0.5) + y_off) / self.rad;
-            let dy2 = dy * dy;
-            let scan = row(y);
-            let mut x = xcent - g.xrad as i64;
-            while x <= xcent + g.xrad as i64 {
-                let Some(col) = g.column(x) else {
-                    x += 1;
-                    continue;
-                };
+        g.walk(
+            (ycent - g.yrad as i64, ycent + g.yrad as i64),
+            (xcent - g.xrad as i64, xcent + g.xrad as i64),
+            |y| {
+                let dy = (g.y_r * (y as f64 + 0.5) + y_off) / self.rad;
+                Step::Take((dy * dy, row(y)))
+            },
+            |&(dy2, scan), x, col| {
                 let dx = ((x as f64 + 0.5) * g.x_c + x_off) * self.inv_rad;
                 let w = self.look(dx * dx + dy2);
                 wsum += w as f64;
@@ -361,10 +403,9 @@ impl Gaussian {
                 for j in 0..3 {
                     csum[j] += p[j] * w;
                 }
-                x += 1;
-            }
-            y += 1;
-        }
+                Step::Take(())
+            },
+        );
         let f = (1.0 / wsum) as f32;
         for v in &mut csum {
             *v *= f;
@@ -452,53 +493,16 @@ impl Threshold {
                 self.ring_weight[k as usize] += 1;
             }
         }
-        let (xcent, ycent) = (xcent as i64, ycent as i64);
-        let mut y = ycent + 1 - g.ybrad as i64;
-        while y <= ycent + g.ybrad as i64 {
-            if y < 0 {
-                y += 1;
-                continue;
-            }
-            if y >= g.yres as i64 {
-                break;
-            }
-            let d = if g.y_r < 1.0 {
-                g.y_r * y as f64 - (rcent as f64 + 0.5)
-            } else {
-                (y - ycent) as f64
-            };
-            if d < -0.5 {
-                y += 1;
-                continue;
-            }
-            if d >= 0.5 {
-                break;
-            }
-            let mut x = xcent + 1 - g.xbrad as i64;
-            while x <= xcent + g.xbrad as i64 {
-                let Some(col) = g.column(x) else {
-                    x += 1;
-                    continue;
-                };
-                let d = if g.x_c < 1.0 {
-                    g.x_c * x as f64 - (ccent as f64 + 0.5)
-                } else {
-                    (x - xcent) as f64
-                };
-                if d < -0.5 {
-                    x += 1;
-                    continue;
-                }
-                if d >= 0.5 {
-                    break;
-                }
-                let pval = row(y)[col];
+        g.walk_box(
+            (xcent as i64, ycent as i64),
+            (ccent as i32, rcent as i32),
+            |y| (y, row(y)),
+            |&(y, scan), x, col| {
+                let pval = scan[col];
                 let m = self.pick_filter(gauss, bright.of(pval));
                 self.spread(g, gauss, pval, x, y, rcent, ccent, m, out);
-                x += 1;
-            }
-            y += 1;
-        }
+            },
+        );
     }
 
     /// pf3.c's pickfilt: the radius multiplier m for an input pixel of brightness `p0`.
