@@ -167,19 +167,13 @@ impl Geometry {
     /// falls outside and the filter does not wrap.
     #[inline]
     fn column(&self, x: i64) -> Option<usize> {
-        let offs = if x < 0 {
-            self.xres as i64
-        } else if x >= self.xres as i64 {
-            -(self.xres as i64)
-        } else {
-            0
-        };
-        if offs != 0 && !self.wrap {
-            return None;
-        }
-        // a window wider than the picture wraps more than once (6.0a reads outside its
-        // scanline there)
-        Some((x + offs).rem_euclid(self.xres as i64) as usize)
+        wrapped_index(x, self.xres as i64, self.wrap)
+    }
+
+    /// The output pixel `c` of a scanline, wrapped as [`Geometry::column`] wraps.
+    #[inline]
+    fn out_column(&self, c: i64) -> Option<usize> {
+        wrapped_index(c, self.ncols as i64, self.wrap)
     }
 
     /// The input pixels of rows `y0 ..= y1` and columns `x0 ..= x1`, as pf3.c's dobox,
@@ -299,6 +293,25 @@ impl Geometry {
         }
         csum
     }
+}
+
+/// Index `x` of a row of `res` pixels, brought in by one row's width when `wrap` (None
+/// outside the row otherwise).
+#[inline]
+fn wrapped_index(x: i64, res: i64, wrap: bool) -> Option<usize> {
+    let offs = if x < 0 {
+        res
+    } else if x >= res {
+        -res
+    } else {
+        0
+    };
+    if offs != 0 && !wrap {
+        return None;
+    }
+    // a window wider than the picture wraps more than once (6.0a reads outside its
+    // scanline there)
+    Some((x + offs).rem_euclid(res) as usize)
 }
 
 /// What a window walk does with a row or a pixel: pass it by, stop (the rest of the
@@ -463,7 +476,7 @@ impl Threshold {
         let orad = self.orad as i64;
         self.ring_sum.iter_mut().for_each(|v| *v = 0.0);
         self.ring_weight.iter_mut().for_each(|v| *v = 0);
-        let (ncols, nrows) = (g.ncols as i64, g.nrows as i64);
+        let nrows = g.nrows as i64;
         let (ccent, rcent) = (ccent as i64, rcent as i64);
         for r in -orad..=orad {
             if rcent + r < 0 {
@@ -474,22 +487,14 @@ impl Threshold {
             }
             let gscan = &grey[(rcent + r).rem_euclid(grey.len() as i64) as usize];
             for c in -orad..=orad {
-                let cc = ccent + c;
-                let offs = if cc < 0 {
-                    ncols
-                } else if cc >= ncols {
-                    -ncols
-                } else {
-                    0
-                };
-                if offs != 0 && !g.wrap {
+                let Some(col) = g.out_column(ccent + c) else {
                     continue;
-                }
+                };
                 let k = self.ring_index[(c * c + r * r) as usize];
                 if k < 0 {
                     continue;
                 }
-                self.ring_sum[k as usize] += gscan[(cc + offs).rem_euclid(ncols) as usize];
+                self.ring_sum[k as usize] += gscan[col];
                 self.ring_weight[k as usize] += 1;
             }
         }
@@ -643,20 +648,13 @@ impl Threshold {
             let nout = out.len() as i64;
             let scan = &mut out[r.rem_euclid(nout) as usize];
             for c in ccent - ksiz..=ccent + ksiz {
-                let offs = if c < 0 {
-                    ncols
-                } else if c >= ncols {
-                    -ncols
-                } else {
-                    0
-                };
-                if offs != 0 && !g.wrap {
+                let Some(col) = g.out_column(c) else {
                     continue;
-                }
+                };
                 let w = self.weights.get(i).copied().unwrap_or(0.0);
                 i += 1;
                 let f = (norm * w as f64) as f32;
-                let dst = &mut scan[(c + offs).rem_euclid(ncols) as usize];
+                let dst = &mut scan[col];
                 for j in 0..3 {
                     dst[j] += pval[j] * f;
                 }
