@@ -6,16 +6,13 @@
 # counts the solid angle over 30,000 cd/m2 of each picture and compares it with the study's
 # step. The view is a perspective toward the array (more pixels on the panels than the
 # study's fisheye at the same cost). Run from the repository root.
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 R=$RADIANCE_REF_BIN
 export RAYPATH=.:$RADIANCE_REF_LIB
 OUT=$PWD/fixtures/golden/airport
 mkdir -p "$OUT"
 cd fixtures/airport
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
+TMP=$tmp
 SITE="-a 42.93 -o 71.44 -m 75"
 VIEW="-vtv -vp -150 5 41.6 -vd 1 0 -0.16 -vu 0 0 1 -vh 70 -vv 35"
 RES="-x 280 -y 140"

@@ -6,16 +6,13 @@
 # (crates/annual-glare/tests/study.rs) counts the solid angle over 30,000 cd/m2 of each
 # picture with the study's pixel solid angles and compares it with the study's own step.
 # Run from the repository root.
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 R=$RADIANCE_REF_BIN
 export RAYPATH=.:$RADIANCE_REF_LIB
 OUT=$PWD/fixtures/golden/annual-glare
 mkdir -p "$OUT"
 cd fixtures/annual
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
+TMP=$tmp
 
 SITE="-a 40 -o 105 -m 105"
 # the study's views: west of the array and above it, looking at it (perspective and fisheye)

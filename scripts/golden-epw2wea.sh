@@ -8,9 +8,7 @@
 # The inputs: the PVGIS year whole, and damaged 48-hour pieces of it (truncated, 9999 and
 # negative values, wrong field counts, garbage, CRLF, sub-hourly, empty fields...), plus the
 # command-line refusals. Runs in a temporary directory so the messages carry short names.
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 EPW2WEA="$RADIANCE_REF_BIN/epw2wea" SRC="fixtures/weather/pvgis-tmy-45n-8e-2005-2023.epw" \
   OUT="fixtures/golden/epw2wea/cases.jsonl" python3 - <<'PY'
 import json, os, subprocess, tempfile

@@ -6,9 +6,7 @@
 # absolute), peak extraction (-y -Y -x), search radii (-r), smoothing (-s) and checkfiles
 # (-c). crates/evalglare-rs/tests/centres_golden.rs compares every source's pixel count,
 # centre, direction and position index as printed (NAME.cmd: the command, NAME.txt: stdout).
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 export RAYPATH=".:$RADIANCE_REF_LIB"
 R=$RADIANCE_REF_BIN
 G=fixtures/glare
@@ -29,8 +27,7 @@ rm -f /tmp/eg-lum.oct
 # --- reference runs ---------------------------------------------------------------------
 # gold NAME PICTURE OPTIONS...: stdout to NAME.txt, the command to NAME.cmd ("CHECK" among
 # the options: a checkfile in a scratch directory).
-SCR=$(mktemp -d)
-trap 'rm -rf "$SCR"' EXIT
+SCR=$tmp
 gold() {
   local name=$1 pic=$2; shift 2
   local args=() a

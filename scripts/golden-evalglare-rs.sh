@@ -3,9 +3,7 @@
 # made here with the reference rpict/oconv/pcomb) and the reference evalglare's standard
 # output for each option set, with the command line beside it (.cmd) and, for runs with
 # -c, the checkfile (.check.hdr).
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 export RAYPATH=".:$RADIANCE_REF_LIB"
 R=$RADIANCE_REF_BIN
 G=fixtures/glare
@@ -75,7 +73,7 @@ gold reflected-measured $MEASURED -d -b 30000 -x
 # Picture corrections (-m/-M/-N/-O write a corrected picture; only the printed output is a
 # golden, the *.out.hdr files go to a scratch directory), position-index and Guth-cut
 # pictures (-p, -g: the checkfile is the output), filling (-I), -k, -G 1 and -G 3.
-SCR=$(mktemp -d)
+SCR=$tmp
 gold synthetic-clip $G/synthetic-vta.hdr -d -m 1e6 5e4 $SCR/m.out.hdr
 gold synthetic-scale-to-ev $G/synthetic-vta.hdr -d -M 1e6 60000 $SCR/M.out.hdr
 gold synthetic-disk-to-ev $G/synthetic-vta.hdr -d -N 205 130 0.05 60000 $SCR/N.out.hdr

@@ -4,17 +4,14 @@
 # Inputs are made here too (pfilt-downscaled photo, pcomb ramps, an rpict fisheye render).
 # Every case is one line of fixtures/golden/falsecolor-rs/cases.txt: "name|arguments";
 # the exact command that made name.hdr is written to name.cmd.
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 G=fixtures/golden/falsecolor-rs
 SRC=$(cd ../radiance-src && pwd)
 PHOTO=$(cd ../shared/data/measured && pwd)/evalglare-fisheye-2003-11-04.hdr
 FONTDIR=$(cd ../shared/data/radiance-lib && pwd)
 # phisto (used by -s a) is a script of the Radiance source, not among the reference
 # binaries: put a wrapper for it on PATH.
-BIN=$(mktemp -d)
-trap 'rm -rf "$BIN"' EXIT
+BIN=$tmp
 printf '#!/bin/sh\nexec perl %s/src/px/phisto.pl "$@"\n' "$SRC" > "$BIN/phisto"
 chmod +x "$BIN/phisto"
 export PATH="$BIN:$RADIANCE_REF_BIN:$PATH"

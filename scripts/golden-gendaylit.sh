@@ -13,9 +13,7 @@
 #   GENDAYLIT_GOLDEN_N=20000 GENDAYLIT_GOLDEN_SEED=7 GENDAYLIT_GOLDEN_OUT=/tmp/gd-wide \
 #     bash scripts/golden-gendaylit.sh
 #   GENDAYLIT_GOLDEN_DIR=/tmp/gd-wide cargo test -p gendaylit-rs --release --test golden
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 out=${GENDAYLIT_GOLDEN_OUT:-fixtures/golden/gendaylit}
 mkdir -p "$out"
 GENDAYLIT="$RADIANCE_REF_BIN/gendaylit" OUT="$out" \

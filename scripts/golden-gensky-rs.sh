@@ -14,9 +14,7 @@
 # A wider, uncommitted check: GENSKY_GOLDEN_N=20000 GENSKY_GOLDEN_SEED=7 \
 #   GENSKY_GOLDEN_OUT=/tmp/gensky-wide bash scripts/golden-gensky-rs.sh
 #   GENSKY_GOLDEN_DIR=/tmp/gensky-wide cargo test -p gensky-rs --release --test golden
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 export RAYPATH=".:$RADIANCE_REF_LIB"
 out=${GENSKY_GOLDEN_OUT:-fixtures/golden/gensky-rs}
 mkdir -p "$out"

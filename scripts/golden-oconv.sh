@@ -15,17 +15,13 @@
 #
 # Also checks, live, that the reference and our oconv give the same bytes on the original
 # (unexpanded) files, and reports the count. Run from anywhere.
-set -euo pipefail
-cd "$(dirname "$0")/.."
+source "$(dirname "$0")/lib/golden-env.sh"
 root=$PWD
-eval "$(../shared/tools/radiance-ref)"
 export RAYPATH=.:$RADIANCE_REF_LIB
 R=$RADIANCE_REF_BIN
 G=fixtures/golden/oconv
 SRC=/work/radiance-src/test/renders
 mkdir -p "$G/renders-extra"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 
 # expanded copies of the suite's files that run commands
 for f in fixtures/radiance-test/renders/*.rad fixtures/radiance-test/renders/*.mat; do

@@ -3,14 +3,10 @@
 # for the seed paper's Figure 3 moment (30 August, 7:22 solar time, 42.93 N 71.44 W) plus
 # fixtures/scenes-rpict/pv_array.rad, traced by the reference rtrace with no random
 # sampling, for rays from a viewpoint in the path of the sun's reflection off the panels.
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 export RAYPATH=".:$RADIANCE_REF_LIB"
 out=fixtures/golden/pipeline
 mkdir -p "$out"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 "$RADIANCE_REF_BIN/gensky" 8 30 +7.37 -a 42.93 -o 71.44 -m 75 > "$tmp/sky.rad"
 cat > "$tmp/skyenv.rad" <<'RAD'
 skyfunc glow skyglow

@@ -10,9 +10,7 @@
 #   name.out  its standard output (bytes)
 #   name.rc   its exit status
 # The tests (crates/rad-expr/tests/rcalc_golden.rs) run our rcalc the same way and compare.
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 G=fixtures/golden/rad-expr
 export RAYPATH=".:$PWD/fixtures/cal"
 while IFS= read -r line; do
@@ -48,8 +46,7 @@ SKIES=(
     "intermediate|8 5 16 -a 38 -o 122 -m 120 -i"
     "clear_nosun|9 10 8.5 -a 30 -o 80 -m 75 -s"
 )
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
+T=$tmp
 for s in "${SKIES[@]}"; do
     name=${s%%|*}
     gargs=${s#*|}

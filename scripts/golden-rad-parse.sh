@@ -14,13 +14,9 @@
 #                         RAYPATH=. and the reference bin directory last on PATH for the
 #                         generators some scenes call.
 # Needs python3 (only to drive the runs and write JSON).
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 out=fixtures/golden/rad-parse
 mkdir -p "$out/inputs"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 ln -s "$RADIANCE_REF_BIN/xform" "$tmp/xform"
 ln -s "$RADIANCE_REF_BIN/getbbox" "$tmp/getbbox"
 REFPATH="$tmp:$PATH:$RADIANCE_REF_BIN" OUT="$out" python3 - <<'PY'

@@ -4,9 +4,7 @@
 # Every golden NAME has NAME.cmd (the exact reference command) and NAME.out (its
 # stdout, or "fnv1a64 <hex> <bytes>" for outputs over 16 kB); manifest.tsv
 # lists them for the tests: name, tool, stdin file ("-" none), kind (file|hash), args...
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 export RAYPATH=.:$RADIANCE_REF_LIB
 R=$RADIANCE_REF_BIN
 P=fixtures/pictures

@@ -1,9 +1,7 @@
 #!/usr/bin/env bash
 # Golden for rtrace's indirect calculation (-ab 1, pure Monte Carlo -aa 0): 40 irradiance
 # rays (-I) in the daylit room of fixtures/scenes-rpict, from the reference rtrace.
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 out=fixtures/golden/rtrace-rs
 mkdir -p "$out"
 python3 - > "$out/ambient_room.rays" <<'PY'
@@ -13,8 +11,6 @@ for i in range(20):
 PY
 cd fixtures/scenes-rpict
 export RAYPATH=".:$RADIANCE_REF_LIB"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 "$RADIANCE_REF_BIN/oconv" sky_jun21_10h.rad skyenv.rad room.rad > "$tmp/room.oct"
 opts="-h -I -ab 1 -aa 0 -ad 4096"
 echo "oconv sky_jun21_10h.rad skyenv.rad room.rad > room.oct; rtrace $opts room.oct < ambient_room.rays (in fixtures/scenes-rpict)" > "../../$out/ambient_room.cmd"

@@ -8,15 +8,11 @@
 #    setting) by scripts/build-radiance-disperse.sh, or $RADIANCE_DISPERSE_BIN if set: the
 #    dispersed rays, our -dH+. That build without DISPERSE gives the 6.0a goldens exactly on
 #    these rays (checked when this script runs), so it differs only by the dispersion.
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 S=fixtures/scenes
 G=fixtures/golden/rtrace-disp
 export RAYPATH=.:$S:$RADIANCE_REF_LIB
 mkdir -p "$G"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 if [ -z "${RADIANCE_DISPERSE_BIN:-}" ]; then
     scripts/build-radiance-disperse.sh "$tmp/disperse" > /dev/null
     RADIANCE_DISPERSE_BIN=$tmp/disperse

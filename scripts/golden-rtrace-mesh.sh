@@ -3,17 +3,13 @@
 # obj2mesh makes the .rtm files from our .obj fixtures, oconv the instanced octrees, and
 # rtrace the outputs. Each fixtures/golden/rtrace-mesh/<name>.out has a <name>.cmd with the
 # exact reference commands. Run from anywhere; paths are relative to the repository root.
-set -euo pipefail
-cd "$(dirname "$0")/.."
-eval "$(../shared/tools/radiance-ref)"
+source "$(dirname "$0")/lib/golden-env.sh"
 # lib/ for helvet.fnt (the reference install has no fonts)
 export RAYPATH=.:$RADIANCE_REF_LIB:lib
 S=fixtures/scenes-mesh
 G=fixtures/golden/rtrace-mesh
 mkdir -p "$G"
 DET="-ab 0 -dj 0 -ds 0 -dt 0 -dc 1 -ss 0 -lr 8"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 
 # the .obj meshes (written by this script; deterministic): a bumpy 2 m x 2 m grid of 32
 # triangles with vertex normals and uv (smooth), without either (flat), with normals and
