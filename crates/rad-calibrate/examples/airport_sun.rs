@@ -13,7 +13,7 @@ use std::path::Path;
 use annual_glare::schedule::Schedule;
 use annual_glare::study::{Study, StudyConfig};
 use annual_glare::studyfile;
-use gensky_rs::{AttenuatedSun, Site, SkyParams, SunPosition};
+use gensky_rs::{AttenuatedSun, Site, Sky, SkyParams, SunPosition};
 
 fn main() -> Result<(), String> {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
@@ -36,20 +36,10 @@ fn main() -> Result<(), String> {
     let f = &loaded.file;
     let mut view = rad_picture::View::default();
     let (_, spec) = loaded.views.first().ok_or("no view")?;
-    let words: Vec<String> = spec
-        .options
-        .as_deref()
-        .unwrap_or("")
-        .split_whitespace()
-        .map(String::from)
-        .collect();
-    let mut i = 0;
-    while i < words.len() {
-        i += view
-            .parse_option(&words[i..])
-            .map_err(|e| e.to_string())?
-            .ok_or("bad view option")?;
-    }
+    parse_words(spec.options.as_deref(), |w| {
+        let n = view.parse_option(w).map_err(|e| e.to_string())?;
+        Ok(n.ok_or("bad view option")?)
+    })?;
     view.setup().map_err(|e| e.to_string())?;
     let [fw, fh] = f.resolution.unwrap_or([128, 128]);
     let (w, h) = (xres.unwrap_or(fw), yres.unwrap_or(fh));
@@ -62,21 +52,11 @@ fn main() -> Result<(), String> {
         cfg.threshold = t;
     }
     let mut render = rtrace_rs::rpict::rpict_render_defaults();
-    let rw: Vec<String> = f
-        .render
-        .as_deref()
-        .unwrap_or("")
-        .split_whitespace()
-        .map(String::from)
-        .collect();
-    let mut i = 0;
-    while i < rw.len() {
-        i += render
-            .parse_option(&rw[i..])
-            .map_err(|e| e.to_string())?
-            .ok_or("bad render option")?
-            + 1;
-    }
+    // RenderOptions::parse_option counts the words after the option's own.
+    parse_words(f.render.as_deref(), |w| {
+        let n = render.parse_option(w).map_err(|e| e.to_string())?;
+        Ok(n.ok_or("bad render option")? + 1)
+    })?;
     cfg.render = render;
     let (name, scene) = loaded.variants.first().ok_or("no variant")?.clone();
     let start = std::time::Instant::now();
@@ -89,10 +69,13 @@ fn main() -> Result<(), String> {
         let Some(sky) = cfg.sky_at(&step) else {
             continue;
         };
-        before += study
-            .step_over(variant, &cfg.sun_sky(&sky), &sky)
-            .solid_angle()
-            * step.hours;
+        let sr_h = |sky: &Sky| {
+            study
+                .step_over(variant, &cfg.sun_sky(sky), sky)
+                .solid_angle()
+                * step.hours
+        };
+        before += sr_h(&sky);
         for (k, &t) in turbidities.iter().enumerate() {
             let p = SkyParams {
                 sun_position: SunPosition::Time {
@@ -111,10 +94,7 @@ fn main() -> Result<(), String> {
                 ..SkyParams::default()
             };
             let Ok(sky) = p.compute() else { continue };
-            after[k] += study
-                .step_over(variant, &cfg.sun_sky(&sky), &sky)
-                .solid_angle()
-                * step.hours;
+            after[k] += sr_h(&sky);
         }
     }
     println!(
@@ -129,5 +109,23 @@ fn main() -> Result<(), String> {
         );
     }
     println!("  ({:.0} s)", start.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// Parse the words of a study file's option string with `parse`, which takes the words
+/// from one option on and says how many it used.
+fn parse_words(
+    text: Option<&str>,
+    mut parse: impl FnMut(&[String]) -> Result<usize, String>,
+) -> Result<(), String> {
+    let words: Vec<String> = text
+        .unwrap_or("")
+        .split_whitespace()
+        .map(String::from)
+        .collect();
+    let mut i = 0;
+    while i < words.len() {
+        i += parse(&words[i..])?;
+    }
     Ok(())
 }
