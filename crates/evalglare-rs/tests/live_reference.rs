@@ -6,44 +6,34 @@
 
 mod common;
 use common::{compare_output, split_picture};
+use rad_testkit::Rng;
 use std::io::Write;
 use std::process::Command;
 
-/// xorshift64*: reproducible pictures without a dependency.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545F4914F6CDD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 fn write_picture(path: &std::path::Path, view: &str, w: usize, h: usize, rng: &mut Rng) {
     let mut pixels = vec![[0f32; 3]; w * h];
-    let base = 50.0 + 400.0 * rng.next();
+    let base = 50.0 + 400.0 * rng.uniform();
     for (i, p) in pixels.iter_mut().enumerate() {
         let y = (i / w) as f64 / h as f64;
-        let v = (base * (0.5 + y) * (0.8 + 0.4 * rng.next())) / 179.0;
+        let v = (base * (0.5 + y) * (0.8 + 0.4 * rng.uniform())) / 179.0;
         *p = [v as f32; 3];
     }
     // Bright rectangles (windows, facades) and small discs (sun reflections).
-    for k in 0..(2 + (rng.next() * 4.0) as usize) {
+    for k in 0..(2 + (rng.uniform() * 4.0) as usize) {
         let lum = if k % 2 == 0 {
-            2500.0 + 30000.0 * rng.next()
+            2500.0 + 30000.0 * rng.uniform()
         } else {
-            1e5 + 5e6 * rng.next()
+            1e5 + 5e6 * rng.uniform()
         };
-        let cx = rng.next() * w as f64;
-        let cy = rng.next() * h as f64;
+        let cx = rng.uniform() * w as f64;
+        let cy = rng.uniform() * h as f64;
         let (rw, rh) = if k % 2 == 0 {
             (
-                3.0 + rng.next() * w as f64 / 4.0,
-                3.0 + rng.next() * h as f64 / 4.0,
+                3.0 + rng.uniform() * w as f64 / 4.0,
+                3.0 + rng.uniform() * h as f64 / 4.0,
             )
         } else {
-            let r = 1.0 + rng.next() * 4.0;
+            let r = 1.0 + rng.uniform() * 4.0;
             (r, r)
         };
         for y in 0..h {
@@ -59,7 +49,7 @@ fn write_picture(path: &std::path::Path, view: &str, w: usize, h: usize, rng: &m
                     // Per-pixel variation: a uniform patch on the pixel grid puts source
                     // centres exactly on pixel edges, ties that the reference (a fast-math
                     // build) and this crate may break differently.
-                    let l = lum * (0.9 + 0.2 * rng.next());
+                    let l = lum * (0.9 + 0.2 * rng.uniform());
                     pixels[y * w + x] = [(l / 179.0) as f32; 3];
                 }
             }
@@ -83,11 +73,10 @@ fn write_picture(path: &std::path::Path, view: &str, w: usize, h: usize, rng: &m
 
 #[test]
 fn random_pictures_match_reference_evalglare() {
-    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
-        eprintln!("RADIANCE_REF_BIN unset: skipping the live comparison with evalglare");
+    let Some(bin) = rad_testkit::reference_bin("the live comparison with evalglare") else {
         return;
     };
-    let reference = std::path::Path::new(&bin).join("evalglare");
+    let reference = bin.join("evalglare");
     let ours = env!("CARGO_BIN_EXE_evalglare");
     let dir = tempfile::tempdir().unwrap();
     let views = [
@@ -111,7 +100,7 @@ fn random_pictures_match_reference_evalglare() {
     let mut failures = Vec::new();
     for case in 0..30 {
         let view = views[case % views.len()];
-        let w = 60 + (rng.next() * 90.0) as usize;
+        let w = 60 + (rng.uniform() * 90.0) as usize;
         let h = if view.contains("-vtv") { w * 3 / 4 } else { w };
         let pic = dir.path().join(format!("p{case}.hdr"));
         write_picture(&pic, view, w, h, &mut rng);

@@ -818,11 +818,9 @@ mod tests {
         // Both take their digits from the fast path where it applies (p <= 15).
         // Tolerance zero: every printed digit must agree, for random bit patterns, values
         // of ordinary size, and values built to sit next to a rounding tie of the 9th digit.
-        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+        let mut rng = rad_testkit::Xorshift64(0x2545_F491_4F6C_DD1D);
         for i in 0..30_000u64 {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
+            let x = rng.next_u64();
             let bits = f64::from_bits(x);
             let mant = (x >> 11) as f64 / (1u64 << 53) as f64;
             let mut near_tie = (mant * 10.0) * 10f64.powi((i % 40) as i32 - 15);

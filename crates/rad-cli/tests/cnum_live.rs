@@ -156,13 +156,8 @@ fn words() -> Vec<Vec<u8>> {
     .iter()
     .map(|s| s.as_bytes().to_vec())
     .collect();
-    let mut x: u64 = 0x2545_F491_4F6C_DD1D;
-    let mut next = move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        x
-    };
+    let mut rng = rad_testkit::Xorshift64(0x2545_F491_4F6C_DD1D);
+    let mut next = move || rng.next_u64();
     let alphabet =
         b"0123456789012345678901234567890123456789..eE+-+- xXpPabcdfABCDFinfINFtyNA()_\t\x0bz";
     for _ in 0..6000 {

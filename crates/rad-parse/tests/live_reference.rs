@@ -5,53 +5,44 @@
 use std::path::Path;
 use std::process::Command;
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn num(&mut self) -> String {
-        let mags = [1e-6, 1e-2, 1.0, 1.0, 30.0, 1e4, 1e8];
-        let m = mags[(self.next() % mags.len() as u64) as usize];
-        let v = (self.unit() * 2.0 - 1.0) * m;
-        match self.next() % 3 {
-            0 => format!("{v:.6e}"),
-            1 => format!("{v}"),
-            _ => format!("{v:.3}"),
-        }
+use rad_testkit::Xorshift64 as Rng;
+
+/// A number of one of several magnitudes, printed in one of three ways.
+fn num(rng: &mut Rng) -> String {
+    let mags = [1e-6, 1e-2, 1.0, 1.0, 30.0, 1e4, 1e8];
+    let m = mags[(rng.next_u64() % mags.len() as u64) as usize];
+    let v = (rng.uniform() * 2.0 - 1.0) * m;
+    match rng.next_u64() % 3 {
+        0 => format!("{v:.6e}"),
+        1 => format!("{v}"),
+        _ => format!("{v:.3}"),
     }
 }
 
 fn scene(rng: &mut Rng) -> String {
     let mut s = String::from("void plastic m 0 0 5 .5 .5 .5 0 0\n");
     for i in 0..40 {
-        let n = |rng: &mut Rng, k: usize| (0..k).map(|_| rng.num()).collect::<Vec<_>>().join(" ");
-        let line = match rng.next() % 9 {
+        let n = |rng: &mut Rng, k: usize| (0..k).map(|_| num(rng)).collect::<Vec<_>>().join(" ");
+        let line = match rng.next_u64() % 9 {
             0 | 1 => {
-                let nv = 3 + (rng.next() % 4) as usize;
+                let nv = 3 + (rng.next_u64() % 4) as usize;
                 format!("m polygon p{i} 0 0 {} {}", 3 * nv, n(rng, 3 * nv))
             }
             2 => format!(
                 "m sphere s{i} 0 0 4 {} {}",
                 n(rng, 3),
-                rng.unit() * 10.0 + 0.01
+                rng.uniform() * 10.0 + 0.01
             ),
             3 => format!("m cone c{i} 0 0 8 {}", n(rng, 8)),
             4 => format!("m cylinder y{i} 0 0 7 {}", n(rng, 7)),
             5 => format!(
                 "m ring r{i} 0 0 8 {} {} {}",
                 n(rng, 6),
-                rng.unit(),
-                rng.unit() + 1.0
+                rng.uniform(),
+                rng.uniform() + 1.0
             ),
             6 => format!("void spotlight l{i} 0 0 7 1 1 1 30 {}", n(rng, 3)),
-            7 => format!("void brightfunc b{i} 4 v f.cal -s 2 0 1 {}", rng.num()),
+            7 => format!("void brightfunc b{i} 4 v f.cal -s 2 0 1 {}", num(rng)),
             _ => format!("m source d{i} 0 0 4 {} 1", n(rng, 3)),
         };
         s.push_str(&line);
@@ -96,7 +87,7 @@ fn random_scenes_match_reference_getbbox_and_xform() {
             "getbbox on scene {k}:\n{}",
             std::fs::read_to_string(&f).unwrap()
         );
-        let angle = format!("{:.3}", rng.unit() * 360.0);
+        let angle = format!("{:.3}", rng.uniform() * 360.0);
         let xf: Vec<String> = [
             "-n", "q", "-rx", &angle, "-s", "1.7", "-t", "1", "-2", "3", &file,
         ]
@@ -159,9 +150,9 @@ fn odd_scene(rng: &mut Rng) -> String {
     ];
     const SPACE: [&str; 7] = [" ", "  ", "\t", "\n", "\r\n", "\x0b", "\x0c"];
     let mut s = String::new();
-    let sp = |rng: &mut Rng| SPACE[(rng.next() % SPACE.len() as u64) as usize];
+    let sp = |rng: &mut Rng| SPACE[(rng.next_u64() % SPACE.len() as u64) as usize];
     for i in 0..4 {
-        match rng.next() % 10 {
+        match rng.next_u64() % 10 {
             0 => s.push_str("# a comment\n"),
             1 => s.push_str(&format!("!echo void light e{i} 0 0 3 1 1 1\n")),
             _ => {}
@@ -173,26 +164,26 @@ fn odd_scene(rng: &mut Rng) -> String {
             "brightfunc",
             "alias",
             "ring",
-        ][(rng.next() % 6) as usize];
+        ][(rng.next_u64() % 6) as usize];
         s.push_str(&format!("void{}{kind}{}o{i}", sp(rng), sp(rng)));
         if kind == "alias" {
             s.push_str(&format!(
                 "{}{}\n",
                 sp(rng),
-                WORDS[(rng.next() % WORDS.len() as u64) as usize]
+                WORDS[(rng.next_u64() % WORDS.len() as u64) as usize]
             ));
             continue;
         }
         // xform refuses string arguments on surfaces: give them only to materials.
         let ns = if matches!(kind, "plastic" | "brightfunc") {
-            (rng.next() % 3) as usize
+            (rng.next_u64() % 3) as usize
         } else {
             0
         };
         s.push_str(&format!("{}{ns}", sp(rng)));
         for _ in 0..ns {
             s.push_str(sp(rng));
-            s.push_str(WORDS[(rng.next() % WORDS.len() as u64) as usize]);
+            s.push_str(WORDS[(rng.next_u64() % WORDS.len() as u64) as usize]);
         }
         let right = match kind {
             "polygon" => 9,
@@ -201,22 +192,22 @@ fn odd_scene(rng: &mut Rng) -> String {
             "ring" => 8,
             _ => 3,
         };
-        let nr = if rng.next().is_multiple_of(10) {
-            [0, 3, 4, 5, 8, 9][(rng.next() % 6) as usize]
+        let nr = if rng.next_u64().is_multiple_of(10) {
+            [0, 3, 4, 5, 8, 9][(rng.next_u64() % 6) as usize]
         } else {
             right
         };
-        let short = rng.next().is_multiple_of(8);
+        let short = rng.next_u64().is_multiple_of(8);
         s.push_str(&format!("{}0{}{nr}", sp(rng), sp(rng)));
         for k in 0..nr {
             if short && k + 1 == nr {
                 break;
             }
             s.push_str(sp(rng));
-            if rng.next().is_multiple_of(12) {
-                s.push_str(NUMS[(rng.next() % NUMS.len() as u64) as usize]);
+            if rng.next_u64().is_multiple_of(12) {
+                s.push_str(NUMS[(rng.next_u64() % NUMS.len() as u64) as usize]);
             } else {
-                s.push_str(&rng.num());
+                s.push_str(&num(rng));
             }
         }
         s.push('\n');

@@ -8,35 +8,14 @@
 #[path = "common/golden.rs"]
 mod golden;
 
+use rad_testkit::Rng;
 use std::os::unix::process::CommandExt;
 use std::process::{Command, Stdio};
 
-fn reference() -> Option<String> {
-    match std::env::var("RADIANCE_REF_BIN") {
-        Ok(b) if !b.is_empty() => Some(b),
-        _ => {
-            eprintln!("skipping live reference checks: RADIANCE_REF_BIN is not set");
-            None
-        }
-    }
-}
-
-/// A small deterministic generator (xorshift64*), so failures can be replayed.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545F4914F6CDD1D)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn offset(&mut self) -> String {
-        let v = self.below(400) as f64 / 10.0 - 20.0;
-        format!("{v}")
-    }
+/// A random offset for the picture functions, -20 to 19.9 in steps of 0.1.
+fn offset(rng: &mut Rng) -> String {
+    let v = rng.below(400) as f64 / 10.0 - 20.0;
+    format!("{v}")
 }
 
 /// A random expression of depth at most `depth` over `nfiles` inputs.
@@ -45,9 +24,9 @@ fn expression(rng: &mut Rng, depth: usize, nfiles: usize) -> String {
     if depth == 0 || rng.below(4) == 0 {
         return match rng.below(12) {
             0 => format!("ri({file})"),
-            1 => format!("gi({file},{})", rng.offset()),
-            2 => format!("bi({file},{},{})", rng.offset(), rng.offset()),
-            3 => format!("li({file},{},{})", rng.offset(), rng.offset()),
+            1 => format!("gi({file},{})", offset(rng)),
+            2 => format!("bi({file},{},{})", offset(rng), offset(rng)),
+            3 => format!("li({file},{},{})", offset(rng), offset(rng)),
             4 => "x".into(),
             5 => "y/ymax".into(),
             6 => format!("S({file})*1e3"),
@@ -95,8 +74,10 @@ fn run_as(exe: &str, tool: &str, args: &[String]) -> (Vec<u8>, Vec<u8>, bool) {
 
 #[test]
 fn pcomb_matches_reference_on_random_expressions() {
-    let Some(bin) = reference() else { return };
-    let reference = format!("{bin}/pcomb");
+    let Some(bin) = rad_testkit::reference_bin("the live pcomb checks") else {
+        return;
+    };
+    let reference = format!("{}/pcomb", bin.display());
     let ours = env!("CARGO_BIN_EXE_pcomb");
     let pictures = [
         "fixtures/pictures/grad.hdr",
@@ -259,8 +240,10 @@ fn pfilt_options(rng: &mut Rng) -> Vec<String> {
 
 #[test]
 fn pfilt_matches_reference_on_random_options() {
-    let Some(bin) = reference() else { return };
-    let reference = format!("{bin}/pfilt");
+    let Some(bin) = rad_testkit::reference_bin("the live pfilt checks") else {
+        return;
+    };
+    let reference = format!("{}/pfilt", bin.display());
     let ours = env!("CARGO_BIN_EXE_pfilt");
     let mut rng = Rng(0x5eed_0f17);
     let mut failures = Vec::new();

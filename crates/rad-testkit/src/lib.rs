@@ -83,6 +83,43 @@ impl Rng {
     }
 }
 
+/// Marsaglia's xorshift64 (shifts 13, 7, 17), the stream of the rad-cli and rad-parse
+/// live cases and throughput inputs, kept so that their cases stay the ones they were.
+/// The seed must not be 0.
+#[derive(Clone, Debug)]
+pub struct Xorshift64(pub u64);
+
+impl Xorshift64 {
+    /// The next 64 bits (the new state).
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+
+    /// Uniform in [0, 1), from the top 53 bits.
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The 64-bit linear congruential generator with Knuth's MMIX constants, the stream of
+/// rtrace-rs's live checks (random rays), kept so that their rays stay the ones they were.
+#[derive(Clone, Debug)]
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    /// The next value in [0, 1), from the top 53 bits of the new state.
+    pub fn unit(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -110,5 +147,24 @@ mod tests {
             assert!((-2.0..3.0).contains(&x));
             assert!([1, 2, 3].contains(r.pick(&[1, 2, 3])));
         }
+    }
+
+    /// xorshift64 from seed 1, by hand: 1 ^ (1 << 13) = 0x2001; >> 7 is 0x40, so
+    /// 0x2001 ^ 0x40 = 0x2041; then ^ (0x2041 << 17) = 0x4082_2041.
+    #[test]
+    fn xorshift64_starts_as_worked_by_hand() {
+        assert_eq!(Xorshift64(1).next_u64(), 0x4082_2041);
+    }
+
+    /// The LCG from seed 0: its first state is the increment.
+    #[test]
+    fn lcg_starts_at_its_increment() {
+        let mut r = Lcg(0);
+        let u = r.unit();
+        assert_eq!(r.0, 1442695040888963407);
+        assert_eq!(
+            u,
+            (1442695040888963407u64 >> 11) as f64 / (1u64 << 53) as f64
+        );
     }
 }

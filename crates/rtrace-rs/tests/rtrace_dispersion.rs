@@ -300,7 +300,7 @@ fn random_rays() -> String {
                 .unwrap_or(1)
         });
     eprintln!("dispersion live check: RTRACE_DISP_SEED={seed}");
-    let mut lcg = common::Lcg(seed);
+    let mut lcg = rad_testkit::Lcg(seed);
     let mut rnd = || lcg.unit();
     let mut rays = String::new();
     for i in 0..1500 {

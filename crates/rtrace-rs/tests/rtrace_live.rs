@@ -23,7 +23,7 @@ fn random_rays_match_reference_rtrace_live() {
     let o = pipe(&bin.join("oconv"), &["fixtures/scenes/prims.rad"], b"");
     std::fs::write(&oct, o).unwrap();
     // 2000 rays from random points above the floor in random downward-ish directions
-    let mut lcg = common::Lcg(12345u64);
+    let mut lcg = rad_testkit::Lcg(12345u64);
     let mut rnd = || lcg.unit();
     let mut rays = String::new();
     for _ in 0..2000 {

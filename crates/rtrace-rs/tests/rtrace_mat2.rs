@@ -189,14 +189,9 @@ fn random_rays_match_live_reference_rtrace() {
     let root = repo();
     let bin = PathBuf::from(bin);
     let tmp = tempfile::tempdir().unwrap();
-    // a small LCG (Numerical Recipes constants): the rays differ per scene, never per run
-    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
-    let mut rnd = move || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    // the live checks' LCG: the rays differ per scene, never per run
+    let mut lcg = rad_testkit::Lcg(0x2545_f491_4f6c_dd1d);
+    let mut rnd = move || lcg.unit();
     let opts = [
         "-h-", "-ab", "0", "-dj", "0", "-ds", "0", "-dt", "0", "-dc", "1", "-ss", "0", "-lr", "8",
         "-av", ".05", ".05", ".05", "-ov",

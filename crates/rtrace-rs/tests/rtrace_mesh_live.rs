@@ -46,7 +46,7 @@ fn random_rays_through_meshes_and_instances_match_reference_live() {
     let rads = rad.to_string_lossy().into_owned();
     let oct = dir.path().join("all.oct");
     std::fs::write(&oct, pipe(&bin.join("oconv"), &ref_lib, &[&rads], b"")).unwrap();
-    let mut lcg = common::Lcg(977u64);
+    let mut lcg = rad_testkit::Lcg(977u64);
     let mut rnd = || lcg.unit();
     let mut rays = String::new();
     for _ in 0..3000 {
@@ -81,7 +81,7 @@ fn random_rays_through_meshes_and_instances_match_reference_live() {
 
 /// `n` random rays from above over the box `x0..x1`, `y0..y1` (LCG seeded with `seed`).
 fn random_rays_from_above(n: usize, seed: u64, x: (f64, f64), y: (f64, f64)) -> String {
-    let mut lcg = common::Lcg(seed);
+    let mut lcg = rad_testkit::Lcg(seed);
     let mut rnd = || lcg.unit();
     let mut rays = String::new();
     for _ in 0..n {

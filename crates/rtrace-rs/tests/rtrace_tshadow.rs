@@ -129,7 +129,7 @@ fn random_rays_through_transmitting_surfaces_match_reference_rtrace_live() {
     };
     let bin = PathBuf::from(bin);
     let dir = tempfile::tempdir().unwrap();
-    let mut lcg = common::Lcg(20261214u64);
+    let mut lcg = rad_testkit::Lcg(20261214u64);
     let mut rnd = || lcg.unit();
     for (scene, extra, n) in [
         ("fixtures/scenes/tshadow_anti.rad", "-ld-", 2000),

@@ -17,11 +17,6 @@ pub fn best(mut run: impl FnMut()) -> Duration {
 
 /// Marsaglia's xorshift64, seeded alike in every run.
 pub fn xorshift() -> impl FnMut() -> u64 {
-    let mut x: u64 = 0x2545_F491_4F6C_DD1D;
-    move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        x
-    }
+    let mut rng = rad_testkit::Xorshift64(0x2545_F491_4F6C_DD1D);
+    move || rng.next_u64()
 }

@@ -177,18 +177,3 @@ pub fn pipe_in(
     let _ = feeder.join();
     out
 }
-
-/// The 64-bit LCG (Knuth's MMIX constants) the live checks draw random rays from: a
-/// fixed seed gives the same rays on every run.
-pub struct Lcg(pub u64);
-
-impl Lcg {
-    /// The next value in [0, 1), from the top 53 bits.
-    pub fn unit(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
