@@ -10,6 +10,7 @@
 use std::cell::Cell;
 
 use crate::builtins::Builtin;
+use crate::compile::{Code, Op, MAX_HOST_ARGS, NO_ENTRY, STACK};
 use crate::error::{ErrorKind, ExprError};
 use crate::program::{Callee, Def, ExprId, FuncId, Node, Program, Slot, VarId};
 
@@ -38,9 +39,6 @@ pub trait HostFunctions: Sync {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct DomainError;
 
-/// Host functions take at most this many arguments (more are an error).
-const MAX_HOST_ARGS: usize = 8;
-
 /// Function arguments of an activation: expressions in the caller's activation, or values
 /// given by the host.
 #[derive(Clone, Copy)]
@@ -63,6 +61,9 @@ struct Activation<'a> {
 /// Per-thread evaluation state over a shared [`Program`].
 pub struct Evaluator<'p> {
     prog: &'p Program,
+    /// The program's compiled code (none while folding constants during parsing, when the
+    /// program is still growing).
+    code: Option<&'p Code>,
     externals: Vec<f64>,
     /// (stamp, value) per variable definition; stamp `u64::MAX` marks a settled constant.
     cache: Vec<(u64, f64)>,
@@ -100,6 +101,49 @@ pub(crate) fn fast_math_eq(a: f64, b: f64) -> bool {
     a == b || a.is_nan() || b.is_nan()
 }
 
+/// A NaN as x86's arithmetic passes it on: quieted.
+#[inline(always)]
+fn quiet(a: f64) -> f64 {
+    f64::from_bits(a.to_bits() | 1 << 51)
+}
+
+/// `a + b` as calcomp sums, from 0 (observable only as -0 + -0 giving 0, which rcalc prints
+/// for '$1=x+w;x=-0;w=-0'). When both are NaN the result is `a`'s, as in Radiance 6's
+/// binaries, whose additions keep the left operand in the destination register (rcalc -n
+/// -e '$1=x+y;x=-sqrt(-1);y=sqrt(-1)' prints nan, 'y+x' -nan); Rust leaves the order to
+/// the compiler, so it is made explicit here.
+#[inline(always)]
+pub(crate) fn sum(a: f64, b: f64) -> f64 {
+    let r = (0.0 + a) + b;
+    if r.is_nan() && a.is_nan() {
+        quiet(a)
+    } else {
+        r
+    }
+}
+
+/// `a - b`, with `a`'s NaN when both are NaN (see [`sum`]).
+#[inline(always)]
+pub(crate) fn difference(a: f64, b: f64) -> f64 {
+    let r = a - b;
+    if r.is_nan() && a.is_nan() {
+        quiet(a)
+    } else {
+        r
+    }
+}
+
+/// `a * b`, with `a`'s NaN when both are NaN (see [`sum`]).
+#[inline(always)]
+pub(crate) fn product(a: f64, b: f64) -> f64 {
+    let r = a * b;
+    if r.is_nan() && a.is_nan() {
+        quiet(a)
+    } else {
+        r
+    }
+}
+
 /// C's `(int)x` on x86-64: truncation, and INT_MIN for NaN or out-of-range values.
 pub(crate) fn c_int(x: f64) -> i64 {
     if x.is_nan() || x >= 2147483648.0 || x <= -2147483649.0 {
@@ -117,8 +161,23 @@ fn stack_address() -> usize {
 
 impl<'p> Evaluator<'p> {
     pub fn new(prog: &'p Program) -> Self {
+        let mut ev = Evaluator::new_uncompiled(prog);
+        ev.code = Some(prog.code());
+        ev
+    }
+
+    /// An evaluator that walks the node tree only (the compiled code's tests compare the two).
+    #[cfg(test)]
+    pub(crate) fn tree_walker(prog: &'p Program, host: &'p dyn HostFunctions) -> Self {
+        let mut ev = Evaluator::new_uncompiled(prog);
+        ev.host = Some(host);
+        ev
+    }
+
+    fn new_uncompiled(prog: &'p Program) -> Self {
         Evaluator {
             prog,
+            code: None,
             externals: vec![0.0; prog.nexternals as usize],
             cache: vec![(0, 0.0); prog.ncache as usize],
             clock: 1,
@@ -135,6 +194,14 @@ impl<'p> Evaluator<'p> {
             host: None,
             collected: Vec::new(),
         }
+    }
+
+    /// An evaluator for constant folding while parsing: the tree walker only (the program
+    /// is not complete, so it is not compiled).
+    pub(crate) fn for_folding(prog: &'p Program) -> Self {
+        let mut ev = Evaluator::new_uncompiled(prog);
+        ev.folding = true;
+        ev
     }
 
     /// An evaluator whose host functions are computed by `host`.
@@ -207,6 +274,7 @@ impl<'p> Evaluator<'p> {
     }
 
     /// The value of a variable.
+    #[inline]
     pub fn var(&mut self, id: VarId) -> Result<f64, ExprError> {
         self.enter();
         let r = self.var_value(id.0);
@@ -245,7 +313,7 @@ impl<'p> Evaluator<'p> {
     /// The value of a standalone expression compiled with [`Program::compile_expr`].
     pub fn eval_expr(&mut self, id: ExprId) -> Result<f64, ExprError> {
         self.enter();
-        let r = self.eval(self.prog.exprs[id.0 as usize], None);
+        let r = self.eval_root(self.prog.exprs[id.0 as usize], None);
         self.leave();
         r
     }
@@ -255,7 +323,7 @@ impl<'p> Evaluator<'p> {
         let prog = self.prog;
         self.enter();
         for &(chan, body) in &prog.outputs {
-            match self.eval(body, None) {
+            match self.eval_root(body, None) {
                 Ok(v) => sink(chan, v),
                 Err(e) => {
                     self.leave();
@@ -355,7 +423,7 @@ impl<'p> Evaluator<'p> {
                 }
                 self.cache[c].0 = if constant { u64::MAX } else { self.clock };
                 self.descend(sym)?;
-                let r = self.eval(body, None);
+                let r = self.eval_root(body, None);
                 self.depth -= 1;
                 let v = r?;
                 self.cache[c].1 = v;
@@ -393,6 +461,151 @@ impl<'p> Evaluator<'p> {
         }
     }
 
+    /// The value of a root node (a definition's body, an output statement, a call
+    /// argument): its compiled code if it has some, else the tree walk.
+    #[inline]
+    fn eval_root(&mut self, node: u32, act: Option<&Activation<'_>>) -> Result<f64, ExprError> {
+        if let Some(code) = self.code {
+            let entry = code.entry[node as usize];
+            if entry != NO_ENTRY {
+                return self.run(code, entry as usize, act);
+            }
+        }
+        self.eval(node, act)
+    }
+
+    /// Run compiled code from `pc` to its `Ret` (see [`crate::compile`]): each operation
+    /// does what [`Evaluator::eval`] does for the node it came from.
+    fn run(
+        &mut self,
+        code: &'p Code,
+        mut pc: usize,
+        act: Option<&Activation<'_>>,
+    ) -> Result<f64, ExprError> {
+        let ops = &code.ops[..];
+        let mut stack = [0.0f64; STACK];
+        let mut sp = 0usize;
+        let mut acc = 0.0f64;
+        loop {
+            match ops[pc] {
+                Op::Num(v) => acc = v,
+                Op::Ext(s) => acc = self.externals[s as usize],
+                Op::Var(s) => acc = self.var_value(s)?,
+                Op::Param(i) => acc = self.argument(act, i as usize)?,
+                Op::Chan(c) => acc = self.channel(i64::from(c))?,
+                Op::Push => {
+                    stack[sp] = acc;
+                    sp += 1;
+                }
+                Op::Neg => acc = -acc,
+                Op::Add => {
+                    sp -= 1;
+                    acc = sum(stack[sp], acc);
+                }
+                Op::Sub => {
+                    sp -= 1;
+                    acc = difference(stack[sp], acc);
+                }
+                Op::Mul => {
+                    sp -= 1;
+                    acc = product(stack[sp], acc);
+                }
+                Op::AddK(k) => acc = sum(acc, k),
+                Op::SubK(k) => acc = difference(acc, k),
+                Op::MulK(k) => acc = product(acc, k),
+                Op::KAdd(k) => acc = sum(k, acc),
+                Op::KSub(k) => acc = difference(k, acc),
+                Op::KMul(k) => acc = product(k, acc),
+                Op::DivTest(end) => {
+                    if fast_math_eq(acc, 0.0) {
+                        self.warn("Division by zero");
+                        self.errno = Errno::Range;
+                        pc = end as usize;
+                        continue;
+                    }
+                    stack[sp] = acc;
+                    sp += 1;
+                }
+                Op::Div => {
+                    sp -= 1;
+                    acc /= stack[sp];
+                }
+                Op::ClearErrno => self.errno = Errno::None,
+                Op::Pow => {
+                    sp -= 1;
+                    if self.errno != Errno::None {
+                        self.warn("Illegal power");
+                        acc = 0.0;
+                    } else {
+                        acc = acc.powf(stack[sp]);
+                    }
+                }
+                Op::JumpIfNotPositive(target) => {
+                    if !(acc > 0.0) {
+                        pc = target as usize;
+                        continue;
+                    }
+                }
+                Op::Jump(target) => {
+                    pc = target as usize;
+                    continue;
+                }
+                Op::LibCheck(b) => {
+                    if self.errno != Errno::None {
+                        self.library_warning(b);
+                        acc = 0.0;
+                    }
+                }
+                Op::Host { index, nargs } => {
+                    sp -= nargs as usize;
+                    acc = self.host_value(index, &stack[sp..sp + nargs as usize])?;
+                }
+                Op::Host1K { index, arg } => {
+                    self.errno = Errno::None;
+                    acc = self.host_value(index, &[arg])?;
+                }
+                Op::Tree(n) => acc = self.eval(n, act)?,
+                Op::Ret => return Ok(acc),
+            }
+            pc += 1;
+        }
+    }
+
+    /// A library call's warning when errno is set ("f(): domain error", "range error").
+    #[cold]
+    fn library_warning(&mut self, b: Builtin) {
+        let what = if self.errno == Errno::Domain {
+            "domain"
+        } else {
+            "range"
+        };
+        let msg = format!("{}(): {what} error", self.prog.builtin_name(b));
+        self.warn(&msg);
+    }
+
+    /// Host function `index` of computed arguments, with the library call's errno check
+    /// (errno was cleared before the arguments were computed).
+    #[inline]
+    fn host_value(&mut self, index: u16, args: &[f64]) -> Result<f64, ExprError> {
+        let Some(host) = self.host else {
+            return Err(ExprError::new(ErrorKind::UndefinedFunction(
+                self.prog.builtin_name(Builtin::Host(index)).to_string(),
+            )));
+        };
+        let v = match host.call(index, args) {
+            Ok(v) => v,
+            Err(DomainError) => {
+                self.errno = Errno::Domain;
+                0.0
+            }
+        };
+        if self.errno != Errno::None {
+            self.library_warning(Builtin::Host(index));
+            return Ok(0.0);
+        }
+        Ok(v)
+    }
+
     fn eval(&mut self, n: u32, act: Option<&Activation<'_>>) -> Result<f64, ExprError> {
         let prog = self.prog;
         Ok(match prog.nodes[n as usize] {
@@ -401,11 +614,18 @@ impl<'p> Evaluator<'p> {
             Node::Param(i) => self.argument(act, i as usize)?,
             Node::Chan(c) => self.channel(i64::from(c))?,
             Node::Neg(a) => -self.operand(a, act)?,
-            // Radiance 6 sums from 0 (observable only as -0 + -0 giving 0, which rcalc prints
-            // for '$1=x+w;x=-0;w=-0')
-            Node::Add(a, b) => (0.0 + self.operand(a, act)?) + self.operand(b, act)?,
-            Node::Sub(a, b) => self.operand(a, act)? - self.operand(b, act)?,
-            Node::Mul(a, b) => self.operand(a, act)? * self.operand(b, act)?,
+            Node::Add(a, b) => {
+                let x = self.operand(a, act)?;
+                sum(x, self.operand(b, act)?)
+            }
+            Node::Sub(a, b) => {
+                let x = self.operand(a, act)?;
+                difference(x, self.operand(b, act)?)
+            }
+            Node::Mul(a, b) => {
+                let x = self.operand(a, act)?;
+                product(x, self.operand(b, act)?)
+            }
             Node::Div(a, b) => {
                 // calexpr.c edivi: the divisor first; zero warns, sets errno and gives the
                 // divisor itself (Radiance 6, built with -ffast-math, returns d, so 1/-0 is
@@ -467,18 +687,11 @@ impl<'p> Evaluator<'p> {
         } else {
             self.operand(args[2], act)?
         };
-        match self.errno {
-            Errno::None => Ok(v),
-            e => {
-                let what = if e == Errno::Domain {
-                    "domain"
-                } else {
-                    "range"
-                };
-                self.warn(&format!("if(): {what} error"));
-                Ok(0.0)
-            }
+        if self.errno != Errno::None {
+            self.library_warning(Builtin::If);
+            return Ok(0.0);
         }
+        Ok(v)
     }
 
     /// A host function called from an expression: its arguments computed in order in the
@@ -491,37 +704,17 @@ impl<'p> Evaluator<'p> {
         args: &[u32],
         act: Option<&Activation<'_>>,
     ) -> Result<f64, ExprError> {
-        let name = || self.prog.builtin_name(Builtin::Host(index)).to_string();
         if args.len() > MAX_HOST_ARGS {
-            return Err(ExprError::new(ErrorKind::TooManyArguments(name())));
+            return Err(ExprError::new(ErrorKind::TooManyArguments(
+                self.prog.builtin_name(Builtin::Host(index)).to_string(),
+            )));
         }
         self.errno = Errno::None;
         let mut vals = [0.0; MAX_HOST_ARGS];
         for (v, &node) in vals.iter_mut().zip(args) {
             *v = self.operand(node, act)?;
         }
-        let Some(host) = self.host else {
-            return Err(ExprError::new(ErrorKind::UndefinedFunction(name())));
-        };
-        let v = match host.call(index, &vals[..args.len()]) {
-            Ok(v) => v,
-            Err(DomainError) => {
-                self.errno = Errno::Domain;
-                0.0
-            }
-        };
-        match self.errno {
-            Errno::None => Ok(v),
-            e => {
-                let what = if e == Errno::Domain {
-                    "domain"
-                } else {
-                    "range"
-                };
-                self.warn(&format!("{}(): {what} error", name()));
-                Ok(0.0)
-            }
-        }
+        self.host_value(index, &vals[..args.len()])
     }
 
     fn call_sym(
@@ -541,7 +734,7 @@ impl<'p> Evaluator<'p> {
         };
         if let Def::Func { body, .. } = s.def {
             self.descend(sym)?;
-            let r = self.eval(body, Some(&act));
+            let r = self.eval_root(body, Some(&act));
             self.depth -= 1;
             return r;
         }
@@ -581,7 +774,7 @@ impl<'p> Evaluator<'p> {
             ArgList::Values(v) => *v.get(i - 1).ok_or_else(|| self.too_few(act))?,
             ArgList::Nodes(n) => {
                 let node = *n.get(i - 1).ok_or_else(|| self.too_few(act))?;
-                self.eval(node, act.prev)?
+                self.eval_root(node, act.prev)?
             }
         };
         if bit != 0 {
@@ -624,18 +817,11 @@ impl<'p> Evaluator<'p> {
     fn library_call(&mut self, b: Builtin, act: &Activation<'_>) -> Result<f64, ExprError> {
         self.errno = Errno::None;
         let v = self.builtin(b, act)?;
-        match self.errno {
-            Errno::None => Ok(v),
-            e => {
-                let what = if e == Errno::Domain {
-                    "domain"
-                } else {
-                    "range"
-                };
-                self.warn(&format!("{}(): {what} error", self.prog.builtin_name(b)));
-                Ok(0.0)
-            }
+        if self.errno != Errno::None {
+            self.library_warning(b);
+            return Ok(0.0);
         }
+        Ok(v)
     }
 
     /// Whether errno was set (constant folding: "bad constant expression").

@@ -60,6 +60,7 @@
 //! [`search_path`].
 
 mod builtins;
+mod compile;
 mod error;
 mod eval;
 mod noise;

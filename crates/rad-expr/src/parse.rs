@@ -657,7 +657,7 @@ impl<'a> Parser<'a> {
     /// calcomp's errno check does.
     fn reduce(&mut self, node: u32) -> Result<(), ExprError> {
         let prog: &Program = self.prog;
-        let mut ev = crate::Evaluator::new(prog);
+        let mut ev = crate::Evaluator::for_folding(prog);
         ev.set_warnings(prog.parse_warnings);
         let v = match ev.fold_node(node) {
             Ok(v) => v,

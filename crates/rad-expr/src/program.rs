@@ -115,6 +115,9 @@ pub struct Program {
     pub(crate) redefine_warnings: bool,
     /// How many such warnings were printed.
     pub(crate) redefinitions: usize,
+    /// The compiled code, made when the first [`crate::Evaluator`] needs it and dropped by
+    /// every change of the program.
+    pub(crate) code: std::sync::OnceLock<crate::compile::Code>,
 }
 
 /// Whether a definition is a constant (`x : e`, `f(a) : e`).
@@ -156,6 +159,7 @@ impl Program {
             redefinitions: 0,
             library: HashMap::new(),
             host_names: Vec::new(),
+            code: std::sync::OnceLock::new(),
         };
         for b in Builtin::STANDARD {
             p.add_builtin(*b);
@@ -178,6 +182,7 @@ impl Program {
     /// initfunc), and the noise functions of noise3.c (`noise3`, `noise3x` ... `fnoise3`,
     /// `hermite`). Output statements (`$1 = e`) are refused, as in rtrace.
     pub fn add_ray_library(&mut self) {
+        self.code.take();
         for b in Builtin::RAY {
             self.add_builtin(*b);
         }
@@ -192,11 +197,13 @@ impl Program {
     /// replaced by its value where it is used, and a constant division by zero is a syntax
     /// error ("bad constant expression", "divide by zero constant").
     pub fn set_fold_constants(&mut self, fold: bool) {
+        self.code.take();
         self.fold_constants = fold;
     }
 
     /// Whether warnings met while folding constants at parse time are printed.
     pub fn set_parse_warnings(&mut self, w: crate::Warnings) {
+        self.code.take();
         self.parse_warnings = w;
     }
 
@@ -204,6 +211,7 @@ impl Program {
     /// calcomp does (E_REDEFW): "`name`: constant redefined" when the old one was a
     /// constant (`:`), "`name`: redefined" otherwise. rcalc leaves this off.
     pub fn set_redefine_warnings(&mut self, on: bool) {
+        self.code.take();
         self.redefine_warnings = on;
     }
 
@@ -214,6 +222,7 @@ impl Program {
 
     /// Make one builtin available (relinks symbols already referenced by that name).
     pub fn add_builtin(&mut self, b: Builtin) {
+        self.code.take();
         // Every library function has a symbol, so that func_id finds it without a reference.
         self.library.insert(b.name().to_string(), b);
         let id = self.insert_exact(b.name());
@@ -226,6 +235,7 @@ impl Program {
     /// every argument computed first. A definition of `name` in a loaded file overrides it,
     /// as in calcomp.
     pub fn define_host_function(&mut self, name: &str) -> u16 {
+        self.code.take();
         let index = match self.host_names.iter().position(|n| n == name) {
             Some(i) => i as u16,
             None => {
@@ -250,11 +260,13 @@ impl Program {
 
     /// Whether `$n = e;` output statements are accepted.
     pub fn set_allow_outputs(&mut self, allow: bool) {
+        self.code.take();
         self.allow_outputs = allow;
     }
 
     /// Load definitions from a file found on the search path (see [`search_path`]).
     pub fn load_file(&mut self, name: &str) -> Result<(), ExprError> {
+        self.code.take();
         let path =
             find_file(name).ok_or_else(|| ExprError::file(name, "cannot find file on RAYPATH"))?;
         let text = std::fs::read(&path).map_err(|e| ExprError::file(name, e))?;
@@ -265,6 +277,7 @@ impl Program {
 
     /// Compile `x = e;` statements; `origin` names the text in error messages.
     pub fn load_str(&mut self, text: &str, origin: &str) -> Result<(), ExprError> {
+        self.code.take();
         let mut p = Parser::new(self, text, origin);
         p.statements()
     }
@@ -272,6 +285,7 @@ impl Program {
     /// Compile a standalone expression (an rcalc `-o` field, a material's expression
     /// argument) in the current context.
     pub fn compile_expr(&mut self, text: &str, origin: &str) -> Result<ExprId, ExprError> {
+        self.code.take();
         let mut p = Parser::new(self, text, origin);
         let node = p.whole_expression()?;
         self.exprs.push(node);
@@ -281,6 +295,7 @@ impl Program {
     /// A variable the caller sets per evaluation. It replaces any definition of `name`;
     /// a later definition in a loaded file replaces it in turn (calcomp's varset).
     pub fn define_external(&mut self, name: &str) -> Slot {
+        self.code.take();
         let q = self.qualify(name);
         let id = self.insert_exact(&q);
         if let Def::External(s) = self.syms[id as usize].def {
@@ -295,6 +310,7 @@ impl Program {
 
     /// Define `name : value` (calcomp's varset with ':').
     pub fn define_constant(&mut self, name: &str, value: f64) {
+        self.code.take();
         let body = self.push_node(Node::Num(value));
         let cache = self.new_cache();
         let q = self.qualify(name);
@@ -374,6 +390,7 @@ impl Program {
     /// Set the context path as calcomp's setcontext does: `ctx` becomes "`ctx"; "" clears.
     /// Names defined afterwards are qualified with it; lookups fall back to outer contexts.
     pub fn set_context(&mut self, ctx: &str) {
+        self.code.take();
         let ctx = ctx.trim_start_matches(CONTEXT_MARK);
         if ctx.is_empty() {
             self.context.clear();
@@ -396,6 +413,7 @@ impl Program {
 
     /// Push a context in front of the current one (calcomp's pushcontext).
     pub fn push_context(&mut self, ctx: &str) {
+        self.code.take();
         let old = std::mem::take(&mut self.context);
         self.set_context(ctx);
         self.context.push_str(&old);
@@ -403,6 +421,7 @@ impl Program {
 
     /// Drop the innermost context (calcomp's popcontext).
     pub fn pop_context(&mut self) {
+        self.code.take();
         if self.context.is_empty() {
             return;
         }
@@ -418,6 +437,12 @@ impl Program {
     }
 
     // ---- internals shared with the parser ----
+
+    /// The compiled code of the program as it is now.
+    pub(crate) fn code(&self) -> &crate::compile::Code {
+        self.code
+            .get_or_init(|| crate::compile::Code::compile(self))
+    }
 
     pub(crate) fn push_node(&mut self, n: Node) -> u32 {
         self.nodes.push(n);

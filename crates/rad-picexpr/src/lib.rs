@@ -25,7 +25,7 @@
 //! assert_eq!(ev.var(ro).unwrap(), 4.0);
 //! ```
 
-use std::sync::atomic::{AtomicI64, AtomicU64, Ordering::Relaxed};
+use std::sync::atomic::{AtomicI64, AtomicU64, AtomicUsize, Ordering::Relaxed};
 use std::sync::Mutex;
 
 use rad_expr::{DomainError, Evaluator, HostFunctions, Program, Slot};
@@ -160,6 +160,12 @@ impl PictureFunctions {
     ) {
         ctx.xscan.store(xscan, Relaxed);
         ctx.yscan.store(yscan, Relaxed);
+        // every input has the first one's size (pcomb refuses others)
+        if let Some(first) = ctx.inputs.first() {
+            let scan = first.nscans as i64 - 1 - yscan;
+            let at = scan * first.scanlen as i64 + xscan;
+            ctx.at.store(at as usize, Relaxed);
+        }
         // a new pixel: what the caches hold is stale (pcomb's eclock)
         // (a load and a store, not fetch_add: each thread has its own context, and a
         // locked add per pixel costs more than the rest of move_to)
@@ -180,6 +186,8 @@ pub struct PixelContext<'a> {
     xyz: bool,
     xscan: AtomicI64,
     yscan: AtomicI64,
+    /// Where the pixel at (xscan, yscan) is in every input's `pixels`.
+    at: AtomicUsize,
     /// Counts the pixels moved to; cache entries of an earlier count are stale.
     pixel: AtomicU64,
     /// Per input, the current pixel's ray and solid angle once computed (pcomb caches
@@ -195,6 +203,7 @@ impl<'a> PixelContext<'a> {
             xyz,
             xscan: AtomicI64::new(0),
             yscan: AtomicI64::new(0),
+            at: AtomicUsize::new(0),
             pixel: AtomicU64::new(0),
             ray_cache: Mutex::new(Vec::new()),
             solid_angle_cache: Mutex::new(Vec::new()),
@@ -225,12 +234,17 @@ impl<'a> PixelContext<'a> {
     }
 
     /// `ri(n, dx, dy)`'s pixel with pcomb's rounding and clamping of the offsets.
-    #[inline]
+    #[inline(always)]
     fn neighbour(&self, pic: &InputPicture, args: &[f64]) -> [f32; 3] {
-        let (xscan, yscan) = (self.xscan.load(Relaxed), self.yscan.load(Relaxed));
         if args.len() < 2 {
-            return pic.pixel(xscan, yscan);
+            return pic.pixels[self.at.load(Relaxed)];
         }
+        self.offset_neighbour(pic, args)
+    }
+
+    #[inline(never)]
+    fn offset_neighbour(&self, pic: &InputPicture, args: &[f64]) -> [f32; 3] {
+        let (xscan, yscan) = (self.xscan.load(Relaxed), self.yscan.load(Relaxed));
         let (xmax, ymax) = (pic.scanlen as i64, pic.nscans as i64);
         let mut xoff = 0i64;
         let mut yoff = 0i64;

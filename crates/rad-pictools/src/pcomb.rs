@@ -436,6 +436,10 @@ fn combine(
         .first()
         .map(|p| (p.scanlen, p.nscans))
         .unwrap_or((0, 0));
+    // pcomb's advance(): the input column under each output column
+    let xscans: Vec<i64> = (0..xres)
+        .map(|xpos| ((xpos as f64 + 0.5) * xmax as f64 / xres as f64) as i64)
+        .collect();
     (0..yres)
         .into_par_iter()
         .map_init(
@@ -458,8 +462,7 @@ fn combine(
                 let ypos = (yres - 1 - row) as i64;
                 // pcomb's advance(): the input row under the output row
                 let yscan = ((ypos as f64 + 0.5) * ymax as f64 / yres as f64) as i64;
-                for (xpos, px) in scan.iter_mut().enumerate() {
-                    let xscan = ((xpos as f64 + 0.5) * xmax as f64 / xres as f64) as i64;
+                for ((xpos, px), &xscan) in scan.iter_mut().enumerate().zip(xscans.iter()) {
                     funcs.move_to(&mut ev, ctx, xpos as i64, ypos, xscan, yscan);
                     if let Some(lo) = brightness {
                         let d = ev.var(lo)?;
