@@ -541,7 +541,8 @@ impl<'p> Evaluator<'p> {
                     }
                 }
                 Op::JumpIfNotPositive(target) => {
-                    if !(acc > 0.0) {
+                    // a NaN condition takes the else branch, as `c > 0` is false for it
+                    if acc.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                         pc = target as usize;
                         continue;
                     }
