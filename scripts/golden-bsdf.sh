@@ -7,7 +7,8 @@
 #     hemispherical value, resolution) -> fixtures/golden/bsdf/checkBSDF.txt;
 #  3. rtrace of the scenes of fixtures/scenes-bsdf with BSDF and aBSDF materials
 #     -> fixtures/golden/bsdf/<name>.out with the command in <name>.cmd.
-# Set GEN=0 to keep the fixture glazings as they are (they are committed).
+# Set GEN=0 to keep the fixture glazings as they are (they are committed), ONLY=prefix to
+# remake only the rtrace goldens whose names start with it.
 source "$(dirname "$0")/lib/golden-env.sh"
 B=fixtures/bsdf
 G=fixtures/golden/bsdf
@@ -23,12 +24,20 @@ if [ "${GEN:-1}" = 1 ]; then
         bsdf2klems -p -n 64 -q -f glazings.cal lobed > lobed_klemsq.xml &&
         bsdf2ttree -p -t3 -g 6 +forward -f glazings.cal clear > clear_tt3.xml &&
         bsdf2ttree -p -t3 -g 5 +forward -f glazings.cal lobed > lobed_tt3.xml &&
-        bsdf2ttree -p -t4 -g 4 -f glazings.cal lobed > lobed_tt4.xml) 2> "$tmp/gen.err" ||
-        { cat "$tmp/gen.err" >&2; exit 1; }
+        bsdf2ttree -p -t4 -g 4 -f glazings.cal lobed > lobed_tt4.xml &&
+        # coloured Klems files: CIE-X, Y and Z functions made one by one, then spliced
+        for c in x y z; do
+            bsdf2klems -p -n 64 -q +forward -f coloured.cal tinted_$c > "$tmp/tinted_$c.xml" || exit 1
+        done &&
+        "$OLDPWD/scripts/bsdf-colour-channels.py" splice "$tmp"/tinted_{y,x,z}.xml > coloured_klemsq.xml &&
+        bsdf2klems -p -n 64 -q -f coloured.cal lobes_y > "$tmp/lobes_y.xml" &&
+        "$OLDPWD/scripts/bsdf-colour-channels.py" lattice "$tmp/lobes_y.xml" > lattice_klemsq.xml) \
+        2> "$tmp/gen.err" || { cat "$tmp/gen.err" >&2; exit 1; }
 fi
 
 : > $G/checkBSDF.txt
-for f in sawtooth testBSDF clear_klems diffusing_klemsh lobed_klemsq clear_tt3 lobed_tt3 lobed_tt4; do
+for f in sawtooth testBSDF clear_klems diffusing_klemsh lobed_klemsq clear_tt3 lobed_tt3 lobed_tt4 \
+    coloured_klemsq lattice_klemsq; do
     checkBSDF $B/$f.xml >> $G/checkBSDF.txt
 done
 echo "checkBSDF.txt: $(grep -c '^File' $G/checkBSDF.txt) files"

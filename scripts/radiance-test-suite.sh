@@ -158,6 +158,13 @@ EOF
 }
 make_substitutes
 
+# test-rtrace's picture (vwrays | rtrace -x 2048 -y 1991, the fisheye's own aspect) at
+# twice RES; vwrays fits a view's aspect into the size asked for, and rtrace must be told
+# the size vwrays makes (2048 x 1991 scaled down is not a whole number of pixels), so the
+# size comes from the reference's vwrays -d
+RT_RES=$("$RADIANCE_REF_BIN/vwrays" -d -vf "$SRCROOT/test/renders/fish.vf" \
+    -x $((2 * RES)) -y $((2 * RES * 1991 / 2048)))
+
 # --- copies of test/, one per run ---
 prepare() { # run-name
     local d=$OUT/$1
@@ -171,7 +178,7 @@ prepare() { # run-name
     sed -i -E \
         -e 's/^(\trad .*\.rif)$/\1 RES=$(SUITE_RES)/' \
         -e 's/^(\trad .*\.rif) (OPT=.*)$/\1 \2 RES=$(SUITE_RES)/' \
-        -e "s/-x 2048 -y 1991/-x $((2 * RES)) -y $((2 * RES * 1991 / 2048))/g" \
+        -e "s/-x 2048 -y 1991/$RT_RES/g" \
         "$r/Makefile"
     # mixtex's photon maps (1M global, 10M caustic photons) take most of an hour on 2
     # cores; fewer photons, the same in every run

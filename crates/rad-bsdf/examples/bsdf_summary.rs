@@ -19,20 +19,21 @@ fn main() {
             println!("warning: {w}");
         }
         let rows = [
-            ("Interior Refl", b.r_lamb_front, &b.rf),
-            ("Exterior Refl", b.r_lamb_back, &b.rb),
-            ("Int->Ext Trans", b.t_lamb_front, &b.tf),
-            ("Ext->Int Trans", b.t_lamb_back, &b.tb),
+            ("Interior Refl", b.lamb(true, true), &b.rf),
+            ("Exterior Refl", b.lamb(true, false), &b.rb),
+            ("Int->Ext Trans", b.lamb(false, true), &b.tf),
+            ("Ext->Int Trans", b.lamb(false, false), &b.tb),
         ];
-        for (name, lamb, df) in rows {
+        for (name, (y, xy), df) in rows {
+            let [lx, ly, lz] = rad_bsdf::color::xyz(xy, 100.0 * y);
+            let lamb = format!("{lx:4.1} {ly:4.1} {lz:4.1}");
             match df {
                 Some(d) => println!(
-                    "{name}\t{:4.1}\t{:5.1}%\t{:.2} deg",
-                    100.0 * lamb,
-                    100.0 * d.max_hemi,
+                    "{name}\t{lamb}\t{:5.1}%\t{:.2} deg",
+                    100.0 * (y + d.max_hemi),
                     (d.min_proj_sa / PI).sqrt() * (360.0 / PI)
                 ),
-                None => println!("{name}\t{:4.1}\t0.0%\t180 deg", 100.0 * lamb),
+                None => println!("{name}\t{lamb}\t0.0%\t180 deg"),
             }
         }
     }

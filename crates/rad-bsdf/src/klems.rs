@@ -4,6 +4,7 @@
 //! with every incident direction's cumulative distribution made once at load time (so a
 //! lookup or a sample never allocates).
 
+use crate::color::{self, Xy};
 use crate::geom::multi_sample;
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -193,6 +194,9 @@ pub struct Matrix {
     pub in_side: Side,
     pub out_side: Side,
     pub values: Vec<f32>,
+    /// Each entry's chromaticity (CIE x, y; same layout as `values`) where the file gives
+    /// CIE-X and CIE-Z matrices too (bsdf_m.c encode_chroma); None for a grey matrix.
+    pub chroma: Option<Vec<[f32; 2]>>,
     /// Per incident patch, nout + 1 cumulative sums of value x exiting projected solid angle.
     fwd_cum: Vec<f64>,
     /// Per exiting patch (reciprocity), ninc + 1 cumulative sums over incident patches.
@@ -224,6 +228,7 @@ impl Matrix {
             in_side,
             out_side,
             values: vec![0.0; n],
+            chroma: None,
             fwd_cum: Vec::new(),
             rev_cum: Vec::new(),
         }
@@ -269,12 +274,7 @@ impl Matrix {
     /// The non-diffuse value for a pair of directions, trying reciprocity when neither
     /// fits its basis (SDgetMtxBSDF); None where this matrix has nothing.
     pub fn lookup(&self, inv: DVec3, outv: DVec3) -> Option<f32> {
-        let (mut i, mut o) = (self.in_index(inv), self.out_index(outv));
-        if i.is_none() && o.is_none() {
-            i = self.in_index(outv);
-            o = self.out_index(inv);
-        }
-        Some(self.value(o?, i?))
+        Some(self.values[self.entry(inv, outv)?])
     }
 
     /// Projected solid angles of the patches of `v1` (exiting) and `v2` (incident),
@@ -376,18 +376,96 @@ impl Matrix {
         (min_psa, max_hemi)
     }
 
+    /// Give every entry the chromaticity of its CIE-X, Y (`values`) and CIE-Z values
+    /// (bsdf_m.c encode_chroma: white where the three add to nothing).
+    pub fn set_chroma(&mut self, x: &[f32], z: &[f32]) {
+        let c = self
+            .values
+            .iter()
+            .zip(x.iter().zip(z))
+            .map(|(&y, (&x, &z))| {
+                let xy = color::chroma_of([x as f64, y as f64, z as f64]);
+                [xy[0] as f32, xy[1] as f32]
+            })
+            .collect();
+        self.chroma = Some(c);
+    }
+
+    /// The chromaticity of entry `k` (white for a grey matrix).
+    fn chroma_at(&self, k: usize) -> Xy {
+        self.chroma
+            .as_ref()
+            .map_or(color::WHITE, |c| [c[k][0] as f64, c[k][1] as f64])
+    }
+
+    /// The index of the entry for a pair of directions, by reciprocity when neither fits.
+    fn entry(&self, inv: DVec3, outv: DVec3) -> Option<usize> {
+        let (mut i, mut o) = (self.in_index(inv), self.out_index(outv));
+        if i.is_none() && o.is_none() {
+            i = self.in_index(outv);
+            o = self.out_index(inv);
+        }
+        Some(o? * self.ninc() + i?)
+    }
+
+    /// The value of a pair of directions as CIE XYZ (SDgetMtxBSDF with mBSDF_color).
+    pub fn lookup_xyz(&self, inv: DVec3, outv: DVec3) -> Option<[f64; 3]> {
+        let k = self.entry(inv, outv)?;
+        Some(color::xyz(self.chroma_at(k), self.values[k] as f64))
+    }
+
+    /// The chromaticity of a pair of directions' entry; None for a grey matrix.
+    pub fn lookup_chroma(&self, inv: DVec3, outv: DVec3) -> Option<Xy> {
+        self.chroma.as_ref()?;
+        Some(self.chroma_at(self.entry(inv, outv)?))
+    }
+
     /// Take the smallest value out of every entry as a diffuse part; returns its
-    /// hemispherical value, pi x the minimum (bsdf_m.c subtract_min for a grey matrix;
-    /// nothing below 0.01/pi is worth it).
-    pub fn subtract_min(&mut self) -> f64 {
-        let ymin = self.values.iter().copied().fold(f32::MAX, f32::min);
-        if ymin as f64 <= 0.01 / PI {
-            return 0.0;
+    /// hemispherical value, pi x the minimum, and its chromaticity (bsdf_m.c
+    /// subtract_min; nothing below 0.01/pi is worth it). A coloured matrix loses the
+    /// smallest amount of each sharpened RGB primary found in any entry, and each entry
+    /// keeps the chromaticity of what is left of it.
+    pub fn subtract_min(&mut self) -> (f64, Xy) {
+        let Some(chroma) = self.chroma.as_mut() else {
+            let ymin = self.values.iter().copied().fold(f32::MAX, f32::min);
+            if ymin as f64 <= 0.01 / PI {
+                return (0.0, color::WHITE);
+            }
+            for v in &mut self.values {
+                *v -= ymin;
+            }
+            return (PI * ymin as f64, color::WHITE);
+        };
+        let k = color::sharp_luminance();
+        let sharp = |y: f32, c: [f32; 2]| color::to_sharp([c[0] as f64, c[1] as f64], y as f64);
+        // 6.0a finds the minimum among the entries' stored chromaticities, each rounded
+        // to its lattice at random: over thousands of entries of the same colour that is
+        // the lowest of the lattice points around it, per channel (checkBSDF of a file
+        // whose Lambertian Z is 9.0 % prints 8.9 %)
+        let mut min = [f64::MAX; 3];
+        for (&y, &c) in self.values.iter().zip(chroma.iter()) {
+            for q in color::encodings([c[0] as f64, c[1] as f64]) {
+                let s = color::to_sharp(q, y as f64);
+                for ch in 0..3 {
+                    min[ch] = min[ch].min(s[ch] * k[ch]);
+                }
+            }
         }
-        for v in &mut self.values {
-            *v -= ymin;
+        let ymin = min[0] + min[1] + min[2];
+        if ymin <= 0.01 / PI {
+            return (0.0, color::WHITE);
         }
-        PI * ymin as f64
+        for (y, c) in self.values.iter_mut().zip(chroma.iter_mut()) {
+            let s = sharp(*y, *c);
+            let rest = [0, 1, 2].map(|ch| (s[ch] * k[ch] - min[ch]) / k[ch]);
+            let (xy, ry) = color::from_sharp(rest);
+            if ry > 1e-5 {
+                *c = [xy[0] as f32, xy[1] as f32];
+            }
+            *y -= ymin as f32;
+        }
+        let (xy, _) = color::from_sharp([0, 1, 2].map(|ch| min[ch] / k[ch]));
+        (PI * ymin, xy)
     }
 }
 

@@ -6,8 +6,10 @@
 //! a tensor tree ([`tree`]: isotropic 3D or anisotropic 4D, Shirley-Chiu coordinates). On
 //! loading, the smallest value of each component is taken out as its Lambertian part, as
 //! 6.0a does. Directions are in the BSDF's own frame (Z the surface normal, the front
-//! side; both vectors point away from the surface). Values are photopic (CIE Y); a file's
-//! colour channels are read and checked but not used (a warning says so).
+//! side; both vectors point away from the surface). Values are photopic (CIE Y); a Klems
+//! file's CIE-X and CIE-Z matrices give each value a chromaticity ([`color`]), used as
+//! 6.0a uses them for coloured scattering; a tensor tree's CIE-u/CIE-v trees are read and
+//! checked but not used (a warning says so).
 //!
 //! Every lookup and sample works on flat arrays made at load time; a tensor tree's
 //! sampling distribution for an input cell is built on its first use and kept, so a
@@ -21,12 +23,14 @@
 //! assert!(b.eval(up, up) >= 0.0);
 //! ```
 
+pub mod color;
 pub mod error;
 pub mod geom;
 pub mod klems;
 pub mod tree;
 mod xml;
 
+pub use color::Xy;
 pub use error::{BsdfError, ErrorKind};
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -116,6 +120,23 @@ impl Df {
         match &self.comp {
             Component::Matrix(m) => m.lookup(inv, outv).map(f64::from),
             Component::Tree(t) => t.lookup(inv, outv).map(|v| v.0 as f64),
+        }
+    }
+
+    /// The non-diffuse value for a pair of directions as CIE XYZ; None where it has none.
+    pub fn value_xyz(&self, inv: DVec3, outv: DVec3) -> Option<[f64; 3]> {
+        match &self.comp {
+            Component::Matrix(m) => m.lookup_xyz(inv, outv),
+            Component::Tree(t) => t.lookup(inv, outv).map(|v| [v.0 as f64; 3]),
+        }
+    }
+
+    /// The chromaticity of the value for a pair of directions (the colour of a sample
+    /// drawn there, SDsampComponent); None where it is grey.
+    pub fn chroma(&self, inv: DVec3, outv: DVec3) -> Option<Xy> {
+        match &self.comp {
+            Component::Matrix(m) => m.lookup_chroma(inv, outv),
+            Component::Tree(_) => None,
         }
     }
 
@@ -244,6 +265,9 @@ pub struct Bsdf {
     pub r_lamb_back: f64,
     pub t_lamb_front: f64,
     pub t_lamb_back: f64,
+    /// The chromaticities of the Lambertian parts in the order of the four fields above
+    /// (white for a grey file).
+    pub lamb_chroma: [Xy; 4],
     /// Non-diffuse components: front and back reflection, transmission.
     pub rf: Option<Df>,
     pub rb: Option<Df>,
@@ -263,6 +287,7 @@ impl Bsdf {
             r_lamb_back: 0.0,
             t_lamb_front: 0.0,
             t_lamb_back: 0.0,
+            lamb_chroma: [color::WHITE; 4],
             rf: None,
             rb: None,
             tf: None,
@@ -322,6 +347,40 @@ impl Bsdf {
         } else {
             self.tb.as_ref().or(self.tf.as_ref())
         }
+    }
+
+    /// The Lambertian part of reflection (`refl`) or transmission seen from the front (or
+    /// the back): its hemispherical CIE Y and its chromaticity.
+    pub fn lamb(&self, refl: bool, front: bool) -> (f64, Xy) {
+        let k = usize::from(!refl) * 2 + usize::from(!front);
+        let y = [
+            self.r_lamb_front,
+            self.r_lamb_back,
+            self.t_lamb_front,
+            self.t_lamb_back,
+        ][k];
+        (y, self.lamb_chroma[k])
+    }
+
+    /// The value for incident `inv` and exiting `outv` as CIE XYZ (SDevalBSDF with its
+    /// colours): the Lambertian part over pi plus the non-diffuse component.
+    pub fn eval_xyz(&self, inv: DVec3, outv: DVec3) -> [f64; 3] {
+        let (fin, fout) = (inv.z > 0.0, outv.z > 0.0);
+        let (refl, front) = (fin == fout, fin);
+        let df = match (fin, fout) {
+            (true, true) => self.rf.as_ref(),
+            (false, false) => self.rb.as_ref(),
+            (true, false) => self.transmission(true),
+            (false, true) => self.transmission(false),
+        };
+        let (ly, lxy) = self.lamb(refl, front);
+        let mut v = color::xyz(lxy, ly / PI);
+        if let Some(d) = df.and_then(|d| d.value_xyz(inv, outv)) {
+            for (a, b) in v.iter_mut().zip(d) {
+                *a += b;
+            }
+        }
+        v
     }
 
     /// The value for incident `inv` and exiting `outv` (SDevalBSDF): the Lambertian part

@@ -6,7 +6,7 @@
 use crate::error::{BsdfError, ErrorKind};
 use crate::klems::{Basis, Matrix, Side};
 use crate::tree::{Tokens, Tree, TreeBsdf, TreeSide};
-use crate::{Bsdf, Component, Df};
+use crate::{Bsdf, Component, Df, Xy};
 use roxmltree::Node;
 
 /// The first child element named `name` (ezxml_child; names compared without namespace).
@@ -212,14 +212,16 @@ fn direction(t: &str) -> Option<Which> {
     }
 }
 
-/// The channel of a WavelengthData: 0 for Visible (Y), 1 for a colour channel (read, not
-/// used), None for one 6.0a skips.
+/// The channel of a WavelengthData: 0 for Visible (Y), 1 and 2 for the two colour
+/// channels named, None for one 6.0a skips.
 fn channel(wld: Node, colour: [&str; 2]) -> Option<u8> {
     let c = text(child(wld, "Wavelength")).unwrap_or_default();
     if c.eq_ignore_ascii_case("Visible") {
         Some(0)
-    } else if colour.iter().any(|k| c.eq_ignore_ascii_case(k)) {
+    } else if c.eq_ignore_ascii_case(colour[0]) {
         Some(1)
+    } else if c.eq_ignore_ascii_case(colour[1]) {
+        Some(2)
     } else {
         None
     }
@@ -234,8 +236,8 @@ fn note_negatives(sd: &mut Bsdf, n: usize) {
     }
 }
 
-/// Keep a component read for channel `ch` (Visible) in its slot, noting its negative
-/// values; a colour channel's is only noted.
+/// Keep a tree read for channel `ch` (Visible) in its slot, noting its negative values;
+/// a colour channel's is only noted.
 fn keep<T>(
     sd: &mut Bsdf,
     slots: &mut [Option<T>; 4],
@@ -338,9 +340,11 @@ fn share_transmission(sd: &mut Bsdf) {
     if sd.tb.is_some() {
         if sd.tf.is_none() {
             sd.t_lamb_front = sd.t_lamb_back;
+            sd.lamb_chroma[2] = sd.lamb_chroma[3];
         }
     } else if sd.tf.is_some() {
         sd.t_lamb_back = sd.t_lamb_front;
+        sd.lamb_chroma[3] = sd.lamb_chroma[2];
     }
 }
 
@@ -424,7 +428,9 @@ fn load_matrix(sd: &mut Bsdf, layer: Node) -> Result<(), BsdfError> {
             .cloned()
     };
     let mut mats: [Option<Matrix>; 4] = [None, None, None, None];
-    let mut colour = false;
+    // the CIE-X and CIE-Z matrices of each component
+    let mut xs: [Option<Matrix>; 4] = [None, None, None, None];
+    let mut zs: [Option<Matrix>; 4] = [None, None, None, None];
     for wld in children(layer, "WavelengthData") {
         let Some(ch) = channel(wld, ["CIE-X", "CIE-Z"]) else {
             continue;
@@ -497,15 +503,43 @@ fn load_matrix(sd: &mut Bsdf, layer: Node) -> Result<(), BsdfError> {
                     m.values[k] = v;
                 }
             }
-            keep(sd, &mut mats, &mut colour, (ch, which, neg), m);
+            match ch {
+                0 => {
+                    note_negatives(sd, neg);
+                    mats[which as usize] = Some(m);
+                }
+                1 => xs[which as usize] = Some(m),
+                _ => zs[which as usize] = Some(m),
+            }
         }
     }
-    colour_warning(sd, colour, "CIE-X/CIE-Z colour matrices");
+    let mut grey = false;
+    for (k, m) in mats.iter_mut().enumerate() {
+        let Some(m) = m else { continue };
+        // a component is coloured where both colour matrices match its size (bsdf_m.c
+        // encode_chroma), grey otherwise
+        let same = |c: &Option<Matrix>| {
+            c.as_ref()
+                .is_some_and(|c| c.ninc() == m.ninc() && c.nout() == m.nout())
+        };
+        if same(&xs[k]) && same(&zs[k]) {
+            if let (Some(x), Some(z)) = (&xs[k], &zs[k]) {
+                m.set_chroma(&x.values, &z.values);
+            }
+        } else if xs[k].is_some() || zs[k].is_some() {
+            grey = true;
+        }
+    }
+    colour_warning(
+        sd,
+        grey,
+        "CIE-X/CIE-Z matrices without their pair or of another size",
+    );
     let [rf, rb, tf, tb] = mats;
-    let mk = |m: Option<Matrix>, lamb: &mut f64| -> Option<Df> {
+    let mk = |m: Option<Matrix>, lamb: &mut f64, xy: &mut Xy| -> Option<Df> {
         let mut m = m?;
         let (min_proj_sa, max_hemi) = m.extrema();
-        *lamb = m.subtract_min();
+        (*lamb, *xy) = m.subtract_min();
         m.finish();
         Some(Df {
             min_proj_sa,
@@ -513,10 +547,11 @@ fn load_matrix(sd: &mut Bsdf, layer: Node) -> Result<(), BsdfError> {
             comp: Component::Matrix(Box::new(m)),
         })
     };
-    sd.rf = mk(rf, &mut sd.r_lamb_front);
-    sd.rb = mk(rb, &mut sd.r_lamb_back);
-    sd.tf = mk(tf, &mut sd.t_lamb_front);
-    sd.tb = mk(tb, &mut sd.t_lamb_back);
+    let [c_rf, c_rb, c_tf, c_tb] = &mut sd.lamb_chroma;
+    sd.rf = mk(rf, &mut sd.r_lamb_front, c_rf);
+    sd.rb = mk(rb, &mut sd.r_lamb_back, c_rb);
+    sd.tf = mk(tf, &mut sd.t_lamb_front, c_tf);
+    sd.tb = mk(tb, &mut sd.t_lamb_back, c_tb);
     share_transmission(sd);
     Ok(())
 }

@@ -21,9 +21,10 @@ fn load(rel: &str) -> Result<Bsdf, rad_bsdf::BsdfError> {
     Bsdf::load(&repo().join(rel), &name)
 }
 
-/// One component row of checkBSDF: Lambertian Y %, max. total directional %, min. angle.
+/// One component row of checkBSDF: Lambertian X Y Z %, max. total directional %, min.
+/// angle.
 struct Row {
-    lamb: f64,
+    lamb: [f64; 3],
     total: f64,
     angle: f64,
 }
@@ -58,7 +59,7 @@ fn parse_checkbsdf(text: &str) -> Vec<(String, Vec<Row>)> {
         let total: f64 = cols[2].trim().trim_end_matches('%').parse().unwrap();
         let angle: f64 = cols[3].trim().trim_end_matches(" deg").parse().unwrap();
         out.last_mut().unwrap().1.push(Row {
-            lamb: xyz[1],
+            lamb: [xyz[0], xyz[1], xyz[2]],
             total,
             angle,
         });
@@ -70,22 +71,29 @@ fn parse_checkbsdf(text: &str) -> Vec<(String, Vec<Row>)> {
 fn components_match_checkbsdf_of_radiance_60a() {
     let text = std::fs::read_to_string(repo().join("fixtures/golden/bsdf/checkBSDF.txt")).unwrap();
     let files = parse_checkbsdf(&text);
-    assert_eq!(files.len(), 8);
+    assert_eq!(files.len(), 10);
     for (file, rows) in files {
         let b = load(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
-        let ours: [(f64, &Option<Df>); 4] = [
-            (b.r_lamb_front, &b.rf),
-            (b.r_lamb_back, &b.rb),
-            (b.t_lamb_front, &b.tf),
-            (b.t_lamb_back, &b.tb),
+        let ours: [((f64, rad_bsdf::Xy), &Option<Df>); 4] = [
+            (b.lamb(true, true), &b.rf),
+            (b.lamb(true, false), &b.rb),
+            (b.lamb(false, true), &b.tf),
+            (b.lamb(false, false), &b.tb),
         ];
         assert_eq!(rows.len(), 4, "{file}");
-        for (k, (row, (lamb, df))) in rows.iter().zip(ours).enumerate() {
-            // checkBSDF prints one decimal of a percentage: half a unit of it
-            assert!(
-                (100.0 * lamb - row.lamb).abs() <= 0.05 + 1e-9,
-                "{file} row {k} lamb"
-            );
+        for (k, (row, ((lamb, xy), df))) in rows.iter().zip(ours).enumerate() {
+            // checkBSDF prints one decimal of a percentage: half a unit of it (the
+            // coloured files' X and Z too: their Lambertian Z of 8.9 % is 6.0a's minimum
+            // over randomly rounded chromaticities, 9.0 % unrounded)
+            let xyz = rad_bsdf::color::xyz(xy, 100.0 * lamb);
+            for ch in 0..3 {
+                assert!(
+                    (xyz[ch] - row.lamb[ch]).abs() <= 0.05 + 1e-9,
+                    "{file} row {k} lamb channel {ch}: {} vs {}",
+                    xyz[ch],
+                    row.lamb[ch]
+                );
+            }
             match df {
                 Some(d) => {
                     // 6.0a's "Max. Tot. Dir" is the Lambertian part plus the largest

@@ -13,7 +13,7 @@ use crate::ray::{bright, rtype, Color, Ray};
 use crate::renderer::{Rng, Tracer};
 use crate::scene_input::Primitive;
 use glam::DVec3;
-use rad_bsdf::{Bsdf, Df, Parts, Query};
+use rad_bsdf::{color, Bsdf, Df, Parts, Query, Xy};
 use std::cell::RefCell;
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -50,6 +50,30 @@ pub fn load_bsdf(env: &mut FuncEnv, name: &str) -> Result<Arc<Bsdf>, String> {
     let b = Arc::new(b);
     env.bsdfs.insert(name.to_string(), b.clone());
     Ok(b)
+}
+
+/// RGB of a BSDF value given as CIE XYZ (m_bsdf.c cvt_sdcolor, ccy2rgb); a grey value
+/// stays exactly grey.
+fn xyz_rgb(v: [f64; 3]) -> Color {
+    let tol = 1e-9 * v[1].abs();
+    if (v[0] - v[1]).abs() <= tol && (v[2] - v[1]).abs() <= tol {
+        Color::splat(v[1])
+    } else {
+        crate::dispersion::cie_rgb(v)
+    }
+}
+
+/// RGB of a BSDF value given as CIE Y and chromaticity (None: grey).
+fn ccy_rgb(y: f64, xy: Option<Xy>) -> Color {
+    match xy {
+        Some(c) if c != color::WHITE => crate::dispersion::cie_rgb(color::xyz(c, y)),
+        _ => Color::splat(y),
+    }
+}
+
+/// RGB of a Lambertian part (hemispherical Y and chromaticity) scaled by `f`.
+fn lamb_rgb((y, xy): (f64, Xy), f: f64) -> Color {
+    ccy_rgb(y * f, Some(xy))
 }
 
 impl BsdfMat {
@@ -187,7 +211,7 @@ impl Shade<'_> {
         }
         let min_psa = dfp.min_proj_sa;
         let srchrad = min_psa.sqrt();
-        let mut samp = [(0.0f64, DVec3::ZERO); 29];
+        let mut samp = [(0.0f64, DVec3::ZERO, Color::ZERO); 29];
         for (s, d) in samp.iter_mut().zip(DIRS) {
             let tdir = DVec3::new(
                 -self.vray.x + d[0] as f64 * srchrad,
@@ -195,13 +219,14 @@ impl Shade<'_> {
                 -self.vray.z,
             )
             .normalize();
-            *s = (self.sd.eval(self.vray, tdir), tdir);
+            let v = self.sd.eval_xyz(self.vray, tdir);
+            *s = (v[1], tdir, xyz_rgb(v));
         }
         samp.sort_by(|a, b| b.0.total_cmp(&a.0));
         if samp[0].0 <= FTINY {
             return;
         }
-        let (mut vpeak, mut vsurr) = (0.0, 0.0);
+        let (mut vpeak, mut vsurr) = (Color::ZERO, Color::ZERO);
         let (mut vypeak, mut tomsum, mut tomsurr) = (0.0, 0.0, 0.0);
         let mut ns = 0.0;
         for i in 0..samp.len() {
@@ -209,7 +234,7 @@ impl Shade<'_> {
                 continue; // taken as the same sample
             }
             let tomega = self.size_min(self.vray, samp[i].1);
-            let vcol = samp[i].0 * tomega;
+            let vcol = samp[i].2 * tomega;
             if tomega > 1.5 * min_psa || vypeak > 8.0 * samp[i].0 * ns {
                 if i == 0 {
                     return;
@@ -229,14 +254,10 @@ impl Shade<'_> {
             return;
         }
         vsurr /= tomsurr;
-        let btdiff = if self.vray.z > 0.0 {
-            self.sd.t_lamb_front
-        } else {
-            self.sd.t_lamb_back
-        } / PI;
-        vpeak = (vpeak - tomsum * btdiff).max(0.0);
-        vsurr = (vsurr - btdiff).max(0.0);
-        if vpeak < 0.0005 {
+        let btdiff = lamb_rgb(self.sd.lamb(false, self.vray.z > 0.0), 1.0 / PI);
+        vpeak = (vpeak - btdiff * tomsum).max(Color::ZERO);
+        vsurr = (vsurr - btdiff).max(Color::ZERO);
+        if bright(vpeak) < 0.0005 {
             return;
         }
         self.cthru = self.pcol * vpeak;
@@ -267,24 +288,24 @@ impl Shade<'_> {
         let lamb = match (vsrc.z > 0.0, self.vray.z > 0.0) {
             (true, true) => {
                 sd.rf.as_ref()?;
-                sd.r_lamb_front
+                sd.lamb(true, true)
             }
             (false, false) => {
                 sd.rb.as_ref()?;
-                sd.r_lamb_back
+                sd.lamb(true, false)
             }
             (false, true) | (true, false) => {
                 if sd.tf.is_none() && sd.tb.is_none() {
                     return None;
                 }
-                if vsrc.z > 0.0 {
-                    sd.t_lamb_back
-                } else {
-                    sd.t_lamb_front
-                }
+                sd.lamb(false, vsrc.z <= 0.0)
             }
         };
-        let diff_y = if lamb > FTINY { lamb / PI } else { 0.0 };
+        let (diff_y, cdiff) = if lamb.0 > FTINY {
+            (lamb.0 / PI, lamb_rgb(lamb, 1.0 / PI))
+        } else {
+            (0.0, Color::ZERO)
+        };
         let tomega = self.size_min(self.vray, vsrc);
         let tsr = tomega.sqrt();
         let mut nsamp = 1;
@@ -292,18 +313,18 @@ impl Shade<'_> {
             nsamp = (4.0 * self.specjitter * self.rweight + 0.5) as i32;
             nsamp += i32::from(nsamp == 0);
         }
-        let (mut sum, mut scnt) = (0.0, 0);
+        let (mut sum, mut scnt) = (Color::ZERO, 0);
         for _ in 0..nsamp {
             let vjit = self.jitter(tsr, rng);
-            let v = sd.eval(vjit, vsrc);
-            if v - diff_y <= FTINY {
+            let v = sd.eval_xyz(vjit, vsrc);
+            if v[1] - diff_y <= FTINY {
                 scnt += 1; // a sample of no specular part still counts
                 continue;
             }
             if self.size_min(vjit, vsrc) < 0.12 * tomega {
                 continue; // a finer cell than the one aimed at: not safe to include
             }
-            sum += v;
+            sum += xyz_rgb(v);
             scnt += 1;
         }
         if scnt == 0 {
@@ -311,9 +332,9 @@ impl Shade<'_> {
         }
         let mut c = sum / scnt as f64;
         if diff_y > FTINY {
-            c = (c - diff_y).max(0.0);
+            c = (c - cdiff).max(Color::ZERO);
         }
-        Some(Color::splat(c))
+        Some(c)
     }
 
     /// m_bsdf.c dir_bsdf (`refl` and `trans`), dir_brdf (`refl` only), dir_btdf
@@ -392,7 +413,8 @@ impl BsdfMat {
             if nstarget > 1 {
                 y /= nstarget as f64;
             }
-            let mut coef = Color::splat(y);
+            // the sample's colour: its entry's chromaticity at the sampled total
+            let mut coef = ccy_rgb(y, df.chroma(vinc, vsmp));
             if xmit {
                 coef *= nd.pcol;
             }
@@ -509,17 +531,9 @@ impl Modifier for BsdfMat {
         if shadow && sd.tf.is_none() && sd.tb.is_none() {
             return true;
         }
-        let (mut rdiff, mut tdiff) = if hitfront {
-            (
-                Color::splat(sd.r_lamb_front) + self.front.unwrap_or(Color::ZERO),
-                Color::splat(sd.t_lamb_front),
-            )
-        } else {
-            (
-                Color::splat(sd.r_lamb_back) + self.back.unwrap_or(Color::ZERO),
-                Color::splat(sd.t_lamb_back),
-            )
-        };
+        let extra = if hitfront { self.front } else { self.back };
+        let mut rdiff = lamb_rgb(sd.lamb(true, hitfront), 1.0) + extra.unwrap_or(Color::ZERO);
+        let mut tdiff = lamb_rgb(sd.lamb(false, hitfront), 1.0);
         if let Some(c) = self.trans {
             tdiff += c;
         }
@@ -634,6 +648,6 @@ impl Modifier for BsdfMat {
     }
 
     fn diffuse_reflectance(&self) -> Color {
-        Color::splat(self.sd.r_lamb_front) + self.front.unwrap_or(Color::ZERO)
+        lamb_rgb(self.sd.lamb(true, true), 1.0) + self.front.unwrap_or(Color::ZERO)
     }
 }

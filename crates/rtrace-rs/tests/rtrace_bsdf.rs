@@ -154,6 +154,60 @@ fn absdf_through_peaks_and_thick_proxy_match_reference_radiance() {
     det("absdf_det");
 }
 
+/// The coloured panes of fixtures/scenes-bsdf/coloured.rad, record by record: rays 17-24
+/// hit the pane whose colours lie on 6.0a's chromaticity lattice (nothing to round), to
+/// 0.1 % per channel; rays 1-16 hit coloured_klemsq.xml, whose entries 6.0a stores with
+/// u' and v' rounded at random to steps of 1/410 (ccolor.c c_encodeChroma, again after
+/// subtract_min), about 1.2 % of u' a step: their luminance to 0.25 % and each channel to
+/// 3 % of the luminance (the worst seen: 0.17 % and 2.6 %).
+fn coloured(name: &str) {
+    let ours = common::record_colors(&run_ours(name));
+    let text =
+        std::fs::read_to_string(repo().join(format!("fixtures/golden/bsdf/{name}.out"))).unwrap();
+    let reference = common::record_colors(&text);
+    assert_eq!(ours.len(), 24, "{name}: record count");
+    let lum = |c: &[f64; 3]| 0.2651 * c[0] + 0.6701 * c[1] + 0.0648 * c[2];
+    let (mut worst_lum, mut worst_chan, mut worst_lattice) = (0.0f64, 0.0f64, 0.0f64);
+    for (k, (o, r)) in ours.iter().zip(&reference).enumerate() {
+        let y = lum(r);
+        if k >= 16 {
+            for ch in 0..3 {
+                let d = (o[ch] - r[ch]).abs();
+                worst_lattice = worst_lattice.max(d / r[ch].abs().max(1e-6));
+                assert!(
+                    d <= 1e-6 || d <= DET_BSDF_TOL * r[ch].abs(),
+                    "{name} record {}: {o:?} vs 6.0a {r:?}",
+                    k + 1
+                );
+            }
+        } else if y > 1e-6 {
+            worst_lum = worst_lum.max((lum(o) / y - 1.0).abs());
+            for ch in 0..3 {
+                worst_chan = worst_chan.max((o[ch] - r[ch]).abs() / y);
+            }
+        }
+    }
+    eprintln!(
+        "{name}: lattice pane {:.3} %, rounded panes luminance {:.3} % channels {:.2} %",
+        100.0 * worst_lattice,
+        100.0 * worst_lum,
+        100.0 * worst_chan
+    );
+    assert!(worst_lum <= 0.0025, "{name}: luminance off by {worst_lum}");
+    assert!(worst_chan <= 0.03, "{name}: a channel off by {worst_chan}");
+}
+
+#[test]
+fn coloured_klems_bsdf_matches_reference_radiance_per_channel() {
+    coloured("coloured_det");
+    coloured("coloured_back_det");
+}
+
+#[test]
+fn coloured_klems_bsdf_sampled_matches_reference_within_noise() {
+    sampled("coloured_sampled");
+}
+
 #[test]
 fn bsdf_sampled_reflection_and_transmission_match_reference_within_noise() {
     sampled("glazing_sampled");
