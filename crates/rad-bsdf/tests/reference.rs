@@ -86,12 +86,10 @@ fn components_match_checkbsdf_of_radiance_60a() {
             // coloured files' X and Z too: their Lambertian Z of 8.9 % is 6.0a's minimum
             // over randomly rounded chromaticities, 9.0 % unrounded)
             let xyz = rad_bsdf::color::xyz(xy, 100.0 * lamb);
-            for ch in 0..3 {
+            for (ch, (ours, theirs)) in xyz.iter().zip(row.lamb).enumerate() {
                 assert!(
-                    (xyz[ch] - row.lamb[ch]).abs() <= 0.05 + 1e-9,
-                    "{file} row {k} lamb channel {ch}: {} vs {}",
-                    xyz[ch],
-                    row.lamb[ch]
+                    (ours - theirs).abs() <= 0.05 + 1e-9,
+                    "{file} row {k} lamb channel {ch}: {ours} vs {theirs}"
                 );
             }
             match df {
