@@ -16,6 +16,14 @@ g last-wins file - genbox m b 1 2 3 -r .1 -r .2 -b .3
 g odd-sizes file - genbox glass pane 0.123456789012345 7e-9 1234567.5 -i
 g nan-size file - genbox m b nan 2 3
 g one-segment file - genbox m b 1 2 3 -r .25 -n 1
+# rounded boxes made of polygons (genbox's .OBJ scene path): -i defaults to 32 segments
+g round-inward file - genbox wood box 1 2 3 -r .2 -i
+g round-segments file - genbox wood box1 5 8 3 -r .5 -n 4
+g round-segments-inward file - genbox m b 1 2 3 -r .25 -n 3 -i
+g round-two-segments-inward file - genbox m b 1 2 3 -r .1 -i -n 2
+g round-eight-segments file - genbox m b 0.3 0.7 1.1 -r 0.05 -n 8
+g round-tiny-inward file - genbox m b 1e-3 2e-3 3e-3 -r 1e-4 -i
+g round-then-bevel-segments file - genbox m b 1 2 3 -r .1 -b .3 -n 5
 # bad input
 g bad-few file - genbox m b 1 2
 g bad-zero file - genbox m b 1 0 3

@@ -34,6 +34,17 @@ g stdin-pixels file "|printf '0 0\n3.5 2\n-1 7 12.25 0.5\n'" vwrays -i -x 16 -y 
 g stdin-repeat file "|printf '1 1 2 2\n'" vwrays -i -c 2 -x 4 -y 4
 g stdin-float hash "|printf '0 0\n3 3\n'" vwrays -i -ff -x 4 -y 4 -vth
 g stdin-unbuffered file "|printf '0 0\n'" vwrays -i -u -x 4 -y 4
+# -c with -pj: 6.0a's stratified jitter (initurand(1024), urand, multisamp); -pd with -vo:
+# the aperture around the view point, then the fore clipping along the new direction
+g repeat-jitter file - vwrays -c 3 -pj 1 -x 5 -y 4 -vtv -vh 40 -vv 30
+g repeat-jitter-fisheye file - vwrays -c 4 -pj .7 -x 4 -y 4 -vth -vh 180 -vv 180
+g repeat-jitter-float hash - vwrays -ff -c 5 -pj .3 -x 6 -y 5 -vta -vd 1 1 0 -vh 150 -vv 150
+g stdin-repeat-jitter file "|printf '1 1 2.5 2\n0 3\n'" vwrays -i -c 3 -pj 1 -x 4 -y 4 -vtc -vh 270 -vv 60
+g aperture-fore file - vwrays -pd .1 -vo 1 -x 5 -y 4 -vtv -vp 1 2 3 -vd .3 1 -.2 -vh 60 -vv 45 -vs .1 -vl -.2
+g aperture-fore-aft file - vwrays -pd .2 -vo .5 -va 3 -x 5 -y 4 -vth -vh 180 -vv 180
+g aperture-fore-parallel file - vwrays -pd .2 -vo 1 -x 4 -y 3 -vtl -vh 4 -vv 3
+g aperture-fore-repeat-jitter file - vwrays -c 2 -pj 1 -pd .05 -vo .3 -x 4 -y 3 -vts -vh 180 -vv 180
+g aperture-fore-float hash - vwrays -ff -pd .1 -vo 2 -c 2 -x 6 -y 4 -vtv -vh 50 -vv 40
 # bad input
 g bad-noview file - vwrays -vf fixtures/pictures/nonexistent.vf -x 4
 g bad-x file - vwrays -x 0

@@ -1,8 +1,11 @@
 //! genbox: a box (parallelepiped) as Radiance scene text, as Radiance's src/gen/genbox.c
 //! writes it: six polygons, or with -b bevelled edges and corners (polygons), or with -r
 //! rounded edges and corners (cylinders and spheres); -i turns the normals inward.
-//! Vertices are printed with `\t%18.12g`. The polygon-mesh forms of a rounded box (-r with
-//! -i, -n or -o, which genbox builds through its .OBJ scene library) are not made.
+//! Vertices are printed with `\t%18.12g`. A rounded box of more than one segment an edge
+//! (-r with -i, which defaults to 32, or -n) is polygons, as genbox builds it through its
+//! .OBJ scene library (objutil, convertobj): quadrilaterals around the edges, the corners'
+//! octants subdivided into triangles, written last face first. The .OBJ output (-o) and
+//! the smoothed polygon form (-s, texfunc normals) are not made.
 
 use std::fmt::Write as _;
 
@@ -57,6 +60,7 @@ pub fn genbox(argv: &[String]) -> Result<String, GenboxError> {
     }
     let (mut objout, mut reverse, mut rounded, mut bevel, mut nsegs) =
         (false, false, false, 0.0, 1);
+    let mut smooth = false;
     let mut i = 6;
     while i < argv.len() {
         let w = argv[i].as_bytes();
@@ -66,7 +70,7 @@ pub fn genbox(argv: &[String]) -> Result<String, GenboxError> {
         match w.get(1) {
             Some(b'o') => objout = true,
             Some(b'i') => reverse = true,
-            Some(b's') => {}
+            Some(b's') => smooth = true,
             Some(b'r' | b'b') => {
                 rounded |= w[1] == b'r';
                 i += 1;
@@ -91,9 +95,23 @@ pub fn genbox(argv: &[String]) -> Result<String, GenboxError> {
     if (objout || reverse) && nsegs == 1 {
         nsegs = 32;
     }
-    if objout || (rounded && nsegs > 1) {
+    // genbox: the number of segments is rounded down to a power of two, 2^(levels)
+    let mut levels = 0u32;
+    if rounded {
+        levels = 1;
+        let mut n = nsegs - 1;
+        loop {
+            n >>= 1;
+            if n == 0 {
+                break;
+            }
+            levels += 1;
+        }
+    }
+    let polygons = levels > 1;
+    if objout || (polygons && smooth) {
         return Err(GenboxError::Unsupported(format!(
-            "{argv0}: polygon (-o, or -r with -i or -n) boxes are not supported by this genbox"
+            "{argv0}: .OBJ output (-o) and smoothed rounded polygons (-r -s with -i or -n) are not supported by this genbox"
         )));
     }
     let mut g = Genbox {
@@ -109,8 +127,76 @@ pub fn genbox(argv: &[String]) -> Result<String, GenboxError> {
     let words: Vec<String> = argv.iter().map(|a| crate::quote::scene_word(a)).collect();
     g.out.push_str(&words.join(" "));
     g.out.push('\n');
-    g.faces(rounded);
+    if polygons {
+        g.rounded_polygons(levels);
+    } else {
+        g.faces(rounded);
+    }
     Ok(g.out)
+}
+
+/// genbox's scene of a rounded box as polygons: vertices, and faces as vertex indices.
+struct Mesh {
+    verts: Vec<[f64; 3]>,
+    /// The faces in the order they were added, without the degenerate ones (objutil's
+    /// FACE_DEGENERATE: area of at most FTINY^2).
+    faces: Vec<Vec<usize>>,
+    /// The vertex of each box vertex number, once made (genbox's vid[]).
+    corner: [Option<usize>; 64],
+}
+
+impl Mesh {
+    fn vertex(&mut self, p: [f64; 3]) -> usize {
+        self.verts.push(p);
+        self.verts.len() - 1
+    }
+
+    fn face(&mut self, f: Vec<usize>) {
+        if face_area(&self.verts, &f) > 1e-12 {
+            self.faces.push(f);
+        }
+    }
+}
+
+/// The -ffast-math genbox's normalize (fvect.c): the squared length summed x^2 + (z^2 +
+/// y^2), the first-order approximation (d + 1) / 2 near unit length.
+fn normalize(v: &mut [f64; 3]) -> f64 {
+    let d = v[0] * v[0] + (v[2] * v[2] + v[1] * v[1]);
+    if d == 0.0 {
+        return 0.0;
+    }
+    let (len, scale) = if d <= 1.0 + 1e-6 && d >= 1.0 - 1e-6 {
+        let len = (d + 1.0) * 0.5;
+        (len, 2.0 - len)
+    } else {
+        let len = d.sqrt();
+        (len, 1.0 / len)
+    };
+    for x in v.iter_mut() {
+        *x *= scale;
+    }
+    len
+}
+
+/// objutil's faceArea: half the length of the sum of the fan's cross products.
+fn face_area(verts: &[[f64; 3]], f: &[usize]) -> f64 {
+    let p0 = verts[f[0]];
+    let sub = |a: [f64; 3]| [a[0] - p0[0], a[1] - p0[1], a[2] - p0[2]];
+    let mut v1 = sub(verts[f[1]]);
+    let mut n = [0.0; 3];
+    for &i in &f[2..] {
+        let v2 = sub(verts[i]);
+        let c = [
+            v1[1] * v2[2] - v1[2] * v2[1],
+            v1[2] * v2[0] - v1[0] * v2[2],
+            v1[0] * v2[1] - v1[1] * v2[0],
+        ];
+        for k in 0..3 {
+            n[k] += c[k];
+        }
+        v1 = v2;
+    }
+    0.5 * normalize(&mut n)
 }
 
 impl Genbox<'_> {
@@ -194,6 +280,185 @@ impl Genbox<'_> {
         }
     }
 
+    /// The position of box vertex number `v` (genbox's vertex() and overtex()).
+    fn position(&self, v: usize) -> [f64; 3] {
+        let mut p = [0.0; 3];
+        for (i, x) in p.iter_mut().enumerate() {
+            let far = ((v >> i) & 1 == 1) ^ self.reverse;
+            *x = if (v >> i) & 0o10 != 0 {
+                if far {
+                    self.size[i] - self.bevel
+                } else {
+                    self.bevel
+                }
+            } else if far {
+                self.size[i]
+            } else {
+                0.0
+            };
+        }
+        p
+    }
+
+    /// genbox's overtex: the mesh vertex of box vertex number `v`.
+    fn box_vertex(&self, mesh: &mut Mesh, v: usize) -> usize {
+        if let Some(id) = mesh.corner[v] {
+            return id;
+        }
+        let id = mesh.vertex(self.position(v));
+        mesh.corner[v] = Some(id);
+        id
+    }
+
+    /// A rounded box of 2^levels segments an edge as genbox's .OBJ scene writes it to
+    /// Radiance (convertobj radface): `mat polygon name.N`, N counting the faces written,
+    /// last added first.
+    fn rounded_polygons(&mut self, levels: u32) {
+        let mut mesh = Mesh {
+            verts: Vec::new(),
+            faces: Vec::new(),
+            corner: [None; 64],
+        };
+        for f in [
+            [0o51, 0o55, 0o54, 0o50],
+            [0o64, 0o66, 0o62, 0o60],
+            [0o32, 0o33, 0o31, 0o30],
+            [0o53, 0o52, 0o56, 0o57],
+            [0o65, 0o61, 0o63, 0o67],
+            [0o36, 0o34, 0o35, 0o37],
+        ] {
+            let ids = f.iter().map(|&v| self.box_vertex(&mut mesh, v)).collect();
+            mesh.face(ids);
+        }
+        for (a, b) in [
+            (0o70, 0o71),
+            (0o70, 0o74),
+            (0o70, 0o72),
+            (0o73, 0o71),
+            (0o73, 0o72),
+            (0o73, 0o77),
+            (0o75, 0o71),
+            (0o75, 0o74),
+            (0o75, 0o77),
+            (0o76, 0o72),
+            (0o76, 0o74),
+            (0o76, 0o77),
+        ] {
+            self.edge_quads(&mut mesh, a, b, levels);
+        }
+        for v in 0o70..=0o77 {
+            self.corner_triangles(&mut mesh, v, levels);
+        }
+        for (n, f) in mesh.faces.iter().rev().enumerate() {
+            let _ = write!(
+                self.out,
+                "\n{} polygon {}.{}\n0\n0\n{}\n",
+                self.material,
+                self.name,
+                n + 1,
+                3 * f.len()
+            );
+            for &v in f {
+                let p = mesh.verts[v];
+                self.out.push('\t');
+                for (k, x) in p.iter().enumerate() {
+                    if k > 0 {
+                        self.out.push(' ');
+                    }
+                    self.number.write(&mut self.out, *x);
+                }
+                self.out.push('\n');
+            }
+        }
+    }
+
+    /// genbox's cylinder() for .OBJ: the rounded edge from box vertex a to b as quads.
+    fn edge_quads(&self, mesh: &mut Mesh, a: usize, b: usize, levels: u32) {
+        let nseg = 1u32 << levels;
+        let astep = 0.5 * std::f64::consts::PI / f64::from(nseg);
+        let (a_id, b_id) = (self.box_vertex(mesh, a), self.box_vertex(mesh, b));
+        let (p0, p1) = (mesh.verts[a_id], mesh.verts[b_id]);
+        let side = |k: usize| {
+            let near = p1[k] < 0.5 * self.size[k];
+            self.bevel * (1.0 - 2.0 * f64::from(u8::from(near)))
+        };
+        let mut axis = [[0.0; 3]; 2];
+        match (a ^ b) & 0o7 {
+            0o1 => {
+                axis[1][1] = side(1);
+                axis[0][2] = side(2);
+            }
+            0o2 => {
+                axis[0][0] = side(0);
+                axis[1][2] = side(2);
+            }
+            0o4 => {
+                axis[0][1] = side(1);
+                axis[1][0] = side(0);
+            }
+            _ => {}
+        }
+        let add = |p: [f64; 3], o: [f64; 3]| [p[0] + o[0], p[1] + o[1], p[2] + o[2]];
+        let mut prev = [mesh.vertex(add(p0, axis[0])), mesh.vertex(add(p1, axis[0]))];
+        for i in 1..=nseg {
+            let angle = astep * f64::from(i);
+            let (c, s) = (angle.cos(), angle.sin());
+            let off: [f64; 3] = std::array::from_fn(|j| c * axis[0][j] + s * axis[1][j]);
+            let n0 = mesh.vertex(add(p0, off));
+            let n1 = mesh.vertex(add(p1, off));
+            mesh.face(vec![prev[0], prev[1], n1, n0]);
+            prev = [n0, n1];
+        }
+    }
+
+    /// genbox's sphere() for .OBJ: the rounded corner at box vertex v, its octant
+    /// subdivided `levels` times into four triangles each (osubcorner).
+    fn corner_triangles(&self, mesh: &mut Mesh, v: usize, levels: u32) {
+        let mut dirs = [[0.0; 3]; 3];
+        for (i, d) in dirs.iter_mut().enumerate() {
+            let far = ((v >> i) & 1 == 1) ^ self.reverse;
+            d[i] = if far { 1.0 } else { -1.0 };
+        }
+        // genbox swaps the first two so that every corner's triangles face outward
+        if matches!(v & 0o7, 0 | 3 | 5 | 6) {
+            dirs.swap(0, 1);
+        }
+        let id = self.box_vertex(mesh, v);
+        let orig = mesh.verts[id];
+        self.subcorner(mesh, orig, dirs[0], dirs[1], dirs[2], levels);
+    }
+
+    fn subcorner(
+        &self,
+        mesh: &mut Mesh,
+        orig: [f64; 3],
+        c0: [f64; 3],
+        c1: [f64; 3],
+        c2: [f64; 3],
+        levels: u32,
+    ) {
+        if levels == 0 {
+            let at = |c: [f64; 3]| std::array::from_fn(|k| orig[k] + self.bevel * c[k]);
+            let ids = vec![
+                mesh.vertex(at(c0)),
+                mesh.vertex(at(c1)),
+                mesh.vertex(at(c2)),
+            ];
+            mesh.face(ids);
+            return;
+        }
+        let mid = |a: [f64; 3], b: [f64; 3]| {
+            let mut m = [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+            normalize(&mut m);
+            m
+        };
+        let (m01, m12, m20) = (mid(c0, c1), mid(c1, c2), mid(c2, c0));
+        self.subcorner(mesh, orig, c0, m01, m20, levels - 1);
+        self.subcorner(mesh, orig, c1, m12, m01, levels - 1);
+        self.subcorner(mesh, orig, c2, m20, m12, levels - 1);
+        self.subcorner(mesh, orig, m01, m12, m20, levels - 1);
+    }
+
     fn number(&mut self, x: f64) {
         self.out.push('\t');
         self.number.write(&mut self.out, x);
@@ -252,5 +517,35 @@ impl Genbox<'_> {
         self.vertex(v);
         self.number(self.bevel);
         self.out.push('\n');
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(s: &str) -> Vec<String> {
+        s.split_whitespace().map(String::from).collect()
+    }
+
+    #[test]
+    fn inward_rounded_box_is_made_of_the_faces_genbox_counts() {
+        // 6 sides, 12 edges of 32 quads, 8 corners of 4^5 triangles (genbox -o reports
+        // "8582 final faces" for the same box)
+        let text = genbox(&args("genbox m b 1 2 3 -r .2 -i")).unwrap();
+        assert_eq!(text.matches(" polygon b.").count(), 6 + 12 * 32 + 8 * 1024);
+        assert!(text.contains("\nm polygon b.8582\n"));
+    }
+
+    #[test]
+    fn obj_output_and_smoothed_polygons_are_refused_with_a_message() {
+        for a in ["genbox m b 1 2 3 -o", "genbox m b 1 2 3 -r .2 -i -s"] {
+            match genbox(&args(a)) {
+                Err(GenboxError::Unsupported(m)) => assert!(m.starts_with("genbox: "), "{m}"),
+                other => panic!("{a}: {other:?}"),
+            }
+        }
+        // one segment: cylinders and spheres, smoothing is no matter
+        assert!(genbox(&args("genbox m b 1 2 3 -r .2 -s")).is_ok());
     }
 }

@@ -343,3 +343,38 @@ fn test_suite_scenes_with_commands_match_reference_getbbox() {
     eprintln!("test-suite scenes with commands: {compared} bounding boxes identical");
     assert!(compared >= 5, "{compared}");
 }
+
+/// genbox's rounded boxes made of polygons (-r with -i or -n), random sizes, radii,
+/// segment counts and directions: our genbox and the reference's, byte for byte (the
+/// comment line aside, which names each program as it was called).
+#[test]
+fn random_rounded_polygon_boxes_match_reference_genbox() {
+    let Some(refbin) = std::env::var_os("RADIANCE_REF_BIN") else {
+        eprintln!("SKIP: RADIANCE_REF_BIN is not set (no reference genbox)");
+        return;
+    };
+    let mut rng = Rng(0x6e6f_7862_6567);
+    let ours = env!("CARGO_BIN_EXE_genbox");
+    let theirs = Path::new(&refbin).join("genbox");
+    for case in 0..24 {
+        let size: Vec<f64> = (0..3).map(|_| 0.01 + rng.unit() * 10.0).collect();
+        let least = size.iter().cloned().fold(f64::INFINITY, f64::min);
+        let round = least * (0.02 + 0.45 * rng.unit());
+        let mut args: Vec<String> = vec!["m".into(), format!("box{case}")];
+        args.extend(size.iter().map(|s| format!("{s:.6}")));
+        args.extend(["-r".to_string(), format!("{round:.6}")]);
+        if case % 3 != 0 {
+            args.extend(["-n".to_string(), (2 + rng.next() % 9).to_string()]);
+        }
+        if case % 2 == 0 {
+            args.push("-i".into());
+        }
+        let run = |exe: &Path| {
+            let o = Command::new(exe).args(&args).output().unwrap();
+            let text = String::from_utf8_lossy(&o.stdout).into_owned();
+            let body = text.split_once('\n').map(|(_, b)| b.to_string());
+            (o.status.code(), body, String::from_utf8_lossy(&o.stderr).into_owned())
+        };
+        assert_eq!(run(Path::new(ours)), run(&theirs), "genbox {}", args.join(" "));
+    }
+}

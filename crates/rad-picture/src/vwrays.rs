@@ -12,7 +12,7 @@ use glam::DVec3;
 use rad_cli::rand48::Rand48;
 
 use crate::resolution::Resolution;
-use crate::view::{normalize, normaspect, View, ViewType, FTINY};
+use crate::view::{normaspect, View, ViewType, FTINY};
 
 /// How rays are written (-fa, -ff, -fd).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -40,6 +40,8 @@ struct Vwrays {
     aperture: f64,
     repeat: i64,
     rng: Rand48,
+    /// The stratified jitter of repeated rays (-c with -pj).
+    strata: Strata,
     unbuffered: bool,
     buf: Vec<u8>,
 }
@@ -67,6 +69,7 @@ pub fn run(
         aperture: 0.0,
         repeat: 1,
         rng: Rand48::default(),
+        strata: Strata::default(),
         unbuffered: false,
         buf: Vec::with_capacity(1 << 16),
     };
@@ -181,6 +184,11 @@ pub fn run(
         writeln!(out, "-x {} -y {}", w.res.xres, w.res.yres).map_err(io)?;
         return Ok(());
     }
+    // 6.0a's vwrays: initurand(1024) when -c repeats jittered rays (its lrand48 calls come
+    // from the same stream as the jitter's drand48, so they go first here as well)
+    if w.repeat > 1 && w.jitter > FTINY {
+        w.strata = Strata::new(1024, &mut w.rng);
+    }
     if from_stdin {
         w.pixel_rays(stdin, out, prog)?;
     } else {
@@ -222,12 +230,22 @@ fn view_from_picture(file: &str, view: &mut View, res: &mut Resolution) -> bool 
 }
 
 impl Vwrays {
-    /// vwrays' jitterloc.
+    /// vwrays' jitterloc as 6.0a has it: two drand48 values for single rays; for -c
+    /// repeats a point of Schlick's 2-D stratification of the next stratified sample
+    /// (urand(n) then multisamp), so the repeats of a pixel spread over it.
     fn jitter_loc(&mut self, loc: &mut (f64, f64)) {
-        if self.jitter > FTINY {
-            loc.0 += self.jitter * (0.5 - self.rng.drand48()) / self.res.xres as f64;
-            loc.1 += self.jitter * (0.5 - self.rng.drand48()) / self.res.yres as f64;
+        if self.jitter <= FTINY {
+            return;
         }
+        let (s0, s1) = if self.repeat == 1 {
+            let s0 = self.rng.drand48();
+            (s0, self.rng.drand48())
+        } else {
+            let u = self.strata.next(&mut self.rng);
+            multisamp2(u, &mut self.rng)
+        };
+        loc.0 += self.jitter * (0.5 - s0) / self.res.xres as f64;
+        loc.1 += self.jitter * (0.5 - s1) / self.res.yres as f64;
     }
 
     /// The ray of image location `loc` as vwrays writes it (zeros outside the view).
@@ -365,64 +383,173 @@ fn square_to_disk(seedx: f64, seedy: f64) -> (f64, f64) {
     (r * phi.cos(), r * phi.sin())
 }
 
-/// Radiance's jitteraperture: move the ray origin to a random point of an aperture of
-/// diameter `dia` keeping the point in focus (at the view distance); false when the
-/// new direction has no length.
+/// Radiance's normalize as the -ffast-math vwrays binary computes it: the squared length
+/// summed x^2 + (z^2 + y^2) (read from its machine code; the first-order shortcut near
+/// unit length is the same value either way it is written).
+fn normalize_as_vwrays(v: &mut DVec3) -> f64 {
+    let d = v.x * v.x + (v.z * v.z + v.y * v.y);
+    if d == 0.0 {
+        return 0.0;
+    }
+    let (len, inv) = if (1.0 - FTINY..=1.0 + FTINY).contains(&d) {
+        let len = (d + 1.0) * 0.5;
+        (len, 2.0 - len)
+    } else {
+        let len = d.sqrt();
+        (len, 1.0 / len)
+    };
+    *v = DVec3::new(v.x * inv, v.y * inv, v.z * inv);
+    len
+}
+
+/// Radiance's urand(): stratified numbers in [0, 1) from a random permutation of
+/// `mask + 1` strata (initurand), one stratum after another; plain drand48 without a table.
+#[derive(Debug, Default)]
+struct Strata {
+    perm: Vec<u16>,
+    mask: usize,
+    count: usize,
+}
+
+impl Strata {
+    /// initurand(size): the permutation of the smallest power of two at least `size`,
+    /// built bit by bit from lrand48's bit 14.
+    fn new(size: usize, rng: &mut Rand48) -> Strata {
+        let Some(mut left) = size.checked_sub(1).filter(|&n| n > 0) else {
+            return Strata::default();
+        };
+        let mut order = 1;
+        loop {
+            left >>= 1;
+            if left == 0 || order == 16 {
+                break;
+            }
+            order += 1;
+        }
+        let mask = (1usize << order) - 1;
+        let mut perm = vec![0u16; mask + 1];
+        for n in 1..=order {
+            let offset = 1usize << (n - 1);
+            for i in (0..offset).rev() {
+                perm[i] <<= 1;
+                perm[i + offset] = perm[i];
+                if rng.lrand48() & 0x4000 != 0 {
+                    perm[i] += 1;
+                } else {
+                    perm[i + offset] += 1;
+                }
+            }
+        }
+        Strata {
+            perm,
+            mask,
+            count: 0,
+        }
+    }
+
+    /// urand(count++).
+    fn next(&mut self, rng: &mut Rand48) -> f64 {
+        let i = self.count;
+        self.count = self.count.wrapping_add(1);
+        if self.mask == 0 {
+            return rng.drand48();
+        }
+        let stratum = f64::from(self.perm[i & self.mask]);
+        (stratum + rng.drand48()) / (self.mask as f64 + 1.0)
+    }
+}
+
+/// Radiance's multisamp(t, 2, r): the 1-D sample r spread over two dimensions by 8 levels
+/// of a binary space partitioning curve (Schlick), each coordinate then jittered within
+/// its 1/256 cell (the second coordinate's random number drawn first).
+fn multisamp2(r: f64, rng: &mut Rand48) -> (f64, f64) {
+    let mut r = r;
+    let mut ti = [0i32; 2];
+    for _ in 0..8 {
+        let s = r * 4.0;
+        let k = s as i32;
+        r = s - f64::from(k);
+        ti[1] = 2 * ti[1] + ((k >> 1) & 1);
+        ti[0] = 2 * ti[0] + (k & 1);
+    }
+    let t1 = (f64::from(ti[1]) + rng.drand48()) * (1.0 / 256.0);
+    let t0 = (f64::from(ti[0]) + rng.drand48()) * (1.0 / 256.0);
+    (t0, t1)
+}
+
+/// Radiance's jitteraperture as the 6.0a binary has it: the ray origin moved to a random
+/// point of an aperture of diameter `dia` around the view point (not the ray's own
+/// origin), aimed at the ray's point at the view distance; then, with fore clipping
+/// (-vo), moved forward along the new direction (by vfore over its cosine to the view
+/// direction for perspective views). False when the new direction has no length. The
+/// order of the floating point operations is the -ffast-math binary's (read from its
+/// machine code): for perspective views the first component scales by the view distance
+/// and the cosine one after the other, the other two by their product.
 fn jitter_aperture(org: &mut DVec3, dir: &mut DVec3, v: &View, dia: f64, rng: &mut Rand48) -> bool {
     if dia <= FTINY {
         return true;
     }
-    // gcc evaluates square2disk(df, frandom(), frandom())'s arguments right to left
+    // square2disk(df, frandom(), frandom()) takes its arguments right to left
     let sy = rng.drand48();
     let sx = rng.drand48();
     let (mut d0, mut d1) = square_to_disk(sx, sy);
-    d0 *= 0.5 * dia;
-    d1 *= 0.5 * dia;
-    let (o, d) = (org.to_array(), dir.to_array());
+    d0 = d0 * 0.5 * dia;
+    d1 = d1 * 0.5 * dia;
+    let d = dir.to_array();
     let (vp, vd, hv, vv) = (
         v.vp.to_array(),
         v.vd.to_array(),
         v.hvec.to_array(),
         v.vvec.to_array(),
     );
-    let mut no = o;
-    let mut nd = d;
+    let mut no = [0.0; 3];
+    let mut nd = [0.0; 3];
     if matches!(v.vtype, ViewType::Perspective | ViewType::Parallel) {
         let mut adj = 1.0;
         if v.vtype == ViewType::Perspective {
-            adj /= d[0] * vd[0] + d[1] * vd[1] + d[2] * vd[2];
+            adj /= (d[0] * vd[0] + d[1] * vd[1]) + d[2] * vd[2];
         }
         d0 /= v.hn2.sqrt();
         d1 /= v.vn2.sqrt();
-        // 6.0a moves a parallel view's origin to the view point plus the aperture
-        // offset, dropping the pixel's own offset (observed: vwrays -vtl -pd)
-        for i in (0..3).rev() {
-            let vc = vp[i] + adj * v.vdist * d[i];
-            let base = if v.vtype == ViewType::Parallel {
-                vp[i]
+        for i in 0..3 {
+            no[i] = (d0 * hv[i] + d1 * vv[i]) + vp[i];
+            let ahead = if i == 0 {
+                (v.vdist * d[0]) * adj
             } else {
-                o[i]
+                d[i] * (v.vdist * adj)
             };
-            no[i] = base + d0 * hv[i] + d1 * vv[i];
-            nd[i] = vc - no[i];
+            nd[i] = (ahead + vp[i]) - no[i];
         }
     } else {
-        let dfd = std::f64::consts::PI / 4.0 * dia * (0.5 - rng.drand48());
+        let dfd = (dia * (std::f64::consts::PI / 4.0)) * (0.5 - rng.drand48());
         if !matches!(v.vtype, ViewType::Angular | ViewType::Planisphere) {
             if v.vtype != ViewType::Cylindrical {
                 d0 /= v.hn2.sqrt();
             }
             d1 /= v.vn2.sqrt();
         }
-        for i in (0..3).rev() {
-            let vc = vp[i] + v.vdist * d[i];
-            no[i] += d0 * hv[i] + d1 * vv[i] + dfd * vd[i];
-            nd[i] = vc - no[i];
+        for i in 0..3 {
+            no[i] = (d0 * hv[i] + d1 * vv[i]) + (dfd * vd[i] + vp[i]);
+            nd[i] = (v.vdist * d[i] + vp[i]) - no[i];
+        }
+    }
+    let mut ndir = DVec3::from_array(nd);
+    if normalize_as_vwrays(&mut ndir) == 0.0 {
+        *org = DVec3::from_array(no);
+        *dir = ndir;
+        return false;
+    }
+    if v.fore > FTINY {
+        let n = ndir.to_array();
+        let mut t = v.fore;
+        if v.vtype == ViewType::Perspective {
+            t /= (vd[0] * n[0] + n[1] * vd[1]) + n[2] * vd[2];
+        }
+        for i in 0..3 {
+            no[i] += n[i] * t;
         }
     }
     *org = DVec3::from_array(no);
-    let mut ndir = DVec3::from_array(nd);
-    let len = normalize(&mut ndir);
     *dir = ndir;
-    len != 0.0
+    true
 }

@@ -31,7 +31,7 @@ fn vwrays_matches_reference_on_random_views() {
     let ours = env!("CARGO_BIN_EXE_vwrays");
     let mut rng = Rng(0x7617_0017);
     let mut failures = Vec::new();
-    let cases = 80;
+    let cases = 120;
     for case in 0..cases {
         let t = ["v", "h", "a", "c", "s", "l"][rng.below(6)];
         let mut args: Vec<String> = vec![
@@ -67,10 +67,26 @@ fn vwrays_matches_reference_on_random_views() {
             // -vth rays can be one unit in the last place apart (rad-picture's viewray)
             args[0] = "-fa".into();
         }
-        match rng.below(4) {
+        match rng.below(6) {
             0 => args.extend(["-pj".into(), real(&mut rng, 0.0, 1.0)]),
             1 => args.extend(["-pd".into(), real(&mut rng, 0.0, 0.2)]),
             2 => args.extend(["-pa".into(), real(&mut rng, 0.0, 2.0)]),
+            // 6.0a's stratified jitter of repeated rays
+            3 => args.extend([
+                "-c".into(),
+                (2 + rng.below(6)).to_string(),
+                "-pj".into(),
+                real(&mut rng, 0.0, 1.0),
+            ]),
+            // the aperture with fore (and aft) clipping
+            4 => args.extend([
+                "-pd".into(),
+                real(&mut rng, 0.0, 0.2),
+                "-vo".into(),
+                real(&mut rng, 0.0, 2.0),
+                "-va".into(),
+                real(&mut rng, 0.0, 6.0),
+            ]),
             _ => {}
         }
         let run = |exe: &std::path::Path| {
