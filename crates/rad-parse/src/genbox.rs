@@ -165,7 +165,7 @@ fn normalize(v: &mut [f64; 3]) -> f64 {
     if d == 0.0 {
         return 0.0;
     }
-    let (len, scale) = if d <= 1.0 + 1e-6 && d >= 1.0 - 1e-6 {
+    let (len, scale) = if (1.0 - 1e-6..=1.0 + 1e-6).contains(&d) {
         let len = (d + 1.0) * 0.5;
         (len, 2.0 - len)
     } else {

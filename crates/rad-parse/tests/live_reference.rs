@@ -373,8 +373,17 @@ fn random_rounded_polygon_boxes_match_reference_genbox() {
             let o = Command::new(exe).args(&args).output().unwrap();
             let text = String::from_utf8_lossy(&o.stdout).into_owned();
             let body = text.split_once('\n').map(|(_, b)| b.to_string());
-            (o.status.code(), body, String::from_utf8_lossy(&o.stderr).into_owned())
+            (
+                o.status.code(),
+                body,
+                String::from_utf8_lossy(&o.stderr).into_owned(),
+            )
         };
-        assert_eq!(run(Path::new(ours)), run(&theirs), "genbox {}", args.join(" "));
+        assert_eq!(
+            run(Path::new(ours)),
+            run(&theirs),
+            "genbox {}",
+            args.join(" ")
+        );
     }
 }
