@@ -46,6 +46,7 @@ pub mod oconv_tree;
 pub mod octree_file;
 pub mod options;
 pub mod patterns;
+pub mod photon;
 pub mod prism;
 pub mod ray;
 pub mod renderer;

@@ -380,6 +380,8 @@ struct NormDat {
     /// 1 - -dj: the share of a source's solid angle that widens the highlight on flat
     /// surfaces (6.0a's normal.c; jittered shadow rays already spread the rest).
     srcblur: f64,
+    /// 6.0a's ambRayInPmap: the specular part of this hit is in the photon map.
+    spec_in_pmap: bool,
 }
 
 impl NormDat {
@@ -410,6 +412,9 @@ impl NormDat {
         }
         if ldot < -FTINY && ltdiff > FTINY {
             cval += self.mcolor * (-ldot * omega * ltdiff * (1.0 / PI));
+        }
+        if self.spec_in_pmap {
+            return cval;
         }
         if ldot > FTINY && self.specfl & (SP_REFL | SP_PURE) == SP_REFL {
             let mut dtmp = self.alpha2;
@@ -535,6 +540,7 @@ impl NormalMat {
             pdot: r.rod,
             rdir: r.dir,
             srcblur: 1.0 - opts.dstrsrc,
+            spec_in_pmap: t.ren.photon.amb_ray_in_pmap(r),
         };
         if nd.alpha2 <= FTINY {
             nd.specfl |= SP_PURE;
@@ -1499,6 +1505,10 @@ pub struct Glass {
 
 impl Modifier for Glass {
     fn shade(&self, t: &mut Tracer, this: i32, r: &mut Ray) -> bool {
+        // 6.0a's m_glass: refraction below an ambient ray is in the photon map
+        if t.ren.photon.amb_ray_in_pmap(r) {
+            return true;
+        }
         if !t.opts().backvis && r.rod <= 0.0 {
             t.raytrans(r);
             return true;
@@ -1613,6 +1623,10 @@ fn mylog(x: f64) -> f64 {
 
 impl Modifier for Dielectric {
     fn shade(&self, t: &mut Tracer, this: i32, r: &mut Ray) -> bool {
+        // 6.0a's m_dielectric, as m_glass
+        if t.ren.photon.amb_ray_in_pmap(r) {
+            return true;
+        }
         let a = &self.a;
         let omod = modifier_of(t, this);
         t.raytexture(r, omod);
@@ -1743,9 +1757,11 @@ impl Light {
 impl Modifier for Light {
     fn shade(&self, t: &mut Tracer, this: i32, r: &mut Ray) -> bool {
         let scene = t.scene();
-        // badcomponent: ambient and specular rays must not count sources
-        if r.crtype & (rtype::AMBIENT | rtype::SPECULAR) != 0
-            && !(r.crtype & rtype::SHADOW != 0 || r.rod < 0.0 || self.distglow(r.rot))
+        // badcomponent: ambient and specular rays must not count sources; with photon
+        // maps neither do shadow and ambient rays through glass (6.0a's srcRayInPmap)
+        if t.ren.photon.src_ray_in_pmap(r)
+            || r.crtype & (rtype::AMBIENT | rtype::SPECULAR) != 0
+                && !(r.crtype & rtype::SHADOW != 0 || r.rod < 0.0 || self.distglow(r.rot))
         {
             r.rcoef = Color::ZERO;
             return true;

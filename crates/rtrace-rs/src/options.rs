@@ -70,8 +70,13 @@ pub struct RenderOptions {
     pub ambincl: Option<bool>,
     /// Modifier names of the ambient include/exclude list.
     pub amblist: Vec<String>,
-    /// -am: photon map search radius (accepted and ignored: no photon mapping here).
+    /// -am: fixed photon search radius (0: adaptive).
     pub pmap_maxdist: f64,
+    /// -ap: the photon maps, in command-line order (their types come from the files).
+    pub pmaps: Vec<rad_pmap::PmapSpec>,
+    /// Warnings of the -ap options, for the program to print (6.0a prints them while it
+    /// parses its command line).
+    pub pmap_warnings: Vec<String>,
 }
 
 impl Default for RenderOptions {
@@ -108,6 +113,8 @@ impl Default for RenderOptions {
             ambincl: None,
             amblist: Vec::new(),
             pmap_maxdist: 0.0,
+            pmaps: Vec::new(),
+            pmap_warnings: Vec::new(),
         }
     }
 }
@@ -116,9 +123,23 @@ impl Default for RenderOptions {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct OptionError(pub String);
 
+/// Marks an [`OptionError`] whose text is a message of its own, not an option word.
+const OWN_MESSAGE: char = '\u{1}';
+
+impl OptionError {
+    /// An option error that 6.0a reports with a message of its own (pmapopt.c's "invalid
+    /// max photon search radius") instead of "command line error at ...".
+    pub fn fatal(message: &str) -> OptionError {
+        OptionError(format!("{OWN_MESSAGE}{message}"))
+    }
+}
+
 impl fmt::Display for OptionError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "command line error at '{}'", self.0)
+        match self.0.strip_prefix(OWN_MESSAGE) {
+            Some(m) => f.write_str(m),
+            None => write!(f, "command line error at '{}'", self.0),
+        }
     }
 }
 
@@ -153,6 +174,56 @@ fn int(args: &[String], i: usize) -> Result<i32, OptionError> {
 }
 
 impl RenderOptions {
+    /// `-ap file [bwidth [maxbwidth]]` as 6.0a's getPmapRenderOpt reads it: asking for a
+    /// photon map turns `-ab 0` into `-ab 1`; without a bandwidth, 40 with a warning
+    /// (returned in `pmap_warnings`); a zero bandwidth, or a maximum not above the
+    /// minimum, is a command line error; at most one map per type.
+    fn parse_photon_map(&mut self, args: &[String]) -> Result<usize, OptionError> {
+        let a = &args[0];
+        let is_int = |i: usize| {
+            args.get(i)
+                .is_some_and(|w| rad_cli::cnum::isintd(w, b" \t\r\n"))
+        };
+        let Some(file) = args.get(1).filter(|_| a.len() == 3) else {
+            return Err(OptionError(a.clone()));
+        };
+        self.ambounce += i32::from(self.ambounce == 0);
+        if self.pmaps.len() >= rad_pmap::PmapType::ALL.len() {
+            return Err(OptionError::fatal("too many photon maps"));
+        }
+        let mut spec = rad_pmap::PmapSpec {
+            file: file.clone(),
+            bandwidth: rad_pmap::DEFAULT_BANDWIDTH,
+            max_bandwidth: None,
+        };
+        // C's unsigned from atoi: a negative bandwidth wraps (and is clamped on loading)
+        let atou = |i: usize| rad_cli::cnum::atoi(&args[i]) as u32;
+        let used = if !is_int(2) {
+            self.pmap_warnings.push(format!(
+                "missing photon lookup bandwidth, defaulting to {}",
+                rad_pmap::DEFAULT_BANDWIDTH
+            ));
+            1
+        } else {
+            spec.bandwidth = atou(2);
+            if spec.bandwidth == 0 {
+                return Err(OptionError(a.clone()));
+            }
+            if is_int(3) {
+                let max = atou(3);
+                if spec.bandwidth >= max {
+                    return Err(OptionError(a.clone()));
+                }
+                spec.max_bandwidth = Some(max);
+                3
+            } else {
+                2
+            }
+        };
+        self.pmaps.push(spec);
+        Ok(used)
+    }
+
     /// If `args[0]` is a rendering option, apply it and return `Some(n)`, the number of
     /// values it consumed after the option word (Radiance getrenderopt's return); `None`
     /// if it is not one of these options (the caller tries its own).
@@ -323,10 +394,17 @@ impl RenderOptions {
                     Ok(Some(1))
                 }
                 b'm' => {
-                    exact(3)?;
-                    self.pmap_maxdist = num(args, 1)?;
-                    Ok(Some(1))
+                    // pmapopt.c: a missing or non-positive radius is a user error
+                    let r = (a.len() == 3).then(|| num(args, 1).ok()).flatten();
+                    match r {
+                        Some(r) if r > 0.0 => {
+                            self.pmap_maxdist = r;
+                            Ok(Some(1))
+                        }
+                        _ => Err(OptionError::fatal("invalid max photon search radius")),
+                    }
                 }
+                b'p' => self.parse_photon_map(args).map(Some),
                 _ => Ok(None),
             },
             b'm' => match c2 {
@@ -461,6 +539,40 @@ mod tests {
         assert!(!o.directvis);
         assert_eq!(o.parse_option(&v("-x 3")).unwrap(), None);
         assert!(o.parse_option(&v("-ab")).is_err());
+    }
+
+    #[test]
+    fn photon_map_options_parse_as_reference_getpmaprenderopt() {
+        let mut o = RenderOptions::default();
+        // -ap turns -ab 0 into -ab 1; a bandwidth; bandwidth and maximum
+        assert_eq!(o.parse_option(&v("-ap a.gpm 50 x.oct")).unwrap(), Some(2));
+        assert_eq!(o.ambounce, 1);
+        assert_eq!(o.parse_option(&v("-ap b.cpm 20 80")).unwrap(), Some(3));
+        assert_eq!(o.pmaps[1].max_bandwidth, Some(80));
+        // no bandwidth: 40, with 6.0a's warning
+        assert_eq!(o.parse_option(&v("-ap c.gpm -ab 2")).unwrap(), Some(1));
+        assert_eq!(o.pmaps[2].bandwidth, 40);
+        assert_eq!(
+            o.pmap_warnings,
+            ["missing photon lookup bandwidth, defaulting to 40"]
+        );
+        for bad in ["-ap", "-apx f 5", "-ap f 0", "-ap f 50 50", "-ap f 50 10"] {
+            let e = RenderOptions::default().parse_option(&v(bad)).unwrap_err();
+            assert_eq!(
+                e.to_string(),
+                format!("command line error at '{}'", v(bad)[0])
+            );
+        }
+        for bad in ["-am 0", "-am -1", "-am", "-am x"] {
+            let e = RenderOptions::default().parse_option(&v(bad)).unwrap_err();
+            assert_eq!(e.to_string(), "invalid max photon search radius");
+        }
+        let mut o = RenderOptions::default();
+        for _ in 0..6 {
+            o.parse_option(&v("-ap f 5")).unwrap();
+        }
+        let e = o.parse_option(&v("-ap f 5")).unwrap_err();
+        assert_eq!(e.to_string(), "too many photon maps");
     }
 
     #[test]

@@ -101,6 +101,8 @@ pub struct Renderer {
     pub(crate) obs_init: Option<Vec<Option<crate::shadow_cache::ObsCache>>>,
     /// The modifier names antimatter lists (never cached as blockers).
     pub(crate) obs_clipped: Vec<String>,
+    /// What photon maps change in tracing (none without `-ap`).
+    pub photon: crate::photon::PhotonRules,
 }
 
 /// One contribution candidate in direct().
@@ -159,6 +161,17 @@ impl Renderer {
         opts: RenderOptions,
         ambient: Box<dyn AmbientCalc>,
     ) -> Renderer {
+        Self::with_photon_rules(scene, opts, ambient, crate::photon::PhotonRules::default())
+    }
+
+    /// Set up rendering with photon maps' rules in force (`ambient` is then usually a
+    /// [`crate::photon::PhotonAmbient`]).
+    pub fn with_photon_rules(
+        scene: Scene,
+        opts: RenderOptions,
+        ambient: Box<dyn AmbientCalc>,
+        photon: crate::photon::PhotonRules,
+    ) -> Renderer {
         let src_shape = scene
             .sources
             .iter()
@@ -191,10 +204,14 @@ impl Renderer {
             scatter,
             obs_init: None,
             obs_clipped: Vec::new(),
+            photon,
         };
-        // sources seen in mirrors (Radiance markvirtuals() after marksources())
-        let warnings = crate::virtuals::mark_virtuals(&mut ren);
-        ren.scene.warnings.extend(warnings);
+        // sources seen in mirrors (Radiance markvirtuals() after marksources()); 6.0a
+        // makes none with photon maps, whose photons carry that light
+        if !photon.mapping {
+            let warnings = crate::virtuals::mark_virtuals(&mut ren);
+            ren.scene.warnings.extend(warnings);
+        }
         ren
     }
 
@@ -271,7 +288,10 @@ impl<'r> Tracer<'r> {
     /// The rest of spawn, on `x`, a copy of `parent`.
     fn respawn(&mut self, x: &mut Ray, parent: &Ray, rt: u16, rc: Option<Color>) -> bool {
         let o = self.opts();
-        let ok = x.respawn(parent, rt, rc, o.maxdepth, o.minweight, &mut self.rng);
+        let mut ok = x.respawn(parent, rt, rc, o.maxdepth, o.minweight, &mut self.rng);
+        if ok && self.ren.photon.refuses_child(parent, x) {
+            ok = false;
+        }
         x.rno = self.nrays;
         // what antimatter caps count: rays that go on through a surface (the
         // reference 6.0a counts every link that is not a reflection)

@@ -627,11 +627,30 @@ impl Job<'_> {
     }
 }
 
+/// Load the `-ap` photon maps as 6.0a's ray_init_pmap does (its warnings printed, a
+/// system error such as a missing file exits with status 2), None without `-ap`.
+pub fn photon_maps(
+    ro: &RenderOptions,
+    octname: &str,
+) -> Result<Option<std::sync::Arc<rad_pmap::PhotonMaps>>, String> {
+    // 6.0a compares the maps' age with the octree's; scene files given instead of an
+    // octree (an extension of ours) are not compared
+    let octree = (!octname.contains('\u{1}') && !octname.starts_with('!')).then_some(octname);
+    match crate::photon::load_maps(ro, octree, &mut |w| diagnostics::warning(&w)) {
+        Ok(m) => Ok(m),
+        Err(e) if e.is_system() => rad_cli::expandarg::exit_system(e),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
 pub fn main(argv: &[String]) -> Result<(), String> {
     let mut argv = argv.to_vec();
     let (ro, st, octname, nhead) = parse_args(&mut argv)?;
     let argv = &argv[..];
     diagnostics::set_warnings(st.warnings);
+    for w in &ro.pmap_warnings {
+        diagnostics::warning(w);
+    }
     if let Some(f) = &st.errfile {
         // -e: from here on every message goes to the end of that file (rtmain.c)
         diagnostics::redirect_stderr(f, argv)?;
@@ -689,9 +708,19 @@ pub fn main(argv: &[String]) -> Result<(), String> {
     } else {
         None
     };
-    let mut ren = match &engine {
-        Some(e) => Renderer::with_ambient(scene, ro, Box::new(AmbientHook(e.clone()))),
-        None => Renderer::new(scene, ro),
+    let inner: Box<dyn crate::renderer::AmbientCalc> = match &engine {
+        Some(e) => Box::new(AmbientHook(e.clone())),
+        None => Box::new(crate::renderer::ConstantAmbient {
+            ambval: glam::DVec3::from_array(ro.ambval),
+        }),
+    };
+    let mut ren = match photon_maps(&ro, &octname)? {
+        Some(maps) => {
+            let rules = crate::photon::PhotonRules::of(&maps, ro.ambounce);
+            let amb = crate::photon::PhotonAmbient::new(maps, inner, ro.ambounce);
+            Renderer::with_photon_rules(scene, ro, Box::new(amb), rules)
+        }
+        None => Renderer::with_ambient(scene, ro, inner),
     };
     if ren.opts.shadow_cache {
         ren.enable_shadow_cache(crate::shadow_cache::octree_cube(&octname, &prims)?);
