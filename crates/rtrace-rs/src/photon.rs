@@ -188,3 +188,20 @@ pub fn load_maps(
     let maps = PhotonMaps::load(&opts.pmaps, opts.pmap_maxdist as f32, octree, warn)?;
     Ok(Some(Arc::new(maps)))
 }
+
+/// Whether the scene argument names a Radiance octree (its header's format), the file
+/// whose age 6.0a compares the photon maps' with; scene files and commands given instead
+/// (an extension of ours) are not compared.
+pub fn is_octree(name: &str) -> bool {
+    use std::io::Read;
+    if name.contains('\u{1}') || name.starts_with('!') {
+        return false;
+    }
+    let mut head = [0u8; 4096];
+    let n = std::fs::File::open(name)
+        .and_then(|mut f| f.read(&mut head))
+        .unwrap_or(0);
+    head[..n]
+        .windows(23)
+        .any(|w| w == b"FORMAT=Radiance_octree\n")
+}

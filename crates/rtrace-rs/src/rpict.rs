@@ -181,6 +181,9 @@ fn frame_name(pattern: &str, n: i64) -> String {
 pub fn run(o: RpictOptions) -> Result<(), RpictError> {
     let start = Instant::now();
     crate::rtrace::diagnostics::set_warnings(o.warnings);
+    for w in &o.render.pmap_warnings {
+        crate::rtrace::diagnostics::warning(w);
+    }
     if let Some(f) = &o.errfile {
         let argv: Vec<String> = std::env::args().collect();
         crate::rtrace::diagnostics::redirect_stderr(f, &argv).map_err(err)?;
@@ -208,9 +211,19 @@ pub fn run(o: RpictOptions) -> Result<(), RpictError> {
     } else {
         None
     };
-    let mut ren = match &engine {
-        Some(e) => Renderer::with_ambient(scene, ropts.clone(), Box::new(AmbientHook(e.clone()))),
-        None => Renderer::new(scene, ropts.clone()),
+    let inner: Box<dyn crate::renderer::AmbientCalc> = match &engine {
+        Some(e) => Box::new(AmbientHook(e.clone())),
+        None => Box::new(crate::renderer::ConstantAmbient {
+            ambval: glam::DVec3::from_array(ropts.ambval),
+        }),
+    };
+    let mut ren = match crate::rtrace::photon_maps(&ropts, &oct).map_err(err)? {
+        Some(maps) => {
+            let rules = crate::photon::PhotonRules::of(&maps, ropts.ambounce);
+            let amb = crate::photon::PhotonAmbient::new(maps, inner, ropts.ambounce);
+            Renderer::with_photon_rules(scene, ropts.clone(), Box::new(amb), rules)
+        }
+        None => Renderer::with_ambient(scene, ropts.clone(), inner),
     };
     if ren.opts.shadow_cache {
         ren.enable_shadow_cache(crate::shadow_cache::octree_cube(&oct, &prims).map_err(err)?);

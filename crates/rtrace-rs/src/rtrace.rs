@@ -635,7 +635,7 @@ pub fn photon_maps(
 ) -> Result<Option<std::sync::Arc<rad_pmap::PhotonMaps>>, String> {
     // 6.0a compares the maps' age with the octree's; scene files given instead of an
     // octree (an extension of ours) are not compared
-    let octree = (!octname.contains('\u{1}') && !octname.starts_with('!')).then_some(octname);
+    let octree = crate::photon::is_octree(octname).then_some(octname);
     match crate::photon::load_maps(ro, octree, &mut |w| diagnostics::warning(&w)) {
         Ok(m) => Ok(m),
         Err(e) if e.is_system() => rad_cli::expandarg::exit_system(e),

@@ -189,17 +189,19 @@ fn damaged_maps_and_bad_options_are_refused_as_reference_rtrace_does() {
     std::fs::write(&cut, &good[..good.len() / 2]).unwrap();
     let ray = b"1 1 1 0 0 -1\n";
     let rad = "fixtures/pmap/room.rad";
+    let text50 = format!("{} 50", text.display());
+    let cut50 = format!("{} 50", cut.display());
     let cases: [(&str, &str, i32, String); 6] = [
         (
             "-ap",
-            "missing.gpm",
+            "missing.gpm 50",
             2,
             "rtrace: system - can't open photon map file missing.gpm: No such file or directory"
                 .into(),
         ),
         (
             "-ap",
-            text.to_str().unwrap(),
+            &text50,
             1,
             format!(
                 "rtrace: fatal - photon map file {} has unknown format Radiance_*_Photon_Map",
@@ -208,7 +210,7 @@ fn damaged_maps_and_bad_options_are_refused_as_reference_rtrace_does() {
         ),
         (
             "-ap",
-            cut.to_str().unwrap(),
+            &cut50,
             2,
             format!(
                 "rtrace: system - error reading photon map file {}",
