@@ -22,7 +22,8 @@ fn rtrace(opts: &[&str], rays: &[u8]) -> (Vec<u8>, String, i32) {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    child.stdin.take().unwrap().write_all(rays).unwrap();
+    // a refused map or option ends rtrace before it reads its rays (a broken pipe)
+    let _ = child.stdin.take().unwrap().write_all(rays);
     let out = child.wait_with_output().unwrap();
     (
         out.stdout,
