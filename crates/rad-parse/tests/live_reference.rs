@@ -348,14 +348,14 @@ fn random_rounded_polygon_boxes_match_reference_genbox() {
     let ours = env!("CARGO_BIN_EXE_genbox");
     let theirs = Path::new(&refbin).join("genbox");
     for case in 0..24 {
-        let size: Vec<f64> = (0..3).map(|_| 0.01 + rng.unit() * 10.0).collect();
+        let size: Vec<f64> = (0..3).map(|_| 0.01 + rng.uniform() * 10.0).collect();
         let least = size.iter().cloned().fold(f64::INFINITY, f64::min);
-        let round = least * (0.02 + 0.45 * rng.unit());
+        let round = least * (0.02 + 0.45 * rng.uniform());
         let mut args: Vec<String> = vec!["m".into(), format!("box{case}")];
         args.extend(size.iter().map(|s| format!("{s:.6}")));
         args.extend(["-r".to_string(), format!("{round:.6}")]);
         if case % 3 != 0 {
-            args.extend(["-n".to_string(), (2 + rng.next() % 9).to_string()]);
+            args.extend(["-n".to_string(), (2 + rng.next_u64() % 9).to_string()]);
         }
         if case % 2 == 0 {
             args.push("-i".into());
