@@ -111,7 +111,7 @@ impl Lookup {
         let p = pos.map(|x| x as f32);
         let n = norm.map(|n| n.map(|x| x as f32));
         if !map.nodes.is_empty() {
-            self.nearest(map, &p, n.as_ref(), 1, rand);
+            self.nearest(map, &p, n.as_ref(), rand);
         }
         let len = self.queue.len();
         if (self.tail as f32) < len as f32 * GATHER_TOLERANCE {
@@ -135,50 +135,57 @@ impl Lookup {
         }
     }
 
+    /// Visit the kd-tree below `node` (1-based) as pmapkdt.c does: the subtree on the
+    /// query's side of the split first, the other only if its plane is nearer than the
+    /// current radius, then the node itself (`visit` gets its 0-based index).
+    fn walk(
+        &mut self,
+        map: &PhotonMap,
+        pos: &[f32; 3],
+        node: usize,
+        visit: &mut impl FnMut(&mut Lookup, usize),
+    ) {
+        let p = &map.nodes[node - 1];
+        let axis = p.axis();
+        let d = pos[axis] - p.pos[axis];
+        let d2 = d * d;
+        let (near, far) = if d < 0.0 {
+            (node << 1, (node << 1) + 1)
+        } else {
+            ((node << 1) + 1, node << 1)
+        };
+        let n = map.nodes.len();
+        if near <= n {
+            self.walk(map, pos, near, visit);
+        }
+        if d2 < self.max_dist2 && far <= n {
+            self.walk(map, pos, far, visit);
+        }
+        visit(self, node - 1);
+    }
+
     fn nearest(
         &mut self,
         map: &PhotonMap,
         pos: &[f32; 3],
         norm: Option<&[f32; 3]>,
-        node: usize,
         rand: &mut impl FnMut() -> f64,
     ) {
-        let n = map.nodes.len();
-        let p = &map.nodes[node - 1];
-        let axis = p.axis();
-        let d = pos[axis] - p.pos[axis];
-        let d2 = d * d;
-        // the nearer side first; the other only if its plane is within the radius
-        if d < 0.0 {
-            if node << 1 <= n {
-                self.nearest(map, pos, norm, node << 1, rand);
+        self.walk(map, pos, 1, &mut |l: &mut Lookup, i: usize| {
+            let p = &map.nodes[i];
+            if let Some(nv) = norm {
+                if facing(nv, &p.norm) as f64 <= NORM_TOL * 127.0 * rand() {
+                    return;
+                }
             }
-            if d2 < self.max_dist2 && node << 1 < n {
-                self.nearest(map, pos, norm, (node << 1) + 1, rand);
-            }
-        } else {
-            if node << 1 < n {
-                self.nearest(map, pos, norm, (node << 1) + 1, rand);
-            }
-            if d2 < self.max_dist2 && node << 1 <= n {
-                self.nearest(map, pos, norm, node << 1, rand);
-            }
-        }
-        if let Some(nv) = norm {
-            let dot =
-                nv[0] * p.norm[0] as f32 + nv[1] * p.norm[1] as f32 + nv[2] * p.norm[2] as f32;
-            if dot as f64 <= NORM_TOL * 127.0 * rand() {
+            if l.caustic_only && !p.caustic() {
                 return;
             }
-        }
-        if self.caustic_only && !p.caustic() {
-            return;
-        }
-        let dv = [pos[0] - p.pos[0], pos[1] - p.pos[1], pos[2] - p.pos[2]];
-        let d2 = dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2];
-        if d2 < self.max_dist2 {
-            self.push(node as u32 - 1, d2);
-        }
+            let d2 = dist2(pos, &p.pos);
+            if d2 < l.max_dist2 {
+                l.push(i as u32, d2);
+            }
+        });
     }
 
     /// Insert into the bounded max-heap (1-based in the arithmetic, as pmapkdt.c).
@@ -267,7 +274,7 @@ impl Lookup {
         let n = norm.map(|n| n.map(|x| x as f32));
         let mut best = None;
         if !map.nodes.is_empty() {
-            self.nearest1(map, &p, n.as_ref(), 1, &mut best, rand);
+            self.nearest1(map, &p, n.as_ref(), &mut best, rand);
         }
         best.map_or([0.0; 3], |i| map.flux[i])
     }
@@ -277,46 +284,29 @@ impl Lookup {
         map: &PhotonMap,
         pos: &[f32; 3],
         norm: Option<&[f32; 3]>,
-        node: usize,
         best: &mut Option<usize>,
         rand: &mut impl FnMut() -> f64,
     ) {
-        let n = map.nodes.len();
-        let p = &map.nodes[node - 1];
-        let axis = p.axis();
-        let d = pos[axis] - p.pos[axis];
-        let d2 = d * d;
-        if d < 0.0 {
-            if node << 1 <= n {
-                self.nearest1(map, pos, norm, node << 1, best, rand);
+        self.walk(map, pos, 1, &mut |l: &mut Lookup, i: usize| {
+            let p = &map.nodes[i];
+            let d2 = dist2(pos, &p.pos);
+            if d2 < l.max_dist2
+                && norm.is_none_or(|nv| facing(nv, &p.norm) as f64 > NORM_TOL * 127.0 * rand())
+            {
+                l.max_dist2 = d2;
+                *best = Some(i);
             }
-            if d2 < self.max_dist2 && node << 1 < n {
-                self.nearest1(map, pos, norm, (node << 1) + 1, best, rand);
-            }
-        } else {
-            if node << 1 < n {
-                self.nearest1(map, pos, norm, (node << 1) + 1, best, rand);
-            }
-            if d2 < self.max_dist2 && node << 1 <= n {
-                self.nearest1(map, pos, norm, node << 1, best, rand);
-            }
-        }
-        let dv = [pos[0] - p.pos[0], pos[1] - p.pos[1], pos[2] - p.pos[2]];
-        let d2 = dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2];
-        if d2 < self.max_dist2 {
-            let facing = match norm {
-                None => true,
-                Some(nv) => {
-                    let dot = nv[0] * p.norm[0] as f32
-                        + nv[1] * p.norm[1] as f32
-                        + nv[2] * p.norm[2] as f32;
-                    dot as f64 > NORM_TOL * 127.0 * rand()
-                }
-            };
-            if facing {
-                self.max_dist2 = d2;
-                *best = Some(node - 1);
-            }
-        }
+        });
     }
+}
+
+/// The query normal dotted with a photon's (times 127), in single precision.
+fn facing(n: &[f32; 3], photon: &[i8; 3]) -> f32 {
+    n[0] * photon[0] as f32 + n[1] * photon[1] as f32 + n[2] * photon[2] as f32
+}
+
+/// Squared distance in single precision (pmapkdt.c's float difference vector).
+fn dist2(a: &[f32; 3], b: &[f32; 3]) -> f32 {
+    let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
 }
