@@ -214,6 +214,21 @@ impl GlareMaps {
         &self.temporal
     }
 
+    /// The hours over threshold of pixel `i` (rows from the top; 0 outside the view).
+    pub fn pixel_hours_at(&self, i: usize) -> f64 {
+        self.pixel_steps
+            .get(i)
+            .map_or(0.0, |&n| n as f64 * self.step_hours)
+    }
+
+    /// The largest hours over threshold of a pixel (0 for none).
+    pub fn max_pixel_hours(&self) -> f64 {
+        let h = self.step_hours;
+        self.pixel_steps
+            .iter()
+            .fold(0.0, |m, &n| f64::max(m, n as f64 * h))
+    }
+
     /// The whole spatial map, hours per pixel, rows from the top.
     pub fn pixel_hours_map(&self) -> Vec<f64> {
         let h = self.step_hours;
@@ -223,7 +238,25 @@ impl GlareMaps {
     /// Serialise (the checkpoint format): a line of sizes and the total, then the
     /// temporal, daylight and pixel values, one per line (`{:e}` round-trips f64).
     pub fn write_text(&self, out: &mut String) {
+        let _ = self.write_chunks(&mut |chunk| {
+            out.push_str(chunk);
+            Ok(())
+        });
+    }
+
+    /// [`write_text`](Self::write_text) into a writer, a megabyte at a time (a 4000 x
+    /// 4000 map is 64 MB of text).
+    pub fn write_to(&self, out: &mut dyn std::io::Write) -> std::io::Result<()> {
+        self.write_chunks(&mut |chunk| out.write_all(chunk.as_bytes()))
+    }
+
+    fn write_chunks(
+        &self,
+        sink: &mut dyn FnMut(&str) -> std::io::Result<()>,
+    ) -> std::io::Result<()> {
         use std::fmt::Write;
+        const CHUNK: usize = 1 << 20;
+        let mut out = String::with_capacity(CHUNK + 64);
         let _ = writeln!(
             out,
             "maps {} {} {} {} {:e} {:e} {:e} {:e} {:e} {:e}",
@@ -245,8 +278,17 @@ impl GlareMaps {
             out.push_str(if *d { "1\n" } else { "0\n" });
         }
         for &n in &self.pixel_steps {
-            let _ = writeln!(out, "{:e}", n as f64 * self.step_hours);
+            if n == 0 {
+                out.push_str("0e0\n"); // what {:e} writes for 0.0, without formatting it
+            } else {
+                let _ = writeln!(out, "{:e}", n as f64 * self.step_hours);
+            }
+            if out.len() >= CHUNK {
+                sink(&out)?;
+                out.clear();
+            }
         }
+        sink(&out)
     }
 
     /// Read what [`write_text`](Self::write_text) wrote, for maps shaped like `self`.

@@ -563,6 +563,16 @@ fn trace_jobs(s: &Setup) -> Result<Vec<ViewJob>, String> {
         .collect()
 }
 
+/// Let every view's fast-path index go: the year is run, the files are written from the
+/// maps, the step log and the hits.
+fn release_indexes(jobs: &mut [ViewJob]) {
+    for j in jobs {
+        for v in &mut j.study.variants {
+            v.fast.release();
+        }
+    }
+}
+
 /// The study's fingerprint: its view's, or its views' joined (a checkpoint's and a
 /// shard's "study" line).
 fn study_fingerprint(s: &Setup) -> String {
@@ -690,6 +700,9 @@ pub fn run(args: Vec<String>) -> Result<(), String> {
     if let Some((k, n)) = cli.shard {
         return write_shard(&s, &args, k, n, &jobs, &results);
     }
+    if s.weather.is_none() {
+        release_indexes(&mut jobs);
+    }
     for ((j, res), log) in jobs.iter().zip(&results).zip(&logs) {
         finish(&args, &j.setup, &j.study, &j.groups, res, log, traced, t0)?;
     }
@@ -811,7 +824,6 @@ pub fn merge(args: &[String]) -> Result<(), String> {
         k: usize,
         n: usize,
         daylight: usize,
-        text: String,
         body: usize,
     }
     let mut parts = Vec::new();
@@ -852,7 +864,6 @@ pub fn merge(args: &[String]) -> Result<(), String> {
             k: kn[0],
             n: kn[1],
             daylight,
-            text,
             body,
         });
     }
@@ -912,7 +923,8 @@ pub fn merge(args: &[String]) -> Result<(), String> {
     std::fs::create_dir_all(&s.outdir)
         .map_err(|e| format!("cannot make output directory {}: {e}", s.outdir.display()))?;
     let t0 = std::time::Instant::now();
-    let jobs = trace_jobs(&s)?;
+    let mut jobs = trace_jobs(&s)?;
+    release_indexes(&mut jobs);
     let traced = t0.elapsed().as_secs_f64();
     let sched = s.config.schedule;
     let (w, h) = (s.config.width, s.config.height);
@@ -927,9 +939,12 @@ pub fn merge(args: &[String]) -> Result<(), String> {
         })
         .collect();
     let mut daylight = 0;
-    let mut logtext = vec![String::new(); jobs.len()];
+    let mut logfiles: Vec<Vec<PathBuf>> = vec![Vec::new(); jobs.len()];
     for p in &parts {
-        let mut lines = p.text[p.body.min(p.text.len())..].lines();
+        // read again here rather than held from the checks (a 4000 x 4000 shard is 64 MB)
+        let f = p.dir.join("shard.txt");
+        let text = std::fs::read_to_string(&f).map_err(|e| format!("{}: {e}", f.display()))?;
+        let mut lines = text[p.body.min(text.len())..].lines();
         for m in maps.iter_mut().flatten() {
             let mut part = GlareMaps::new(&sched, w, h);
             part.read_text(&mut lines)
@@ -938,21 +953,19 @@ pub fn merge(args: &[String]) -> Result<(), String> {
                 .map_err(|e| format!("merge: {}: {e}", p.dir.display()))?;
         }
         daylight += p.daylight;
-        for (j, text) in jobs.iter().zip(logtext.iter_mut()) {
+        for (j, files) in jobs.iter().zip(logfiles.iter_mut()) {
             // each view's log where its run wrote it: the shard's folder, or the view's
             let rel = j
                 .setup
                 .outdir
                 .strip_prefix(&s.outdir)
                 .unwrap_or(&j.setup.outdir);
-            let f = p.dir.join(rel).join("steps.log");
-            let log = std::fs::read_to_string(&f).map_err(|e| format!("{}: {e}", f.display()))?;
-            text.push_str(&log);
+            files.push(p.dir.join(rel).join("steps.log"));
         }
     }
     let mut results = Vec::new();
     let mut logs = Vec::new();
-    for ((j, text), maps) in jobs.iter().zip(&logtext).zip(maps) {
+    for ((j, files), maps) in jobs.iter().zip(&logfiles).zip(maps) {
         std::fs::create_dir_all(&j.setup.outdir).map_err(|e| {
             format!(
                 "cannot make output directory {}: {e}",
@@ -960,7 +973,7 @@ pub fn merge(args: &[String]) -> Result<(), String> {
             )
         })?;
         let logpath = j.setup.outdir.join("steps.log");
-        output::write_text(&logpath, text).map_err(|e| e.to_string())?;
+        concatenate(&logpath, files)?;
         let mut log = crate::steplog::StepLog::new(j.study.variants.len(), Some(logpath));
         crate::study::StepSink::resume(&mut log, usize::MAX).map_err(|e| e.to_string())?;
         logs.push(log);
@@ -978,6 +991,22 @@ pub fn merge(args: &[String]) -> Result<(), String> {
     if jobs.len() > 1 {
         print!("{}", write_ranking(&s, &jobs, &results)?);
     }
+    Ok(())
+}
+
+/// The shards' step logs, in order, into one log at `path` (atomically, streamed: the
+/// logs of a large view are gigabytes).
+fn concatenate(path: &std::path::Path, files: &[PathBuf]) -> Result<(), String> {
+    let dir = path.parent().unwrap_or(std::path::Path::new("."));
+    let werr = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+    let mut out = std::io::BufWriter::new(tempfile::NamedTempFile::new_in(dir).map_err(werr)?);
+    for f in files {
+        let mut log = std::fs::File::open(f).map_err(|e| format!("{}: {e}", f.display()))?;
+        std::io::copy(&mut log, &mut out).map_err(|e| format!("{}: {e}", f.display()))?;
+    }
+    let tmp = out.into_inner().map_err(|e| werr(e.into_error()))?;
+    tmp.as_file().sync_all().map_err(werr)?;
+    tmp.persist(path).map_err(|e| werr(e.error))?;
     Ok(())
 }
 
@@ -1021,7 +1050,7 @@ fn finish(
     let hours_max = res
         .maps
         .iter()
-        .flat_map(|m| m.pixel_hours_map())
+        .map(|m| m.max_pixel_hours())
         .fold(0.0, f64::max);
     let outdir = &s.outdir;
     let mut backgrounds = Vec::new();
@@ -1035,20 +1064,19 @@ fn finish(
             &output::temporal_csv(maps, step),
         )
         .map_err(w)?;
-        output::write_picture(
-            &outdir.join(format!("{name}_hours.hdr")),
-            &output::spatial_picture(maps, view),
-        )
-        .map_err(w)?;
+        output::write_spatial_picture(&outdir.join(format!("{name}_hours.hdr")), maps, view)
+            .map_err(w)?;
         let title = format!(
             "{name}: {:.3} sr-h over {threshold} cd/m2",
             maps.total_sr_hours()
         );
         plot::temporal_png(maps, &title, Some(temporal_max))
             .save(&outdir.join(format!("{name}_temporal.png")))?;
-        let bg = noon.and_then(|st| study.luminance_step(k, &st));
+        let bg = noon
+            .and_then(|st| study.luminance_step(k, &st))
+            .map(|l| plot::Background::new(&l));
         let title = format!("{name}: hours over {threshold} cd/m2 per pixel");
-        plot::spatial_png(maps, bg.as_deref(), &title, Some(hours_max))
+        plot::spatial_png(maps, bg.as_ref(), &title, Some(hours_max))
             .save(&outdir.join(format!("{name}_hours.png")))?;
         backgrounds.push(bg);
     }

@@ -34,14 +34,30 @@ pub fn write(
     next_step: usize,
     maps: &[GlareMaps],
 ) -> Result<(), StudyError> {
-    let mut s = format!(
+    let file = path.display().to_string();
+    let werr = |e: std::io::Error| StudyError::Write {
+        file: file.clone(),
+        what: e.to_string(),
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    // the maps streamed into the temporary file (not held as one text: 64 MB a
+    // 4000 x 4000 map), which replaces the checkpoint once complete
+    let mut out = std::io::BufWriter::new(tempfile::NamedTempFile::new_in(dir).map_err(werr)?);
+    let head = format!(
         "{MAGIC}\n{fingerprint}\nnext {next_step}\nvariants {}\n",
         maps.len()
     );
+    std::io::Write::write_all(&mut out, head.as_bytes()).map_err(werr)?;
     for m in maps {
-        m.write_text(&mut s);
+        m.write_to(&mut out).map_err(werr)?;
     }
-    write_atomic(path, s.as_bytes())
+    let tmp = out.into_inner().map_err(|e| werr(e.into_error()))?;
+    tmp.as_file().sync_all().map_err(werr)?;
+    tmp.persist(path).map_err(|e| werr(e.error))?;
+    Ok(())
 }
 
 /// Read a checkpoint of this study: (next step, maps). A checkpoint of another study

@@ -892,6 +892,21 @@ impl FastIndex {
         }
     }
 
+    /// Let the index go once the year is run (the result files need the hits, not the
+    /// index: at 4000 x 4000 it is 384 MB): the variant is then shaded whole at any
+    /// further step, which gives the same result.
+    pub fn release(&mut self) {
+        self.eligible = false;
+        self.always = Vec::new();
+        self.lobes = Vec::new();
+        self.mats = Vec::new();
+        self.cells = Vec::new();
+        self.subs = Vec::new();
+        self.global = [None, None, None];
+        self.escapes = Vec::new();
+        self.escape_cells = Vec::new();
+    }
+
     /// Number of indexed records (those the bound covers).
     pub fn indexed(&self) -> usize {
         self.lobes.len()

@@ -14,7 +14,7 @@ pub const NONE: u16 = u16::MAX;
 #[derive(Debug, Clone)]
 pub struct GroupMap {
     pub names: Vec<String>,
-    /// Per pixel (rows from the top), the group index or [`NONE`].
+    /// Per pixel (rows from the top), the group index or [`NONE`] (empty without groups).
     pub pixel_group: Vec<u16>,
     /// Pixels of each group.
     pub pixels: Vec<usize>,
@@ -29,8 +29,17 @@ impl GroupMap {
         let mut recs = Vec::new();
         let groups = object_groups(scene, specs);
         let of_object = |obj: usize| groups.get(obj).copied().unwrap_or(NONE);
-        let mut pixel_group = vec![NONE; n];
         let mut pixels = vec![0usize; specs.len()];
+        if specs.is_empty() {
+            // no group to find (a compact view would trace every pixel again for nothing)
+            let map = GroupMap {
+                names: Vec::new(),
+                pixel_group: Vec::new(),
+                pixels,
+            };
+            return (map, Vec::new());
+        }
+        let mut pixel_group = vec![NONE; n];
         for (p, g) in pixel_group.iter_mut().enumerate() {
             v.records_of(p, &mut recs);
             let r = &recs[0];
@@ -112,7 +121,13 @@ pub struct CoveringPlan {
     pub sr_hours: Vec<[f64; 12]>,
 }
 
-pub fn covering_plan(map: &GroupMap, records: &[StepRecord], sched: &Schedule) -> CoveringPlan {
+/// `solid_angle` gives a pixel's solid angle (sr), the one its steps were recorded with.
+pub fn covering_plan(
+    map: &GroupMap,
+    records: &[StepRecord],
+    sched: &Schedule,
+    solid_angle: &dyn Fn(u32) -> f64,
+) -> CoveringPlan {
     let ng = map.names.len() + 1;
     let mut hours = vec![[0.0; 12]; ng];
     let mut sr_hours = vec![[0.0; 12]; ng];
@@ -123,7 +138,8 @@ pub fn covering_plan(map: &GroupMap, records: &[StepRecord], sched: &Schedule) -
         };
         let m = (step.month as usize).clamp(1, 12) - 1;
         seen.iter_mut().for_each(|s| *s = false);
-        for &(p, o, _) in &r.pixels {
+        for p in r.pixels() {
+            let o = solid_angle(p);
             let g = map.pixel_group.get(p as usize).copied().unwrap_or(NONE);
             let g = if g == NONE { ng - 1 } else { g as usize };
             sr_hours[g][m] += o * step.hours;

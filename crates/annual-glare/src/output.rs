@@ -37,19 +37,84 @@ pub fn temporal_csv(maps: &GlareMaps, step_minutes: u32) -> String {
 }
 
 /// The spatial map as a Radiance picture: every channel = hours over threshold.
-pub fn spatial_picture(maps: &GlareMaps, view: &rad_picture::View) -> rad_picture::Picture {
-    let (w, h) = (maps.width(), maps.height());
-    let mut pic = rad_picture::Picture::new(w, h);
-    pic.header
-        .push_line("annual-glare: pixel values are hours over threshold per year");
-    pic.header.push_line(format!("VIEW={}", view.to_options()));
-    for y in 0..h {
-        for x in 0..w {
-            let v = maps.pixel_hours(x, y) as f32;
-            pic.set(x, y, [v, v, v]);
+pub fn write_spatial_picture(
+    path: &Path,
+    maps: &GlareMaps,
+    view: &rad_picture::View,
+) -> Result<(), StudyError> {
+    write_map_picture(
+        path,
+        &[
+            "annual-glare: pixel values are hours over threshold per year".to_string(),
+            format!("VIEW={}", view.to_options()),
+        ],
+        maps.width(),
+        maps.height(),
+        &|i| maps.pixel_hours_at(i) as f32,
+    )
+}
+
+/// Write a grey map (`value` of the pixel index, rows from the top, in every channel) as
+/// a Radiance picture with these header lines, atomically: the bytes of
+/// [`rad_picture::Picture::to_bytes`], made a scanline at a time (a 4000 x 4000 map would
+/// take 192 MB as a picture in memory).
+pub fn write_map_picture(
+    path: &Path,
+    header_lines: &[String],
+    width: usize,
+    height: usize,
+    value: &(dyn Fn(usize) -> f32 + Sync),
+) -> Result<(), StudyError> {
+    use rayon::prelude::*;
+    use std::io::Write as _;
+    let file = path.display().to_string();
+    let werr = |e: std::io::Error| StudyError::Write {
+        file: file.clone(),
+        what: e.to_string(),
+    };
+    let mut header = rad_picture::Header::default();
+    for l in header_lines {
+        header.push_line(l.clone());
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut out = std::io::BufWriter::new(tempfile::NamedTempFile::new_in(dir).map_err(werr)?);
+    out.write_all(&header.to_bytes()).map_err(werr)?;
+    out.write_all(
+        rad_picture::Resolution::standard(width, height)
+            .to_line()
+            .as_bytes(),
+    )
+    .map_err(werr)?;
+    if width > 0 {
+        // bands of scanlines encoded in parallel, written in order
+        const BAND: usize = 64;
+        for band in (0..height).step_by(BAND) {
+            let rows: Vec<Vec<u8>> = (band..(band + BAND).min(height))
+                .into_par_iter()
+                .map(|y| {
+                    let colrs: Vec<[u8; 4]> = (y * width..(y + 1) * width)
+                        .map(|i| {
+                            let v = value(i);
+                            rad_picture::float_to_rgbe([v, v, v])
+                        })
+                        .collect();
+                    let mut buf = Vec::with_capacity(width * 4);
+                    rad_picture::scanline::encode_scanline(&colrs, &mut buf);
+                    buf
+                })
+                .collect();
+            for r in rows {
+                out.write_all(&r).map_err(werr)?;
+            }
         }
     }
-    pic
+    let tmp = out.into_inner().map_err(|e| werr(e.into_error()))?;
+    tmp.as_file().sync_all().map_err(werr)?;
+    tmp.persist(path).map_err(|e| werr(e.error))?;
+    Ok(())
 }
 
 fn clock(h: f64) -> String {
@@ -117,4 +182,35 @@ pub fn write_text(path: &Path, text: &str) -> Result<(), StudyError> {
 /// Write a picture atomically.
 pub fn write_picture(path: &Path, pic: &rad_picture::Picture) -> Result<(), StudyError> {
     write_atomic(path, &pic.to_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_map_written_a_scanline_at_a_time_is_the_picture_to_bytes_writes() {
+        // runs, flat stretches and values of every exponent, on odd sizes (the scanline
+        // coder's run-length path needs rows of 8 to 32767 pixels)
+        for (w, h) in [(37usize, 5usize), (3, 2), (130, 67)] {
+            let value = |i: usize| -> f32 {
+                match i % 11 {
+                    0..=3 => 0.0,
+                    4 => 1.0e-3 * i as f32,
+                    5..=8 => 2.5,
+                    _ => (i as f32).powi(3),
+                }
+            };
+            let lines = ["a line".to_string(), "VIEW= -vtv".to_string()];
+            let mut pic = rad_picture::Picture::new(w, h);
+            for l in &lines {
+                pic.header.push_line(l.clone());
+            }
+            for i in 0..w * h {
+                pic.set(i % w, i / w, [value(i); 3]);
+            }
+            let d = tempfile::tempdir().unwrap();
+            let path = d.path().join("map.hdr");
+            super::write_map_picture(&path, &lines, w, h, &value).unwrap();
+            assert!(std::fs::read(&path).unwrap() == pic.to_bytes(), "{w} x {h}");
+        }
+    }
 }

@@ -267,17 +267,47 @@ pub fn temporal_png(maps: &GlareMaps, title: &str, scale: Option<f64>) -> Canvas
     c
 }
 
+/// The grey picture of the scene behind an hours map: per pixel, the log of its luminance
+/// between the picture's 2nd and 98th percentiles, as a grey level (made once for the
+/// year's map and the twelve monthly ones, one byte a pixel).
+pub struct Background {
+    grey: Vec<u8>,
+}
+
+impl Background {
+    /// From the luminance of every pixel (cd/m2, rows from the top).
+    pub fn new(luminance: &[f64]) -> Background {
+        let log = |l: f64| (l.max(1e-3)).log10();
+        // the 2nd and 98th percentiles (as the sorted list's entries), selected in place
+        // on a copy rather than a full sort
+        let mut v: Vec<f64> = luminance.iter().map(|&l| log(l)).collect();
+        let at = |v: &mut Vec<f64>, i: usize| -> Option<f64> {
+            (i < v.len()).then(|| *v.select_nth_unstable_by(i, |a, b| a.total_cmp(b)).1)
+        };
+        let n = v.len();
+        let lo = at(&mut v, n / 50).unwrap_or(0.0);
+        let hi = at(&mut v, n * 49 / 50).unwrap_or(1.0);
+        drop(v);
+        let span = (hi - lo).max(1e-6);
+        Background {
+            grey: luminance
+                .iter()
+                .map(|&l| (40.0 + 150.0 * ((log(l) - lo) / span).clamp(0.0, 1.0)) as u8)
+                .collect(),
+        }
+    }
+}
+
 /// The spatial map: hours over threshold per pixel over a grey picture of the scene
-/// (`background`: luminance per pixel, rows from the top; None: black); `scale` as for
-/// [`temporal_png`].
+/// (`background`; None: black); `scale` as for [`temporal_png`].
 pub fn spatial_png(
     maps: &GlareMaps,
-    background: Option<&[f64]>,
+    background: Option<&Background>,
     title: &str,
     scale: Option<f64>,
 ) -> Canvas {
     hours_png(
-        &maps.pixel_hours_map(),
+        &|i| maps.pixel_hours_at(i),
         maps.width(),
         maps.height(),
         background,
@@ -286,13 +316,13 @@ pub fn spatial_png(
     )
 }
 
-/// [`spatial_png`] of any hours-per-pixel map (`w` x `h`, rows from the top): the monthly
-/// maps use it.
+/// [`spatial_png`] of any hours-per-pixel map (`hours` of the pixel index, `w` x `h`, rows
+/// from the top): the monthly maps use it.
 pub fn hours_png(
-    hours: &[f64],
+    hours: &dyn Fn(usize) -> f64,
     w: usize,
     h: usize,
-    background: Option<&[f64]>,
+    background: Option<&Background>,
     title: &str,
     scale: Option<f64>,
 ) -> Canvas {
@@ -300,29 +330,15 @@ pub fn hours_png(
     let (pw, ph) = (w as i64 * s, h as i64 * s);
     let (left, top, right, bottom) = (20i64, 50i64, 140i64, 20i64);
     let mut c = Canvas::new((left + pw + right) as u32, (top + ph + bottom) as u32);
-    let max = scale.unwrap_or_else(|| hours.iter().cloned().fold(0.0, f64::max));
-    // grey background: log luminance between its 1st and 99th decile-ish extremes
-    let bg = background.map(|b| {
-        let log = |l: f64| (l.max(1e-3)).log10();
-        // the 2nd and 98th percentiles (as the sorted list's entries), selected in place
-        // on a copy rather than a full sort
-        let mut v: Vec<f64> = b.iter().map(|&l| log(l)).collect();
-        let at = |v: &mut Vec<f64>, i: usize| -> Option<f64> {
-            (i < v.len()).then(|| *v.select_nth_unstable_by(i, |a, b| a.total_cmp(b)).1)
-        };
-        let n = v.len();
-        let lo = at(&mut v, n / 50).unwrap_or(0.0);
-        let hi = at(&mut v, n * 49 / 50).unwrap_or(1.0);
-        drop(v);
-        (log, lo, (hi - lo).max(1e-6))
-    });
+    let max = scale.unwrap_or_else(|| (0..w * h).map(hours).fold(0.0, f64::max));
     for y in 0..h {
         for x in 0..w {
             let i = y * w + x;
-            let col = if hours[i] > 0.0 {
-                palette(hours[i] / max)
-            } else if let (Some((log, lo, span)), Some(b)) = (&bg, background) {
-                let g = (40.0 + 150.0 * ((log(b[i]) - lo) / span).clamp(0.0, 1.0)) as u8;
+            let v = hours(i);
+            let col = if v > 0.0 {
+                palette(v / max)
+            } else if let Some(b) = background {
+                let g = b.grey[i];
                 [g, g, g]
             } else {
                 BLACK

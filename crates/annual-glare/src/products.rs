@@ -26,7 +26,7 @@ pub struct Context<'a> {
     pub file: Option<&'a Loaded>,
     pub outdir: &'a Path,
     /// Luminance pictures (21 June noon) behind the hours maps, per variant.
-    pub backgrounds: &'a [Option<Vec<f64>>],
+    pub backgrounds: &'a [Option<crate::plot::Background>],
     pub wall_seconds: f64,
     pub args: &'a [String],
 }
@@ -157,13 +157,47 @@ pub fn monthly_hours(study: &Study, records: &[StepRecord], month: usize) -> Vec
         if (step.month as usize).clamp(1, 12) - 1 != month {
             continue;
         }
-        for &(p, _, _) in &r.pixels {
+        for p in r.pixels() {
             if let Some(h) = map.get_mut(p as usize) {
                 *h += step.hours;
             }
         }
     }
     map
+}
+
+/// [`monthly_hours`] as counts of steps per pixel, and the hours of each count: `hours[n]`
+/// is the sum of n steps' hours added one by one (every step of a schedule is as long),
+/// so `hours[count[p]]` is bit for bit what [`monthly_hours`] adds up, in 2 bytes a pixel
+/// (a month has at most 31 x 1440 steps) rather than 8.
+pub fn monthly_counts(study: &Study, records: &[StepRecord], month: usize) -> (Vec<u16>, Vec<f64>) {
+    let n = study.config.width * study.config.height;
+    let mut count = vec![0u16; n];
+    let mut most = 0u16;
+    let mut step_hours = 0.0;
+    for r in records {
+        let Some(step) = study.config.schedule.step(r.index) else {
+            continue;
+        };
+        if (step.month as usize).clamp(1, 12) - 1 != month {
+            continue;
+        }
+        step_hours = step.hours;
+        for p in r.pixels() {
+            if let Some(c) = count.get_mut(p as usize) {
+                *c += 1;
+                most = most.max(*c);
+            }
+        }
+    }
+    let mut hours = Vec::with_capacity(most as usize + 1);
+    let mut h = 0.0;
+    hours.push(h);
+    for _ in 0..most {
+        h += step_hours;
+        hours.push(h);
+    }
+    (count, hours)
 }
 
 /// The directly visible sun of a variant: (sr-h, hours). A step counts when the sun's
@@ -248,12 +282,13 @@ pub fn write_all(ctx: &Context) -> Result<String, StudyError> {
                 what: e,
             })
     };
+    // the hours of a count grow with the count: a month's largest is that of its largest
     let month_max = ctx
         .log
         .records
         .iter()
         .flat_map(|r| (0..12).map(move |m| (r, m)))
-        .map(|(r, m)| monthly_hours(study, r, m).into_iter().fold(0.0, f64::max))
+        .map(|(r, m)| monthly_counts(study, r, m).1.last().copied().unwrap_or(0.0))
         .fold(0.0, f64::max);
     let mut text = String::new();
     let mut summaries = Vec::new();
@@ -261,34 +296,38 @@ pub fn write_all(ctx: &Context) -> Result<String, StudyError> {
         let records = &ctx.log.records[k];
         wr(&format!("{name}_steps.csv"), &steps_csv(study, records))?;
         for m in 0..12 {
-            let hours = &monthly_hours(study, records, m);
-            let mut pic = rad_picture::Picture::new(w, h);
-            pic.header.push_line(format!(
-                "annual-glare: pixel values are hours over threshold in month {}",
-                m + 1
-            ));
-            pic.header
-                .push_line(format!("VIEW={}", cfg.view.to_options()));
-            for (i, &v) in hours.iter().enumerate() {
-                pic.set(i % w, i / w, [v as f32; 3]);
-            }
-            crate::output::write_picture(
+            let (count, table) = monthly_counts(study, records, m);
+            let hours = |i: usize| table[count[i] as usize];
+            crate::output::write_map_picture(
                 &ctx.outdir.join(format!("{name}_hours_{:02}.hdr", m + 1)),
-                &pic,
+                &[
+                    format!(
+                        "annual-glare: pixel values are hours over threshold in month {}",
+                        m + 1
+                    ),
+                    format!("VIEW={}", cfg.view.to_options()),
+                ],
+                w,
+                h,
+                &|i| hours(i) as f32,
             )?;
             let title = format!(
                 "{name}: hours over {} cd/m2, {}",
                 cfg.threshold,
                 crate::report::MONTH_NAMES[m]
             );
-            let bg = ctx.backgrounds.get(k).and_then(|b| b.as_deref());
+            let bg = ctx.backgrounds.get(k).and_then(|b| b.as_ref());
             png(
-                crate::plot::hours_png(hours, w, h, bg, &title, Some(month_max)),
+                crate::plot::hours_png(&hours, w, h, bg, &title, Some(month_max)),
                 &format!("{name}_hours_{:02}.png", m + 1),
             )?;
         }
-        let plan = (!ctx.groups[k].names.is_empty())
-            .then(|| covering_plan(&ctx.groups[k], records, &cfg.schedule));
+        let plan = (!ctx.groups[k].names.is_empty()).then(|| {
+            let v = &study.variants[k];
+            covering_plan(&ctx.groups[k], records, &cfg.schedule, &|p| {
+                v.solid_angle(p as usize)
+            })
+        });
         if let Some(p) = &plan {
             wr(&format!("{name}_groups.csv"), &p.csv())?;
         }
