@@ -29,6 +29,28 @@ SITE="-a 40 -o 105 -m 105"
 VIEW="-vta -vp -15 6.7 8 -vd 15 0 -7 -vu 0 0 1 -vh 180 -vv 180"
 SCENE=fixtures/annual/pv_array.rad
 now() { date +%s.%N; }
+# NREF daylight steps of a study's temporal CSV (every daylight cell counted, taken
+# evenly over the year), one "month day hour" line each
+moments() {
+  awk -F, -v n="$NREF" -v total="$2" '
+    NR==1 { for (i=4; i<=NF; i++) hdr[i]=$i; next }
+    { for (i=4; i<=NF; i++) if ($i != "") { k++; if (k % int(total/n) == 0 && m < n) {
+        split(hdr[i], hm, ":"); printf "%d %d %.10f\n", $2, $3, hm[1] + hm[2]/60; m++ } } }' "$1"
+}
+# the Radiance way at the moments of file $1 (scene $2, view $3, resolution $4): gensky +
+# oconv + rpict -ab 0 per step; sets per (s/step) and refsteps
+reference_steps() {
+  local file=$1 scene=$2 view=$3 res=$4 t0 t1
+  refsteps=$(wc -l < "$file")
+  t0=$(now)
+  while read -r mo dy hr; do
+    "$R/gensky" $mo $dy $hr $SITE +s > "$TMP/sky.rad"
+    "$R/oconv" "$TMP/sky.rad" fixtures/annual/skyenv.rad $scene > "$TMP/s.oct"
+    "$R/rpict" -ab 0 -dj 0 -ps 1 -pj 0 $view -x $res -y $res "$TMP/s.oct" > "$TMP/s.hdr"
+  done < "$file"
+  t1=$(now)
+  per=$(echo "($t1 - $t0) / $refsteps" | bc -l)
+}
 
 if [ "${SCALE:-0}" != 1 ]; then
 for RES in 256 512; do
@@ -42,21 +64,9 @@ for RES in 256 512; do
   win=$(awk -F'\t' '$1=="time_window"{print $2; exit}' "$TMP/ours$RES.txt")
   # the reference: NREF daylight steps spread over the year (every 10 minutes of the
   # CSV's daylight cells, taken evenly), each gensky + oconv + rpict
-  awk -F, -v n="$NREF" -v total="$nday" '
-    NR==1 { for (i=4; i<=NF; i++) hdr[i]=$i; next }
-    { for (i=4; i<=NF; i++) if ($i != "") { k++; if (k % int(total/n) == 0 && m < n) {
-        split(hdr[i], hm, ":"); printf "%d %d %.10f\n", $2, $3, hm[1] + hm[2]/60; m++ } } }' \
-    "$TMP/ours$RES/design_temporal.csv" > "$TMP/moments$RES"
-  nref=$(wc -l < "$TMP/moments$RES")
-  t0=$(now)
-  while read -r mo dy hr; do
-    "$R/gensky" $mo $dy $hr $SITE +s > "$TMP/sky.rad"
-    "$R/oconv" "$TMP/sky.rad" fixtures/annual/skyenv.rad $SCENE > "$TMP/s.oct"
-    "$R/rpict" -ab 0 -dj 0 -ps 1 -pj 0 $VIEW -x $RES -y $RES "$TMP/s.oct" > "$TMP/s.hdr"
-  done < "$TMP/moments$RES"
-  t1=$(now)
-  ref=$(echo "$t1 - $t0" | bc -l)
-  per=$(echo "$ref / $nref" | bc -l)
+  moments "$TMP/ours$RES/design_temporal.csv" "$nday" > "$TMP/moments$RES"
+  reference_steps "$TMP/moments$RES" $SCENE "$VIEW" $RES
+  nref=$refsteps
   year=$(echo "$per * $nday" | bc -l)
   printf '%dx%d: ours %.1f s for %d daylight steps (sr-h %s, window %s); reference %.3f s/step over %d steps -> %.0f s (%.2f h) for the year; ratio %.0fx\n' \
     $RES $RES "$ours" "$nday" "$srh" "$win" "$per" "$nref" "$year" "$(echo "$year / 3600" | bc -l)" "$(echo "$year / $ours" | bc -l)"
@@ -75,14 +85,7 @@ if [ "${ALLPIX:-0}" = 1 ]; then
   s1=$(awk -F'\t' '$1=="sr_hours"{print $2; exit}' "$TMP/fast.txt")
   s2=$(awk -F'\t' '$1=="sr_hours"{print $2; exit}' "$TMP/all.txt")
   head -n "$NREF" "$TMP/moments256" > "$TMP/m128"
-  t3=$(now)
-  while read -r mo dy hr; do
-    "$R/gensky" $mo $dy $hr $SITE +s > "$TMP/sky.rad"
-    "$R/oconv" "$TMP/sky.rad" fixtures/annual/skyenv.rad $SCENE > "$TMP/s.oct"
-    "$R/rpict" -ab 0 -dj 0 -ps 1 -pj 0 $VIEW -x $RES -y $RES "$TMP/s.oct" > "$TMP/s.hdr"
-  done < "$TMP/m128"
-  t4=$(now)
-  per=$(echo "($t4 - $t3) / $(wc -l < "$TMP/m128")" | bc -l)
+  reference_steps "$TMP/m128" $SCENE "$VIEW" $RES
   fast=$(echo "$t1 - $t0" | bc -l); all=$(echo "$t2 - $t1" | bc -l)
   printf '128x128 hourly (%d daylight steps): ours %.2f s (sr-h %s), ours every pixel %.2f s (sr-h %s); reference %.3f s/step -> %.0f s; ratios %.0fx and %.1fx\n' \
     "$nday" "$fast" "$s1" "$all" "$s2" "$per" "$(echo "$per * $nday" | bc -l)" \
@@ -116,23 +119,8 @@ if [ "${SCALE:-0}" = 1 ]; then
   }
   # the reference on NREF daylight steps of a study's temporal CSV: sets per (s/step)
   reference() {
-    local view=$1 res=$2 csv=$3 nday=$4
-    awk -F, -v n="$NREF" -v total="$nday" '
-      NR==1 { for (i=4; i<=NF; i++) hdr[i]=$i; next }
-      { for (i=4; i<=NF; i++) if ($i != "") { k++; if (k % int(total/n) == 0 && m < n) {
-          split(hdr[i], hm, ":"); printf "%d %d %.10f\n", $2, $3, hm[1] + hm[2]/60; m++ } } }' \
-      "$csv" > "$TMP/moments"
-    local nref t0 t1
-    nref=$(wc -l < "$TMP/moments")
-    t0=$(now)
-    while read -r mo dy hr; do
-      "$R/gensky" $mo $dy $hr $SITE +s > "$TMP/sky.rad"
-      "$R/oconv" "$TMP/sky.rad" fixtures/annual/skyenv.rad $FIELD > "$TMP/s.oct"
-      "$R/rpict" -ab 0 -dj 0 -ps 1 -pj 0 $view -x $res -y $res "$TMP/s.oct" > "$TMP/s.hdr"
-    done < "$TMP/moments"
-    t1=$(now)
-    per=$(echo "($t1 - $t0) / $nref" | bc -l)
-    refsteps=$nref
+    moments "$3" "$4" > "$TMP/moments"
+    reference_steps "$TMP/moments" $FIELD "$1" "$2"
   }
   want() { [ -z "$ONLY" ] || [ "$ONLY" = "$1" ]; }
   for CASE in 1000 256 fish compact; do

@@ -543,11 +543,14 @@ fn view_setups(s: &Setup) -> Vec<Setup> {
 /// Load the scenes once and trace every view in them (the memory of all the views checked
 /// before anything is loaded).
 fn trace_jobs(s: &Setup) -> Result<Vec<ViewJob>, String> {
-    Study::check(&s.config, s.scenes.len() * s.views.len()).map_err(|e| e.to_string())?;
+    // all the views compact when their hits together would not fit
+    let compact = Study::storage_views(&s.config, s.scenes.len(), s.views.len())
+        .map_err(|e| e.to_string())?;
     let renderers = crate::study::load_scenes(&s.config, &s.scenes).map_err(|e| e.to_string())?;
     view_setups(s)
         .into_iter()
-        .map(|vs| {
+        .map(|mut vs| {
+            vs.config.compact |= compact;
             let mut study = Study::with_renderers(vs.config.clone(), &s.scenes, &renderers)
                 .map_err(|e| e.to_string())?;
             for (v, n) in study.variants.iter_mut().zip(&s.names) {

@@ -793,6 +793,73 @@ impl FastIndex {
                 ..FastIndex::shade_all(counted)
             };
         }
+        Self::from_parts(reflector_pixels, always, lobes, mats, escapes)
+    }
+
+    /// The index of several views' indexes of one scene variant (built by
+    /// [`FastIndex::build_from`] with the same renderer), for one query a step for all of
+    /// them: view `i`'s pixel `p` is `bases[i] + p` in it. None when a part is not
+    /// eligible or the numbers would not fit in 32 bits. A pixel's record keeps its bound,
+    /// and the cells' and groups' bounds are maxima over their members, so a pixel whose
+    /// own bound passes a step is a candidate of the merged index as of its own, and each
+    /// candidate is shaded and compared with the threshold: the pixels over threshold are
+    /// those of the views run one by one.
+    pub fn merge(parts: &[&FastIndex], bases: &[usize]) -> Option<FastIndex> {
+        use std::collections::HashMap;
+        if parts.len() != bases.len() || parts.iter().any(|p| !p.eligible) {
+            return None;
+        }
+        let offset = |b: usize, p: u32| u32::try_from(b + p as usize).ok();
+        let mut lobes = Vec::with_capacity(parts.iter().map(|p| p.lobes.len()).sum());
+        let mut mats: Vec<Mat> = Vec::new();
+        let mut mat_of: HashMap<[u64; 12], u32> = HashMap::new();
+        let mut escapes = Vec::new();
+        let mut always = Vec::new();
+        let mut reflector_pixels = 0;
+        for (part, &base) in parts.iter().zip(bases) {
+            let remap: Vec<u32> = part
+                .mats
+                .iter()
+                .map(|m| {
+                    *mat_of.entry(m.key()).or_insert_with(|| {
+                        mats.push(*m);
+                        (mats.len() - 1) as u32
+                    })
+                })
+                .collect();
+            for l in &part.lobes {
+                lobes.push(Lobe {
+                    pixel: offset(base, l.pixel)?,
+                    mat: remap[l.mat as usize],
+                    ..*l
+                });
+            }
+            for &(p, d) in &part.escapes {
+                escapes.push((offset(base, p)?, d));
+            }
+            for &p in &part.always {
+                always.push(offset(base, p)?);
+            }
+            reflector_pixels += part.reflector_pixels;
+        }
+        Some(Self::from_parts(
+            reflector_pixels,
+            always,
+            lobes,
+            mats,
+            escapes,
+        ))
+    }
+
+    /// The index of the records gathered (the pixels to shade always, the indexed records
+    /// with their materials, the escaping rays): records sorted into cells and groups.
+    fn from_parts(
+        reflector_pixels: usize,
+        always: Vec<u32>,
+        mut lobes: Vec<Lobe>,
+        mats: Vec<Mat>,
+        mut escapes: Vec<(u32, [u16; 2])>,
+    ) -> FastIndex {
         lobes.shrink_to_fit();
         escapes.shrink_to_fit();
         // by kind, cell, then material (and surface frame): the ashik2 groups below

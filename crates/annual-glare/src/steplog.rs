@@ -136,8 +136,11 @@ impl StepLog {
     }
 }
 
+/// A step's pixels over threshold: (index, sr, cd/m2).
+type Pixels = Vec<(u32, f64, f64)>;
+
 /// One line of the log, `step variant n p sr cd ...`: (step, variant, pixels).
-fn parse_line(line: &str) -> Option<(usize, usize, Vec<(u32, f64, f64)>)> {
+fn parse_line(line: &str) -> Option<(usize, usize, Pixels)> {
     let mut w = line.split_whitespace();
     let index: usize = w.next()?.parse().ok()?;
     let variant: usize = w.next()?.parse().ok()?;
@@ -202,7 +205,7 @@ impl StepSink for StepLog {
     }
 
     fn step(&mut self, variant: usize, step: &TimeStep, glare: &StepGlare) {
-        let pixels: Vec<(u32, f64, f64)> = glare
+        let pixels: Pixels = glare
             .pixels
             .iter()
             .zip(&glare.luminances)

@@ -365,6 +365,15 @@ pub fn memory_per_pixel_compact(samples: usize) -> u64 {
     samples as u64 * crate::fastpath::BYTES_PER_RECORD + 1 + 4
 }
 
+/// The bytes of the views' merged indexes (none for one view).
+fn merged_bytes(views: usize, pixels: u64) -> u64 {
+    if views > 1 {
+        crate::fastpath::BYTES_PER_RECORD * pixels
+    } else {
+        0
+    }
+}
+
 /// Load each variant's scene (with the annual sun) into a renderer of `config`'s options.
 pub fn load_scenes(
     config: &StudyConfig,
@@ -428,6 +437,18 @@ impl Study {
     /// (true: -compact, or the stored hits would not fit in the memory limit and the
     /// compact index does).
     pub fn storage(config: &StudyConfig, variants: usize) -> Result<bool, StudyError> {
+        Self::storage_views(config, variants, 1)
+    }
+
+    /// [`Study::storage`] of a study of `views` views of `variants` variants each: with
+    /// more than one view, the run holds the views' indexes merged as well
+    /// ([`FastIndex::merge`](crate::fastpath::FastIndex::merge)).
+    pub fn storage_views(
+        config: &StudyConfig,
+        variants: usize,
+        views: usize,
+    ) -> Result<bool, StudyError> {
+        let variants = variants.max(1) * views.max(1);
         let (w, h) = (config.width, config.height);
         if w == 0 || h == 0 || w > 8192 || h > 8192 {
             return Err(StudyError::Resolution(w, h));
@@ -439,12 +460,13 @@ impl Study {
         let pixels = (w * h) as u64 * variants.max(1) as u64;
         let limit = config.max_memory_mb.saturating_mul(1 << 20);
         let full = memory_per_pixel(1) * pixels;
-        let compact = config.compact || full > limit;
-        let need = if compact {
-            memory_per_pixel_compact(1) * pixels
-        } else {
-            full
-        };
+        let compact = config.compact || full + merged_bytes(views, pixels) > limit;
+        let need = merged_bytes(views, pixels)
+            + if compact {
+                memory_per_pixel_compact(1) * pixels
+            } else {
+                full
+            };
         if need > limit {
             return Err(StudyError::Memory {
                 width: w,
@@ -744,6 +766,7 @@ pub fn run_views(runs: &mut [ViewRun], opts: &RunOptions) -> Result<Vec<StudyRes
     let mut since = 0usize;
     let mut next = next0;
     let studies: Vec<&Study> = runs.iter().map(|r| r.study).collect();
+    let shared = SharedIndexes::new(&studies);
     // Steps in batches: within a batch, steps run in parallel (each shading in
     // parallel over rows as well; rayon balances the two levels on both cores).
     let batch = 64usize;
@@ -759,16 +782,21 @@ pub fn run_views(runs: &mut [ViewRun], opts: &RunOptions) -> Result<Vec<StudyRes
                     .iter()
                     .map(|v| annual::sun_sources(&v.renderer, &ss))
                     .collect();
-                let per_view = studies
-                    .iter()
-                    .zip(&starts)
-                    .map(|(study, &start)| {
-                        (step.index >= start).then(|| {
-                            study
-                                .variants
-                                .iter()
-                                .enumerate()
-                                .map(|(k, v)| {
+                let need: Vec<bool> = starts.iter().map(|&start| step.index >= start).collect();
+                // per variant, the glare of every view that needs the step: the views that
+                // share the variant's renderer at once (one query of the shared index, one
+                // parallel pass over all their candidates), the others each alone
+                let per_variant: Vec<Vec<Option<StepGlare>>> = (0..base.variants.len())
+                    .map(|k| match shared.of(k) {
+                        Some(index) if !opts.shade_all => {
+                            shared.step_over(&studies, k, index, &need, &ss, skymax, &suns[k])
+                        }
+                        _ => studies
+                            .iter()
+                            .zip(&need)
+                            .map(|(study, &n)| {
+                                n.then(|| {
+                                    let v = &study.variants[k];
                                     if opts.shade_all {
                                         study.step_all(v, &ss)
                                     } else if Arc::ptr_eq(&v.renderer, &base.variants[k].renderer) {
@@ -777,6 +805,18 @@ pub fn run_views(runs: &mut [ViewRun], opts: &RunOptions) -> Result<Vec<StudyRes
                                         study.step_over_bounded(v, &ss, skymax)
                                     }
                                 })
+                            })
+                            .collect(),
+                    })
+                    .collect();
+                let per_view = need
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &n)| {
+                        n.then(|| {
+                            per_variant
+                                .iter()
+                                .map(|g| g[i].clone().unwrap_or_default())
                                 .collect()
                         })
                     })
@@ -821,6 +861,140 @@ pub fn run_views(runs: &mut [ViewRun], opts: &RunOptions) -> Result<Vec<StudyRes
             resumed_from,
         })
         .collect())
+}
+
+/// The fast-path indexes of a study's views merged, one per scene variant, where every
+/// view shares the variant's renderer ([`FastIndex::merge`]): view `i`'s pixel `p` is
+/// `bases[i] + p`. With one view, its own index.
+struct SharedIndexes<'a> {
+    bases: Vec<usize>,
+    /// Per variant: the merged index (None: the views run one by one).
+    merged: Vec<Option<IndexOf<'a>>>,
+}
+
+/// The index a step's query uses: the one view's own, or the views' merged.
+enum IndexOf<'a> {
+    Own(&'a crate::fastpath::FastIndex),
+    Merged(Box<crate::fastpath::FastIndex>),
+}
+
+impl<'a> SharedIndexes<'a> {
+    fn new(studies: &[&'a Study]) -> SharedIndexes<'a> {
+        let mut bases = Vec::with_capacity(studies.len());
+        let mut n = 0usize;
+        for s in studies {
+            bases.push(n);
+            n += s.config.width * s.config.height;
+        }
+        let Some(first) = studies.first() else {
+            return SharedIndexes {
+                bases,
+                merged: Vec::new(),
+            };
+        };
+        let merged = (0..first.variants.len())
+            .map(|k| {
+                let ren = &first.variants[k].renderer;
+                let same = studies.iter().all(|s| {
+                    s.variants
+                        .get(k)
+                        .is_some_and(|v| Arc::ptr_eq(&v.renderer, ren) && v.fast.eligible)
+                });
+                if !same {
+                    return None;
+                }
+                if studies.len() == 1 {
+                    return Some(IndexOf::Own(&first.variants[k].fast));
+                }
+                let parts: Vec<&crate::fastpath::FastIndex> =
+                    studies.iter().map(|s| &s.variants[k].fast).collect();
+                crate::fastpath::FastIndex::merge(&parts, &bases)
+                    .map(|m| IndexOf::Merged(Box::new(m)))
+            })
+            .collect();
+        SharedIndexes { bases, merged }
+    }
+
+    fn of(&self, variant: usize) -> Option<&crate::fastpath::FastIndex> {
+        match self.merged.get(variant)?.as_ref()? {
+            IndexOf::Own(i) => Some(i),
+            IndexOf::Merged(i) => Some(i),
+        }
+    }
+
+    /// [`Study::step_over_sun`] of variant `k` for every view that `need`s the step, all
+    /// at once: the candidates of all the views from one query, shaded in one parallel
+    /// pass (each with its own view's records and solid angles, the same tracer set-up),
+    /// then each view's pixels over its threshold in pixel order.
+    #[allow(clippy::too_many_arguments)]
+    fn step_over(
+        &self,
+        studies: &[&Study],
+        k: usize,
+        index: &crate::fastpath::FastIndex,
+        need: &[bool],
+        ss: &SunSky,
+        skymax: [f64; 3],
+        sun: &annual::SunSources,
+    ) -> Vec<Option<StepGlare>> {
+        if sun.sources().len() != 1 {
+            return studies
+                .iter()
+                .zip(need)
+                .map(|(s, &n)| n.then(|| s.step_all(&s.variants[k], ss)))
+                .collect();
+        }
+        let threshold = |i: usize| studies[i].config.threshold;
+        let lowest = (0..studies.len())
+            .map(threshold)
+            .fold(f64::INFINITY, f64::min);
+        let view_of = |g: u32| self.bases.partition_point(|&b| b <= g as usize) - 1;
+        let mut cands = index.candidates(ss, skymax, lowest);
+        if need.iter().any(|&n| !n) {
+            cands.retain(|&g| need[view_of(g)]);
+        }
+        let renderer = &studies[0].variants[k].renderer;
+        let mut over: Vec<(u32, f64, f64)> = cands
+            .par_chunks(256)
+            .flat_map_iter(|chunk| {
+                let mut tr = renderer.tracer(1);
+                annual::apply_sun(&mut tr, sun, ss);
+                let mut out = Vec::new();
+                let mut buf = Vec::new();
+                for &g in chunk {
+                    let i = view_of(g);
+                    let p = g as usize - self.bases[i];
+                    let v = &studies[i].variants[k];
+                    let c = v.shade_pixel(&mut tr, p, &mut buf);
+                    let l = rad_picture::luminance([c.x as f32, c.y as f32, c.z as f32]);
+                    if l > threshold(i) {
+                        out.push((g, v.solid_angle(p), l));
+                    }
+                }
+                out
+            })
+            .collect();
+        over.sort_unstable_by_key(|&(g, _, _)| g);
+        let mut per_view: Vec<Option<StepGlare>> =
+            need.iter().map(|&n| n.then(StepGlare::default)).collect();
+        for (g, o, l) in over {
+            let i = view_of(g);
+            if let Some(glare) = per_view[i].as_mut() {
+                glare.pixels.push((g as usize - self.bases[i], o));
+                glare.luminances.push(l);
+            }
+        }
+        for glare in per_view.iter_mut().flatten() {
+            glare.corneal_irradiance = glare
+                .pixels
+                .iter()
+                .zip(&glare.luminances)
+                .map(|(&(_, o), &l)| o * l)
+                .sum::<f64>()
+                / rad_picture::WHITE_EFFICACY;
+        }
+        per_view
+    }
 }
 
 /// Each view's checkpoint up to (not including) step index `next`, its sink told first.

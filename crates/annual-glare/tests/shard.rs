@@ -34,6 +34,17 @@ fn run(out: &Path, extra: &[&str], threshold: &str) -> std::process::Output {
     c.output().unwrap()
 }
 
+/// `annual-glare merge -out OUT SHARD_DIR...`
+fn merge(out: &Path, shards: &[impl AsRef<Path>]) -> std::process::Output {
+    bin()
+        .arg("merge")
+        .arg("-out")
+        .arg(out)
+        .args(shards.iter().map(|s| s.as_ref()))
+        .output()
+        .unwrap()
+}
+
 /// A file's bytes with the run's timings masked (the only lines a merge cannot repeat).
 fn masked(p: &Path) -> Vec<u8> {
     let b = std::fs::read(p).unwrap();
@@ -70,13 +81,7 @@ fn three_shards_merge_into_the_files_of_one_run() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
     let merged = d.path().join("merged");
-    let o = bin()
-        .arg("merge")
-        .arg("-out")
-        .arg(&merged)
-        .args(&shards)
-        .output()
-        .unwrap();
+    let o = merge(&merged, &shards);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let mut names: Vec<String> = std::fs::read_dir(&one)
         .unwrap()
@@ -105,13 +110,7 @@ fn three_shards_merge_into_the_files_of_one_run() {
 
     // a part missing, a part twice, a part of another study (another threshold)
     let refuse = |dirs: &[&PathBuf], what: &str| {
-        let o = bin()
-            .arg("merge")
-            .arg("-out")
-            .arg(d.path().join("bad"))
-            .args(dirs)
-            .output()
-            .unwrap();
+        let o = merge(&d.path().join("bad"), dirs);
         let e = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success() && e.contains(what), "{what}: {e}");
     };
@@ -197,13 +196,7 @@ fn shards_of_a_study_of_two_views_split_the_year_for_both_and_merge_exactly() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
     let merged = d.path().join("merged");
-    let o = bin()
-        .arg("merge")
-        .arg("-out")
-        .arg(&merged)
-        .args(&shards)
-        .output()
-        .unwrap();
+    let o = merge(&merged, &shards);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let names = tree(&one);
     assert_eq!(names, tree(&merged), "the same files");

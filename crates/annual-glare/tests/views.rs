@@ -244,3 +244,105 @@ fn bad_viewpoint_lists_name_the_study_files_line() {
         "{e}"
     );
 }
+
+/// Three views of the PV field of fixtures/annual-scale from points 11 to 22 m apart,
+/// looking the same way (two ashik2 panel types: every pixel a specular reflector the
+/// fast path indexes, the views' mirror directions in the same cells), so that one index of
+/// the three views' pixels answers each step for all of them and one pass shades all
+/// their candidates: each view's files are still those of a run of it alone, byte for
+/// byte, with its hits kept and with -compact (the pixels traced again when shaded).
+#[test]
+fn views_that_see_the_same_panels_share_the_steps_and_write_what_each_alone_writes() {
+    let d = tempfile::tempdir().unwrap();
+    let scene = repo()
+        .join("fixtures/annual-scale/pv_field.rad")
+        .to_string_lossy()
+        .into_owned();
+    let vfs: Vec<String> = (0..3)
+        .map(|i| {
+            let p = d.path().join(format!("w{i}.vf"));
+            let v = format!(
+                "rview -vtv -vp {} {} {} -vd 0 40 -25 -vu 0 0 1 -vh 40 -vv 30\n",
+                48 + 9 * i,
+                -30 - 6 * i,
+                25 + 3 * i
+            );
+            std::fs::write(&p, v).unwrap();
+            p.to_string_lossy().into_owned()
+        })
+        .collect();
+    let study = "-x 32 -y 24 -a 40 -o 105 -m 105 -step 120";
+    for extra in [&[][..], &["-compact"][..]] {
+        let all = d.path().join(format!("all{}", extra.len()));
+        let mut a = vec!["-out".to_string(), all.to_string_lossy().into_owned()];
+        for v in &vfs {
+            a.extend(["-vf".to_string(), v.clone()]);
+        }
+        a.extend(strings(study));
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a.push(scene.clone());
+        let o = run(&a);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        for (i, v) in vfs.iter().enumerate() {
+            let one = d.path().join(format!("one{i}_{}", extra.len()));
+            let mut b = vec![
+                "-out".to_string(),
+                one.to_string_lossy().into_owned(),
+                "-vf".into(),
+                v.clone(),
+            ];
+            b.extend(strings(study));
+            b.extend(extra.iter().map(|s| s.to_string()));
+            b.push(scene.clone());
+            let o = run(&b);
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            let sub = all.join(format!("w{i}"));
+            let mut names: Vec<String> = std::fs::read_dir(&one)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            names.sort();
+            let mut theirs: Vec<String> = std::fs::read_dir(&sub)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            theirs.sort();
+            assert_eq!(names, theirs, "view w{i} {extra:?}: the same files");
+            for n in &names {
+                let (x, y) = (masked(&one.join(n)), masked(&sub.join(n)));
+                assert!(x == y, "view w{i} {extra:?}: {n} differs");
+            }
+            // the views see glare (the comparison is not of empty maps)
+            let s = std::fs::read_to_string(one.join("summary.txt")).unwrap();
+            let srh: f64 = field(&s, "sr_hours").parse().unwrap();
+            assert!(srh > 0.0, "view w{i}: {srh} sr-h");
+        }
+    }
+}
+
+/// A file's text without the run's own timings and its command line (the only lines in
+/// which a view's files from a run of several differ from those of a run of it alone).
+fn masked(p: &Path) -> Vec<u8> {
+    let b = std::fs::read(p).unwrap();
+    let Ok(t) = String::from_utf8(b.clone()) else {
+        return b;
+    };
+    t.lines()
+        .map(|l| {
+            if l.starts_with("trace_seconds\t")
+                || l.starts_with("wall_seconds\t")
+                || l.starts_with("annual-glare ")
+                || l.contains("\"wall_seconds\"")
+                || l.contains("\"command\"")
+            {
+                "(run)".to_string()
+            } else if let Some(i) = l.find("Wall time ") {
+                format!("{}(timing)", &l[..i])
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        .into_bytes()
+}
