@@ -2,7 +2,7 @@
 //! monthly maps, covering plan) and appended to a log beside the checkpoint, so that a
 //! resumed run has every step's pixels, not only the maps' sums.
 //!
-//! A large view has millions of pixel-steps over threshold in a year (about 43 million at
+//! A large view has millions of pixel-steps over threshold in a year (about 27 million at
 //! 4000 x 4000 with hourly steps): memory keeps each step's pixels as runs of consecutive
 //! indices (a reflection is a patch of the picture: a few runs a row) and its sums, made
 //! from the exact values when the step is recorded; the log's text is written out as the
