@@ -1000,17 +1000,15 @@ pub fn merge(args: &[String]) -> Result<(), String> {
 /// The shards' step logs, in order, into one log at `path` (atomically, streamed: the
 /// logs of a large view are gigabytes).
 fn concatenate(path: &std::path::Path, files: &[PathBuf]) -> Result<(), String> {
-    let dir = path.parent().unwrap_or(std::path::Path::new("."));
-    let werr = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
-    let mut out = std::io::BufWriter::new(tempfile::NamedTempFile::new_in(dir).map_err(werr)?);
-    for f in files {
-        let mut log = std::fs::File::open(f).map_err(|e| format!("{}: {e}", f.display()))?;
-        std::io::copy(&mut log, &mut out).map_err(|e| format!("{}: {e}", f.display()))?;
-    }
-    let tmp = out.into_inner().map_err(|e| werr(e.into_error()))?;
-    tmp.as_file().sync_all().map_err(werr)?;
-    tmp.persist(path).map_err(|e| werr(e.error))?;
-    Ok(())
+    crate::checkpoint::write_atomic_with(path, &mut |out| {
+        for f in files {
+            let mut log = std::fs::File::open(f)
+                .map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", f.display())))?;
+            std::io::copy(&mut log, out)?;
+        }
+        Ok(())
+    })
+    .map_err(|e| e.to_string())
 }
 
 /// Write every result file of a finished study.

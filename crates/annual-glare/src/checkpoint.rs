@@ -9,8 +9,18 @@ use std::path::Path;
 
 const MAGIC: &str = "annual-glare checkpoint 1";
 
-/// Write `text` to `path` atomically.
+/// Write `bytes` to `path` atomically.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), StudyError> {
+    write_atomic_with(path, &mut |w| w.write_all(bytes))
+}
+
+/// Write to `path` atomically what `write` puts into the file (buffered): a temporary
+/// file in the same directory, synced, then renamed over `path`. What is large is
+/// streamed into it rather than held in memory.
+pub fn write_atomic_with(
+    path: &Path,
+    write: &mut dyn FnMut(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> Result<(), StudyError> {
     let file = path.display().to_string();
     let werr = |e: std::io::Error| StudyError::Write {
         file: file.clone(),
@@ -20,8 +30,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), StudyError> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(werr)?;
-    std::io::Write::write_all(&mut tmp, bytes).map_err(werr)?;
+    let mut out = std::io::BufWriter::new(tempfile::NamedTempFile::new_in(dir).map_err(werr)?);
+    write(&mut out).map_err(werr)?;
+    let tmp = out.into_inner().map_err(|e| werr(e.into_error()))?;
     tmp.as_file().sync_all().map_err(werr)?;
     tmp.persist(path).map_err(|e| werr(e.error))?;
     Ok(())
@@ -34,30 +45,18 @@ pub fn write(
     next_step: usize,
     maps: &[GlareMaps],
 ) -> Result<(), StudyError> {
-    let file = path.display().to_string();
-    let werr = |e: std::io::Error| StudyError::Write {
-        file: file.clone(),
-        what: e.to_string(),
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    // the maps streamed into the temporary file (not held as one text: 64 MB a
-    // 4000 x 4000 map), which replaces the checkpoint once complete
-    let mut out = std::io::BufWriter::new(tempfile::NamedTempFile::new_in(dir).map_err(werr)?);
+    // the maps streamed into the file (not held as one text: 64 MB a 4000 x 4000 map)
     let head = format!(
         "{MAGIC}\n{fingerprint}\nnext {next_step}\nvariants {}\n",
         maps.len()
     );
-    std::io::Write::write_all(&mut out, head.as_bytes()).map_err(werr)?;
-    for m in maps {
-        m.write_to(&mut out).map_err(werr)?;
-    }
-    let tmp = out.into_inner().map_err(|e| werr(e.into_error()))?;
-    tmp.as_file().sync_all().map_err(werr)?;
-    tmp.persist(path).map_err(|e| werr(e.error))?;
-    Ok(())
+    write_atomic_with(path, &mut |out| {
+        out.write_all(head.as_bytes())?;
+        for m in maps {
+            m.write_to(out)?;
+        }
+        Ok(())
+    })
 }
 
 /// Read a checkpoint of this study: (next step, maps). A checkpoint of another study

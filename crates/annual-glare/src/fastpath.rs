@@ -435,6 +435,23 @@ fn lum(c: DVec3) -> f64 {
     179.0 * (0.265 * c.x + 0.670 * c.y + 0.065 * c.z)
 }
 
+/// Each of `part` (materials numbered within a part: a row, a view) as a number in the
+/// whole's `mats`, each material once (by its key), added when new.
+fn remap_mats(
+    part: &[Mat],
+    mats: &mut Vec<Mat>,
+    mat_of: &mut std::collections::HashMap<[u64; 12], u32>,
+) -> Vec<u32> {
+    part.iter()
+        .map(|m| {
+            *mat_of.entry(m.key()).or_insert_with(|| {
+                mats.push(*m);
+                (mats.len() - 1) as u32
+            })
+        })
+        .collect()
+}
+
 /// The cell of a packed direction: its square of the octahedral map.
 fn cell_of_code(c: [u16; 2]) -> usize {
     let shift = 16 - CELL_BITS;
@@ -768,16 +785,7 @@ impl FastIndex {
                 .map(row_out)
                 .collect();
             for r in rows {
-                let remap: Vec<u32> = r
-                    .mats
-                    .iter()
-                    .map(|m| {
-                        *mat_of.entry(m.key()).or_insert_with(|| {
-                            mats.push(*m);
-                            (mats.len() - 1) as u32
-                        })
-                    })
-                    .collect();
+                let remap = remap_mats(&r.mats, &mut mats, &mut mat_of);
                 lobes.extend(r.lobes.into_iter().map(|mut l| {
                     l.mat = remap[l.mat as usize];
                     l
@@ -817,16 +825,7 @@ impl FastIndex {
         let mut always = Vec::new();
         let mut reflector_pixels = 0;
         for (part, &base) in parts.iter().zip(bases) {
-            let remap: Vec<u32> = part
-                .mats
-                .iter()
-                .map(|m| {
-                    *mat_of.entry(m.key()).or_insert_with(|| {
-                        mats.push(*m);
-                        (mats.len() - 1) as u32
-                    })
-                })
-                .collect();
+            let remap = remap_mats(&part.mats, &mut mats, &mut mat_of);
             for l in &part.lobes {
                 lobes.push(Lobe {
                     pixel: offset(base, l.pixel)?,

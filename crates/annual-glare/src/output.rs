@@ -66,29 +66,20 @@ pub fn write_map_picture(
     value: &(dyn Fn(usize) -> f32 + Sync),
 ) -> Result<(), StudyError> {
     use rayon::prelude::*;
-    use std::io::Write as _;
-    let file = path.display().to_string();
-    let werr = |e: std::io::Error| StudyError::Write {
-        file: file.clone(),
-        what: e.to_string(),
-    };
     let mut header = rad_picture::Header::default();
     for l in header_lines {
         header.push_line(l.clone());
     }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut out = std::io::BufWriter::new(tempfile::NamedTempFile::new_in(dir).map_err(werr)?);
-    out.write_all(&header.to_bytes()).map_err(werr)?;
-    out.write_all(
-        rad_picture::Resolution::standard(width, height)
-            .to_line()
-            .as_bytes(),
-    )
-    .map_err(werr)?;
-    if width > 0 {
+    crate::checkpoint::write_atomic_with(path, &mut |out| {
+        out.write_all(&header.to_bytes())?;
+        out.write_all(
+            rad_picture::Resolution::standard(width, height)
+                .to_line()
+                .as_bytes(),
+        )?;
+        if width == 0 {
+            return Ok(());
+        }
         // bands of scanlines encoded in parallel, written in order
         const BAND: usize = 64;
         for band in (0..height).step_by(BAND) {
@@ -107,14 +98,11 @@ pub fn write_map_picture(
                 })
                 .collect();
             for r in rows {
-                out.write_all(&r).map_err(werr)?;
+                out.write_all(&r)?;
             }
         }
-    }
-    let tmp = out.into_inner().map_err(|e| werr(e.into_error()))?;
-    tmp.as_file().sync_all().map_err(werr)?;
-    tmp.persist(path).map_err(|e| werr(e.error))?;
-    Ok(())
+        Ok(())
+    })
 }
 
 fn clock(h: f64) -> String {

@@ -3,6 +3,8 @@
 //! summary.txt, summary.json and report.html, masked below); merge refuses missing,
 //! repeated and foreign parts; bad -shard values are refused.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -45,30 +47,6 @@ fn merge(out: &Path, shards: &[impl AsRef<Path>]) -> std::process::Output {
         .unwrap()
 }
 
-/// A file's bytes with the run's timings masked (the only lines a merge cannot repeat).
-fn masked(p: &Path) -> Vec<u8> {
-    let b = std::fs::read(p).unwrap();
-    let Ok(t) = String::from_utf8(b.clone()) else {
-        return b;
-    };
-    t.lines()
-        .map(|l| {
-            if l.starts_with("trace_seconds\t")
-                || l.starts_with("wall_seconds\t")
-                || l.contains("\"wall_seconds\"")
-            {
-                "(timing)".to_string()
-            } else if let Some(i) = l.find("Wall time ") {
-                format!("{}(timing)", &l[..i])
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-        .into_bytes()
-}
-
 #[test]
 fn three_shards_merge_into_the_files_of_one_run() {
     let d = tempfile::tempdir().unwrap();
@@ -83,17 +61,8 @@ fn three_shards_merge_into_the_files_of_one_run() {
     let merged = d.path().join("merged");
     let o = merge(&merged, &shards);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let mut names: Vec<String> = std::fs::read_dir(&one)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    let mut got: Vec<String> = std::fs::read_dir(&merged)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    got.sort();
-    assert_eq!(names, got, "the same files");
+    let names = common::file_names(&one);
+    assert_eq!(names, common::file_names(&merged), "the same files");
     assert!(names.len() >= 5, "{names:?}");
     let mut exact = 0;
     for n in &names {
@@ -101,7 +70,10 @@ fn three_shards_merge_into_the_files_of_one_run() {
         if std::fs::read(&a).unwrap() == std::fs::read(&b).unwrap() {
             exact += 1;
         }
-        assert!(masked(&a) == masked(&b), "{n} differs");
+        assert!(
+            common::masked(&a, false) == common::masked(&b, false),
+            "{n} differs"
+        );
     }
     // every file but the three that carry the run's timings is identical as it stands
     assert!(exact + 3 >= names.len(), "{exact} of {}", names.len());
@@ -204,7 +176,7 @@ fn shards_of_a_study_of_two_views_split_the_year_for_both_and_merge_exactly() {
     assert!(names.contains(&PathBuf::from("ranking.csv")), "{names:?}");
     for n in &names {
         assert!(
-            masked(&one.join(n)) == masked(&merged.join(n)),
+            common::masked(&one.join(n), false) == common::masked(&merged.join(n), false),
             "{n:?} differs"
         );
     }

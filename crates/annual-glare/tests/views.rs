@@ -3,6 +3,8 @@
 //! orders the views by sr-h, and bad viewpoint lists are refused with the study file's
 //! file:line and a non-zero exit.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -297,19 +299,14 @@ fn views_that_see_the_same_panels_share_the_steps_and_write_what_each_alone_writ
             let o = run(&b);
             assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
             let sub = all.join(format!("w{i}"));
-            let mut names: Vec<String> = std::fs::read_dir(&one)
-                .unwrap()
-                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-                .collect();
-            names.sort();
-            let mut theirs: Vec<String> = std::fs::read_dir(&sub)
-                .unwrap()
-                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-                .collect();
-            theirs.sort();
+            let names = common::file_names(&one);
+            let theirs = common::file_names(&sub);
             assert_eq!(names, theirs, "view w{i} {extra:?}: the same files");
             for n in &names {
-                let (x, y) = (masked(&one.join(n)), masked(&sub.join(n)));
+                let (x, y) = (
+                    common::masked(&one.join(n), true),
+                    common::masked(&sub.join(n), true),
+                );
                 assert!(x == y, "view w{i} {extra:?}: {n} differs");
             }
             // the views see glare (the comparison is not of empty maps)
@@ -318,31 +315,4 @@ fn views_that_see_the_same_panels_share_the_steps_and_write_what_each_alone_writ
             assert!(srh > 0.0, "view w{i}: {srh} sr-h");
         }
     }
-}
-
-/// A file's text without the run's own timings and its command line (the only lines in
-/// which a view's files from a run of several differ from those of a run of it alone).
-fn masked(p: &Path) -> Vec<u8> {
-    let b = std::fs::read(p).unwrap();
-    let Ok(t) = String::from_utf8(b.clone()) else {
-        return b;
-    };
-    t.lines()
-        .map(|l| {
-            if l.starts_with("trace_seconds\t")
-                || l.starts_with("wall_seconds\t")
-                || l.starts_with("annual-glare ")
-                || l.contains("\"wall_seconds\"")
-                || l.contains("\"command\"")
-            {
-                "(run)".to_string()
-            } else if let Some(i) = l.find("Wall time ") {
-                format!("{}(timing)", &l[..i])
-            } else {
-                l.to_string()
-            }
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
-        .into_bytes()
 }

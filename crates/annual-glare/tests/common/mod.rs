@@ -31,3 +31,41 @@ pub fn golden_field(cmd: &str, key: &str) -> String {
         .trim()
         .to_string()
 }
+
+/// A result file's bytes with the run's own timings masked (trace and wall seconds in
+/// summary.txt and summary.json, the wall time in report.html) and, with `command`, its
+/// command line too (summary.txt's first line, summary.json's "command"): what a merge of
+/// shards, or a view of a run of several, cannot repeat of a run of its own.
+pub fn masked(p: &std::path::Path, command: bool) -> Vec<u8> {
+    let b = std::fs::read(p).unwrap();
+    let Ok(t) = String::from_utf8(b.clone()) else {
+        return b;
+    };
+    t.lines()
+        .map(|l| {
+            if l.starts_with("trace_seconds\t")
+                || l.starts_with("wall_seconds\t")
+                || l.contains("\"wall_seconds\"")
+                || (command && (l.starts_with("annual-glare ") || l.contains("\"command\"")))
+            {
+                "(run)".to_string()
+            } else if let Some(i) = l.find("Wall time ") {
+                format!("{}(timing)", &l[..i])
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        .into_bytes()
+}
+
+/// The names of the files in `dir`, sorted.
+pub fn file_names(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
