@@ -167,19 +167,103 @@ impl Geometry {
     /// falls outside and the filter does not wrap.
     #[inline]
     fn column(&self, x: i64) -> Option<usize> {
-        let offs = if x < 0 {
-            self.xres as i64
-        } else if x >= self.xres as i64 {
-            -(self.xres as i64)
-        } else {
-            0
-        };
-        if offs != 0 && !self.wrap {
-            return None;
+        wrapped_index(x, self.xres as i64, self.wrap)
+    }
+
+    /// The output pixel `c` of a scanline, wrapped as [`Geometry::column`] wraps.
+    #[inline]
+    fn out_column(&self, c: i64) -> Option<usize> {
+        wrapped_index(c, self.ncols as i64, self.wrap)
+    }
+
+    /// The input pixels of rows `y0 ..= y1` and columns `x0 ..= x1`, as pf3.c's dobox,
+    /// dogauss and dothresh walk them: rows above the picture are skipped and the first
+    /// row below it ends the walk; `row(y)` may skip a row, end the walk, or give what
+    /// `pixel` needs of it; columns wrap as [`Geometry::column`] says (or are skipped);
+    /// `pixel(state, x, column)` may end its row ([`Step::Stop`]).
+    #[inline(always)]
+    fn walk<R>(
+        &self,
+        (y0, y1): (i64, i64),
+        (x0, x1): (i64, i64),
+        mut row: impl FnMut(i64) -> Step<R>,
+        mut pixel: impl FnMut(&R, i64, usize) -> Step<()>,
+    ) {
+        let mut y = y0;
+        while y <= y1 {
+            if y < 0 {
+                y += 1;
+                continue;
+            }
+            if y >= self.yres as i64 {
+                break;
+            }
+            let state = match row(y) {
+                Step::Skip => {
+                    y += 1;
+                    continue;
+                }
+                Step::Stop => break,
+                Step::Take(state) => state,
+            };
+            let mut x = x0;
+            while x <= x1 {
+                if let Some(col) = self.column(x) {
+                    if let Step::Stop = pixel(&state, x, col) {
+                        break;
+                    }
+                }
+                x += 1;
+            }
+            y += 1;
         }
-        // a window wider than the picture wraps more than once (6.0a reads outside its
-        // scanline there)
-        Some((x + offs).rem_euclid(self.xres as i64) as usize)
+    }
+
+    /// The input pixels under output pixel (`c`, `r`), centred on input (`xcent`,
+    /// `ycent`): pf3.c's box of dobox and dothresh, the pixels whose centre offset
+    /// from the output pixel's, in output pixels, is in [-0.5, 0.5) on both axes.
+    /// `row(y)` gives what `pixel` needs of input scanline `y`.
+    #[inline(always)]
+    fn walk_box<R>(
+        &self,
+        (xcent, ycent): (i64, i64),
+        (c, r): (i32, i32),
+        mut row: impl FnMut(i64) -> R,
+        mut pixel: impl FnMut(&R, i64, usize),
+    ) {
+        let y_off = -0.5 - r as f64;
+        let x_off = -0.5 - c as f64;
+        // 6.0a: `y_r*y - (r+.5)` computed as y*y_r + (-0.5-r), the same number
+        let offset = |v: i64, scale: f64, off: f64, cent: i64| {
+            let d = if scale < 1.0 {
+                v as f64 * scale + off
+            } else {
+                (v - cent) as f64
+            };
+            if d < -0.5 {
+                Step::Skip
+            } else if d >= 0.5 {
+                Step::Stop
+            } else {
+                Step::Take(())
+            }
+        };
+        self.walk(
+            (ycent + 1 - self.ybrad as i64, ycent + self.ybrad as i64),
+            (xcent + 1 - self.xbrad as i64, xcent + self.xbrad as i64),
+            |y| match offset(y, self.y_r, y_off, ycent) {
+                Step::Take(()) => Step::Take(row(y)),
+                Step::Skip => Step::Skip,
+                Step::Stop => Step::Stop,
+            },
+            |state, x, col| {
+                let step = offset(x, self.x_c, x_off, xcent);
+                if let Step::Take(()) = step {
+                    pixel(state, x, col);
+                }
+                step
+            },
+        );
     }
 
     /// pf3.c's dobox: the mean of the input pixels under output pixel (`c`, `r`), centred
@@ -194,59 +278,13 @@ impl Geometry {
     ) -> Pixel {
         let mut wsum = 0i64;
         let mut csum = [0f32; 3];
-        let (xcent, ycent) = (xcent as i64, ycent as i64);
-        let y_off = -0.5 - r as f64;
-        let x_off = -0.5 - c as f64;
-        let mut y = ycent + 1 - self.ybrad as i64;
-        while y <= ycent + self.ybrad as i64 {
-            if y < 0 {
-                y += 1;
-                continue;
+        self.walk_box((xcent as i64, ycent as i64), (c, r), row, |scan, _, col| {
+            wsum += 1;
+            let p = scan[col];
+            for j in 0..3 {
+                csum[j] += p[j];
             }
-            if y >= self.yres as i64 {
-                break;
-            }
-            // 6.0a: `y_r*y - (r+.5)` computed as y*y_r + (-0.5-r), the same number
-            let d = if self.y_r < 1.0 {
-                y as f64 * self.y_r + y_off
-            } else {
-                (y - ycent) as f64
-            };
-            if d < -0.5 {
-                y += 1;
-                continue;
-            }
-            if d >= 0.5 {
-                break;
-            }
-            let scan = row(y);
-            let mut x = xcent + 1 - self.xbrad as i64;
-            while x <= xcent + self.xbrad as i64 {
-                let Some(col) = self.column(x) else {
-                    x += 1;
-                    continue;
-                };
-                let d = if self.x_c < 1.0 {
-                    x as f64 * self.x_c + x_off
-                } else {
-                    (x - xcent) as f64
-                };
-                if d < -0.5 {
-                    x += 1;
-                    continue;
-                }
-                if d >= 0.5 {
-                    break;
-                }
-                wsum += 1;
-                let p = scan[col];
-                for j in 0..3 {
-                    csum[j] += p[j];
-                }
-                x += 1;
-            }
-            y += 1;
-        }
+        });
         if wsum > 1 {
             let f = (1.0 / wsum as f64) as f32;
             for v in &mut csum {
@@ -255,6 +293,33 @@ impl Geometry {
         }
         csum
     }
+}
+
+/// Index `x` of a row of `res` pixels, brought in by one row's width when `wrap` (None
+/// outside the row otherwise).
+#[inline]
+fn wrapped_index(x: i64, res: i64, wrap: bool) -> Option<usize> {
+    let offs = if x < 0 {
+        res
+    } else if x >= res {
+        -res
+    } else {
+        0
+    };
+    if offs != 0 && !wrap {
+        return None;
+    }
+    // a window wider than the picture wraps more than once (6.0a reads outside its
+    // scanline there)
+    Some((x + offs).rem_euclid(res) as usize)
+}
+
+/// What a window walk does with a row or a pixel: pass it by, stop (the rest of the
+/// row, or the walk), or take it (with what is known of it).
+enum Step<T> {
+    Skip,
+    Stop,
+    Take(T),
 }
 
 /// The Gaussian filter (pfilt -r) and its table (pf3.c's initmask and lookgauss).
@@ -336,24 +401,14 @@ impl Gaussian {
         let (xcent, ycent) = (xcent as i64, ycent as i64);
         let y_off = -0.5 - r as f64;
         let x_off = -0.5 - c as f64;
-        let mut y = ycent - g.yrad as i64;
-        while y <= ycent + g.yrad as i64 {
-            if y < 0 {
-                y += 1;
-                continue;
-            }
-            if y >= g.yres as i64 {
-                break;
-            }
-            let dy = (g.y_r * (y as f64 + 0.5) + y_off) / self.rad;
-            let dy2 = dy * dy;
-            let scan = row(y);
-            let mut x = xcent - g.xrad as i64;
-            while x <= xcent + g.xrad as i64 {
-                let Some(col) = g.column(x) else {
-                    x += 1;
-                    continue;
-                };
+        g.walk(
+            (ycent - g.yrad as i64, ycent + g.yrad as i64),
+            (xcent - g.xrad as i64, xcent + g.xrad as i64),
+            |y| {
+                let dy = (g.y_r * (y as f64 + 0.5) + y_off) / self.rad;
+                Step::Take((dy * dy, row(y)))
+            },
+            |&(dy2, scan), x, col| {
                 let dx = ((x as f64 + 0.5) * g.x_c + x_off) * self.inv_rad;
                 let w = self.look(dx * dx + dy2);
                 wsum += w as f64;
@@ -361,10 +416,9 @@ impl Gaussian {
                 for j in 0..3 {
                     csum[j] += p[j] * w;
                 }
-                x += 1;
-            }
-            y += 1;
-        }
+                Step::Take(())
+            },
+        );
         let f = (1.0 / wsum) as f32;
         for v in &mut csum {
             *v *= f;
@@ -422,7 +476,7 @@ impl Threshold {
         let orad = self.orad as i64;
         self.ring_sum.iter_mut().for_each(|v| *v = 0.0);
         self.ring_weight.iter_mut().for_each(|v| *v = 0);
-        let (ncols, nrows) = (g.ncols as i64, g.nrows as i64);
+        let nrows = g.nrows as i64;
         let (ccent, rcent) = (ccent as i64, rcent as i64);
         for r in -orad..=orad {
             if rcent + r < 0 {
@@ -433,72 +487,27 @@ impl Threshold {
             }
             let gscan = &grey[(rcent + r).rem_euclid(grey.len() as i64) as usize];
             for c in -orad..=orad {
-                let cc = ccent + c;
-                let offs = if cc < 0 {
-                    ncols
-                } else if cc >= ncols {
-                    -ncols
-                } else {
-                    0
-                };
-                if offs != 0 && !g.wrap {
+                let Some(col) = g.out_column(ccent + c) else {
                     continue;
-                }
+                };
                 let k = self.ring_index[(c * c + r * r) as usize];
                 if k < 0 {
                     continue;
                 }
-                self.ring_sum[k as usize] += gscan[(cc + offs).rem_euclid(ncols) as usize];
+                self.ring_sum[k as usize] += gscan[col];
                 self.ring_weight[k as usize] += 1;
             }
         }
-        let (xcent, ycent) = (xcent as i64, ycent as i64);
-        let mut y = ycent + 1 - g.ybrad as i64;
-        while y <= ycent + g.ybrad as i64 {
-            if y < 0 {
-                y += 1;
-                continue;
-            }
-            if y >= g.yres as i64 {
-                break;
-            }
-            let d = if g.y_r < 1.0 {
-                g.y_r * y as f64 - (rcent as f64 + 0.5)
-            } else {
-                (y - ycent) as f64
-            };
-            if d < -0.5 {
-                y += 1;
-                continue;
-            }
-            if d >= 0.5 {
-                break;
-            }
-            let mut x = xcent + 1 - g.xbrad as i64;
-            while x <= xcent + g.xbrad as i64 {
-                let Some(col) = g.column(x) else {
-                    x += 1;
-                    continue;
-                };
-                let d = if g.x_c < 1.0 {
-                    g.x_c * x as f64 - (ccent as f64 + 0.5)
-                } else {
-                    (x - xcent) as f64
-                };
-                if d < -0.5 {
-                    x += 1;
-                    continue;
-                }
-                if d >= 0.5 {
-                    break;
-                }
-                let pval = row(y)[col];
+        g.walk_box(
+            (xcent as i64, ycent as i64),
+            (ccent as i32, rcent as i32),
+            |y| (y, row(y)),
+            |&(y, scan), x, col| {
+                let pval = scan[col];
                 let m = self.pick_filter(gauss, bright.of(pval));
                 self.spread(g, gauss, pval, x, y, rcent, ccent, m, out);
-                x += 1;
-            }
-            y += 1;
-        }
+            },
+        );
     }
 
     /// pf3.c's pickfilt: the radius multiplier m for an input pixel of brightness `p0`.
@@ -639,20 +648,13 @@ impl Threshold {
             let nout = out.len() as i64;
             let scan = &mut out[r.rem_euclid(nout) as usize];
             for c in ccent - ksiz..=ccent + ksiz {
-                let offs = if c < 0 {
-                    ncols
-                } else if c >= ncols {
-                    -ncols
-                } else {
-                    0
-                };
-                if offs != 0 && !g.wrap {
+                let Some(col) = g.out_column(c) else {
                     continue;
-                }
+                };
                 let w = self.weights.get(i).copied().unwrap_or(0.0);
                 i += 1;
                 let f = (norm * w as f64) as f32;
-                let dst = &mut scan[(c + offs).rem_euclid(ncols) as usize];
+                let dst = &mut scan[col];
                 for j in 0..3 {
                     dst[j] += pval[j] * f;
                 }
