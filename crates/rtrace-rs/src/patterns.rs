@@ -137,7 +137,7 @@ impl FuncEnv {
         &mut self,
         file: &str,
         exprs: &[&str],
-        origin: &str,
+        origin: &dyn Fn() -> String,
     ) -> Result<(Vec<ExprId>, String), String> {
         self.load(file)?;
         let ctx = Self::context_of(file);
@@ -152,7 +152,7 @@ impl FuncEnv {
                 ids.push(id);
                 continue;
             }
-            match self.prog.compile_expr(e, origin) {
+            match self.prog.compile_expr(e, &origin()) {
                 Ok(id) => {
                     self.compiled.insert(self.key.clone(), id);
                     ids.push(id)
@@ -573,7 +573,8 @@ pub fn build_ctx(
     }
     let fname = p.sargs[file].as_str();
     let texts: Vec<&str> = exprs.iter().map(|&i| p.sargs[i].as_str()).collect();
-    let (ids, _ctx) = env.compile(fname, &texts, &format!("{} \"{}\"", p.kind, p.name))?;
+    let origin = || format!("{} \"{}\"", p.kind, p.name);
+    let (ids, _ctx) = env.compile(fname, &texts, &origin)?;
     let names: Vec<&str> = funcs.iter().map(|&i| p.sargs[i].as_str()).collect();
     let fids = env.functions(fname, &names)?;
     let xargs = transform_args(

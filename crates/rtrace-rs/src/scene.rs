@@ -77,8 +77,28 @@ pub struct Object {
     pub kind: ObjKind,
     /// For surfaces: the material at the end of the modifier chain (findmaterial), or OVOID.
     pub material: i32,
-    /// For modifiers: the primitive as written (aliases copy it).
-    pub src: Option<Box<Primitive>>,
+    /// For modifiers: the primitive as written (aliases copy it); shared with the parsed
+    /// scene of an instanced octree, which may be placed many times.
+    pub src: Option<Arc<Primitive>>,
+}
+
+/// A primitive as [`Builder::add_prims`] takes it: borrowed from the caller's scene, or
+/// shared with an instanced octree's parsed scene (no copy per object or per placement).
+trait ScenePrimitive: std::ops::Deref<Target = Primitive> {
+    /// The primitive to keep as a modifier's `src`.
+    fn shared(&self) -> Arc<Primitive>;
+}
+
+impl ScenePrimitive for &Primitive {
+    fn shared(&self) -> Arc<Primitive> {
+        Arc::new(Primitive::clone(self))
+    }
+}
+
+impl ScenePrimitive for Arc<Primitive> {
+    fn shared(&self) -> Arc<Primitive> {
+        self.clone()
+    }
 }
 
 /// What an instance places.
@@ -216,7 +236,7 @@ struct Builder<'a> {
     mod_xf: Vec<String>,
     load_mesh: &'a MeshLoader<'a>,
     /// Octree files read so far, parsed once however often they are placed.
-    parsed: HashMap<String, Arc<Vec<Primitive>>>,
+    parsed: HashMap<String, Arc<Vec<Arc<Primitive>>>>,
     /// The first load of each octree file: (its first object, its object count, its
     /// group), so that a second load for another transform, whose objects are the same
     /// in the same order, reuses the BVH with the object numbers shifted.
@@ -265,13 +285,14 @@ fn build_modifier(
 impl Builder<'_> {
     /// Add primitives in order with their own modifier name space; returns the surfaces
     /// that go into the BVH of this set.
-    fn add_prims(
+    fn add_prims<P: ScenePrimitive>(
         &mut self,
-        prims: &[Primitive],
+        prims: &[P],
         last_mod: &mut HashMap<String, i32>,
     ) -> Result<Vec<u32>, SceneError> {
         let mut surfaces = Vec::new();
-        for p in prims {
+        for sp in prims {
+            let p: &Primitive = sp;
             let modifier = if p.modifier == "void" {
                 OVOID
             } else if p.kind == "alias" && p.modifier == "inherit" {
@@ -328,14 +349,14 @@ impl Builder<'_> {
                     loc: p.loc.clone(),
                     kind,
                     material: OVOID,
-                    src: Some(Box::new(np)),
+                    src: Some(Arc::new(np)),
                 });
                 last_mod.insert(p.name.clone(), idx);
                 continue;
             }
             let shape = match p.kind.as_str() {
                 "polygon" => {
-                    if p.rargs.len() < 9 || p.rargs.len() % 3 != 0 {
+                    if p.rargs.len() < 9 || !p.rargs.len().is_multiple_of(3) {
                         return Err(prim_err(p, "bad # arguments"));
                     }
                     let verts: Vec<DVec3> = p
@@ -482,7 +503,7 @@ impl Builder<'_> {
                         loc: p.loc.clone(),
                         kind: ObjKind::Modifier(m),
                         material: OVOID,
-                        src: Some(Box::new(p.clone())),
+                        src: Some(sp.shared()),
                     });
                     last_mod.insert(p.name.clone(), idx);
                 }
@@ -587,6 +608,7 @@ impl Builder<'_> {
         let mat0 = self.objects.len() as i32;
         let mut names = HashMap::new();
         let outer = std::mem::replace(&mut self.mod_xf, xf_args.to_vec());
+        let materials: Vec<&Primitive> = materials.iter().collect();
         let listed = self.add_prims(&materials, &mut names);
         self.mod_xf = outer;
         let listed = listed?;
@@ -648,24 +670,30 @@ impl Builder<'_> {
                     .ok_or_else(|| SceneError(format!("cannot find octree file \"{file}\"")))?;
                 let (prims, _) = crate::scene_input::load_scene_arg(&path)
                     .map_err(|e| SceneError(e.to_string()))?;
-                let prims = Arc::new(prims);
+                let prims = Arc::new(prims.into_iter().map(Arc::new).collect::<Vec<_>>());
                 self.parsed.insert(file.to_string(), prims.clone());
                 prims
             }
         };
         let takes = parsed.iter().any(|p| sees_instance_xf(&p.kind));
-        let placed;
-        let prims: &[Primitive] = if xf_args.is_empty() {
+        let placed: Vec<Arc<Primitive>>;
+        let prims: &[Arc<Primitive>] = if xf_args.is_empty() {
             &parsed
         } else {
-            let mut copy = parsed.as_ref().clone();
-            for p in &mut copy {
-                if TAKES_TRANSFORM.contains(&p.kind.as_str()) {
-                    p.sargs.extend(["-i".to_string(), "1".to_string()]);
-                    p.sargs.extend(xf_args.iter().cloned());
-                }
-            }
-            placed = copy;
+            // copies of the modifiers that take the transform; the rest shared
+            placed = parsed
+                .iter()
+                .map(|p| {
+                    if TAKES_TRANSFORM.contains(&p.kind.as_str()) {
+                        let mut c = Primitive::clone(p);
+                        c.sargs.extend(["-i".to_string(), "1".to_string()]);
+                        c.sargs.extend(xf_args.iter().cloned());
+                        Arc::new(c)
+                    } else {
+                        p.clone()
+                    }
+                })
+                .collect();
             &placed
         };
         self.loading.push(file.to_string());
@@ -837,7 +865,8 @@ impl Scene {
             first_load: HashMap::new(),
         };
         let mut names = HashMap::new();
-        let surfaces = b.add_prims(prims, &mut names)?;
+        let prims: Vec<&Primitive> = prims.iter().collect();
+        let surfaces = b.add_prims(&prims, &mut names)?;
         b.resolve_materials(0)?;
         // Radiance preload_objs(): meshes and instanced octrees load after the scene, their
         // objects numbered after it (and never light sources: marksources() only looks at
