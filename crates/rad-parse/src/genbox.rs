@@ -14,6 +14,33 @@ use rad_cli::cfmt::Spec;
 /// The characters genbox names faces with (vertex numbers in octal, one letter each).
 const LETTERS: &[u8] = b"0123456789._ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz";
 
+/// The six faces of a bevelled or rounded box, pulled in by the bevel (genbox's minor
+/// faces), in its order.
+const MINOR_FACES: [[usize; 4]; 6] = [
+    [0o51, 0o55, 0o54, 0o50],
+    [0o64, 0o66, 0o62, 0o60],
+    [0o32, 0o33, 0o31, 0o30],
+    [0o53, 0o52, 0o56, 0o57],
+    [0o65, 0o61, 0o63, 0o67],
+    [0o36, 0o34, 0o35, 0o37],
+];
+
+/// The twelve rounded edges, from box vertex to box vertex, in genbox's order.
+const ROUND_EDGES: [(usize, usize); 12] = [
+    (0o70, 0o71),
+    (0o70, 0o74),
+    (0o70, 0o72),
+    (0o73, 0o71),
+    (0o73, 0o72),
+    (0o73, 0o77),
+    (0o75, 0o71),
+    (0o75, 0o74),
+    (0o75, 0o77),
+    (0o76, 0o72),
+    (0o76, 0o74),
+    (0o76, 0o77),
+];
+
 /// Why genbox cannot make the box: its usage line, or a form it leaves to .OBJ code.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum GenboxError {
@@ -204,14 +231,7 @@ impl Genbox<'_> {
     /// side in x, y, z; bits 3-5 pull that coordinate in by the bevel).
     fn faces(&mut self, rounded: bool) {
         if self.bevel > 0.0 {
-            for f in [
-                [0o51, 0o55, 0o54, 0o50],
-                [0o64, 0o66, 0o62, 0o60],
-                [0o32, 0o33, 0o31, 0o30],
-                [0o53, 0o52, 0o56, 0o57],
-                [0o65, 0o61, 0o63, 0o67],
-                [0o36, 0o34, 0o35, 0o37],
-            ] {
+            for f in MINOR_FACES {
                 self.side(f);
             }
         }
@@ -246,20 +266,7 @@ impl Genbox<'_> {
             }
         }
         if self.bevel > 0.0 && rounded {
-            for (a, b) in [
-                (0o70, 0o71),
-                (0o70, 0o74),
-                (0o70, 0o72),
-                (0o73, 0o71),
-                (0o73, 0o72),
-                (0o73, 0o77),
-                (0o75, 0o71),
-                (0o75, 0o74),
-                (0o75, 0o77),
-                (0o76, 0o72),
-                (0o76, 0o74),
-                (0o76, 0o77),
-            ] {
+            for (a, b) in ROUND_EDGES {
                 self.cylinder(a, b);
             }
             for v in 0o70..=0o77 {
@@ -319,31 +326,11 @@ impl Genbox<'_> {
             faces: Vec::new(),
             corner: [None; 64],
         };
-        for f in [
-            [0o51, 0o55, 0o54, 0o50],
-            [0o64, 0o66, 0o62, 0o60],
-            [0o32, 0o33, 0o31, 0o30],
-            [0o53, 0o52, 0o56, 0o57],
-            [0o65, 0o61, 0o63, 0o67],
-            [0o36, 0o34, 0o35, 0o37],
-        ] {
+        for f in MINOR_FACES {
             let ids = f.iter().map(|&v| self.box_vertex(&mut mesh, v)).collect();
             mesh.face(ids);
         }
-        for (a, b) in [
-            (0o70, 0o71),
-            (0o70, 0o74),
-            (0o70, 0o72),
-            (0o73, 0o71),
-            (0o73, 0o72),
-            (0o73, 0o77),
-            (0o75, 0o71),
-            (0o75, 0o74),
-            (0o75, 0o77),
-            (0o76, 0o72),
-            (0o76, 0o74),
-            (0o76, 0o77),
-        ] {
+        for (a, b) in ROUND_EDGES {
             self.edge_quads(&mut mesh, a, b, levels);
         }
         for v in 0o70..=0o77 {
@@ -465,22 +452,8 @@ impl Genbox<'_> {
     }
 
     fn vertex(&mut self, v: usize) {
-        let mut v = v;
-        for i in 0..3 {
-            let far = (v & 1 == 1) ^ self.reverse;
-            let x = if v & 0o10 != 0 {
-                if far {
-                    self.size[i] - self.bevel
-                } else {
-                    self.bevel
-                }
-            } else if far {
-                self.size[i]
-            } else {
-                0.0
-            };
+        for x in self.position(v) {
             self.number(x);
-            v >>= 1;
         }
         self.out.push('\n');
     }
