@@ -181,12 +181,28 @@ pub fn parse_solrad(text: &str, file: &str) -> Result<Vec<IrradianceSample>, Mea
                 missing_to_nan(v)
             })
         };
+        // A whole hour and minute of the day (the fuzzer's hour of 1e10 overflowed).
+        let (hour, min) = (num(4)?, num(5)?);
+        if !(0.0..24.0).contains(&hour)
+            || !(0.0..60.0).contains(&min)
+            || hour.fract() != 0.0
+            || min.fract() != 0.0
+        {
+            return Err(MeasuredError::Format {
+                file,
+                line,
+                what: format!(
+                    "expected an hour 0 to 23 and a minute 0 to 59, got \"{}\" \"{}\"",
+                    fields[4], fields[5]
+                ),
+            });
+        }
         samples.push(IrradianceSample {
             year: num(0)? as i32,
             air_temperature: f64::NAN,
             relative_humidity: f64::NAN,
             day_of_year: num(1)? as u32,
-            minute: num(4)? as u32 * 60 + num(5)? as u32,
+            minute: hour as u32 * 60 + min as u32,
             zenith: num(7)?,
             global_horizontal: value(8)?,
             direct_normal: value(12)?,
@@ -401,5 +417,36 @@ mod tests {
         std::fs::write(&p, "Station\n 1 2 3\n 2016 1 1 1 0 0\n").unwrap();
         let e = read_solrad(&p).unwrap_err().to_string();
         assert!(e.ends_with(":3: expected at least 16 fields, got 6"), "{e}");
+    }
+
+    /// The fuzzer's crash (calibrate_inputs): a SOLRAD record whose hour is 1e10 overflowed
+    /// the minute of the day; now it is refused with the file and line.
+    #[test]
+    fn solrad_hour_out_of_range_is_refused() {
+        let head = " Alamosa\n   37.70  105.92 2317 m version 1\n";
+        let rec = |h: &str, m: &str| {
+            format!(
+                "{head} 2016   1  1  1 {h} {m}  0.000  91.65 -1.8 0 -0.8 0 1.8 0 2.3 0 186.3 0 -5.7 0\n"
+            )
+        };
+        assert_eq!(parse_solrad(&rec("0", "0"), "a.dat").unwrap()[0].minute, 0);
+        assert_eq!(
+            parse_solrad(&rec("23", "59"), "a.dat").unwrap()[0].minute,
+            1439
+        );
+        for (h, m) in [
+            ("1e10", "0"),
+            ("24", "0"),
+            ("-1", "0"),
+            ("1", "60"),
+            ("1.5", "0"),
+            ("nan", "0"),
+        ] {
+            let e = parse_solrad(&rec(h, m), "a.dat").unwrap_err().to_string();
+            assert!(
+                e.contains("a.dat:3") && e.contains("expected an hour"),
+                "{h} {m}: {e}"
+            );
+        }
     }
 }
