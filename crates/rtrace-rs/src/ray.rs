@@ -103,36 +103,47 @@ impl ClipSet {
     }
 }
 
-/// The surfaces a ray's ancestors went through (not reflected off), nearest last: the
-/// modifier of each hit and whether the ray entered it (its front side). Radiance's
-/// antimatter with a material first (m_clip.c) walks the ray tree's parent chain for this;
-/// a ray here carries the few entries instead. Deeper chains keep their first entries.
+/// The surfaces a ray's ancestors went through (not reflected off): per modifier, the
+/// front-side entries minus the back-side exits. Radiance's antimatter with a material
+/// first (m_clip.c) walks the ray tree's parent chain and sums these for its modifiers; a
+/// ray here carries the sums instead, an entry and its exit through the same modifier
+/// cancelling, so that a long chain (a ray refracted through a dielectric cube many
+/// times, the mirror scene of Radiance's test suite) does not push out the entry of the
+/// wall it went through. More than 8 modifiers with a balance at once keep the first 8.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Ancestry {
     n: u8,
-    /// Modifier index, or -(index + 2) when the ray left through the back.
-    hits: [i32; 8],
+    /// Modifier index of each balance.
+    mods: [i32; 8],
+    /// Entries minus exits through that modifier.
+    net: [i16; 8],
 }
 
 impl Ancestry {
     pub fn push(&mut self, modifier: i32, entering: bool) {
-        if (self.n as usize) < self.hits.len() {
-            self.hits[self.n as usize] = if entering { modifier } else { -(modifier + 2) };
+        let d = if entering { 1 } else { -1 };
+        let n = self.n as usize;
+        if let Some(k) = self.mods[..n].iter().position(|&m| m == modifier) {
+            self.net[k] += d;
+            if self.net[k] == 0 {
+                self.mods[k] = self.mods[n - 1];
+                self.net[k] = self.net[n - 1];
+                self.n -= 1;
+            }
+        } else if n < self.mods.len() {
+            self.mods[n] = modifier;
+            self.net[n] = d;
             self.n += 1;
         }
     }
     /// Front-side entries minus back-side exits through surfaces of `mods`.
     pub fn inside_count(&self, mods: &[i32]) -> i32 {
-        self.hits[..self.n as usize]
+        let n = self.n as usize;
+        self.mods[..n]
             .iter()
-            .map(|&h| {
-                let (m, front) = if h >= -1 { (h, true) } else { (-h - 2, false) };
-                match (mods.contains(&m), front) {
-                    (false, _) => 0,
-                    (true, true) => 1,
-                    (true, false) => -1,
-                }
-            })
+            .zip(&self.net[..n])
+            .filter(|(m, _)| mods.contains(m))
+            .map(|(_, &c)| c as i32)
             .sum()
     }
 }
@@ -540,6 +551,23 @@ mod tests {
         r.slights = 0b101;
         r.rno = 17;
         r
+    }
+
+    #[test]
+    fn antimatter_balance_survives_long_chains() {
+        // a ray that went into a capped wall (modifier 3) and then through a dielectric's
+        // faces (modifier 9) twenty times is still inside the wall; leaving it through
+        // its back ends that
+        let mut a = Ancestry::default();
+        a.push(3, true);
+        for k in 0..20 {
+            a.push(9, k % 2 == 0);
+        }
+        assert_eq!(a.inside_count(&[3]), 1);
+        assert_eq!(a.inside_count(&[9]), 0);
+        a.push(3, false);
+        assert_eq!(a.inside_count(&[3]), 0);
+        assert_eq!(a, Ancestry::default());
     }
 
     #[test]
