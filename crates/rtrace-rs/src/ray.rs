@@ -126,8 +126,11 @@ impl Ancestry {
         if let Some(k) = self.mods[..n].iter().position(|&m| m == modifier) {
             self.net[k] += d;
             if self.net[k] == 0 {
+                // the last balance takes the freed place; its old slot is cleared
                 self.mods[k] = self.mods[n - 1];
                 self.net[k] = self.net[n - 1];
+                self.mods[n - 1] = 0;
+                self.net[n - 1] = 0;
                 self.n -= 1;
             }
         } else if n < self.mods.len() {
