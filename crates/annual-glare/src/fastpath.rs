@@ -73,7 +73,8 @@ enum LobeKind {
 }
 
 /// The index's bytes per record (an entry and, for escaping rays, one direction).
-pub const BYTES_PER_RECORD: u64 = std::mem::size_of::<Lobe>() as u64 + 8;
+pub const BYTES_PER_RECORD: u64 =
+    std::mem::size_of::<Lobe>() as u64 + 8 + std::mem::size_of::<Block>().div_ceil(BLOCK) as u64;
 
 /// One indexed record, packed: its coefficients are bfloat16 rounded up (so each stays a
 /// bound), its mirror direction octahedral; what its material (and for ashik2 its surface
@@ -228,9 +229,28 @@ struct Sub {
     w: DVec3,
     scol: f64,
     radius: f64,
-    first: usize,
-    count: usize,
+    /// Its blocks (indices into `blocks`).
+    block_first: usize,
+    block_count: usize,
 }
+
+/// Up to [`BLOCK`] records of a [`Sub`], near one another in mirror direction (in the
+/// order of their packed directions' Morton codes): the group's bound again, on fewer
+/// records, so that a step tests few records one by one (and one test stands for the
+/// records of every view whose mirror directions fall in the block).
+#[derive(Debug, Clone)]
+struct Block {
+    m: DVec3,
+    radius: f64,
+    k0: f64,
+    w: DVec3,
+    scol: f64,
+    first: u32,
+    count: u32,
+}
+
+/// Records a [`Block`] holds at most.
+const BLOCK: usize = 32;
 
 /// The fast-path index of one variant.
 pub struct FastIndex {
@@ -245,6 +265,7 @@ pub struct FastIndex {
     mats: Vec<Mat>,
     cells: Vec<Cell>,
     subs: Vec<Sub>,
+    blocks: Vec<Block>,
     /// Per kind, the largest coefficients of all its cells (None: no cell of the kind),
     /// and the largest cell radius.
     global: [Option<Cell>; 3],
@@ -452,6 +473,52 @@ fn remap_mats(
         .collect()
 }
 
+/// What the bound of an ashik2 group (records of one material and surface frame) needs
+/// of its records: their mean mirror direction, the largest angle from it, the largest
+/// coefficients.
+struct GroupBound {
+    m: DVec3,
+    radius: f64,
+    k0: f64,
+    w: DVec3,
+    scol: f64,
+}
+
+fn group_bound(lobes: &[Lobe]) -> GroupBound {
+    let sum: DVec3 = lobes.iter().map(|l| oct_decode(l.m)).sum();
+    let m = sum
+        .try_normalize()
+        .unwrap_or_else(|| lobes.first().map_or(DVec3::Z, |l| oct_decode(l.m)));
+    let mut g = GroupBound {
+        m,
+        radius: 0.0,
+        k0: 0.0,
+        w: DVec3::ZERO,
+        scol: 0.0,
+    };
+    for l in lobes {
+        g.radius = g.radius.max(angle(m, oct_decode(l.m)));
+        g.k0 = g.k0.max(bf16(l.k0));
+        g.w =
+            g.w.max(DVec3::new(bf16(l.w[0]), bf16(l.w[1]), bf16(l.w[2])));
+        g.scol = g.scol.max(bf16(l.scol));
+    }
+    g
+}
+
+/// The Morton code of a packed direction (its two 16-bit coordinates interleaved):
+/// records near in the code are near on the octahedral map.
+fn morton(c: [u16; 2]) -> u32 {
+    let spread = |v: u16| {
+        let mut x = v as u32;
+        x = (x | x << 8) & 0x00ff_00ff;
+        x = (x | x << 4) & 0x0f0f_0f0f;
+        x = (x | x << 2) & 0x3333_3333;
+        (x | x << 1) & 0x5555_5555
+    };
+    spread(c[0]) << 1 | spread(c[1])
+}
+
 /// The cell of a packed direction: its square of the octahedral map.
 fn cell_of_code(c: [u16; 2]) -> usize {
     let shift = 16 - CELL_BITS;
@@ -627,6 +694,7 @@ impl FastIndex {
             mats: Vec::new(),
             cells: Vec::new(),
             subs: Vec::new(),
+            blocks: Vec::new(),
             global: [None, None, None],
             max_radius: 0.0,
             escapes: Vec::new(),
@@ -865,7 +933,10 @@ impl FastIndex {
         let key = |l: &Lobe| (mats[l.mat as usize].kind, cell_of_code(l.m));
         lobes.sort_unstable_by_key(|l| {
             let (k, c) = key(l);
-            (k as u64) << 48 | (c as u64) << 32 | l.mat as u64
+            (
+                (k as u64) << 48 | (c as u64) << 32 | l.mat as u64,
+                morton(l.m),
+            )
         });
         let mut cells = build_cells(
             &lobes,
@@ -886,36 +957,41 @@ impl FastIndex {
             },
         );
         let mut subs = Vec::new();
+        let mut blocks = Vec::new();
         for c in cells.iter_mut().filter(|c| c.kind == LobeKind::Ashik) {
             c.sub_first = subs.len();
             let mut i = c.first;
             while i < c.first + c.count {
                 let mi = lobes[i].mat;
                 let mut j = i;
-                let mut sum = DVec3::ZERO;
                 while j < c.first + c.count && lobes[j].mat == mi {
-                    sum += oct_decode(lobes[j].m);
                     j += 1;
                 }
-                let centre = sum.try_normalize().unwrap_or(oct_decode(lobes[i].m));
-                let mut g = Sub {
-                    mat: mats[mi as usize],
-                    m: centre,
-                    k0: 0.0,
-                    w: DVec3::ZERO,
-                    scol: 0.0,
-                    radius: 0.0,
-                    first: i,
-                    count: j - i,
-                };
-                for l in &lobes[i..j] {
-                    g.radius = g.radius.max(angle(centre, oct_decode(l.m)));
-                    g.k0 = g.k0.max(bf16(l.k0));
-                    g.w =
-                        g.w.max(DVec3::new(bf16(l.w[0]), bf16(l.w[1]), bf16(l.w[2])));
-                    g.scol = g.scol.max(bf16(l.scol));
+                let g = group_bound(&lobes[i..j]);
+                let block_first = blocks.len();
+                for b0 in (i..j).step_by(BLOCK) {
+                    let b1 = (b0 + BLOCK).min(j);
+                    let b = group_bound(&lobes[b0..b1]);
+                    blocks.push(Block {
+                        m: b.m,
+                        radius: b.radius,
+                        k0: b.k0,
+                        w: b.w,
+                        scol: b.scol,
+                        first: b0 as u32,
+                        count: (b1 - b0) as u32,
+                    });
                 }
-                subs.push(g);
+                subs.push(Sub {
+                    mat: mats[mi as usize],
+                    m: g.m,
+                    k0: g.k0,
+                    w: g.w,
+                    scol: g.scol,
+                    radius: g.radius,
+                    block_first,
+                    block_count: blocks.len() - block_first,
+                });
                 i = j;
             }
             c.sub_count = subs.len() - c.sub_first;
@@ -953,6 +1029,7 @@ impl FastIndex {
             mats,
             cells,
             subs,
+            blocks,
             escapes,
             escape_cells,
         }
@@ -968,6 +1045,7 @@ impl FastIndex {
         self.mats = Vec::new();
         self.cells = Vec::new();
         self.subs = Vec::new();
+        self.blocks = Vec::new();
         self.global = [None, None, None];
         self.escapes = Vec::new();
         self.escape_cells = Vec::new();
@@ -1045,17 +1123,27 @@ impl FastIndex {
             }
             if c.kind == LobeKind::Ashik {
                 for g in &self.subs[c.sub_first..c.sub_first + c.sub_count] {
-                    let wide = ashik_lobe(&g.mat, g.m, g.scol, s, half + g.radius);
-                    let b = SAFETY * (g.k0 + lum(g.w * sky) + e * (g.mat.kd + wide));
-                    if b <= threshold {
+                    // a group, then its blocks, passes when its bound does (the records'
+                    // largest coefficients, the lobe widened by its radius)
+                    let passes = |m: DVec3, scol: f64, radius: f64, k0: f64, w: DVec3| {
+                        let wide = ashik_lobe(&g.mat, m, scol, s, half + radius);
+                        SAFETY * (k0 + lum(w * sky) + e * (g.mat.kd + wide)) > threshold
+                    };
+                    if !passes(g.m, g.scol, g.radius, g.k0, g.w) {
                         continue;
                     }
-                    for l in &self.lobes[g.first..g.first + g.count] {
-                        let w = DVec3::new(bf16(l.w[0]), bf16(l.w[1]), bf16(l.w[2]));
-                        let lobe = ashik_lobe(&g.mat, oct_decode(l.m), bf16(l.scol), s, half);
-                        let b = SAFETY * (bf16(l.k0) + lum(w * sky) + e * (g.mat.kd + lobe));
-                        if b > threshold {
-                            out.push(l.pixel);
+                    for b in &self.blocks[g.block_first..g.block_first + g.block_count] {
+                        if !passes(b.m, b.scol, b.radius, b.k0, b.w) {
+                            continue;
+                        }
+                        let first = b.first as usize;
+                        for l in &self.lobes[first..first + b.count as usize] {
+                            let w = DVec3::new(bf16(l.w[0]), bf16(l.w[1]), bf16(l.w[2]));
+                            let lobe = ashik_lobe(&g.mat, oct_decode(l.m), bf16(l.scol), s, half);
+                            let b = SAFETY * (bf16(l.k0) + lum(w * sky) + e * (g.mat.kd + lobe));
+                            if b > threshold {
+                                out.push(l.pixel);
+                            }
                         }
                     }
                 }

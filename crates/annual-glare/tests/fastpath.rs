@@ -246,14 +246,16 @@ fn compact_store_equals_stored_hits_and_allpix() {
 
 #[test]
 fn compact_store_is_chosen_when_the_hits_do_not_fit() {
-    // 96 x 96 pixels: 1.66 MB stored, 0.33 MB compact (memory_per_pixel and
-    // memory_per_pixel_compact: 189 and 37 bytes a pixel)
+    // 96 x 96 pixels: 1.69 MB stored, 0.35 MB compact (memory_per_pixel and
+    // memory_per_pixel_compact: 192 and 40 bytes a pixel: the hit 144, the index 24 a
+    // record, 8 for an escaping ray, 3 for its share of a block, 8 the solid angle, 1 the
+    // mask, 4 the year's counts)
     let (_d, f) = site_file();
     let px = 96 * 96;
-    assert_eq!(annual_glare::study::memory_per_pixel(1) * px, 1_741_824);
+    assert_eq!(annual_glare::study::memory_per_pixel(1) * px, 1_769_472);
     assert_eq!(
         annual_glare::study::memory_per_pixel_compact(1) * px,
-        340_992
+        368_640
     );
     let mut cfg = StudyConfig::new(view(SITE_VIEW), 96, 96);
     cfg.max_memory_mb = 1;
