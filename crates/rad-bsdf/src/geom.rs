@@ -1,6 +1,7 @@
 //! The direction mappings the BSDF library shares: Shirley-Chiu's square-to-disk map and its
-//! inverse (the tensor tree's coordinates), a 2D Hilbert walk that turns one random variable
-//! into a stratified point in the unit square, and rotation about the surface normal.
+//! inverse (the tensor tree's coordinates), SDmultiSamp's walk along 6.0a's Hilbert curve that
+//! turns one random variable into a stratified point in the unit square, and rotation
+//! about the surface normal.
 
 use glam::DVec3;
 use std::f64::consts::{FRAC_PI_4, PI};
@@ -54,43 +55,21 @@ pub fn disk_to_square(dx: f64, dy: f64) -> [f64; 2] {
     ]
 }
 
-/// Bits per coordinate of the Hilbert walk of [`multi_sample`].
-const HILBERT_BITS: u32 = 16;
+/// Bits per coordinate of the Hilbert walk of [`multi_sample`] (bsdf.c SDmultiSamp: the
+/// 63 usable bits of its 64-bit index shared by two coordinates).
+const MULTI_SAMPLE_BITS: u32 = 31;
 
-/// The cell (x, y) at distance `d` along the Hilbert curve through a 2^bits square.
-fn hilbert_cell(bits: u32, mut d: u64) -> (u64, u64) {
-    let (mut x, mut y) = (0u64, 0u64);
-    let mut s = 1u64;
-    while s < (1u64 << bits) {
-        let rx = 1 & (d / 2);
-        let ry = 1 & (d ^ rx);
-        if ry == 0 {
-            if rx == 1 {
-                x = s - 1 - x;
-                y = s - 1 - y;
-            }
-            std::mem::swap(&mut x, &mut y);
-        }
-        x += s * rx;
-        y += s * ry;
-        d /= 4;
-        s *= 2;
-    }
-    (x, y)
-}
-
-/// One random variable in [0,1) as a point of the unit square, stratified along a Hilbert
-/// curve (what bsdf.c's SDmultiSamp does for two dimensions), jittered within its cell by
-/// `jitter` (a uniform random number source).
+/// One random variable in [0,1) as a point of the unit square, stratified along 6.0a's
+/// Hilbert curve as bsdf.c's SDmultiSamp does for two dimensions, jittered within its
+/// cell by `jitter` (a uniform random number source; y's jitter drawn first, as there).
 pub fn multi_sample(x: f64, jitter: &mut dyn FnMut() -> f64) -> [f64; 2] {
     let x = x.clamp(0.0, 0.999999999999999);
-    let d = (x * (1u64 << (2 * HILBERT_BITS)) as f64) as u64;
-    let (cx, cy) = hilbert_cell(HILBERT_BITS, d);
-    let scale = 1.0 / (1u64 << HILBERT_BITS) as f64;
-    [
-        scale * (cx as f64 + jitter()),
-        scale * (cy as f64 + jitter()),
-    ]
+    let index = (x * (1u64 << (2 * MULTI_SAMPLE_BITS)) as f64) as u64;
+    let (cx, cy) = crate::hilbert::index_to_cell(MULTI_SAMPLE_BITS, index);
+    let scale = 1.0 / (1u64 << MULTI_SAMPLE_BITS) as f64;
+    let jy = jitter();
+    let jx = jitter();
+    [scale * (cx as f64 + jx), scale * (cy as f64 + jy)]
 }
 
 /// Rotate `v` about the unit axis `axis` by `theta` radians (Radiance's spinvector()).
@@ -127,16 +106,6 @@ mod tests {
                 let s = disk_to_square(dx, dy);
                 assert!((s[0] - sx).abs() < 1e-9 && (s[1] - sy).abs() < 1e-9);
             }
-        }
-    }
-
-    #[test]
-    fn hilbert_walk_visits_every_cell_once() {
-        let mut seen = [false; 64];
-        for d in 0..64 {
-            let (x, y) = hilbert_cell(3, d);
-            assert!(!seen[(y * 8 + x) as usize]);
-            seen[(y * 8 + x) as usize] = true;
         }
     }
 }

@@ -26,6 +26,7 @@
 pub mod color;
 pub mod error;
 pub mod geom;
+pub mod hilbert;
 pub mod klems;
 pub mod tree;
 mod xml;

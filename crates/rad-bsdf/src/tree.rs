@@ -6,7 +6,7 @@
 //! `OnceLock` per cell: later lookups and samples never allocate or lock).
 
 use crate::error::BsdfError;
-use crate::geom::{disk_to_square, multi_sample, spin, square_to_disk};
+use crate::geom::{disk_to_square, spin, square_to_disk};
 use glam::DVec3;
 use std::f64::consts::PI;
 use std::sync::OnceLock;
@@ -43,14 +43,20 @@ pub struct Tree {
     values: Vec<f32>,
 }
 
-/// One exiting cell of a distribution: its corner and width in the square, and the
-/// cumulative sum of value x area up to and including it.
+/// Widths and corners of exiting cells in bsdf_t.c's integer units: 2^16 per side of the
+/// unit square (its iwbits, half the bits of an unsigned).
+const IW_BITS: u32 = 16;
+const IW_MAX: f64 = (1u64 << IW_BITS) as f64;
+/// The cumulative sums run in unsigned 32-bit steps (bsdf_t.c cumlmax).
+const CUML_MAX: u32 = u32::MAX;
+
+/// One entry of a distribution: the Hilbert index (16-bit curve) of the corner where the
+/// curve enters an exiting cell, and the cumulative value of the cells before it, scaled
+/// to [0, 2^32) (bsdf_t.c's carr entries, sorted by index).
 #[derive(Debug, Clone, Copy)]
-struct Cell {
-    x: f64,
-    y: f64,
-    w: f64,
-    cum: f64,
+struct Entry {
+    hndx: u32,
+    cuml: u32,
 }
 
 /// The cumulative distribution of exiting directions for one input cell.
@@ -64,7 +70,9 @@ pub struct TreeCdf {
     /// The scattering the samples are of (the reversed side under reciprocity).
     side: TreeSide,
     isotropic: bool,
-    cells: Vec<Cell>,
+    /// The cells along the Hilbert curve, then a closing entry (index and sum at their
+    /// maxima) that bounds the last one.
+    entries: Vec<Entry>,
 }
 
 /// A tree with its side and its distribution cache.
@@ -669,34 +677,57 @@ impl TreeBsdf {
         ))
     }
 
-    /// Build the distribution for input coordinates `c` (bsdf_t.c make_cdist).
+    /// Build the distribution for input coordinates `c` (bsdf_t.c make_cdist): every
+    /// exiting cell of the slice through `c`, ordered along the Hilbert curve by the
+    /// corner where the curve enters it, with the cumulative sum of value x area.
     fn make_cdist(&self, c: &[f64; 2], reverse: bool) -> TreeCdf {
         let nic = self.tree.ndim - 2;
         let mut pos = [0.0; 4];
         let off = if reverse { 2 } else { 0 };
         pos[off..off + nic].copy_from_slice(&c[..nic]);
         let cmask = ((1u32 << nic) - 1) << off;
-        let mut cells = Vec::new();
-        let (mut wmin, mut wmax) = (1.0f64, 0.0f64);
-        let mut sum = 0.0;
+        // (entry index, width in 1/2^16 units, value) per exiting cell
+        let mut cells: Vec<(u32, u32, f32)> = Vec::new();
+        let (mut wmin, mut wmax) = (1u32 << IW_BITS, 0u32);
         self.tree.traverse(&pos, cmask, &mut |val, cmin, csiz| {
             let (x, y) = if reverse {
                 (1.0 - cmin[0] - csiz, 1.0 - cmin[1] - csiz)
             } else {
                 (cmin[nic], cmin[nic + 1])
             };
-            wmin = wmin.min(csiz);
-            wmax = wmax.max(csiz);
-            sum += val as f64 * csiz * csiz;
-            cells.push(Cell {
-                x,
-                y,
-                w: csiz,
-                cum: sum,
-            });
+            let wid = (csiz * IW_MAX + 0.5) as u32;
+            wmin = wmin.min(wid);
+            wmax = wmax.max(wid);
+            let (bx, by) = ((x * IW_MAX + 0.5) as u64, (y * IW_MAX + 0.5) as u64);
+            let h = crate::hilbert::cell_to_index(IW_BITS, bx, by);
+            // an aligned square of side 2^k is one run of 4^k indices along the curve:
+            // the curve enters it at the run's start (hilbert_box_vtx's vertex). A cell
+            // below the integer resolution (width 0, weight 0) keeps its corner's index.
+            let run = u64::from(wid) * u64::from(wid);
+            let hent = if run > 0 { h - h % run } else { h };
+            cells.push((hent as u32, wid, val));
         });
+        cells.sort_unstable_by_key(|c| c.0);
+        let weight = |c: &(u32, u32, f32)| c.2 as f64 * c.1 as f64 * c.1 as f64;
+        // summed from 6.0a's 1e-20 in the curve's order, as make_cdist sums
+        let total = cells.iter().fold(1e-20, |acc, c| acc + weight(c));
+        let scale = CUML_MAX as f64 / total;
+        let mut entries = Vec::with_capacity(cells.len() + 1);
+        let mut cursum = 0.0;
+        for c in &cells {
+            entries.push(Entry {
+                hndx: c.0,
+                cuml: (scale * cursum + 0.5) as u32,
+            });
+            cursum += weight(c);
+        }
+        entries.push(Entry {
+            hndx: u32::MAX,
+            cuml: CUML_MAX,
+        });
+        let (wmin, wmax) = (wmin as f64 / IW_MAX, wmax as f64 / IW_MAX);
         TreeCdf {
-            total: PI * (sum + 1e-20 / (65536.0 * 65536.0)),
+            total: total * (PI / IW_MAX / IW_MAX),
             psa_min: PI * wmin * wmin,
             psa_max: PI * wmax * wmax,
             side: if reverse {
@@ -705,7 +736,7 @@ impl TreeBsdf {
                 self.side
             },
             isotropic: nic == 1,
-            cells,
+            entries,
         }
     }
 }
@@ -730,24 +761,35 @@ impl TreeCdf {
                 "tensor tree sampled from the wrong side",
             ));
         }
-        let Some(last) = self.cells.last() else {
+        if self.entries.len() < 2 {
             return Ok(DVec3::ZERO);
-        };
-        let target = randx * last.cum;
-        let k = self
-            .cells
-            .partition_point(|c| c.cum <= target)
-            .min(self.cells.len() - 1);
-        let c = self.cells[k];
-        let before = if k > 0 { self.cells[k - 1].cum } else { 0.0 };
-        let span = c.cum - before;
-        let frac = if span > 0.0 {
-            (target - before) / span
-        } else {
-            0.5
-        };
-        let p = multi_sample(frac, jitter);
-        let (dx, dy) = square_to_disk(c.x + c.w * p[0], c.y + c.w * p[1]);
+        }
+        // the entry whose span of the cumulative sum holds the target (a binary search
+        // as SDsampTreCDist's, landing on the last of entries with equal sums)
+        let scaled = randx * CUML_MAX as f64;
+        let target = scaled as u32;
+        let (mut lo, mut hi) = (0usize, self.entries.len() - 1);
+        loop {
+            let mid = (lo + hi) / 2;
+            if mid == lo {
+                break;
+            }
+            if target >= self.entries[mid].cuml {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let (a, b) = (self.entries[lo], self.entries[hi]);
+        // the position within the span, carried to the same fraction of the cell's run
+        // of the curve, read on a curve of 2^32 x 2^32 cells
+        let t = (scaled - a.cuml as f64) / (b.cuml as f64 - a.cuml as f64);
+        let h = (t * b.hndx as f64 + (1.0 - t) * a.hndx as f64) * (1u64 << 32) as f64;
+        let (hx, hy) = crate::hilbert::index_to_cell(32, h as u64);
+        let fine = (1u64 << 32) as f64;
+        let gy = (hy as f64 + jitter()) / fine;
+        let gx = (hx as f64 + jitter()) / fine;
+        let (dx, dy) = square_to_disk(gx, gy);
         let z2 = 1.0 - dx * dx - dy * dy;
         let mut z = if z2 > 0.0 { z2.sqrt() } else { 0.0 };
         if matches!(self.side, TreeSide::BackRefl | TreeSide::FrontTrans) {
