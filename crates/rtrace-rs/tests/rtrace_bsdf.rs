@@ -166,8 +166,7 @@ fn absdf_through_peaks_and_thick_proxy_match_reference_radiance() {
 #[test]
 fn bsdf_samples_at_ss0_go_where_reference_radiance_sends_them() {
     let ours = common::record_colors(&run_ours("dirsky_ss0"));
-    let text =
-        std::fs::read_to_string(repo().join("fixtures/golden/bsdf/dirsky_ss0.out")).unwrap();
+    let text = std::fs::read_to_string(repo().join("fixtures/golden/bsdf/dirsky_ss0.out")).unwrap();
     let reference = common::record_colors(&text);
     assert_eq!(ours.len(), 64, "record count");
     let (mut worst, mut worst_quarter) = (0.0f64, 0.0f64);
