@@ -7,6 +7,7 @@
 //! Radiance's message and exit status.
 
 pub mod input;
+pub mod lamps;
 pub mod pcomb;
 pub mod pfilt;
 pub mod total;

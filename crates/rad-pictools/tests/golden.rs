@@ -49,6 +49,15 @@ fn pfilt_matches_reference_goldens() {
 }
 
 #[test]
+fn pfilt_lamp_colour_balance_matches_reference_goldens() {
+    // -t and -f: lamp.tab's entries and our own tables (aliases, the matcher's rules,
+    // out-of-gamut colours, lamps.c's messages), byte for byte with no tolerance: the
+    // colours are computed in 6.0a's order and precision (float and double as its binary)
+    let n = check_goldens("pfilt-lamps", &exe, &|_| Stderr::Exact);
+    assert!(n >= 89, "only {n} pfilt lamp goldens");
+}
+
+#[test]
 #[ignore = "6 s of CPU: run by scripts/bench-pictools.sh"]
 fn pfilt_matches_reference_on_an_output_over_2_pow_28_pixels() {
     // 16400 x 16400 from a 5 x 3 picture, streamed row by row as 6.0a does

@@ -269,3 +269,116 @@ fn pfilt_matches_reference_on_random_options() {
         failures.join("\n")
     );
 }
+
+/// A random lamp-table pattern of matcher atoms (letters of both cases, classes, `.` `*`
+/// `\<` `\>` `^` `$`, an escaped delimiter), sometimes one that does not compile.
+fn lamp_pattern(rng: &mut Rng) -> String {
+    let atoms = [
+        "a", "B", "w", "W", "ab", " ", "-", "1", ".", "*", "[ab]", "[^a]", "[a-c]", "[- ]", "\\<",
+        "\\>", "\\/", "$", "x", "[0-9]", "[A-Z]", "[",
+    ];
+    let mut p = String::new();
+    if rng.below(6) == 0 {
+        p.push('^');
+    }
+    for _ in 0..1 + rng.below(5) {
+        let a = atoms[rng.below(atoms.len())];
+        // an unclosed class only now and then
+        if a == "[" && rng.below(4) != 0 {
+            continue;
+        }
+        p.push_str(a);
+    }
+    p
+}
+
+/// A random lamp table: patterns with xy and a factor (in and out of the gamut, with
+/// some malformed numbers) or an alias of random words; rarely a bad line.
+fn lamp_table(rng: &mut Rng) -> String {
+    let mut t = String::from("# random table\n\n");
+    for _ in 0..1 + rng.below(8) {
+        let pattern = lamp_pattern(rng);
+        let spec = match rng.below(8) {
+            0 | 1 => format!("({})", lamp_name(rng)),
+            2 => format!(
+                "{} {} {}",
+                rng.below(90) as f64 / 100.0,
+                0.02 + rng.below(88) as f64 / 100.0,
+                ["1", "0.5", "2", ".00001", "-1", "1e0"][rng.below(6)]
+            ),
+            3 if rng.below(4) == 0 => ["-.3 .3 1", ".3 .3", ".3 x 1", ""][rng.below(4)].into(),
+            _ => format!(
+                ".{} .{} .{}",
+                20 + rng.below(40),
+                20 + rng.below(40),
+                50 + rng.below(50)
+            ),
+        };
+        t.push_str(&format!("/{pattern}/\t{spec}\n"));
+    }
+    t
+}
+
+/// A random lamp name of the letters the patterns use.
+fn lamp_name(rng: &mut Rng) -> String {
+    let pieces = [
+        "a", "A", "b", "B", "w", "W", "ab", " ", "-", "1", "x", "z", "_", "c",
+    ];
+    (0..1 + rng.below(6))
+        .map(|_| pieces[rng.below(pieces.len())])
+        .collect()
+}
+
+#[test]
+fn pfilt_lamp_balance_matches_reference_on_random_tables() {
+    let Some(bin) = rad_testkit::reference_bin("the live pfilt -t checks") else {
+        return;
+    };
+    let reference = format!("{}/pfilt", bin.display());
+    let ours = env!("CARGO_BIN_EXE_pfilt");
+    let dir = tempfile::tempdir().unwrap();
+    let mut rng = Rng(0x1a3b_7a8b);
+    let mut failures = Vec::new();
+    let cases = 300;
+    let mut matched = 0;
+    for case in 0..cases {
+        let table = dir.path().join(format!("t{case}.tab"));
+        std::fs::write(&table, lamp_table(&mut rng)).unwrap();
+        let mut args: Vec<String> = vec!["-1".into()];
+        if rng.below(3) == 0 {
+            args.extend(["-e".into(), format!("{}", 0.5 + rng.below(8) as f64 / 4.0)]);
+        }
+        args.extend([
+            "-f".into(),
+            table.display().to_string(),
+            "-t".into(),
+            lamp_name(&mut rng),
+            "fixtures/golden/pfilt/pictures/odd.hdr".into(),
+        ]);
+        let r = run_as(&reference, "pfilt", &args);
+        let o = run_as(ours, "pfilt", &args);
+        matched += usize::from(r.2);
+        if r != o {
+            failures.push(format!(
+                "case {case}: pfilt {} with table\n{}: stdout same {}, stderr {:?} vs ours {:?}",
+                args.join(" "),
+                std::fs::read_to_string(&table).unwrap(),
+                r.0 == o.0,
+                String::from_utf8_lossy(&r.1),
+                String::from_utf8_lossy(&o.1)
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {cases} differ:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    eprintln!("pfilt -t: {matched} of {cases} random tables gave a picture, all identical");
+    // the stream is fixed: a check that only ever saw errors would show nothing
+    assert!(
+        matched >= 40,
+        "only {matched} of {cases} tables matched their lamp"
+    );
+}

@@ -8,8 +8,9 @@
 //! The box and Gaussian filters run scanline-parallel in batches of output rows; each
 //! output pixel is the same sum of the same products as in 6.0a (see [`kernel`]), so
 //! the output is byte-identical. The -m threshold filter scatters into shared output
-//! rows and runs serially. Not implemented: -t (lamp colour balance from lamp.tab) and
-//! hyperspectral input (NCOMP above 3); both are refused with a message.
+//! rows and runs serially. -t and -f balance the exposure for a lamp's colour from the
+//! lamp table ([`crate::lamps`]). Not implemented: hyperspectral input (NCOMP above 3),
+//! refused with a message.
 
 mod kernel;
 
@@ -22,6 +23,7 @@ use rad_picture::view::{is_view_line, ViewType};
 use rad_picture::{float_to_rgbe, rgbe_to_float, Resolution, View};
 use rayon::prelude::*;
 
+use crate::lamps::LampTable;
 use crate::ToolError;
 use kernel::{c_int, Brightness, Gaussian, Geometry, HotPixel, Pixel, Threshold, FTINY};
 
@@ -49,7 +51,11 @@ struct Options {
     correct_aspect: bool,
     out_aspect: f64,
     exposure: Pixel,
-    lamp_type: Option<String>,
+    /// -t: the index in argv of the lamp type (its word and the next are what 6.0a's
+    /// matcher reads).
+    lamp_type: Option<usize>,
+    /// -f: the lamp table (None when -f is the last word).
+    lamp_file: Option<String>,
     single_pass: bool,
     npts: i32,
     spread: f64,
@@ -70,6 +76,7 @@ impl Default for Options {
             out_aspect: 0.0,
             exposure: [1.0; 3],
             lamp_type: None,
+            lamp_file: Some("lamp.tab".to_string()),
             single_pass: false,
             npts: 0,
             spread: 1e-4,
@@ -152,10 +159,14 @@ fn parse_options(argv: &[String], prog: &str) -> Result<(Options, usize), ToolEr
                 }
                 i += 1;
             }
-            b'f' => i += 1, // the lamp table: only read for -t
+            b'f' => {
+                i += 1;
+                o.lamp_file = argv.get(i).cloned();
+            }
             b't' => {
                 i += 1;
-                o.lamp_type = argv.get(i).cloned();
+                // a missing word leaves 6.0a's lamptype NULL: no lamp look-up
+                o.lamp_type = (i < argv.len()).then_some(i);
             }
             b'1' => o.single_pass = true,
             b'2' => o.single_pass = false,
@@ -192,6 +203,33 @@ fn parse_options(argv: &[String], prog: &str) -> Result<(Options, usize), ToolEr
         i += 1;
     }
     Ok((o, i))
+}
+
+/// -t: divide the exposure by the lamp's colour from the lamp table (pfilt.c's main; a
+/// channel of 1e-4 or less is left alone). `t` is the lamp type's index in argv.
+fn balance_for_lamp(o: &mut Options, argv: &[String], t: usize) -> Result<(), ToolError> {
+    let table = match &o.lamp_file {
+        Some(f) => LampTable::load(f).map_err(|e| ToolError::new(e.to_string()))?,
+        // frlibopen(NULL): no table
+        None => LampTable::default(),
+    };
+    // the lamp type as 6.0a's matcher sees it: a C string, and after its NUL the next
+    // word of argv (read when the type is empty)
+    let mut subject = argv[t].as_bytes().to_vec();
+    subject.push(0);
+    if let Some(next) = argv.get(t + 1) {
+        subject.extend_from_slice(next.as_bytes());
+        subject.push(0);
+    }
+    let Some(lamp) = table.find_in(&subject, 0) else {
+        return Err(ToolError::new(format!("{}: unknown lamp type", argv[t])));
+    };
+    for (e, &c) in o.exposure.iter_mut().zip(&lamp) {
+        if c as f64 > 1e-4 {
+            *e /= c;
+        }
+    }
+    Ok(())
 }
 
 /// What the input's header says (pfilt.c's headline).
@@ -355,10 +393,8 @@ fn run_inner(
 ) -> Result<(), ToolError> {
     let prog = progname(argv);
     let (mut o, first) = parse_options(argv, &prog)?;
-    if o.lamp_type.is_some() {
-        return Err(ToolError::new(format!(
-            "{prog}: fatal - -t (colour balance from lamp.tab) is not supported by this pfilt"
-        )));
+    if let Some(t) = o.lamp_type {
+        balance_for_lamp(&mut o, argv, t)?;
     }
     let data = if let (Some(bytes), true) = (stdin, first == argv.len()) {
         bytes.to_vec()
