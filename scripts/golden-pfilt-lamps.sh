@@ -41,6 +41,8 @@ for t in green blue red dim neg hex inf nan e 'q"t' bar 'al)x' open 'a word here
     g "custom-$n" file - pfilt -1 -f $T/custom.tab -t "$t" $P/odd.hdr
 done
 g empty-alias file - pfilt -1 -f $T/emptyalias.tab -t e $P/odd.hdr
+# an empty lamp type: 6.0a's matcher reads on into the next argument (the picture's name)
+g empty-type file - pfilt -1 -f $T/custom.tab -t "" $P/odd.hdr
 # bad input: lamps.c's messages (the line as read, then "file: what"), unknown lamps
 for f in unclosed badre nospec nospec2 unalias baddata baddata2 long longpat nul emptyalias2; do
     g "bad-$f" file - pfilt -1 -f $T/$f.tab -t abc $P/odd.hdr

@@ -54,7 +54,7 @@ fn pfilt_lamp_colour_balance_matches_reference_goldens() {
     // out-of-gamut colours, lamps.c's messages), byte for byte with no tolerance: the
     // colours are computed in 6.0a's order and precision (float and double as its binary)
     let n = check_goldens("pfilt-lamps", &exe, &|_| Stderr::Exact);
-    assert!(n >= 89, "only {n} pfilt lamp goldens");
+    assert!(n >= 90, "only {n} pfilt lamp goldens");
 }
 
 #[test]
