@@ -58,7 +58,7 @@ pub fn read_header(
     }
 }
 
-/// Radiance's `fputword`: a word, quoted when it holds white space or inner quotes.
+/// Radiance's `fputword`: a word, quoted when it is empty or holds white space or inner quotes.
 pub fn quote_word(s: &str) -> String {
     let b = s.as_bytes();
     let mut hasspace = false;
@@ -72,7 +72,8 @@ pub fn quote_word(s: &str) -> String {
             quote = b'"';
         }
     }
-    if hasspace || quote != 0 {
+    // an empty word is quoted too (fputword.c of 6.0a: `!*s | hasspace | quote`)
+    if b.is_empty() || hasspace || quote != 0 {
         let q = if quote == 0 { '"' } else { quote as char };
         format!("{q}{s}{q}")
     } else {
