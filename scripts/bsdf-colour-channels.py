@@ -4,6 +4,9 @@ the reference's bsdf2klems writes (photopic only):
 
   bsdf-colour-channels.py splice Y.xml X.xml Z.xml   the WavelengthData blocks of X.xml and
         Z.xml (bsdf2klems of the CIE-X and CIE-Z functions) added to Y.xml as CIE-X, CIE-Z
+  bsdf-colour-channels.py splice-uv Y.xml U.xml V.xml   the same for a tensor-tree file:
+        the blocks of U.xml and V.xml (bsdf2ttree of the u' and v' functions) added as the
+        CIE-u and CIE-v trees
   bsdf-colour-channels.py lattice Y.xml              CIE-X and CIE-Z blocks written from
         Y.xml's values, reflection at u',v' = 80/410, 180/410 and transmission at 95/410,
         198/410: chromaticities on the lattice that 6.0a stores them on (ccolor.c
@@ -45,10 +48,11 @@ def scaled(block, name, f):
 def main():
     mode, files = sys.argv[1], sys.argv[2:]
     y = open(files[0]).read()
-    if mode == 'splice':
-        x, z = (open(f).read() for f in files[1:3])
-        extra = ''.join(renamed(b, 'CIE-X') for b in blocks(x))
-        extra += ''.join(renamed(b, 'CIE-Z') for b in blocks(z))
+    if mode in ('splice', 'splice-uv'):
+        names = ['CIE-X', 'CIE-Z'] if mode == 'splice' else ['CIE-u', 'CIE-v']
+        extra = ''
+        for f, name in zip(files[1:3], names):
+            extra += ''.join(renamed(b, name) for b in blocks(open(f).read()))
         out = insert(y, extra, 'coloured test glazing')
     elif mode == 'lattice':
         kr, kt = lattice_ratios(80, 180), lattice_ratios(95, 198)
@@ -58,7 +62,7 @@ def main():
                 extra += scaled(b, name, (kr if 'Reflection' in b else kt)[ch])
         out = insert(y, extra, 'lattice-coloured lobes')
     else:
-        sys.exit('usage: bsdf-colour-channels.py splice Y X Z | lattice Y')
+        sys.exit('usage: bsdf-colour-channels.py splice Y X Z | splice-uv Y U V | lattice Y')
     sys.stdout.write(out)
 
 

@@ -2,7 +2,8 @@
 # The BSDF goldens, from the reference Radiance 6.0a:
 #  1. the test glazings of fixtures/bsdf made from the functions of glazings.cal by
 #     bsdf2klems and bsdf2ttree (clear, diffusing, specular-lobed; Klems full, half and
-#     quarter bases, isotropic and anisotropic tensor trees);
+#     quarter bases, isotropic and anisotropic tensor trees), and coloured Klems files and
+#     tensor trees from coloured.cal;
 #  2. checkBSDF's summary of every fixture file (Lambertian parts, largest directional
 #     hemispherical value, resolution) -> fixtures/golden/bsdf/checkBSDF.txt;
 #  3. rtrace of the scenes of fixtures/scenes-bsdf with BSDF and aBSDF materials
@@ -30,6 +31,13 @@ if [ "${GEN:-1}" = 1 ]; then
             bsdf2klems -p -n 64 -q +forward -f coloured.cal tinted_$c > "$tmp/tinted_$c.xml" || exit 1
         done &&
         "$OLDPWD/scripts/bsdf-colour-channels.py" splice "$tmp"/tinted_{y,x,z}.xml > coloured_klemsq.xml &&
+        # coloured tensor trees: Y, u' and v' trees made one by one, then spliced
+        for c in y u v; do
+            bsdf2ttree -t3 -g 5 +forward -f coloured.cal tinted_$c > "$tmp/tt3_$c.xml" &&
+                bsdf2ttree -t4 -g 4 -f coloured.cal tinted_$c > "$tmp/tt4_$c.xml" || exit 1
+        done &&
+        "$OLDPWD/scripts/bsdf-colour-channels.py" splice-uv "$tmp"/tt3_{y,u,v}.xml > coloured_tt3.xml &&
+        "$OLDPWD/scripts/bsdf-colour-channels.py" splice-uv "$tmp"/tt4_{y,u,v}.xml > coloured_tt4.xml &&
         bsdf2klems -p -n 64 -q -f coloured.cal lobes_y > "$tmp/lobes_y.xml" &&
         "$OLDPWD/scripts/bsdf-colour-channels.py" lattice "$tmp/lobes_y.xml" > lattice_klemsq.xml) \
         2> "$tmp/gen.err" || { cat "$tmp/gen.err" >&2; exit 1; }
@@ -37,7 +45,7 @@ fi
 
 : > $G/checkBSDF.txt
 for f in sawtooth testBSDF clear_klems diffusing_klemsh lobed_klemsq clear_tt3 lobed_tt3 lobed_tt4 \
-    coloured_klemsq lattice_klemsq; do
+    coloured_klemsq lattice_klemsq coloured_tt3 coloured_tt4; do
     checkBSDF $B/$f.xml >> $G/checkBSDF.txt
 done
 echo "checkBSDF.txt: $(grep -c '^File' $G/checkBSDF.txt) files"

@@ -8,8 +8,8 @@
 //! 6.0a does. Directions are in the BSDF's own frame (Z the surface normal, the front
 //! side; both vectors point away from the surface). Values are photopic (CIE Y); a Klems
 //! file's CIE-X and CIE-Z matrices give each value a chromaticity ([`color`]), used as
-//! 6.0a uses them for coloured scattering; a tensor tree's CIE-u/CIE-v trees are read and
-//! checked but not used (a warning says so).
+//! 6.0a uses them for coloured scattering, and so do a tensor tree's CIE-u and CIE-v trees
+//! ([`tree_colour`]).
 //!
 //! Every lookup and sample works on flat arrays made at load time; a tensor tree's
 //! sampling distribution for an input cell is built on its first use and kept, so a
@@ -29,6 +29,7 @@ pub mod geom;
 pub mod hilbert;
 pub mod klems;
 pub mod tree;
+pub mod tree_colour;
 mod xml;
 
 pub use color::Xy;
@@ -128,7 +129,12 @@ impl Df {
     pub fn value_xyz(&self, inv: DVec3, outv: DVec3) -> Option<[f64; 3]> {
         match &self.comp {
             Component::Matrix(m) => m.lookup_xyz(inv, outv),
-            Component::Tree(t) => t.lookup(inv, outv).map(|v| [v.0 as f64; 3]),
+            Component::Tree(t) => t
+                .lookup(inv, outv)
+                .map(|v| match t.lookup_chroma(inv, outv) {
+                    Some(xy) => color::xyz(xy, v.0 as f64),
+                    None => [v.0 as f64; 3],
+                }),
         }
     }
 
@@ -137,7 +143,7 @@ impl Df {
     pub fn chroma(&self, inv: DVec3, outv: DVec3) -> Option<Xy> {
         match &self.comp {
             Component::Matrix(m) => m.lookup_chroma(inv, outv),
-            Component::Tree(_) => None,
+            Component::Tree(t) => t.lookup_chroma(inv, outv),
         }
     }
 

@@ -80,6 +80,8 @@ pub struct TreeCdf {
 pub struct TreeBsdf {
     pub side: TreeSide,
     pub tree: Tree,
+    /// The colour of a coloured file (bsdf_t.c stc[tt_u], stc[tt_v]); None for grey.
+    pub colour: Option<crate::tree_colour::TreeColour>,
     /// Input-cell size of the distribution cache (bsdf_t.c's quantum).
     quantum: f64,
     nbins: usize,
@@ -297,6 +299,59 @@ impl Tree {
             shift += n.log2 as usize;
         }
         (self.values[n.start as usize + idx], width / res)
+    }
+
+    /// Every leaf: its index in the value array, corner and width (SDtraverseTre over
+    /// the whole tree).
+    pub(crate) fn leaves(&self, f: &mut dyn FnMut(usize, &[f64; 4], f64)) {
+        self.leaves_of(self.nodes[0], &[0.0; 4], 1.0, f);
+    }
+
+    fn leaves_of(
+        &self,
+        n: Node,
+        cmin: &[f64; 4],
+        csiz: f64,
+        f: &mut dyn FnMut(usize, &[f64; 4], f64),
+    ) {
+        let nd = self.ndim;
+        if n.log2 < 0 {
+            let half = csiz * 0.5;
+            for k in 0..1usize << nd {
+                let mut b = *cmin;
+                for (i, x) in b.iter_mut().enumerate().take(nd) {
+                    if k & (1 << i) != 0 {
+                        *x += half;
+                    }
+                }
+                self.leaves_of(self.nodes[n.start as usize + k], &b, half, f);
+            }
+            return;
+        }
+        let res = 1usize << n.log2;
+        let w = csiz / res as f64;
+        for idx in 0..1usize << (nd * n.log2 as usize) {
+            // dimension 0 the most significant digit of the grid index
+            let mut corner = *cmin;
+            for i in 0..nd {
+                let c = (idx >> (n.log2 as usize * (nd - 1 - i))) & (res - 1);
+                corner[i] += w * c as f64;
+            }
+            f(n.start as usize + idx, &corner, w);
+        }
+    }
+
+    /// The average over the box [bmin, bmax) of the unit hypercube (SDavgTreBox).
+    pub(crate) fn avg(&self, bmin: &[f64; 4], bmax: &[f64; 4]) -> f64 {
+        self.avg_box(self.nodes[0], bmin, bmax)
+    }
+
+    pub(crate) fn value_at(&self, k: usize) -> f32 {
+        self.values[k]
+    }
+
+    pub(crate) fn values_mut(&mut self) -> &mut [f32] {
+        &mut self.values
     }
 
     /// Width of the smallest leaf (SDsmallestLeaf).
@@ -567,6 +622,7 @@ impl TreeBsdf {
         let cells = |n: usize| (0..n).map(|_| OnceLock::new()).collect::<Vec<_>>();
         TreeBsdf {
             side,
+            colour: None,
             quantum,
             nbins: nb,
             fwd: cells(nbins),
@@ -638,6 +694,19 @@ impl TreeBsdf {
         let g = self.grid_pos(inv, outv)?;
         let (v, w) = self.tree.lookup(&g);
         Some((v, PI * w * w))
+    }
+
+    /// The chromaticity of the value for a pair of directions; None for a grey tree or
+    /// where the tree has nothing for the pair.
+    pub fn lookup_chroma(&self, inv: DVec3, outv: DVec3) -> Option<crate::Xy> {
+        let g = self.grid_pos(inv, outv)?;
+        match self.colour.as_ref()? {
+            crate::tree_colour::TreeColour::Uv(uv) => Some(crate::tree_colour::uv_chroma(
+                uv.u.lookup(&g).0 as f64,
+                uv.v.lookup(&g).0 as f64,
+            )),
+            crate::tree_colour::TreeColour::Fixed(xy) => Some(*xy),
+        }
     }
 
     /// The distribution of exiting directions for incident `v` (SDgetTreCDist); None

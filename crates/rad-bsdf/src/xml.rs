@@ -6,6 +6,7 @@
 use crate::error::{BsdfError, ErrorKind};
 use crate::klems::{Basis, Matrix, Side};
 use crate::tree::{Tokens, Tree, TreeBsdf, TreeSide};
+use crate::tree_colour::{subtract_min_rgb, UvTrees};
 use crate::{Bsdf, Component, Df, Xy};
 use roxmltree::Node;
 
@@ -236,23 +237,6 @@ fn note_negatives(sd: &mut Bsdf, n: usize) {
     }
 }
 
-/// Keep a tree read for channel `ch` (Visible) in its slot, noting its negative values;
-/// a colour channel's is only noted.
-fn keep<T>(
-    sd: &mut Bsdf,
-    slots: &mut [Option<T>; 4],
-    colour: &mut bool,
-    (ch, which, neg): (u8, Which, usize),
-    item: T,
-) {
-    if ch == 0 {
-        note_negatives(sd, neg);
-        slots[which as usize] = Some(item);
-    } else {
-        *colour = true;
-    }
-}
-
 fn colour_warning(sd: &mut Bsdf, colour: bool, what: &str) {
     if colour {
         sd.warnings
@@ -269,8 +253,8 @@ fn load_tree(sd: &mut Bsdf, layer: Node) -> Result<(), BsdfError> {
     } else {
         return Err(unsupported_structure(sd));
     };
-    let mut trees: [Option<Tree>; 4] = [None, None, None, None];
-    let mut colour = false;
+    // per component (rf, rb, tf, tb): the Y, u' and v' trees
+    let mut trees: [[Option<Tree>; 3]; 4] = Default::default();
     for wld in children(layer, "WavelengthData") {
         let Some(ch) = channel(wld, ["CIE-u", "CIE-v"]) else {
             continue;
@@ -312,25 +296,47 @@ fn load_tree(sd: &mut Bsdf, layer: Node) -> Result<(), BsdfError> {
                     BsdfError::format(e)
                 }
             })?;
-            keep(sd, &mut trees, &mut colour, (ch, which, neg), tree);
+            if ch == 0 {
+                note_negatives(sd, neg);
+            }
+            trees[which as usize][ch as usize] = Some(tree);
         }
     }
-    colour_warning(sd, colour, "CIE-u/CIE-v colour trees");
+    // a component is coloured where it has both a u' and a v' tree (bsdf_t.c
+    // extract_diffuse), grey otherwise
+    let lone = trees
+        .iter()
+        .any(|t| t[0].is_some() && (t[1].is_some() != t[2].is_some()));
+    colour_warning(sd, lone, "a CIE-u or CIE-v tree without its pair");
     let [rf, rb, tf, tb] = trees;
-    let mk = |t: Option<Tree>, side: TreeSide, lamb: &mut f64| -> Option<Df> {
-        let mut t = t?;
-        let (min_proj_sa, max_hemi, _) = t.extrema();
-        *lamb = t.subtract_min();
+    let mk = |t: [Option<Tree>; 3], side: TreeSide, lamb: &mut f64, xy: &mut Xy| -> Option<Df> {
+        let [y, u, v] = t;
+        let mut y = y?;
+        let (min_proj_sa, max_hemi, _) = y.extrema();
+        let colour = match (u, v) {
+            (Some(u), Some(v)) => {
+                let (l, c, colour) = subtract_min_rgb(&mut y, UvTrees { u, v });
+                (*lamb, *xy) = (l, c);
+                Some(colour)
+            }
+            _ => {
+                *lamb = y.subtract_min();
+                None
+            }
+        };
+        let mut tb = TreeBsdf::new(side, y);
+        tb.colour = colour;
         Some(Df {
             min_proj_sa,
             max_hemi: max_hemi - *lamb,
-            comp: Component::Tree(Box::new(TreeBsdf::new(side, t))),
+            comp: Component::Tree(Box::new(tb)),
         })
     };
-    sd.rf = mk(rf, TreeSide::FrontRefl, &mut sd.r_lamb_front);
-    sd.rb = mk(rb, TreeSide::BackRefl, &mut sd.r_lamb_back);
-    sd.tf = mk(tf, TreeSide::FrontTrans, &mut sd.t_lamb_front);
-    sd.tb = mk(tb, TreeSide::BackTrans, &mut sd.t_lamb_back);
+    let [c_rf, c_rb, c_tf, c_tb] = &mut sd.lamb_chroma;
+    sd.rf = mk(rf, TreeSide::FrontRefl, &mut sd.r_lamb_front, c_rf);
+    sd.rb = mk(rb, TreeSide::BackRefl, &mut sd.r_lamb_back, c_rb);
+    sd.tf = mk(tf, TreeSide::FrontTrans, &mut sd.t_lamb_front, c_tf);
+    sd.tb = mk(tb, TreeSide::BackTrans, &mut sd.t_lamb_back, c_tb);
     share_transmission(sd);
     Ok(())
 }

@@ -71,7 +71,7 @@ fn parse_checkbsdf(text: &str) -> Vec<(String, Vec<Row>)> {
 fn components_match_checkbsdf_of_radiance_60a() {
     let text = std::fs::read_to_string(repo().join("fixtures/golden/bsdf/checkBSDF.txt")).unwrap();
     let files = parse_checkbsdf(&text);
-    assert_eq!(files.len(), 10);
+    assert_eq!(files.len(), 12);
     for (file, rows) in files {
         let b = load(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
         let ours: [((f64, rad_bsdf::Xy), &Option<Df>); 4] = [

@@ -242,6 +242,43 @@ fn coloured_klems_bsdf_matches_reference_radiance_per_channel() {
     coloured("coloured_back_det");
 }
 
+/// Coloured tensor trees (fixtures/scenes-bsdf/coloured_tt.rad: Y, CIE-u and CIE-v trees,
+/// isotropic pane 0, anisotropic panes 1 and 2), record by record and per channel: the
+/// direct and diffuse parts (`coloured_tt_det`) and the sampled rays at -ss 0
+/// (`coloured_tt_ss0`, under the direction-coloured sky). 6.0a turns each value into its
+/// sharpened RGB and back (bsdf_t.c SDyuv2rgb, 4-digit matrices), we take the value's
+/// chromaticity as it is: 5e-4 of each channel (the worst seen 2.6e-4, the anisotropic
+/// panes' sampled rays). The isotropic pane is red as in 6.0a (its colour trees dropped,
+/// rad-bsdf tree_colour.rs), 6.0a's 9.6 against a green of 0.024.
+fn coloured_tree(name: &str) {
+    let ours = common::record_colors(&run_ours(name));
+    let text =
+        std::fs::read_to_string(repo().join(format!("fixtures/golden/bsdf/{name}.out"))).unwrap();
+    let reference = common::record_colors(&text);
+    assert_eq!(ours.len(), 24, "{name}: record count");
+    let mut worst = 0.0f64;
+    for (k, (o, r)) in ours.iter().zip(&reference).enumerate() {
+        for ch in 0..3 {
+            let d = (o[ch] - r[ch]).abs();
+            if d > 1e-6 {
+                worst = worst.max(d / r[ch].abs());
+            }
+            assert!(
+                d <= 1e-6 || d <= 5e-4 * r[ch].abs(),
+                "{name} record {}: ours {o:?}, 6.0a {r:?}",
+                k + 1
+            );
+        }
+    }
+    eprintln!("{name}: worst channel {worst:.2e}");
+}
+
+#[test]
+fn coloured_tensor_trees_match_reference_radiance_per_channel() {
+    coloured_tree("coloured_tt_det");
+    coloured_tree("coloured_tt_ss0");
+}
+
 #[test]
 fn coloured_klems_bsdf_sampled_matches_reference_within_noise() {
     sampled("coloured_sampled");
