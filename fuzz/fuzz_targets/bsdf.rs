@@ -25,6 +25,8 @@ fuzz_target!(|data: &[u8]| {
     for &a in &dirs {
         for &c in &dirs {
             assert!(b.eval(a, c).is_finite());
+            // colours (Klems CIE-X/Z matrices, tensor-tree CIE-u/v trees) stay finite
+            assert!(b.eval_xyz(a, c).iter().all(|x| x.is_finite()));
             let _ = b.size(a, Some(c), Query::Min);
         }
         let _ = b.size(a, None, Query::MinMax);
