@@ -84,6 +84,13 @@ impl ViewKind {
     }
 }
 
+/// sin(horiz / 2) and sin(vert / 2) as evalglare 3.06's `setview` takes them for -vth and
+/// -vts views: one call of glibc's two-lane vector sine (its compiler vectorised the pair),
+/// which differs from scalar sine in the last bits (see `mvec`).
+fn half_size_sines(horiz: f64, vert: f64) -> [f64; 2] {
+    crate::mvec::sin2([horiz * (PI / 360.), vert * (PI / 360.)])
+}
+
 /// A view with the derived vectors of Radiance's `setview`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EvalView {
@@ -211,8 +218,9 @@ impl EvalView {
                 if self.vert > 180.0 + FTINY {
                     return Err(ILL_VERT);
                 }
-                self.hn2 = 2.0 * (self.horiz * (PI / 360.)).sin();
-                self.vn2 = 2.0 * (self.vert * (PI / 360.)).sin();
+                let [sh, sv] = half_size_sines(self.horiz, self.vert);
+                self.hn2 = 2.0 * sh;
+                self.vn2 = 2.0 * sv;
             }
             ViewKind::Planisphere => {
                 if self.horiz >= 360.0 - FTINY {
@@ -221,10 +229,11 @@ impl EvalView {
                 if self.vert >= 360.0 - FTINY {
                     return Err(ILL_VERT);
                 }
-                self.hn2 = 2. * (self.horiz * (PI / 360.)).sin()
-                    / (1.0 + (self.horiz * (PI / 360.)).cos());
-                self.vn2 =
-                    2. * (self.vert * (PI / 360.)).sin() / (1.0 + (self.vert * (PI / 360.)).cos());
+                let [sh, sv] = half_size_sines(self.horiz, self.vert);
+                let [ch, cv] =
+                    crate::mvec::cos2([self.horiz * (PI / 360.), self.vert * (PI / 360.)]);
+                self.hn2 = 2. * sh / (1.0 + ch);
+                self.vn2 = 2. * sv / (1.0 + cv);
             }
         }
         if self.kind != ViewKind::Angular && self.kind != ViewKind::Planisphere {
@@ -264,8 +273,10 @@ impl EvalView {
     /// bottom-left; `None` where Radiance returns -1 (outside a fisheye's circle).
     #[inline]
     pub fn ray(&self, x: f64, y: f64) -> Option<V3> {
-        let mut x = x + (self.hoff - 0.5);
-        let mut y = y + (self.voff - 0.5);
+        // evalglare 3.06's binary: (x - 0.5) + hoff, both coordinates in one SSE pair
+        // (Radiance writes x += hoff - 0.5); the last bits differ for views with -vs/-vl.
+        let mut x = (x - 0.5) + self.hoff;
+        let mut y = (y - 0.5) + self.voff;
         let (vd, hv, vv) = (&self.vdir, &self.hvec, &self.vvec);
         match self.kind {
             ViewKind::Parallel => Some(*vd),
@@ -290,7 +301,9 @@ impl EvalView {
                 Some(comb(z, vd, x, hv, y, vv))
             }
             ViewKind::Cylindrical => {
-                let d = x * self.horiz * (PI / 180.0);
+                // evalglare 3.06's binary multiplies (pi/180 * horiz) * x (Radiance writes
+                // x * horiz * (PI/180)) and takes sin and cos with one sincos call.
+                let d = (PI / 180.0 * self.horiz) * x;
                 let z = d.cos();
                 let x = d.sin();
                 let mut d = comb_cyl(z, vd, x, hv, y, vv);

@@ -42,6 +42,7 @@ pub mod geometry;
 pub mod io;
 pub mod metrics;
 pub mod multi;
+pub mod mvec;
 pub mod options;
 pub mod reflected;
 pub mod stats;
