@@ -13,8 +13,8 @@
 //! The reference is the evalglare 3.06 binary of pyradiance 1.3.1, a `-ffast-math` build:
 //! where the last bit of a double decides (a source centre on a pixel edge), the arithmetic
 //! follows its machine code, not its source. Known differences (see the README):
-//!  * -vth views: 3.06 takes the view size's sine with glibc's vector sine, so its -vth
-//!    pixel directions differ from these in the last bits;
+//!  * -vth and -vts views are sized with glibc's vector sine and cosine as in 3.06's binary
+//!    ([`mvec`]); where libmvec cannot be linked, scalar ones stand in (last bits differ);
 //!  * pictures smaller than 21 pixels: evalglare reads outside the picture to size its
 //!    search radius; here the radius check reports "less than 1 pixel" instead;
 //!  * a wide picture is not read beyond its width in the peak search (evalglare bounds x by
