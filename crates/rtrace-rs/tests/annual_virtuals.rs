@@ -219,14 +219,11 @@ fn pipe(prog: &Path, args: &[&str], input: &[u8]) -> Vec<u8> {
 
 #[test]
 fn reshading_with_virtual_sources_matches_reference_rtrace_live() {
-    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
-        eprintln!(
-            "skipping reshading_with_virtual_sources_matches_reference_rtrace_live: \
-             RADIANCE_REF_BIN is not set"
-        );
+    let Some(bin) =
+        rad_testkit::reference_bin("reshading_with_virtual_sources_matches_reference_rtrace_live")
+    else {
         return;
     };
-    let bin = PathBuf::from(bin);
     let base = base_scene();
     let annual_ren = Renderer::new(annual::scene_with_sun(&base).unwrap(), opts(&[]));
     let rec = records(&annual_ren, 1);

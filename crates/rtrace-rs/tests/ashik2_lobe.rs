@@ -155,13 +155,13 @@ fn lobe_argument_gives_the_plain_ashik2_of_its_exponent_at_each_angle() {
 
 #[test]
 fn reference_ashik2_ignores_the_lobe_arguments() {
-    let Some(bin) = std::env::var_os("RADIANCE_REF_BIN") else {
-        eprintln!("RADIANCE_REF_BIN unset: skipping the live check of the reference ashik2");
+    let Some(bin) = rad_testkit::reference_bin("reference_ashik2_ignores_the_lobe_arguments")
+    else {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("pvlobe.cal"), LOBE_CAL).unwrap();
-    let bin = Path::new(&bin);
+    let bin = bin.as_path();
     let theta = 76.0;
     let with_ints = value(
         Some(bin),

@@ -350,22 +350,21 @@ fn bsdf_material_argument_errors_are_reported() {
 /// the reference).
 #[test]
 fn live_bsdf_panes_match_reference_rtrace() {
-    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
-        eprintln!("RADIANCE_REF_BIN not set: live BSDF comparison skipped");
+    let Some(bin) = rad_testkit::reference_bin("live_bsdf_panes_match_reference_rtrace") else {
         return;
     };
     let c = golden_cmd("glazing_det");
     let lib = std::env::var("RADIANCE_REF_LIB").unwrap_or_default();
     let dir = tempfile::tempdir().unwrap();
     let oct = dir.path().join("g.oct");
-    let st = Command::new(format!("{bin}/oconv"))
+    let st = Command::new(bin.join("oconv"))
         .current_dir(scenes())
         .arg(&c.scene)
         .stdout(std::fs::File::create(&oct).unwrap())
         .status()
         .unwrap();
     assert!(st.success());
-    let out = Command::new(format!("{bin}/rtrace"))
+    let out = Command::new(bin.join("rtrace"))
         .current_dir(scenes())
         .env("RAYPATH", format!("{}:{lib}", raypath()))
         .args(&c.opts)

@@ -347,26 +347,28 @@ fn live_run(bin: &Path, rays: &str, ours_extra: &[&str]) -> (String, String) {
 
 #[test]
 fn random_rays_through_dispersing_glass_match_reference_rtrace_live() {
-    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
-        eprintln!("skipping random_rays_through_dispersing_glass_match_reference_rtrace_live: RADIANCE_REF_BIN is not set");
+    let Some(bin) = rad_testkit::reference_bin(
+        "random_rays_through_dispersing_glass_match_reference_rtrace_live",
+    ) else {
         return;
     };
     let rays = random_rays();
-    let (ours, reference) = live_run(&PathBuf::from(bin), &rays, &[]);
+    let (ours, reference) = live_run(&bin, &rays, &[]);
     assert_eq!(reference.lines().count(), 1500);
     assert_eq!(count_mismatches(&ours, &reference, DET_TOL), 0);
 }
 
 #[test]
 fn random_rays_dispersed_match_radiance_disperse_build_live() {
-    let (Ok(bin), Ok(dbin)) = (
-        std::env::var("RADIANCE_REF_BIN"),
-        std::env::var("RADIANCE_DISPERSE_BIN"),
-    ) else {
+    let Some(bin) =
+        rad_testkit::reference_bin("random_rays_dispersed_match_radiance_disperse_build_live")
+    else {
+        return;
+    };
+    let Ok(dbin) = std::env::var("RADIANCE_DISPERSE_BIN") else {
         eprintln!(
             "skipping random_rays_dispersed_match_radiance_disperse_build_live: \
-             RADIANCE_REF_BIN or RADIANCE_DISPERSE_BIN (scripts/build-radiance-disperse.sh) \
-             is not set"
+             RADIANCE_DISPERSE_BIN (scripts/build-radiance-disperse.sh) is not set"
         );
         return;
     };

@@ -5,7 +5,7 @@
 mod common;
 use common::repo;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 fn pipe(prog: &Path, args: &[&str], input: &[u8]) -> Vec<u8> {
     common::pipe_in(&repo(), None, prog, args, input)
@@ -13,11 +13,9 @@ fn pipe(prog: &Path, args: &[&str], input: &[u8]) -> Vec<u8> {
 
 #[test]
 fn random_rays_match_reference_rtrace_live() {
-    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
-        eprintln!("skipping random_rays_match_reference_rtrace_live: RADIANCE_REF_BIN is not set");
+    let Some(bin) = rad_testkit::reference_bin("random_rays_match_reference_rtrace_live") else {
         return;
     };
-    let bin = PathBuf::from(bin);
     let dir = tempfile::tempdir().unwrap();
     let oct = dir.path().join("prims.oct");
     let o = pipe(&bin.join("oconv"), &["fixtures/scenes/prims.rad"], b"");

@@ -9,7 +9,7 @@ mod common;
 
 use common::{count_mismatches, luminance_group_stats, repo, run_golden_in, DET_TOL};
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
 /// RAYPATH for our rtrace: the scene directory, then fixtures/scenes for Radiance's
@@ -181,13 +181,11 @@ fn antimatter_caps_with_first_material_match_reference_radiance() {
 /// oconv + rtrace and by ours, agree within the deterministic tolerance.
 #[test]
 fn random_rays_match_live_reference_rtrace() {
-    let Some(bin) = std::env::var_os("RADIANCE_REF_BIN") else {
-        eprintln!("skipping live cross-check: RADIANCE_REF_BIN is not set");
+    let Some(bin) = rad_testkit::reference_bin("random_rays_match_live_reference_rtrace") else {
         return;
     };
     let lib = std::env::var("RADIANCE_REF_LIB").unwrap_or_default();
     let root = repo();
-    let bin = PathBuf::from(bin);
     let tmp = tempfile::tempdir().unwrap();
     // the live checks' LCG: the rays differ per scene, never per run
     let mut lcg = rad_testkit::Lcg(0x2545_f491_4f6c_dd1d);

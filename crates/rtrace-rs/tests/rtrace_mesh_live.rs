@@ -6,7 +6,7 @@
 mod common;
 use common::repo;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Run `prog` from the repository root with RAYPATH `.` and `lib` (its .cal library).
 fn pipe(prog: &Path, lib: &str, args: &[&str], input: &[u8]) -> Vec<u8> {
@@ -15,14 +15,11 @@ fn pipe(prog: &Path, lib: &str, args: &[&str], input: &[u8]) -> Vec<u8> {
 
 #[test]
 fn random_rays_through_meshes_and_instances_match_reference_live() {
-    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
-        eprintln!(
-            "skipping random_rays_through_meshes_and_instances_match_reference_live: \
-             RADIANCE_REF_BIN is not set"
-        );
+    let Some(bin) =
+        rad_testkit::reference_bin("random_rays_through_meshes_and_instances_match_reference_live")
+    else {
         return;
     };
-    let bin = PathBuf::from(bin);
     let ref_lib = std::env::var("RADIANCE_REF_LIB").unwrap_or_default();
     let our_lib = repo().join("lib").to_string_lossy().into_owned();
     let dir = tempfile::tempdir().unwrap();
@@ -98,14 +95,11 @@ fn random_rays_from_above(n: usize, seed: u64, x: (f64, f64), y: (f64, f64)) -> 
 
 #[test]
 fn random_rays_through_nested_instances_and_instanced_text_match_reference_live() {
-    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
-        eprintln!(
-            "skipping random_rays_through_nested_instances_and_instanced_text_match_reference_live: \
-             RADIANCE_REF_BIN is not set"
-        );
+    let Some(bin) = rad_testkit::reference_bin(
+        "random_rays_through_nested_instances_and_instanced_text_match_reference_live",
+    ) else {
         return;
     };
-    let bin = PathBuf::from(bin);
     // lib/ for helvet.fnt (the reference install has no fonts)
     let ref_lib = format!(
         "{}:lib",
@@ -194,14 +188,11 @@ fn differing_records(
 
 #[test]
 fn random_rays_past_relays_and_lights_inside_instances_match_reference_live() {
-    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
-        eprintln!(
-            "skipping random_rays_past_relays_and_lights_inside_instances_match_reference_live: \
-             RADIANCE_REF_BIN is not set"
-        );
+    let Some(bin) = rad_testkit::reference_bin(
+        "random_rays_past_relays_and_lights_inside_instances_match_reference_live",
+    ) else {
         return;
     };
-    let bin = PathBuf::from(bin);
     let ref_lib = std::env::var("RADIANCE_REF_LIB").unwrap_or_default();
     let our_lib = repo().join("lib").to_string_lossy().into_owned();
     let dir = tempfile::tempdir().unwrap();

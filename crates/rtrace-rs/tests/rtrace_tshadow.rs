@@ -8,7 +8,7 @@
 mod common;
 
 use common::{count_mismatches, luminance_group_stats, repo, run_golden_in, DET_TOL};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 const DIR: &str = "rtrace-tshadow";
 
@@ -120,14 +120,11 @@ fn pipe(prog: &Path, args: &[&str], input: &[u8]) -> Vec<u8> {
 /// with random lengths, against the reference rtrace (live: needs RADIANCE_REF_BIN).
 #[test]
 fn random_rays_through_transmitting_surfaces_match_reference_rtrace_live() {
-    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
-        eprintln!(
-            "skipping random_rays_through_transmitting_surfaces_match_reference_rtrace_live: \
-             RADIANCE_REF_BIN is not set"
-        );
+    let Some(bin) = rad_testkit::reference_bin(
+        "random_rays_through_transmitting_surfaces_match_reference_rtrace_live",
+    ) else {
         return;
     };
-    let bin = PathBuf::from(bin);
     let dir = tempfile::tempdir().unwrap();
     let mut lcg = rad_testkit::Lcg(20261214u64);
     let mut rnd = || lcg.unit();
