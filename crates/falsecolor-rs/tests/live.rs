@@ -4,41 +4,30 @@
 //! RADIANCE_REF_BIN is unset (or perl / the Radiance source is missing).
 
 use rad_picture::{rgbe_to_float, Picture, RawPicture};
+// splitmix64: a deterministic stream, so a failing case can be rerun
+use rad_testkit::SplitMix64;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-/// A small deterministic generator (splitmix64), so a failing case can be rerun.
-struct Lcg(u64);
-
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn pick<'a>(&mut self, items: &[&'a str]) -> &'a str {
-        items[(self.next() * items.len() as f64) as usize % items.len()]
-    }
-}
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 /// A picture with smooth gradients, a few bright spots and a wide luminance range.
-fn random_picture(rng: &mut Lcg, w: usize, h: usize) -> Picture {
+fn random_picture(rng: &mut SplitMix64, w: usize, h: usize) -> Picture {
     let mut p = Picture::new(w, h);
-    let decades = 1.0 + 4.0 * rng.next();
-    let base = 10f64.powf(-2.0 + 3.0 * rng.next());
-    let tint = [0.5 + rng.next(), 0.5 + rng.next(), 0.5 + rng.next()];
+    let decades = 1.0 + 4.0 * rng.uniform();
+    let base = 10f64.powf(-2.0 + 3.0 * rng.uniform());
+    let tint = [
+        0.5 + rng.uniform(),
+        0.5 + rng.uniform(),
+        0.5 + rng.uniform(),
+    ];
     for y in 0..h {
         for x in 0..w {
             let t = (x as f64 / w as f64 + y as f64 / h as f64) / 2.0;
-            let noise = 1.0 + 0.3 * rng.next();
-            let spot = if rng.next() < 0.01 { 50.0 } else { 1.0 };
+            let noise = 1.0 + 0.3 * rng.uniform();
+            let spot = if rng.uniform() < 0.01 { 50.0 } else { 1.0 };
             let l = base * 10f64.powf(decades * t) * noise * spot / 179.0;
             p.set(x, y, tint.map(|c| (l * c) as f32));
         }
@@ -48,8 +37,9 @@ fn random_picture(rng: &mut Lcg, w: usize, h: usize) -> Picture {
 
 #[test]
 fn random_pictures_and_options_match_the_reference_falsecolor() {
-    let Ok(bin) = std::env::var("RADIANCE_REF_BIN") else {
-        eprintln!("SKIP: RADIANCE_REF_BIN is not set (eval \"$(../shared/tools/radiance-ref)\")");
+    let Some(bin) =
+        rad_testkit::reference_bin("random_pictures_and_options_match_the_reference_falsecolor")
+    else {
         return;
     };
     let script = repo().join("../radiance-src/src/px/falsecolor.pl");
@@ -75,58 +65,63 @@ fn random_pictures_and_options_match_the_reference_falsecolor() {
     let path = format!(
         "{}:{}:{}",
         dir.display(),
-        bin,
+        bin.display(),
         std::env::var("PATH").unwrap_or_default()
     );
     let raypath = format!(".:{}", repo().join("lib").display());
 
-    let mut rng = Lcg(20261214);
+    let mut rng = SplitMix64(20261214);
     let cases = 12;
     for case in 0..cases {
         let (w, h) = (
-            40 + (rng.next() * 120.0) as usize,
-            40 + (rng.next() * 120.0) as usize,
+            40 + (rng.uniform() * 120.0) as usize,
+            40 + (rng.uniform() * 120.0) as usize,
         );
         let pic = random_picture(&mut rng, w, h);
         let pic_path = dir.join(format!("in{case}.hdr"));
         pic.write(&pic_path).unwrap();
         let mut args: Vec<String> = vec!["-i".into(), pic_path.display().to_string()];
         let mut push = |a: &[&str]| args.extend(a.iter().map(|s| s.to_string()));
-        let pal = rng.pick(&["def", "spec", "pm3d", "hot", "eco", "tbo"]);
+        let pal = *rng.pick(&["def", "spec", "pm3d", "hot", "eco", "tbo"]);
         push(&["-pal", pal]);
-        if rng.next() < 0.5 {
-            push(&["-log", rng.pick(&["1", "2", "3", "4.5", "5"])]);
+        if rng.uniform() < 0.5 {
+            push(&["-log", *rng.pick(&["1", "2", "3", "4.5", "5"])]);
         }
-        let mode = rng.pick(&["", "-cl", "-cb", "-cp"]);
+        let mode = *rng.pick(&["", "-cl", "-cb", "-cp"]);
         if !mode.is_empty() {
             push(&[mode]);
         }
-        push(&["-n", rng.pick(&["2", "3", "5", "8", "10", "13"])]);
-        let scale = rng.pick(&["a", "1", "37.5", "500", "2000", "1e5"]);
+        push(&["-n", *rng.pick(&["2", "3", "5", "8", "10", "13"])]);
+        let scale = *rng.pick(&["a", "1", "37.5", "500", "2000", "1e5"]);
         push(&["-s", scale]);
-        if rng.next() < 0.4 {
+        if rng.uniform() < 0.4 {
             push(&["-e"]);
         }
-        if rng.next() < 0.3 {
+        if rng.uniform() < 0.3 {
             push(&[
                 "-lw",
-                rng.pick(&["15", "60", "140"]),
+                *rng.pick(&["15", "60", "140"]),
                 "-lh",
-                rng.pick(&["30", "90", "260"]),
+                *rng.pick(&["30", "90", "260"]),
             ]);
         }
-        if rng.next() < 0.3 {
+        if rng.uniform() < 0.3 {
             push(&[
                 "-m",
-                rng.pick(&["1", "100", "683"]),
+                *rng.pick(&["1", "100", "683"]),
                 "-d",
-                rng.pick(&["0", "1", "4"]),
+                *rng.pick(&["0", "1", "4"]),
             ]);
         }
-        if rng.next() < 0.2 {
-            push(&["-l", rng.pick(&["lux", "W/m2", "x"])]);
+        if rng.uniform() < 0.2 {
+            push(&["-l", *rng.pick(&["lux", "W/m2", "x"])]);
         }
 
+        eprintln!(pic
+            .pixels
+            .iter()
+            .map(|c| c[0].to_bits() as u64 ^ c[1].to_bits() as u64 ^ c[2].to_bits() as u64)
+            .fold(0u64, |a, b| a.wrapping_mul(31).wrapping_add(b)));
         let reference = Command::new("perl")
             .arg(&script)
             .args(&args)

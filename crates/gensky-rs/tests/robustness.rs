@@ -3,16 +3,6 @@
 
 use gensky_rs::{cli, Brightness, Site, SkyParams, SkyType, SunPosition};
 
-struct Rng(u64);
-impl Rng {
-    fn below(&mut self, n: usize) -> usize {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 % n as u64) as usize
-    }
-}
-
 #[test]
 fn random_command_lines_are_answered_without_panic() {
     let words: [&[u8]; 28] = [
@@ -45,7 +35,7 @@ fn random_command_lines_are_answered_without_panic() {
         b"-c",
         b"24:60",
     ];
-    let mut r = Rng(0x2545_f491_4f6c_dd1d);
+    let mut r = rad_testkit::Xorshift64(0x2545_f491_4f6c_dd1d);
     for _ in 0..20_000 {
         let n = r.below(9);
         let args: Vec<&[u8]> = (0..n).map(|_| words[r.below(words.len())]).collect();

@@ -15,18 +15,6 @@ fn load(name: &str) -> Bsdf {
     Bsdf::load(&p, name).unwrap()
 }
 
-/// A small deterministic uniform generator for the tests (64-bit LCG, top 53 bits).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// (integral of f cos, of f cos z, of f cos x) over the hemisphere `front`, by a stratified
 /// grid uniform in projected solid angle.
 fn integrate(df: &Df, inv: DVec3, front: bool) -> [f64; 3] {
@@ -48,12 +36,13 @@ fn integrate(df: &Df, inv: DVec3, front: bool) -> [f64; 3] {
 
 fn check(file: &str, df: &Df, inv: DVec3, front_out: bool) {
     let [hemi, hz, hx] = integrate(df, inv, front_out);
-    let mut rng = Lcg(12345);
+    // a deterministic uniform stream (64-bit LCG, top 53 bits)
+    let mut rng = rad_testkit::Lcg(12345);
     let nsamp = 40000;
     let (mut total, mut mz, mut mx) = (0.0, 0.0, 0.0);
     for k in 0..nsamp {
-        let x = (k as f64 + rng.next()) / nsamp as f64;
-        let (t, o) = df.sample(inv, x, &mut || rng.next()).unwrap();
+        let x = (k as f64 + rng.unit()) / nsamp as f64;
+        let (t, o) = df.sample(inv, x, &mut || rng.unit()).unwrap();
         assert!(
             o.z == 0.0 || (o.z > 0.0) == front_out,
             "{file}: sample on the wrong side"

@@ -102,6 +102,40 @@ impl Xorshift64 {
     pub fn uniform(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
+
+    /// An index below `n` (0 when `n` is 0), by the remainder of the new state, as
+    /// gensky-rs's robustness test drew its words.
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n.max(1) as u64) as usize
+    }
+}
+
+/// SplitMix64 (Steele, Lea and Flood 2014; Vigna's constants), the stream of falsecolor-rs's
+/// live check (random pictures and option sets), kept so that its cases stay the ones they
+/// were.
+#[derive(Clone, Debug)]
+pub struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// The next 64 bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1), from the top 53 bits.
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// One of `items`, chosen by the top bits (as `uniform`).
+    pub fn pick<'a, T>(&mut self, items: &'a [T]) -> &'a T {
+        let i = (self.uniform() * items.len() as f64) as usize;
+        &items[i.min(items.len() - 1)]
+    }
 }
 
 /// The 64-bit linear congruential generator with Knuth's MMIX constants, the stream of
@@ -133,6 +167,13 @@ mod tests {
             r.next_u64(),
             0x2000001u64.wrapping_mul(0x2545_f491_4f6c_dd1d)
         );
+    }
+
+    /// SplitMix64 from seed 0: the first output of Vigna's reference splitmix64.c
+    /// (0xe220a8397b1dcdaf), as published with the generator.
+    #[test]
+    fn splitmix_starts_as_the_published_stream() {
+        assert_eq!(SplitMix64(0).next_u64(), 0xe220_a839_7b1d_cdaf);
     }
 
     #[test]
