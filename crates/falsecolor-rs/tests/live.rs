@@ -117,11 +117,6 @@ fn random_pictures_and_options_match_the_reference_falsecolor() {
             push(&["-l", *rng.pick(&["lux", "W/m2", "x"])]);
         }
 
-        eprintln!(pic
-            .pixels
-            .iter()
-            .map(|c| c[0].to_bits() as u64 ^ c[1].to_bits() as u64 ^ c[2].to_bits() as u64)
-            .fold(0u64, |a, b| a.wrapping_mul(31).wrapping_add(b)));
         let reference = Command::new("perl")
             .arg(&script)
             .args(&args)
