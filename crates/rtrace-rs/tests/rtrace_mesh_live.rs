@@ -205,9 +205,18 @@ fn random_rays_past_relays_and_lights_inside_instances_match_reference_live() {
     let ref_lib = std::env::var("RADIANCE_REF_LIB").unwrap_or_default();
     let our_lib = repo().join("lib").to_string_lossy().into_owned();
     let dir = tempfile::tempdir().unwrap();
+    // -dp 0: no virtual-source pretest, so every shadow ray through a relay is followed
+    // (the exact answer). 6.0a's pretest (virtuals.c vstestvis) samples a relay at points
+    // drawn from its process-wide random() stream, so whether it judges a relay that is
+    // only partly shadowed "clear" (and then stops shadow rays at it) hangs on every earlier
+    // draw. Here the canopy shades about 3 % of the top mirror's area as the sun sees it:
+    // on the project's CI machine 6.0a judged that mirror clear and gave 4.94 at a floor
+    // point in the canopy's shadow (the -I ray 347; 6.0a gives the same at -dp 16-64 here),
+    // where on this machine it finds the shadow and gives 0, as ours does. Pretests at the
+    // default -dp are checked against the reference's committed output (tests/rtrace_mesh.rs).
     let det = [
         "-h-", "-ab", "0", "-dj", "0", "-ds", "0", "-dt", "0", "-dc", "1", "-ss", "0", "-lr", "8",
-        "-dr", "2",
+        "-dr", "2", "-dp", "0",
     ];
     // -I points on the floor (normal up, from a ray grid's random origins dropped to it)
     let floor: String = random_rays_from_above(400, 71, (-9.5, 9.5), (-9.5, 6.0))
