@@ -333,9 +333,9 @@ impl Tree {
         for idx in 0..1usize << (nd * n.log2 as usize) {
             // dimension 0 the most significant digit of the grid index
             let mut corner = *cmin;
-            for i in 0..nd {
+            for (i, x) in corner.iter_mut().enumerate().take(nd) {
                 let c = (idx >> (n.log2 as usize * (nd - 1 - i))) & (res - 1);
-                corner[i] += w * c as f64;
+                *x += w * c as f64;
             }
             f(n.start as usize + idx, &corner, w);
         }
