@@ -40,6 +40,27 @@ if [ -x "$O/pfilt" ]; then
   same=$([ "$(pixels "$W/ref.hdr")" = "$(pixels "$W/our.hdr")" ] && echo identical || echo DIFFERENT)
   row "pfilt -x /4 -y /4 -r .6 of 4096x4096" "$r" "$o" "$same"
 fi
+if [ -x "$O/pfilt" ]; then
+  # a hyperspectral picture (16 samples, 1024 x 1024: scripts/spectral-pictures.py's kind)
+  python3 - "$W/spec.hdr" <<'PY'
+import sys, math
+w = h = 1024; nc = 16
+out = bytearray(b"#?RADIANCE\nNCOMP=16\nWAVELENGTH_SPLITS= 780 588 480 380\nFORMAT=Radiance_spectra\n\n-Y 1024 +X 1024\n")
+row = bytearray()
+for y in range(h):
+    e = 126 + (y % 3)
+    line = bytes(((x * 3 + y + i * 17) % 128 + 128 * (i == (x % nc))) for x in range(w) for i in range(nc + 1))
+    b = bytearray(line)
+    for x in range(w):
+        b[x * (nc + 1) + nc] = e
+    out += b
+open(sys.argv[1], "wb").write(out)
+PY
+  r=$(best sh -c "\"$R/pfilt\" -x /4 -y /4 -r .6 \"$W/spec.hdr\" > \"$W/ref.hdr\"")
+  o=$(best sh -c "\"$O/pfilt\" -x /4 -y /4 -r .6 \"$W/spec.hdr\" > \"$W/our.hdr\"")
+  same=$(cmp -s "$W/ref.hdr" "$W/our.hdr" && echo identical || echo DIFFERENT)
+  row "pfilt -x /4 -y /4 -r .6, 1024^2 x 16 samples" "$r" "$o" "$same"
+fi
 if [ -x "$O/vwrays" ]; then
   "$R/oconv" fixtures/glare/room.rad fixtures/glare/sun-interior.rad > "$W/room.oct" 2>/dev/null || "$R/oconv" fixtures/glare/room.rad > "$W/room.oct"
   V="-vta -vp 2 2 1.2 -vd 1 0 0 -vu 0 0 1 -vh 180 -vv 180"

@@ -49,4 +49,25 @@ g bad-res file - pcomb -x 0 $P/grad.hdr
 g bad-option file - pcomb $P/grad.hdr -q
 g bad-notpicture file - pcomb fixtures/pictures/SOURCES.md
 g bad-undefined file - pcomb -e 'ro=zz' $P/tiny.hdr
+# float matrices as input (6.0a: FORMAT=float with NCOMP 1 or 3, NROWS=/NCOLS= for the
+# size or a resolution line), made by the reference pcomb -ff into $G/matrices/, and a
+# hyperspectral picture, which 6.0a's pcomb refuses
+M=$G/matrices
+mkdir -p "$M"
+"$RADIANCE_REF_BIN/pcomb" -ff -e 'ro=ri(1)-.2;go=gi(1)*3;bo=bi(1)' $P/grad.hdr > "$M/grad3.mtx"
+"$RADIANCE_REF_BIN/pcomb" -ff -e 'lo=li(1)*2-.1' $P/grad.hdr > "$M/grad1.mtx"
+printf '#?RADIANCE\nNCOMP=3\nFORMAT=float\n\n-Y 2 +X 3\n' > "$M/resline.mtx"
+tail -c 72 "$M/grad3.mtx" >> "$M/resline.mtx"
+printf '#?RADIANCE\nNCOMP=2\nNROWS=1\nNCOLS=2\nFORMAT=float\n\n12345678abcdefgh' > "$M/ncomp2.mtx"
+printf '#?RADIANCE\nNCOMP=3\nBigEndian=1\nNROWS=1\nNCOLS=2\nFORMAT=float\n\n12345678abcdefgh12345678' > "$M/bigendian.mtx"
+g matrix3 file - pcomb -e 'ro=ri(1)*2;go=gi(1);bo=li(1)' $M/grad3.mtx
+g matrix1 file - pcomb -e 'ro=ri(1);go=gi(1)+bi(1);bo=li(1)' $M/grad1.mtx
+g matrix-float file - pcomb -ff -e 'ro=ri(1)*2;go=gi(1);bo=bi(1)' $M/grad3.mtx
+g matrix-mixed file - pcomb -e 'ro=ri(1)+ri(2);go=gi(3);bo=bi(2)' $M/grad3.mtx $M/grad1.mtx $P/grad.hdr
+g matrix-resline file - pcomb -e 'ro=ri(1);go=gi(1);bo=bi(1)' $M/resline.mtx
+g matrix-original file - pcomb -o $M/grad3.mtx
+g matrix-no-header file - pcomb -h -x 7 -y 5 $M/grad1.mtx
+g bad-matrix-ncomp file - pcomb $M/ncomp2.mtx
+g bad-matrix-endian file - pcomb $M/bigendian.mtx
+g bad-spectral file - pcomb fixtures/golden/pfilt-spectral/pictures/s8.hdr
 echo "pcomb: $(wc -l < "$G/manifest.tsv") goldens"

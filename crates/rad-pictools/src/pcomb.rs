@@ -309,6 +309,10 @@ fn read_input(
     let mut view = View::default();
     let mut got_view = false;
     let mut wrong_format = 0;
+    // 6.0a's float matrices (FORMAT=float, NCOMP= 1 or 3, NROWS= and NCOLS= for the
+    // size): pcomb.c's infloat, -1 until the header says otherwise
+    let mut infloat: i64 = -1;
+    let (mut nrows, mut ncols) = (0i32, 0i32);
     for line in lines {
         if line.starts_with(b"#?") {
             continue;
@@ -318,6 +322,8 @@ fn read_input(
             if glob_match(&header.format, &fmt) {
                 wrong_format = 0;
                 header.format = fmt;
+            } else if fmt == "float" {
+                infloat = -infloat;
             } else {
                 wrong_format = if glob_match(PICTURE_FORMAT, &fmt) {
                     1
@@ -326,6 +332,25 @@ fn read_input(
                 };
             }
             continue;
+        }
+        if let Some(big) = rad_picture::headerio::big_endian_value(line) {
+            if big {
+                return Err(ToolError::new(format!(
+                    "{name}: unsupported input byte ordering"
+                )));
+            }
+            continue;
+        }
+        if let Some(v) = line.strip_prefix(b"NROWS=") {
+            nrows = rad_cli::cnum::atoi(v);
+            continue;
+        }
+        if let Some(v) = line.strip_prefix(b"NCOLS=") {
+            ncols = rad_cli::cnum::atoi(v);
+            continue;
+        }
+        if let Some(v) = line.strip_prefix(b"NCOMP=") {
+            infloat = infloat.wrapping_mul(rad_cli::cnum::atoi(v) as i64);
         }
         let text = String::from_utf8_lossy(line);
         let text = text.trim_end_matches('\n');
@@ -352,8 +377,17 @@ fn read_input(
             header.out.extend_from_slice(line);
         }
     }
+    if infloat <= 0 {
+        infloat = 0;
+    } else if infloat != 3 && infloat != 1 {
+        return Err(ToolError::new(format!(
+            "{name}: unsupported number of components"
+        )));
+    }
     if wrong_format < 0 {
-        return Err(ToolError::new(format!("{name}: not a Radiance picture")));
+        return Err(ToolError::new(format!(
+            "{name}: not a Radiance picture or float matrix"
+        )));
     }
     if wrong_format > 0 && !nowarn {
         eprintln!("{name}: warning -- incompatible picture format");
@@ -366,7 +400,10 @@ fn read_input(
     } else {
         None
     };
-    let Some((resolution, pos)) = input::resolution_at(&data, pos) else {
+    // NROWS= and NCOLS= give the size (in the standard order) without a resolution line
+    let given = (ncols > 0 && nrows > 0)
+        .then(|| (Resolution::standard(ncols as usize, nrows as usize), pos));
+    let Some((resolution, pos)) = given.or_else(|| input::resolution_at(&data, pos)) else {
         return Err(ToolError::new(format!("{name}: bad picture size")));
     };
     let (scanlen, nscans) = (resolution.scanlen(), resolution.numscans());
@@ -375,8 +412,12 @@ fn read_input(
             return Err(ToolError::new(format!("{name}: resolution mismatch")));
         }
     }
-    let mut pixels = input::decode_pixels(&data, pos, scanlen, nscans)
-        .map_err(|_| ToolError::new(format!("{name}: read error")))?;
+    let mut pixels = if infloat > 0 {
+        input::float_pixels(&data, pos, scanlen * nscans, infloat as usize)
+    } else {
+        input::decode_pixels(&data, pos, scanlen, nscans).map_err(|_| ())
+    }
+    .map_err(|_| ToolError::new(format!("{name}: read error")))?;
     let mut coef = coefficients.coef;
     if coefficients.original {
         for (c, e) in coef.iter_mut().zip(exposure) {

@@ -31,7 +31,7 @@ fn pcomb_matches_reference_goldens() {
             Stderr::Exact
         }
     });
-    assert!(n >= 40, "only {n} pcomb goldens");
+    assert!(n >= 52, "only {n} pcomb goldens");
 }
 
 #[test]
@@ -55,6 +55,16 @@ fn pfilt_lamp_colour_balance_matches_reference_goldens() {
     // colours are computed in 6.0a's order and precision (float and double as its binary)
     let n = check_goldens("pfilt-lamps", &exe, &|_| Stderr::Exact);
     assert!(n >= 90, "only {n} pfilt lamp goldens");
+}
+
+#[test]
+fn pfilt_hyperspectral_pictures_match_reference_goldens() {
+    // FORMAT=Radiance_spectra with 4 to 24 samples (30 cut to 24 as 6.0a does), every
+    // filter, stars, lamp balance, 6.0a's messages; byte for byte with no tolerance: the
+    // samples are filtered one by one in 6.0a's order, the RGB bands of the samples
+    // found as 6.0a's compiled setscolor steps them (src/pfilt/spectral.rs)
+    let n = check_goldens("pfilt-spectral", &exe, &|_| Stderr::Exact);
+    assert!(n >= 80, "only {n} pfilt spectral goldens");
 }
 
 #[test]

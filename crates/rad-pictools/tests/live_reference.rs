@@ -382,3 +382,86 @@ fn pfilt_lamp_balance_matches_reference_on_random_tables() {
         "only {matched} of {cases} tables matched their lamp"
     );
 }
+
+/// A random hyperspectral picture (FORMAT=Radiance_spectra): NCOMP 4 to 26 samples, a
+/// random wavelength range (sometimes without WAVELENGTH_SPLITS=, sometimes reversed or
+/// away from the RGB peaks), smooth random spectra with a few hot pixels; at least 60 x
+/// 45 pixels, so that pfilt_options' reductions leave -m its window.
+fn spectral_picture(rng: &mut Rng) -> Vec<u8> {
+    let nc = 4 + rng.below(23);
+    let (w, h) = (60 + rng.below(30), 45 + rng.below(20));
+    let mut p = format!("#?RADIANCE\nNCOMP={nc}\n");
+    match rng.below(5) {
+        0 => {}
+        1 => p.push_str("WAVELENGTH_SPLITS= 380 480 588 780\n"),
+        2 => p.push_str("WAVELENGTH_SPLITS= 1000 800 700 600\n"),
+        _ => {
+            let hi = 700 + rng.below(150);
+            let lo = 350 + rng.below(100);
+            p.push_str(&format!("WAVELENGTH_SPLITS= {hi} 588 480 {lo}\n"));
+        }
+    }
+    p.push_str(&format!("FORMAT=Radiance_spectra\n\n-Y {h} +X {w}\n"));
+    let mut out = p.into_bytes();
+    let phase: Vec<usize> = (0..nc).map(|_| rng.below(200)).collect();
+    for y in 0..h {
+        for x in 0..w {
+            let hot = rng.below(300) == 0;
+            let mut top = 0u8;
+            for &ph in &phase {
+                let m = ((x * 3 + y * 2 + ph) % 256) as u8;
+                top = top.max(m);
+                out.push(m);
+            }
+            if top < 128 {
+                let k = out.len() - nc;
+                out[k] |= 0x80;
+            }
+            out.push(if hot { 140 } else { 126 + (x % 3) as u8 });
+        }
+    }
+    out
+}
+
+#[test]
+fn pfilt_matches_reference_on_random_hyperspectral_pictures() {
+    let Some(bin) = rad_testkit::reference_bin("the live pfilt hyperspectral checks") else {
+        return;
+    };
+    let reference = format!("{}/pfilt", bin.display());
+    let ours = env!("CARGO_BIN_EXE_pfilt");
+    let dir = tempfile::tempdir().unwrap();
+    let mut rng = Rng(0x5bec_7a11);
+    let mut failures = Vec::new();
+    let cases = 60;
+    let mut filtered = 0;
+    for case in 0..cases {
+        let picture = dir.path().join(format!("s{case}.hdr"));
+        std::fs::write(&picture, spectral_picture(&mut rng)).unwrap();
+        let mut args = pfilt_options(&mut rng);
+        *args.last_mut().unwrap() = picture.display().to_string();
+        let r = run_as(&reference, "pfilt", &args);
+        let o = run_as(ours, "pfilt", &args);
+        filtered += usize::from(r.2);
+        if r != o {
+            failures.push(format!(
+                "case {case}: pfilt {}: stdout same {}, stderr {:?} vs ours {:?}",
+                args.join(" "),
+                r.0 == o.0,
+                String::from_utf8_lossy(&r.1),
+                String::from_utf8_lossy(&o.1)
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {cases} differ:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+    eprintln!("pfilt hyperspectral: {filtered} of {cases} random pictures filtered, all identical");
+    assert!(
+        filtered >= cases / 2,
+        "only {filtered} of {cases} were filtered"
+    );
+}

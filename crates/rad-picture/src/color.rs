@@ -47,7 +47,7 @@ pub fn luminance(rgb: [f32; 3]) -> f64 {
 
 /// Split a positive finite double into mantissa in [0.5, 1) and exponent (C's frexp).
 #[inline]
-fn frexp(d: f64) -> (f64, i32) {
+pub fn frexp(d: f64) -> (f64, i32) {
     let bits = d.to_bits();
     let biased = ((bits >> 52) & 0x7ff) as i32;
     if biased == 0 {

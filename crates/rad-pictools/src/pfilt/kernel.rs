@@ -24,6 +24,35 @@ const CB: f64 = rad_picture::color::RGB_TO_Y[2];
 /// One RGB (or XYZ) pixel as pfilt holds it (Radiance's COLOR, floats).
 pub type Pixel = [f32; 3];
 
+/// A pixel's samples as the filters see them: RGB's 3, or a spectrum's (6.0a's SCOLOR;
+/// every operation is per sample, so the filters are the same code for both).
+pub trait Samples: Copy + Default + Send + Sync + 'static {
+    fn s(&self) -> &[f32];
+    fn s_mut(&mut self) -> &mut [f32];
+}
+
+impl Samples for Pixel {
+    #[inline(always)]
+    fn s(&self) -> &[f32] {
+        self
+    }
+    #[inline(always)]
+    fn s_mut(&mut self) -> &mut [f32] {
+        self
+    }
+}
+
+impl Samples for super::spectral::Spectrum {
+    #[inline(always)]
+    fn s(&self) -> &[f32] {
+        &self.0
+    }
+    #[inline(always)]
+    fn s_mut(&mut self) -> &mut [f32] {
+        &mut self.0
+    }
+}
+
 /// C's conversion of a double to int as x86-64 does it (cvttsd2si): truncation, and
 /// INT_MIN for NaN and for values out of range.
 #[inline]
@@ -35,21 +64,24 @@ pub fn c_int(v: f64) -> i32 {
     }
 }
 
-/// How pfilt measures a pixel's brightness: RGB's luminance weights or XYZ's Y.
+/// How pfilt measures a pixel's brightness: RGB's luminance weights, XYZ's Y, or a
+/// spectrum's samples nearest the RGB peaks (given) with the RGB weights.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Brightness {
     Rgb,
     Xyz,
+    Spectral([usize; 3]),
 }
 
 impl Brightness {
-    /// pfilt's rgb_bright / xyz_bright. 6.0a's compiled `bright()` adds the red and blue
-    /// products first, then the green one.
+    /// pfilt's rgb_bright / xyz_bright / spec_bright. 6.0a's compiled `bright()` and
+    /// `pbright()` add the red and blue products first, then the green one.
     #[inline]
-    pub fn of(self, c: Pixel) -> f64 {
+    pub fn of(self, c: &[f32]) -> f64 {
         match self {
-            Brightness::Rgb => rgb_bright(c),
+            Brightness::Rgb => rgb_bright([c[0], c[1], c[2]]),
             Brightness::Xyz => c[1] as f64,
+            Brightness::Spectral([r, g, b]) => rgb_bright([c[r], c[g], c[b]]),
         }
     }
 }
@@ -81,12 +113,15 @@ pub fn star_slope(rng: &mut rad_cli::rand48::Rand48, npts: i32) -> f32 {
 
 /// pf2.c's pass2scan on one input scanline `y`: add the star points of every hot pixel
 /// (`hot` in the order of 6.0a's list, the last found first), then scale by the exposure.
-pub fn expose_scanline(
-    scan: &mut [Pixel],
+/// `bands` gives the RGB channel of each sample (6.0a's setscolor spreads the RGB
+/// colours of the stars and of the exposure over a spectrum's samples).
+pub fn expose_scanline<P: Samples>(
+    scan: &mut [P],
     y: i32,
     hot: &[HotPixel],
     spread_factor: f64,
     exposure: Pixel,
+    bands: &[u8],
 ) {
     let xres = scan.len() as i32;
     for hp in hot {
@@ -112,12 +147,13 @@ pub fn expose_scanline(
         let xmax = xmax.min(xres - 1);
         let mut x = xmin;
         while x <= xmax {
-            star_point(&mut scan[x as usize], x, y, hp, spread_factor);
+            star_point(scan[x as usize].s_mut(), x, y, hp, spread_factor, bands);
             x += 1;
         }
     }
+    let exposure: Vec<f32> = bands.iter().map(|&b| exposure[b as usize]).collect();
     for p in scan.iter_mut() {
-        for (v, e) in p.iter_mut().zip(exposure) {
+        for (v, e) in p.s_mut().iter_mut().zip(&exposure) {
             *v *= e;
         }
     }
@@ -126,7 +162,7 @@ pub fn expose_scanline(
 /// pf2.c's starpoint: the hot pixel's value, faded with the square of the distance beyond
 /// the spread radius.
 #[inline]
-fn star_point(fcol: &mut Pixel, x: i32, y: i32, hp: &HotPixel, spread_factor: f64) {
+fn star_point(fcol: &mut [f32], x: i32, y: i32, hp: &HotPixel, spread_factor: f64, bands: &[u8]) {
     let dx = (x as i64 - hp.x as i64) as f64;
     let dy = (y as i64 - hp.y as i64) as f64;
     let d2 = dx * dx + dy * dy;
@@ -135,12 +171,13 @@ fn star_point(fcol: &mut Pixel, x: i32, y: i32, hp: &HotPixel, spread_factor: f6
         if f < FTINY {
             return;
         }
-        for (v, h) in fcol.iter_mut().zip(hp.val) {
-            *v += (h as f64 * f) as f32;
+        let val = hp.val.map(|h| (h as f64 * f) as f32);
+        for (v, &b) in fcol.iter_mut().zip(bands) {
+            *v += val[b as usize];
         }
     } else if d2 > FTINY {
-        for (v, h) in fcol.iter_mut().zip(hp.val) {
-            *v += h;
+        for (v, &b) in fcol.iter_mut().zip(bands) {
+            *v += hp.val[b as usize];
         }
     }
 }
@@ -268,26 +305,25 @@ impl Geometry {
 
     /// pf3.c's dobox: the mean of the input pixels under output pixel (`c`, `r`), centred
     /// on input (`xcent`, `ycent`). `row(y)` gives input scanline `y`.
-    pub fn box_filter<'a>(
+    pub fn box_filter<'a, P: Samples>(
         &self,
-        row: &impl Fn(i64) -> &'a [Pixel],
+        row: &impl Fn(i64) -> &'a [P],
         xcent: i32,
         ycent: i32,
         c: i32,
         r: i32,
-    ) -> Pixel {
+    ) -> P {
         let mut wsum = 0i64;
-        let mut csum = [0f32; 3];
+        let mut csum = P::default();
         self.walk_box((xcent as i64, ycent as i64), (c, r), row, |scan, _, col| {
             wsum += 1;
-            let p = scan[col];
-            for j in 0..3 {
-                csum[j] += p[j];
+            for (a, &v) in csum.s_mut().iter_mut().zip(scan[col].s()) {
+                *a += v;
             }
         });
         if wsum > 1 {
             let f = (1.0 / wsum as f64) as f32;
-            for v in &mut csum {
+            for v in csum.s_mut() {
                 *v *= f;
             }
         }
@@ -387,17 +423,17 @@ impl Gaussian {
 
     /// pf3.c's dogauss: the Gaussian-weighted mean of the input pixels around output
     /// pixel (`c`, `r`).
-    pub fn filter<'a>(
+    pub fn filter<'a, P: Samples>(
         &self,
         g: &Geometry,
-        row: &impl Fn(i64) -> &'a [Pixel],
+        row: &impl Fn(i64) -> &'a [P],
         xcent: i32,
         ycent: i32,
         c: i32,
         r: i32,
-    ) -> Pixel {
+    ) -> P {
         let mut wsum = FTINY;
-        let mut csum = [0f32; 3];
+        let mut csum = P::default();
         let (xcent, ycent) = (xcent as i64, ycent as i64);
         let y_off = -0.5 - r as f64;
         let x_off = -0.5 - c as f64;
@@ -412,15 +448,14 @@ impl Gaussian {
                 let dx = ((x as f64 + 0.5) * g.x_c + x_off) * self.inv_rad;
                 let w = self.look(dx * dx + dy2);
                 wsum += w as f64;
-                let p = scan[col];
-                for j in 0..3 {
-                    csum[j] += p[j] * w;
+                for (a, &v) in csum.s_mut().iter_mut().zip(scan[col].s()) {
+                    *a += v * w;
                 }
                 Step::Take(())
             },
         );
         let f = (1.0 / wsum) as f32;
-        for v in &mut csum {
+        for v in csum.s_mut() {
             *v *= f;
         }
         csum
@@ -460,14 +495,14 @@ impl Threshold {
     /// under it over the output window `out` (rows `rcent-orad ..= rcent+orad`, `out(r)`
     /// giving row r) with a radius that keeps its share at most `thresh`.
     #[allow(clippy::too_many_arguments)]
-    pub fn filter<'a>(
+    pub fn filter<'a, P: Samples>(
         &mut self,
         g: &Geometry,
         gauss: &Gaussian,
         bright: Brightness,
-        row: &impl Fn(i64) -> &'a [Pixel],
+        row: &impl Fn(i64) -> &'a [P],
         grey: &[Vec<f32>],
-        out: &mut [Vec<Pixel>],
+        out: &mut [Vec<P>],
         xcent: i32,
         ycent: i32,
         ccent: i32,
@@ -504,7 +539,7 @@ impl Threshold {
             |y| (y, row(y)),
             |&(y, scan), x, col| {
                 let pval = scan[col];
-                let m = self.pick_filter(gauss, bright.of(pval));
+                let m = self.pick_filter(gauss, bright.of(pval.s()));
                 self.spread(g, gauss, pval, x, y, rcent, ccent, m, out);
             },
         );
@@ -581,17 +616,17 @@ impl Threshold {
     /// pf3.c's sumans: add input pixel (`px`, `py`) of value `pval` to the output pixels
     /// around (`ccent`, `rcent`) with a Gaussian of radius m*rad, normalised over them.
     #[allow(clippy::too_many_arguments)]
-    fn spread(
+    fn spread<P: Samples>(
         &mut self,
         g: &Geometry,
         gauss: &Gaussian,
-        pval: Pixel,
+        pval: P,
         px: i64,
         py: i64,
         rcent: i64,
         ccent: i64,
         m: f64,
-        out: &mut [Vec<Pixel>],
+        out: &mut [Vec<P>],
     ) {
         let rad = gauss.rad;
         let (ncols, nrows) = (g.ncols as i64, g.nrows as i64);
@@ -654,9 +689,8 @@ impl Threshold {
                 let w = self.weights.get(i).copied().unwrap_or(0.0);
                 i += 1;
                 let f = (norm * w as f64) as f32;
-                let dst = &mut scan[col];
-                for j in 0..3 {
-                    dst[j] += pval[j] * f;
+                for (d, &v) in scan[col].s_mut().iter_mut().zip(pval.s()) {
+                    *d += v * f;
                 }
             }
         }

@@ -13,6 +13,7 @@
 //! refused with a message.
 
 mod kernel;
+mod spectral;
 
 use std::collections::VecDeque;
 use std::io::Write;
@@ -26,6 +27,7 @@ use rayon::prelude::*;
 use crate::lamps::LampTable;
 use crate::ToolError;
 use kernel::{c_int, Brightness, Gaussian, Geometry, HotPixel, Pixel, Threshold, FTINY};
+use spectral::{Sampling, Spectrum};
 
 /// Radiance's header line buffer (header.c's MAXLINE).
 const MAXLINE: usize = 2048;
@@ -237,6 +239,8 @@ struct HeaderInfo {
     pixel_aspect: f64,
     exposure: f64,
     ncomp: i32,
+    /// WAVELENGTH_SPLITS= (6.0a's default WLPART when absent).
+    wlpart: [f32; 4],
     wrong_format: bool,
     spectral: bool,
     bright: Brightness,
@@ -251,6 +255,7 @@ fn read_header(data: &[u8], echo: &mut Vec<u8>) -> (HeaderInfo, usize) {
         pixel_aspect: 1.0,
         exposure: 1.0,
         ncomp: 3,
+        wlpart: [780.0, 588.0, 480.0, 380.0],
         wrong_format: false,
         spectral: false,
         bright: Brightness::Rgb,
@@ -309,8 +314,8 @@ fn read_header(data: &[u8], echo: &mut Vec<u8>) -> (HeaderInfo, usize) {
             info.exposure *= atof(v);
         } else if let Some(v) = text.strip_prefix("NCOMP=") {
             info.ncomp = atoi(v);
-        } else if text.starts_with("WAVELENGTH_SPLITS=") {
-            // only spectral pictures use it, and those we refuse
+        } else if line.starts_with(b"WAVELENGTH_SPLITS=") {
+            spectral::scan_floats(&line[18..], &mut info.wlpart);
         } else if let Some(fmt) = rad_picture::header::format_value(text.trim_end_matches('\n')) {
             info.wrong_format = false;
             info.spectral = false;
@@ -431,15 +436,17 @@ fn run_inner(
             "{prog}: input must be a Radiance picture"
         )));
     }
-    if info.spectral != (info.ncomp > 3) || info.ncomp < 3 {
-        return Err(ToolError::new(format!("{prog}: bad number of components")));
-    }
-    if info.spectral {
-        return Err(ToolError::new(format!(
-            "{prog}: fatal - hyperspectral pictures (NCOMP={}) are not supported by this pfilt",
-            info.ncomp
-        )));
-    }
+    // 6.0a: a spectral format with NCOMP 3 or less, or NCOMP above 3 without it, or a
+    // sampling setspectrsamp refuses
+    let sampling = match Sampling::new(info.ncomp, info.wlpart) {
+        Some(s) if info.spectral == (info.ncomp > 3) => s,
+        _ => return Err(ToolError::new(format!("{prog}: bad number of components"))),
+    };
+    let bright = if info.spectral {
+        Brightness::Spectral(sampling.cndx)
+    } else {
+        info.bright
+    };
     o.hotlvl *= info.exposure;
     // printargs: the options, not the file name
     let mut words: Vec<String> = argv[..first.min(argv.len())].to_vec();
@@ -499,53 +506,35 @@ fn run_inner(
     let (mut avgbrt, mut npix) = (AVGLVL, 1i64);
     let mut hot: Vec<HotPixel> = Vec::new();
     if !o.single_pass {
-        avgbrt = 0.0;
-        npix = 0;
-        let mut rng = rad_cli::rand48::Rand48::default();
-        let mut p = pos;
-        let mut colrs = Vec::with_capacity(xres as usize);
-        let mut planes = Planes::default();
-        let nscans = yres;
-        for i in 0..nscans {
-            colrs.clear();
-            if decode_scanline_with(&data, &mut p, xres as usize, &mut colrs, &mut planes).is_err()
-            {
-                nrows = (nrows as i64 * i as i64 / yres as i64) as i32;
-                if nrows <= 0 {
-                    return Err(ToolError::new(format!("{prog}: empty frame")));
-                }
-                eprintln!(
-                    "{prog}: warning - partial frame ({}%)",
-                    (100 * i as i64 / yres as i64) as i32
-                );
-                yres = i;
-                y_r = nrows as f64 / yres as f64;
-                status = 1;
-                break;
+        let first = Pass1 {
+            data: &data,
+            pos,
+            xres,
+            yres,
+            bright,
+            hotlvl: o.hotlvl,
+            avghot: o.avghot,
+            npts: o.npts,
+        };
+        let r = if info.spectral {
+            first.run(&SpectralCodec(&sampling))
+        } else {
+            first.run(&RgbeCodec)
+        };
+        (avgbrt, npix, hot) = (r.avgbrt, r.npix, r.hot);
+        if let Some(i) = r.partial {
+            nrows = (nrows as i64 * i as i64 / yres as i64) as i32;
+            if nrows <= 0 {
+                return Err(ToolError::new(format!("{prog}: empty frame")));
             }
-            for (x, &c) in colrs.iter().enumerate() {
-                let px = rgbe_to_float(c);
-                let b = info.bright.of(px);
-                if 0.0 >= b {
-                    continue;
-                }
-                let is_hot = b >= o.hotlvl;
-                if o.avghot || !is_hot {
-                    avgbrt += b;
-                    npix += 1;
-                }
-                if o.npts != 0 && is_hot {
-                    hot.push(HotPixel {
-                        val: px,
-                        x: x as i16,
-                        y: i as i16,
-                        slope: kernel::star_slope(&mut rng, o.npts),
-                    });
-                }
-            }
+            eprintln!(
+                "{prog}: warning - partial frame ({}%)",
+                (100 * i as i64 / yres as i64) as i32
+            );
+            yres = i;
+            y_r = nrows as f64 / yres as f64;
+            status = 1;
         }
-        // 6.0a's list is pushed at its head: the last found is drawn first
-        hot.reverse();
     }
     // pass2init
     if npix == 0 {
@@ -651,22 +640,22 @@ fn run_inner(
     if nrows < 0 {
         return status_result(status);
     }
-    let reader = ScanReader {
+    let mut sink = |bytes: &[u8]| out.write_all(bytes).map_err(&werr);
+    let second = Pass2 {
         data: &data,
         pos,
-        xres,
         hot: &hot,
         spread_factor,
         exposure,
-        planes: Planes::default(),
-        next: 0,
+        g: &g,
+        gauss: gauss.as_ref(),
+        threshold: threshold.then_some((o.thresh, orad)),
+        bright,
     };
-    let mut sink = |bytes: &[u8]| out.write_all(bytes).map_err(&werr);
-    let truncated = match (&gauss, threshold) {
-        (Some(gauss), true) => {
-            threshold_pass(&g, gauss, o.thresh, orad, info.bright, reader, &mut sink)?
-        }
-        _ => filter_pass(&g, gauss.as_ref(), reader, &mut sink)?,
+    let truncated = if info.spectral {
+        second.run(&SpectralCodec(&sampling), &mut sink)?
+    } else {
+        second.run(&RgbeCodec, &mut sink)?
     };
     if let Some(y) = truncated {
         return Err(ToolError::new(format!(
@@ -699,9 +688,223 @@ fn resolution_line(order: u8, ncols: i32, nrows: i32) -> String {
     }
 }
 
+/// How the picture's pixels are stored: RGBE or XYZE scanlines (run-length encoded,
+/// [`RgbeCodec`]) or spectral ones (flat, [`SpectralCodec`]).
+trait Codec: Sync {
+    /// The pixel as the filters hold it.
+    type P: kernel::Samples;
+    /// A stored scanline.
+    type Raw: Default + Send + Sync;
+    /// Read the next stored scanline of `xres` pixels at `data[*pos..]`.
+    fn read(
+        &self,
+        data: &[u8],
+        pos: &mut usize,
+        xres: usize,
+        raw: &mut Self::Raw,
+        planes: &mut Planes,
+    ) -> bool;
+    /// The scanline as floats.
+    fn decode(&self, raw: &Self::Raw, out: &mut Vec<Self::P>);
+    /// Write a scanline of floats (`colrs` a scratch buffer).
+    fn encode(&self, row: &[Self::P], colrs: &mut Vec<[u8; 4]>, out: &mut Vec<u8>);
+    /// The RGB of a pixel (a star pattern's colour; 6.0a's scolor_color).
+    fn rgb(&self, p: &Self::P) -> Pixel;
+    /// The RGB channel of each sample (6.0a's setscolor).
+    fn bands(&self) -> &[u8];
+}
+
+/// RGBE and XYZE pictures.
+struct RgbeCodec;
+
+impl Codec for RgbeCodec {
+    type P = Pixel;
+    type Raw = Vec<[u8; 4]>;
+    fn read(
+        &self,
+        data: &[u8],
+        pos: &mut usize,
+        xres: usize,
+        raw: &mut Self::Raw,
+        planes: &mut Planes,
+    ) -> bool {
+        raw.clear();
+        decode_scanline_with(data, pos, xres, raw, planes).is_ok()
+    }
+    fn decode(&self, raw: &Self::Raw, out: &mut Vec<Pixel>) {
+        out.clear();
+        out.extend(raw.iter().map(|&c| rgbe_to_float(c)));
+    }
+    fn encode(&self, row: &[Pixel], colrs: &mut Vec<[u8; 4]>, out: &mut Vec<u8>) {
+        colrs.clear();
+        colrs.extend(row.iter().map(|&p| float_to_rgbe(p)));
+        out.clear();
+        encode_scanline(colrs, out);
+    }
+    fn rgb(&self, p: &Pixel) -> Pixel {
+        *p
+    }
+    fn bands(&self) -> &[u8] {
+        &[0, 1, 2]
+    }
+}
+
+/// Hyperspectral pictures (FORMAT=Radiance_spectra): NCOMP mantissas and an exponent a
+/// pixel, stored flat (6.0a's freadscolrs and fwritescolrs for more than 3 samples).
+struct SpectralCodec<'a>(&'a Sampling);
+
+impl Codec for SpectralCodec<'_> {
+    type P = Spectrum;
+    type Raw = Vec<u8>;
+    fn read(
+        &self,
+        data: &[u8],
+        pos: &mut usize,
+        xres: usize,
+        raw: &mut Vec<u8>,
+        _: &mut Planes,
+    ) -> bool {
+        let n = xres * self.0.pixel_bytes();
+        let Some(bytes) = data.get(*pos..*pos + n) else {
+            return false;
+        };
+        raw.clear();
+        raw.extend_from_slice(bytes);
+        *pos += n;
+        true
+    }
+    fn decode(&self, raw: &Vec<u8>, out: &mut Vec<Spectrum>) {
+        out.clear();
+        out.extend(
+            raw.chunks_exact(self.0.pixel_bytes())
+                .map(|b| self.0.decode(b)),
+        );
+    }
+    fn encode(&self, row: &[Spectrum], _: &mut Vec<[u8; 4]>, out: &mut Vec<u8>) {
+        out.clear();
+        for p in row {
+            self.0.encode(p, out);
+        }
+    }
+    fn rgb(&self, p: &Spectrum) -> Pixel {
+        self.0.to_rgb(&p.0)
+    }
+    fn bands(&self) -> &[u8] {
+        &self.0.bands
+    }
+}
+
+/// What pass 1 found: the sum and count of the pixels in the mean brightness, the hot
+/// pixels (in 6.0a's list order), and the scanline at which the input ended, if early.
+struct Pass1Result {
+    avgbrt: f64,
+    npix: i64,
+    hot: Vec<HotPixel>,
+    partial: Option<i32>,
+}
+
+/// pfilt.c's pass1 and pf2.c's pass1scan.
+struct Pass1<'a> {
+    data: &'a [u8],
+    pos: usize,
+    xres: i32,
+    yres: i32,
+    bright: Brightness,
+    hotlvl: f64,
+    avghot: bool,
+    npts: i32,
+}
+
+impl Pass1<'_> {
+    fn run<C: Codec>(&self, codec: &C) -> Pass1Result {
+        let mut r = Pass1Result {
+            avgbrt: 0.0,
+            npix: 0,
+            hot: Vec::new(),
+            partial: None,
+        };
+        let mut rng = rad_cli::rand48::Rand48::default();
+        let mut p = self.pos;
+        let mut raw = C::Raw::default();
+        let mut row = Vec::with_capacity(self.xres as usize);
+        let mut planes = Planes::default();
+        for i in 0..self.yres {
+            if !codec.read(self.data, &mut p, self.xres as usize, &mut raw, &mut planes) {
+                r.partial = Some(i);
+                break;
+            }
+            codec.decode(&raw, &mut row);
+            for (x, px) in row.iter().enumerate() {
+                let b = self.bright.of(kernel::Samples::s(px));
+                if 0.0 >= b {
+                    continue;
+                }
+                let is_hot = b >= self.hotlvl;
+                if self.avghot || !is_hot {
+                    r.avgbrt += b;
+                    r.npix += 1;
+                }
+                if self.npts != 0 && is_hot {
+                    r.hot.push(HotPixel {
+                        val: codec.rgb(px),
+                        x: x as i16,
+                        y: i as i16,
+                        slope: kernel::star_slope(&mut rng, self.npts),
+                    });
+                }
+            }
+        }
+        // 6.0a's list is pushed at its head: the last found is drawn first
+        r.hot.reverse();
+        r
+    }
+}
+
+/// Pass 2's inputs: the picture after its resolution line, the star patterns and
+/// exposure, the filter and its geometry.
+struct Pass2<'a> {
+    data: &'a [u8],
+    pos: usize,
+    hot: &'a [HotPixel],
+    spread_factor: f64,
+    exposure: Pixel,
+    g: &'a Geometry,
+    gauss: Option<&'a Gaussian>,
+    /// -m: the threshold and the output window radius.
+    threshold: Option<(f64, i32)>,
+    bright: Brightness,
+}
+
+impl Pass2<'_> {
+    fn run<C: Codec>(
+        &self,
+        codec: &C,
+        sink: &mut dyn FnMut(&[u8]) -> Result<(), ToolError>,
+    ) -> Result<Option<i64>, ToolError> {
+        let reader = ScanReader {
+            codec,
+            data: self.data,
+            pos: self.pos,
+            xres: self.g.xres,
+            hot: self.hot,
+            spread_factor: self.spread_factor,
+            exposure: self.exposure,
+            planes: Planes::default(),
+            next: 0,
+        };
+        match (self.gauss, self.threshold) {
+            (Some(gauss), Some((thresh, orad))) => {
+                threshold_pass(self.g, gauss, thresh, orad, self.bright, reader, sink)
+            }
+            (gauss, _) => filter_pass(self.g, gauss, reader, sink),
+        }
+    }
+}
+
 /// The input scanlines in file order, decoded, with their star points and exposure
 /// (pass2's freadsscan and pass2scan).
-struct ScanReader<'a> {
+struct ScanReader<'a, C: Codec> {
+    codec: &'a C,
     data: &'a [u8],
     pos: usize,
     xres: i32,
@@ -713,18 +916,16 @@ struct ScanReader<'a> {
     next: i64,
 }
 
-impl ScanReader<'_> {
-    /// Decode the next scanline into `row` (RGBE only; [`Self::finish`] converts it).
-    fn read_colrs(&mut self, row: &mut Vec<[u8; 4]>) -> bool {
-        row.clear();
-        let ok = decode_scanline_with(
+impl<C: Codec> ScanReader<'_, C> {
+    /// Read the next stored scanline into `raw` ([`Self::finish`] converts it).
+    fn read_raw(&mut self, raw: &mut C::Raw) -> bool {
+        let ok = self.codec.read(
             self.data,
             &mut self.pos,
             self.xres as usize,
-            row,
+            raw,
             &mut self.planes,
-        )
-        .is_ok();
+        );
         if ok {
             self.next += 1;
         }
@@ -732,19 +933,34 @@ impl ScanReader<'_> {
     }
 
     /// Convert scanline `y` to floats with its star points and exposure.
-    fn finish(&self, colrs: &[[u8; 4]], y: i64, row: &mut Vec<Pixel>) {
-        row.clear();
-        row.extend(colrs.iter().map(|&c| rgbe_to_float(c)));
-        kernel::expose_scanline(row, y as i32, self.hot, self.spread_factor, self.exposure);
+    fn finish(&self, raw: &C::Raw, y: i64, row: &mut Vec<C::P>) {
+        self.codec.decode(raw, row);
+        kernel::expose_scanline(
+            row,
+            y as i32,
+            self.hot,
+            self.spread_factor,
+            self.exposure,
+            self.codec.bands(),
+        );
     }
 }
 
 /// One output scanline's working space, reused from batch to batch.
-#[derive(Default)]
-struct OutRow {
-    pixels: Vec<Pixel>,
+struct OutRow<P> {
+    pixels: Vec<P>,
     colrs: Vec<[u8; 4]>,
     bytes: Vec<u8>,
+}
+
+impl<P> Default for OutRow<P> {
+    fn default() -> Self {
+        OutRow {
+            pixels: Vec::new(),
+            colrs: Vec::new(),
+            bytes: Vec::new(),
+        }
+    }
 }
 
 /// The centre of output pixel `i` of `n` on an input of `res` (`(i+.5)*res/n`).
@@ -756,20 +972,21 @@ fn centre(i: i64, res: i32, n: i32) -> i32 {
 /// Pass 2 with the box or Gaussian filter: output rows in parallel batches over a window
 /// of input scanlines. Returns the scanline at which the input ended early, if it did
 /// (the rows before it written, as 6.0a has).
-fn filter_pass(
+fn filter_pass<C: Codec>(
     g: &Geometry,
     gauss: Option<&Gaussian>,
-    mut reader: ScanReader<'_>,
+    mut reader: ScanReader<'_, C>,
     sink: &mut dyn FnMut(&[u8]) -> Result<(), ToolError>,
 ) -> Result<Option<i64>, ToolError> {
     let (nrows, ncols) = (g.nrows as i64, g.ncols as i64);
     let batch = (BATCH_PIXELS / ncols.max(1)).clamp(1, 256);
     // the window: scanlines base.. of the input, as floats
     let mut base = 0i64;
-    let mut window: VecDeque<Vec<Pixel>> = VecDeque::new();
-    let mut spare: Vec<Vec<Pixel>> = Vec::new();
-    let mut fresh: Vec<Vec<[u8; 4]>> = Vec::new();
-    let mut outrows: Vec<OutRow> = (0..batch).map(|_| OutRow::default()).collect();
+    let mut window: VecDeque<Vec<C::P>> = VecDeque::new();
+    let mut spare: Vec<Vec<C::P>> = Vec::new();
+    let mut fresh: Vec<C::Raw> = Vec::new();
+    let mut outrows: Vec<OutRow<C::P>> = (0..batch).map(|_| OutRow::default()).collect();
+    let codec = reader.codec;
     let xcents: Vec<i32> = (0..ncols).map(|c| centre(c, g.xres, g.ncols)).collect();
     let mut r0 = 0i64;
     while r0 < nrows {
@@ -780,9 +997,9 @@ fn filter_pass(
         let mut failed = None;
         while reader.next <= want {
             if fresh.len() <= nfresh {
-                fresh.push(Vec::new());
+                fresh.push(C::Raw::default());
             }
-            if !reader.read_colrs(&mut fresh[nfresh]) {
+            if !reader.read_raw(&mut fresh[nfresh]) {
                 failed = Some(reader.next);
                 break;
             }
@@ -790,7 +1007,7 @@ fn filter_pass(
         }
         let first_fresh = reader.next - nfresh as i64;
         // convert the new scanlines in parallel
-        let mut rows: Vec<Vec<Pixel>> = (0..nfresh)
+        let mut rows: Vec<Vec<C::P>> = (0..nfresh)
             .map(|_| spare.pop().unwrap_or_default())
             .collect();
         rows.par_iter_mut()
@@ -807,7 +1024,7 @@ fn filter_pass(
             r1 = r;
         }
         let win = &window;
-        let row_of = |y: i64| -> &[Pixel] { &win[(y - base) as usize] };
+        let row_of = |y: i64| -> &[C::P] { &win[(y - base) as usize] };
         let xc = &xcents;
         outrows[..(r1 - r0) as usize]
             .par_iter_mut()
@@ -823,10 +1040,7 @@ fn filter_pass(
                     };
                     o.pixels.push(p);
                 }
-                o.colrs.clear();
-                o.colrs.extend(o.pixels.iter().map(|&p| float_to_rgbe(p)));
-                o.bytes.clear();
-                encode_scanline(&o.colrs, &mut o.bytes);
+                codec.encode(&o.pixels, &mut o.colrs, &mut o.bytes);
             });
         for o in &outrows[..(r1 - r0) as usize] {
             sink(&o.bytes)?;
@@ -853,48 +1067,46 @@ fn filter_pass(
 /// scanlines (a scanline read into the slot of an older one replaces it, also for the
 /// box averages of rows ahead), the box-filtered brightness of the output rows around the
 /// current one, and the output rows that input pixels are spread into.
-fn threshold_pass(
+fn threshold_pass<C: Codec>(
     g: &Geometry,
     gauss: &Gaussian,
     thresh: f64,
     orad: i32,
     bright: Brightness,
-    mut reader: ScanReader<'_>,
+    mut reader: ScanReader<'_, C>,
     sink: &mut dyn FnMut(&[u8]) -> Result<(), ToolError>,
 ) -> Result<Option<i64>, ToolError> {
     let (nrows, ncols) = (g.nrows as i64, g.ncols as usize);
     let barsize = (g.yrad as i64 * 2 + 1).min(g.yres as i64).max(1) as usize;
     let obarsize = (orad as usize) * 2 + 1;
-    let mut scanin: Vec<Vec<Pixel>> = vec![Vec::new(); barsize];
-    let blank = vec![[0f32; 3]; g.xres as usize];
+    let codec = reader.codec;
+    let mut scanin: Vec<Vec<C::P>> = vec![Vec::new(); barsize];
+    let blank = vec![C::P::default(); g.xres as usize];
     let mut grey: Vec<Vec<f32>> = vec![vec![0.0; ncols]; obarsize];
-    let mut outbar: Vec<Vec<Pixel>> = vec![vec![[0.0; 3]; ncols]; obarsize];
+    let mut outbar: Vec<Vec<C::P>> = vec![vec![C::P::default(); ncols]; obarsize];
     let mut filt = Threshold::new(thresh, orad);
-    let mut colrs = Vec::new();
+    let mut raw = C::Raw::default();
     let mut encoded = Vec::new();
     let mut rgbe = Vec::new();
     let mut next_sync = 0i64;
     let orad = orad as i64;
-    let mut emit = |row: &[Pixel], sink: &mut dyn FnMut(&[u8]) -> Result<(), ToolError>| {
-        rgbe.clear();
-        rgbe.extend(row.iter().map(|&p| float_to_rgbe(p)));
-        encoded.clear();
-        encode_scanline(&rgbe, &mut encoded);
+    let mut emit = |row: &[C::P], sink: &mut dyn FnMut(&[u8]) -> Result<(), ToolError>| {
+        codec.encode(row, &mut rgbe, &mut encoded);
         sink(&encoded)
     };
     for r in 0..nrows {
         let ycent = centre(r, g.yres, g.nrows) as i64;
         while reader.next <= ycent + g.yrad as i64 && reader.next < g.yres as i64 {
-            if !reader.read_colrs(&mut colrs) {
+            if !reader.read_raw(&mut raw) {
                 return Ok(Some(reader.next));
             }
             let y = reader.next - 1;
             let slot = (y as usize) % barsize;
             let mut row = std::mem::take(&mut scanin[slot]);
-            reader.finish(&colrs, y, &mut row);
+            reader.finish(&raw, y, &mut row);
             scanin[slot] = row;
         }
-        let row_of = |y: i64| -> &[Pixel] {
+        let row_of = |y: i64| -> &[C::P] {
             let s = &scanin[(y as usize) % barsize];
             if s.is_empty() {
                 &blank
@@ -909,9 +1121,9 @@ fn threshold_pass(
             for (c, v) in grey[slot].iter_mut().enumerate() {
                 let xcent = centre(c as i64, g.xres, g.ncols);
                 let p = g.box_filter(&row_of, xcent, ybot, c as i32, next_sync as i32);
-                *v = bright.of(p) as f32;
+                *v = bright.of(kernel::Samples::s(&p)) as f32;
             }
-            outbar[slot].iter_mut().for_each(|p| *p = [0.0; 3]);
+            outbar[slot].iter_mut().for_each(|p| *p = C::P::default());
             next_sync += 1;
         }
         for c in 0..ncols {
