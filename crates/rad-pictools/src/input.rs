@@ -126,20 +126,22 @@ pub fn decode_pixels(
 }
 
 /// `n` pixels of a float matrix (6.0a pcomb's float input: native-order floats, 3 a
-/// pixel, or 1 copied to all three) from `data[pos..]`; Err when it is short.
-pub fn float_pixels(data: &[u8], pos: usize, n: usize, ncomp: usize) -> Result<Vec<[f32; 3]>, ()> {
-    let bytes = data.get(pos..).ok_or(())?;
-    let len = n.checked_mul(4 * ncomp).ok_or(())?;
-    let bytes = bytes.get(..len).ok_or(())?;
+/// pixel, or 1 copied to all three) from `data[pos..]`; None when it is short.
+pub fn float_pixels(data: &[u8], pos: usize, n: usize, ncomp: usize) -> Option<Vec<[f32; 3]>> {
+    let bytes = data.get(pos..)?;
+    let len = n.checked_mul(4 * ncomp)?;
+    let bytes = bytes.get(..len)?;
     let value = |c: &[u8]| f32::from_ne_bytes([c[0], c[1], c[2], c[3]]);
-    Ok(bytes
-        .chunks_exact(4 * ncomp)
-        .map(|p| {
-            if ncomp == 1 {
-                [value(p); 3]
-            } else {
-                [value(&p[0..4]), value(&p[4..8]), value(&p[8..12])]
-            }
-        })
-        .collect())
+    Some(
+        bytes
+            .chunks_exact(4 * ncomp)
+            .map(|p| {
+                if ncomp == 1 {
+                    [value(p); 3]
+                } else {
+                    [value(&p[0..4]), value(&p[4..8]), value(&p[8..12])]
+                }
+            })
+            .collect(),
+    )
 }

@@ -415,9 +415,9 @@ fn read_input(
     let mut pixels = if infloat > 0 {
         input::float_pixels(&data, pos, scanlen * nscans, infloat as usize)
     } else {
-        input::decode_pixels(&data, pos, scanlen, nscans).map_err(|_| ())
+        input::decode_pixels(&data, pos, scanlen, nscans).ok()
     }
-    .map_err(|_| ToolError::new(format!("{name}: read error")))?;
+    .ok_or_else(|| ToolError::new(format!("{name}: read error")))?;
     let mut coef = coefficients.coef;
     if coefficients.original {
         for (c, e) in coef.iter_mut().zip(exposure) {
