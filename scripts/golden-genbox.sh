@@ -24,6 +24,21 @@ g round-two-segments-inward file - genbox m b 1 2 3 -r .1 -i -n 2
 g round-eight-segments file - genbox m b 0.3 0.7 1.1 -r 0.05 -n 8
 g round-tiny-inward file - genbox m b 1e-3 2e-3 3e-3 -r 1e-4 -i
 g round-then-bevel-segments file - genbox m b 1 2 3 -r .1 -b .3 -n 5
+# .OBJ output (-o; 32 segments an edge by default, the corners joined to the edges)
+g obj-plain file - genbox m b 1 2 3 -o
+g obj-inward file - genbox wood box 1 2 3 -o -i
+g obj-bevel file - genbox m b 1 2 3 -b .1 -o
+g obj-bevel-inward-smooth file - genbox m b 1 2 3 -b .1 -o -i -s
+g obj-round-two file - genbox m b 1 2 3 -r .2 -n 2 -o
+g obj-round hash - genbox m b 1 2 3 -r .2 -o
+g obj-round-inward hash - genbox m b 1 2 3 -r .2 -o -i
+g obj-round-smooth file - genbox m b 1 2 3 -r .2 -n 4 -o -s
+g obj-round-smooth-inward hash - genbox m b 1 2 3 -r .2 -o -s -i
+g obj-default-group file - genbox m DEFAULT_GROUP 1 2 3 -o
+g obj-round-eight file - genbox m b 1 2 3 -r .5 -n 8 -o -s
+g obj-round-tiny hash - genbox m b 1e-3 2e-3 3e-3 -r 1e-4 -o
+g obj-round-half file - genbox m b 1 1 1 -r .5 -n 4 -o
+g obj-one-segment file - genbox m b 1 2 3 -r .25 -n 1 -o
 # bad input
 g bad-few file - genbox m b 1 2
 g bad-zero file - genbox m b 1 0 3

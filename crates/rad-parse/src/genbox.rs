@@ -4,11 +4,16 @@
 //! Vertices are printed with `\t%18.12g`. A rounded box of more than one segment an edge
 //! (-r with -i, which defaults to 32, or -n) is polygons, as genbox builds it through its
 //! .OBJ scene library (objutil, convertobj): quadrilaterals around the edges, the corners'
-//! octants subdivided into triangles, written last face first. The .OBJ output (-o) and
-//! the smoothed polygon form (-s, texfunc normals) are not made.
+//! octants subdivided into triangles, written last face first. -o writes that scene (or
+//! the box's flat faces) as Wavefront .OBJ ([`objscene`]: vertices joined across the
+//! rounded edges and corners, normals kept with -s). The smoothed polygon form (-r -s with
+//! -i or -n and no -o: texfunc normals on triangles) is not made.
+
+mod objscene;
 
 use std::fmt::Write as _;
 
+use objscene::ObjScene;
 use rad_cli::cfmt::Spec;
 
 /// The characters genbox names faces with (vertex numbers in octal, one letter each).
@@ -39,6 +44,44 @@ const ROUND_EDGES: [(usize, usize); 12] = [
     (0o76, 0o72),
     (0o76, 0o74),
     (0o76, 0o77),
+];
+
+/// genbox's bevel faces (a bevelled box), in its order.
+const BEVEL_FACES: [[usize; 4]; 12] = [
+    [0o31, 0o51, 0o50, 0o30],
+    [0o60, 0o62, 0o32, 0o30],
+    [0o50, 0o54, 0o64, 0o60],
+    [0o34, 0o36, 0o66, 0o64],
+    [0o37, 0o57, 0o56, 0o36],
+    [0o52, 0o62, 0o66, 0o56],
+    [0o52, 0o53, 0o33, 0o32],
+    [0o57, 0o67, 0o63, 0o53],
+    [0o61, 0o31, 0o33, 0o63],
+    [0o65, 0o67, 0o37, 0o35],
+    [0o55, 0o51, 0o61, 0o65],
+    [0o34, 0o54, 0o55, 0o35],
+];
+
+/// genbox's bevel corners (triangles), in its order.
+const BEVEL_CORNERS: [[usize; 3]; 8] = [
+    [0o30, 0o50, 0o60],
+    [0o51, 0o31, 0o61],
+    [0o32, 0o62, 0o52],
+    [0o64, 0o54, 0o34],
+    [0o36, 0o56, 0o66],
+    [0o65, 0o35, 0o55],
+    [0o53, 0o63, 0o33],
+    [0o37, 0o67, 0o57],
+];
+
+/// The six faces of a box without bevel, in genbox's order.
+const MAJOR_FACES: [[usize; 4]; 6] = [
+    [1, 5, 4, 0],
+    [4, 6, 2, 0],
+    [2, 3, 1, 0],
+    [3, 2, 6, 7],
+    [5, 1, 3, 7],
+    [6, 4, 5, 7],
 ];
 
 /// Why genbox cannot make the box: its usage line, or a form it leaves to .OBJ code.
@@ -136,9 +179,9 @@ pub fn genbox(argv: &[String]) -> Result<String, GenboxError> {
         }
     }
     let polygons = levels > 1;
-    if objout || (polygons && smooth) {
+    if !objout && polygons && smooth {
         return Err(GenboxError::Unsupported(format!(
-            "{argv0}: .OBJ output (-o) and smoothed rounded polygons (-r -s with -i or -n) are not supported by this genbox"
+            "{argv0}: smoothed rounded polygons (-r -s with -i or -n, without -o) are not supported by this genbox"
         )));
     }
     let mut g = Genbox {
@@ -154,76 +197,35 @@ pub fn genbox(argv: &[String]) -> Result<String, GenboxError> {
     let words: Vec<String> = argv.iter().map(|a| crate::quote::scene_word(a)).collect();
     g.out.push_str(&words.join(" "));
     g.out.push('\n');
-    if polygons {
-        g.rounded_polygons(levels);
+    if polygons || objout {
+        let mut mesh = Mesh {
+            scene: ObjScene::default(),
+            corner: [None; 64],
+        };
+        g.build(&mut mesh, rounded, levels);
+        if !smooth {
+            mesh.scene.remove_normals();
+        }
+        if objout {
+            if rounded {
+                // genbox joins the corners' vertices to the edges' (2*FTINY)
+                mesh.scene.coalesce(2e-6);
+            }
+            mesh.scene.write_obj(&mut g.out, g.name, g.material);
+        } else {
+            g.write_polygons(&mesh.scene);
+        }
     } else {
         g.faces(rounded);
     }
     Ok(g.out)
 }
 
-/// genbox's scene of a rounded box as polygons: vertices, and faces as vertex indices.
+/// genbox's .OBJ scene and the scene vertex of each box vertex number, once made
+/// (genbox's vid[]).
 struct Mesh {
-    verts: Vec<[f64; 3]>,
-    /// The faces in the order they were added, without the degenerate ones (objutil's
-    /// FACE_DEGENERATE: area of at most FTINY^2).
-    faces: Vec<Vec<usize>>,
-    /// The vertex of each box vertex number, once made (genbox's vid[]).
+    scene: ObjScene,
     corner: [Option<usize>; 64],
-}
-
-impl Mesh {
-    fn vertex(&mut self, p: [f64; 3]) -> usize {
-        self.verts.push(p);
-        self.verts.len() - 1
-    }
-
-    fn face(&mut self, f: Vec<usize>) {
-        if face_area(&self.verts, &f) > 1e-12 {
-            self.faces.push(f);
-        }
-    }
-}
-
-/// The -ffast-math genbox's normalize (fvect.c): the squared length summed x^2 + (z^2 +
-/// y^2), the first-order approximation (d + 1) / 2 near unit length.
-fn normalize(v: &mut [f64; 3]) -> f64 {
-    let d = v[0] * v[0] + (v[2] * v[2] + v[1] * v[1]);
-    if d == 0.0 {
-        return 0.0;
-    }
-    let (len, scale) = if (1.0 - 1e-6..=1.0 + 1e-6).contains(&d) {
-        let len = (d + 1.0) * 0.5;
-        (len, 2.0 - len)
-    } else {
-        let len = d.sqrt();
-        (len, 1.0 / len)
-    };
-    for x in v.iter_mut() {
-        *x *= scale;
-    }
-    len
-}
-
-/// objutil's faceArea: half the length of the sum of the fan's cross products.
-fn face_area(verts: &[[f64; 3]], f: &[usize]) -> f64 {
-    let p0 = verts[f[0]];
-    let sub = |a: [f64; 3]| [a[0] - p0[0], a[1] - p0[1], a[2] - p0[2]];
-    let mut v1 = sub(verts[f[1]]);
-    let mut n = [0.0; 3];
-    for &i in &f[2..] {
-        let v2 = sub(verts[i]);
-        let c = [
-            v1[1] * v2[2] - v1[2] * v2[1],
-            v1[2] * v2[0] - v1[0] * v2[2],
-            v1[0] * v2[1] - v1[1] * v2[0],
-        ];
-        for k in 0..3 {
-            n[k] += c[k];
-        }
-        v1 = v2;
-    }
-    0.5 * normalize(&mut n)
 }
 
 impl Genbox<'_> {
@@ -236,32 +238,10 @@ impl Genbox<'_> {
             }
         }
         if self.bevel > 0.0 && !rounded {
-            for f in [
-                [0o31, 0o51, 0o50, 0o30],
-                [0o60, 0o62, 0o32, 0o30],
-                [0o50, 0o54, 0o64, 0o60],
-                [0o34, 0o36, 0o66, 0o64],
-                [0o37, 0o57, 0o56, 0o36],
-                [0o52, 0o62, 0o66, 0o56],
-                [0o52, 0o53, 0o33, 0o32],
-                [0o57, 0o67, 0o63, 0o53],
-                [0o61, 0o31, 0o33, 0o63],
-                [0o65, 0o67, 0o37, 0o35],
-                [0o55, 0o51, 0o61, 0o65],
-                [0o34, 0o54, 0o55, 0o35],
-            ] {
+            for f in BEVEL_FACES {
                 self.side(f);
             }
-            for c in [
-                [0o30, 0o50, 0o60],
-                [0o51, 0o31, 0o61],
-                [0o32, 0o62, 0o52],
-                [0o64, 0o54, 0o34],
-                [0o36, 0o56, 0o66],
-                [0o65, 0o35, 0o55],
-                [0o53, 0o63, 0o33],
-                [0o37, 0o67, 0o57],
-            ] {
+            for c in BEVEL_CORNERS {
                 self.polygon(&c);
             }
         }
@@ -274,14 +254,7 @@ impl Genbox<'_> {
             }
         }
         if self.bevel == 0.0 {
-            for f in [
-                [1, 5, 4, 0],
-                [4, 6, 2, 0],
-                [2, 3, 1, 0],
-                [3, 2, 6, 7],
-                [5, 1, 3, 7],
-                [6, 4, 5, 7],
-            ] {
+            for f in MAJOR_FACES {
                 self.side(f);
             }
         }
@@ -312,31 +285,64 @@ impl Genbox<'_> {
         if let Some(id) = mesh.corner[v] {
             return id;
         }
-        let id = mesh.vertex(self.position(v));
+        let id = mesh.scene.vertex(self.position(v));
         mesh.corner[v] = Some(id);
         id
     }
 
-    /// A rounded box of 2^levels segments an edge as genbox's .OBJ scene writes it to
-    /// Radiance (convertobj radface): `mat polygon name.N`, N counting the faces written,
-    /// last added first.
-    fn rounded_polygons(&mut self, levels: u32) {
-        let mut mesh = Mesh {
-            verts: Vec::new(),
-            faces: Vec::new(),
-            corner: [None; 64],
+    /// genbox's faces in its .OBJ scene (its side(), corner(), cylinder() and sphere()
+    /// when obj is set), in its order; a rounded box's sides get their face normal.
+    fn build(&self, mesh: &mut Mesh, rounded: bool, levels: u32) {
+        let side = |g: &Self, mesh: &mut Mesh, f: [usize; 4]| {
+            let ids = f.map(|v| g.box_vertex(mesh, v));
+            let nid = if rounded {
+                // onormal: (p2 - p1) x (p3 - p2)
+                let [p1, p2, p3] = [0, 1, 2].map(|k| mesh.scene.position(ids[k]));
+                let a = [p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]];
+                let b = [p3[0] - p2[0], p3[1] - p2[1], p3[2] - p2[2]];
+                mesh.scene.normal([
+                    a[1] * b[2] - a[2] * b[1],
+                    a[2] * b[0] - a[0] * b[2],
+                    a[0] * b[1] - a[1] * b[0],
+                ])
+            } else {
+                -1
+            };
+            mesh.scene.face(&ids.map(|v| (v, nid)));
         };
-        for f in MINOR_FACES {
-            let ids = f.iter().map(|&v| self.box_vertex(&mut mesh, v)).collect();
-            mesh.face(ids);
+        if self.bevel > 0.0 {
+            for f in MINOR_FACES {
+                side(self, mesh, f);
+            }
         }
-        for (a, b) in ROUND_EDGES {
-            self.edge_quads(&mut mesh, a, b, levels);
+        if self.bevel > 0.0 && !rounded {
+            for f in BEVEL_FACES {
+                side(self, mesh, f);
+            }
+            for c in BEVEL_CORNERS {
+                let ids = c.map(|v| (self.box_vertex(mesh, v), -1));
+                mesh.scene.face(&ids);
+            }
         }
-        for v in 0o70..=0o77 {
-            self.corner_triangles(&mut mesh, v, levels);
+        if self.bevel > 0.0 && rounded {
+            for (a, b) in ROUND_EDGES {
+                self.edge_quads(mesh, a, b, levels);
+            }
+            for v in 0o70..=0o77 {
+                self.corner_triangles(mesh, v, levels);
+            }
         }
-        for (n, f) in mesh.faces.iter().rev().enumerate() {
+        if self.bevel == 0.0 {
+            for f in MAJOR_FACES {
+                side(self, mesh, f);
+            }
+        }
+    }
+
+    /// The scene's faces as genbox's convertobj writes them to Radiance (radface):
+    /// `mat polygon name.N`, N counting the faces written, last added first.
+    fn write_polygons(&mut self, scene: &ObjScene) {
+        for (n, f) in scene.polygons().enumerate() {
             let _ = write!(
                 self.out,
                 "\n{} polygon {}.{}\n0\n0\n{}\n",
@@ -345,8 +351,7 @@ impl Genbox<'_> {
                 n + 1,
                 3 * f.len()
             );
-            for &v in f {
-                let p = mesh.verts[v];
+            for p in f {
                 self.out.push('\t');
                 for (k, x) in p.iter().enumerate() {
                     if k > 0 {
@@ -364,7 +369,9 @@ impl Genbox<'_> {
         let nseg = 1u32 << levels;
         let astep = 0.5 * std::f64::consts::PI / f64::from(nseg);
         let (a_id, b_id) = (self.box_vertex(mesh, a), self.box_vertex(mesh, b));
-        let (p0, p1) = (mesh.verts[a_id], mesh.verts[b_id]);
+        let (p0, p1) = (mesh.scene.position(a_id), mesh.scene.position(b_id));
+        let nsgn = if self.reverse { -1.0 } else { 1.0 };
+        let flip = |v: [f64; 3]| v.map(|x| x * nsgn);
         let side = |k: usize| {
             let near = p1[k] < 0.5 * self.size[k];
             self.bevel * (1.0 - 2.0 * f64::from(u8::from(near)))
@@ -386,15 +393,26 @@ impl Genbox<'_> {
             _ => {}
         }
         let add = |p: [f64; 3], o: [f64; 3]| [p[0] + o[0], p[1] + o[1], p[2] + o[2]];
-        let mut prev = [mesh.vertex(add(p0, axis[0])), mesh.vertex(add(p1, axis[0]))];
+        let mut prev = [
+            mesh.scene.vertex(add(p0, axis[0])),
+            mesh.scene.vertex(add(p1, axis[0])),
+        ];
+        let mut prev_normal = mesh.scene.normal(flip(axis[0]));
         for i in 1..=nseg {
             let angle = astep * f64::from(i);
             let (c, s) = (angle.cos(), angle.sin());
             let off: [f64; 3] = std::array::from_fn(|j| c * axis[0][j] + s * axis[1][j]);
-            let n0 = mesh.vertex(add(p0, off));
-            let n1 = mesh.vertex(add(p1, off));
-            mesh.face(vec![prev[0], prev[1], n1, n0]);
+            let n0 = mesh.scene.vertex(add(p0, off));
+            let n1 = mesh.scene.vertex(add(p1, off));
+            let normal = mesh.scene.normal(flip(off));
+            mesh.scene.face(&[
+                (prev[0], prev_normal),
+                (prev[1], prev_normal),
+                (n1, normal),
+                (n0, normal),
+            ]);
             prev = [n0, n1];
+            prev_normal = normal;
         }
     }
 
@@ -411,7 +429,7 @@ impl Genbox<'_> {
             dirs.swap(0, 1);
         }
         let id = self.box_vertex(mesh, v);
-        let orig = mesh.verts[id];
+        let orig = mesh.scene.position(id);
         self.subcorner(mesh, orig, dirs[0], dirs[1], dirs[2], levels);
     }
 
@@ -425,18 +443,20 @@ impl Genbox<'_> {
         levels: u32,
     ) {
         if levels == 0 {
-            let at = |c: [f64; 3]| std::array::from_fn(|k| orig[k] + self.bevel * c[k]);
-            let ids = vec![
-                mesh.vertex(at(c0)),
-                mesh.vertex(at(c1)),
-                mesh.vertex(at(c2)),
-            ];
-            mesh.face(ids);
+            let nsgn = if self.reverse { -1.0 } else { 1.0 };
+            let mut corner = |c: [f64; 3]| {
+                let v = mesh
+                    .scene
+                    .vertex(std::array::from_fn(|k| orig[k] + self.bevel * c[k]));
+                (v, mesh.scene.normal(c.map(|x| x * nsgn)))
+            };
+            let ids = [corner(c0), corner(c1), corner(c2)];
+            mesh.scene.face(&ids);
             return;
         }
         let mid = |a: [f64; 3], b: [f64; 3]| {
             let mut m = [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
-            normalize(&mut m);
+            objscene::normalize(&mut m);
             m
         };
         let (m01, m12, m20) = (mid(c0, c1), mid(c1, c2), mid(c2, c0));
@@ -511,14 +531,20 @@ mod tests {
     }
 
     #[test]
-    fn obj_output_and_smoothed_polygons_are_refused_with_a_message() {
-        for a in ["genbox m b 1 2 3 -o", "genbox m b 1 2 3 -r .2 -i -s"] {
-            match genbox(&args(a)) {
-                Err(GenboxError::Unsupported(m)) => assert!(m.starts_with("genbox: "), "{m}"),
-                other => panic!("{a}: {other:?}"),
-            }
+    fn smoothed_polygons_without_obj_output_are_refused_with_a_message() {
+        match genbox(&args("genbox m b 1 2 3 -r .2 -i -s")) {
+            Err(GenboxError::Unsupported(m)) => assert!(m.starts_with("genbox: "), "{m}"),
+            other => panic!("{other:?}"),
         }
         // one segment: cylinders and spheres, smoothing is no matter
         assert!(genbox(&args("genbox m b 1 2 3 -r .2 -s")).is_ok());
+    }
+
+    #[test]
+    fn obj_output_counts_the_faces_genbox_reports() {
+        // 6.0a: "# 8582 final faces" and 8 x 1024 corner triangles joined to the edges
+        let text = genbox(&args("genbox m b 1 2 3 -r .2 -o")).unwrap();
+        assert!(text.contains("\n# 8582 final faces\n"));
+        assert_eq!(text.lines().filter(|l| l.starts_with("f ")).count(), 8582);
     }
 }

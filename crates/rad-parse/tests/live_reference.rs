@@ -378,3 +378,59 @@ fn random_rounded_polygon_boxes_match_reference_genbox() {
         );
     }
 }
+
+/// genbox -o (.OBJ output) on random boxes: plain, bevelled and rounded (random segment
+/// counts, sometimes inward, sometimes with -s normals, radii up to half the least side,
+/// where genbox joins the corners' vertices to the edges'): ours and the reference's,
+/// byte for byte after the comment line.
+#[test]
+fn random_obj_boxes_match_reference_genbox() {
+    let Some(refbin) = std::env::var_os("RADIANCE_REF_BIN") else {
+        eprintln!("SKIP: RADIANCE_REF_BIN is not set (no reference genbox)");
+        return;
+    };
+    let mut rng = Rng(0x6f62_6a62_6f78);
+    let ours = env!("CARGO_BIN_EXE_genbox");
+    let theirs = Path::new(&refbin).join("genbox");
+    for case in 0..30 {
+        let size: Vec<f64> = (0..3).map(|_| 0.01 + rng.uniform() * 10.0).collect();
+        let least = size.iter().cloned().fold(f64::INFINITY, f64::min);
+        let mut args: Vec<String> = vec!["m".into(), format!("box{case}")];
+        args.extend(size.iter().map(|s| format!("{s:.6}")));
+        match case % 3 {
+            0 => {}
+            1 => args.extend([
+                "-b".to_string(),
+                format!("{:.6}", least * 0.4 * rng.uniform()),
+            ]),
+            _ => {
+                let round = least * (0.02 + 0.48 * rng.uniform());
+                args.extend(["-r".to_string(), format!("{round:.6}")]);
+                args.extend(["-n".to_string(), (1 + rng.next_u64() % 9).to_string()]);
+            }
+        }
+        if rng.below(2) == 0 {
+            args.push("-i".into());
+        }
+        if rng.below(2) == 0 {
+            args.push("-s".into());
+        }
+        args.push("-o".into());
+        let run = |exe: &Path| {
+            let o = Command::new(exe).args(&args).output().unwrap();
+            let text = String::from_utf8_lossy(&o.stdout).into_owned();
+            let body = text.split_once('\n').map(|(_, b)| b.to_string());
+            (
+                o.status.code(),
+                body,
+                String::from_utf8_lossy(&o.stderr).into_owned(),
+            )
+        };
+        assert_eq!(
+            run(Path::new(ours)),
+            run(&theirs),
+            "genbox {}",
+            args.join(" ")
+        );
+    }
+}
