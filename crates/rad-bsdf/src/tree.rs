@@ -304,41 +304,7 @@ impl Tree {
     /// Every leaf: its index in the value array, corner and width (SDtraverseTre over
     /// the whole tree).
     pub(crate) fn leaves(&self, f: &mut dyn FnMut(usize, &[f64; 4], f64)) {
-        self.leaves_of(self.nodes[0], &[0.0; 4], 1.0, f);
-    }
-
-    fn leaves_of(
-        &self,
-        n: Node,
-        cmin: &[f64; 4],
-        csiz: f64,
-        f: &mut dyn FnMut(usize, &[f64; 4], f64),
-    ) {
-        let nd = self.ndim;
-        if n.log2 < 0 {
-            let half = csiz * 0.5;
-            for k in 0..1usize << nd {
-                let mut b = *cmin;
-                for (i, x) in b.iter_mut().enumerate().take(nd) {
-                    if k & (1 << i) != 0 {
-                        *x += half;
-                    }
-                }
-                self.leaves_of(self.nodes[n.start as usize + k], &b, half, f);
-            }
-            return;
-        }
-        let res = 1usize << n.log2;
-        let w = csiz / res as f64;
-        for idx in 0..1usize << (nd * n.log2 as usize) {
-            // dimension 0 the most significant digit of the grid index
-            let mut corner = *cmin;
-            for (i, x) in corner.iter_mut().enumerate().take(nd) {
-                let c = (idx >> (n.log2 as usize * (nd - 1 - i))) & (res - 1);
-                *x += w * c as f64;
-            }
-            f(n.start as usize + idx, &corner, w);
-        }
+        self.traverse(&[0.0; 4], 0, f);
     }
 
     /// The average over the box [bmin, bmax) of the unit hypercube (SDavgTreBox).
@@ -443,8 +409,9 @@ impl Tree {
     }
 
     /// Visit the leaves whose extent along the dimensions in `cmask` holds `pos`: the
-    /// callback gets each leaf's value, corner and width (SDtraverseTre).
-    fn traverse(&self, pos: &[f64; 4], cmask: u32, f: &mut dyn FnMut(f32, &[f64; 4], f64)) {
+    /// callback gets each leaf's index in the value array, corner and width
+    /// (SDtraverseTre).
+    fn traverse(&self, pos: &[f64; 4], cmask: u32, f: &mut dyn FnMut(usize, &[f64; 4], f64)) {
         self.traverse_node(self.nodes[0], pos, cmask, &[0.0; 4], 1.0, f);
     }
 
@@ -455,7 +422,7 @@ impl Tree {
         cmask: u32,
         cmin: &[f64; 4],
         csiz: f64,
-        f: &mut dyn FnMut(f32, &[f64; 4], f64),
+        f: &mut dyn FnMut(usize, &[f64; 4], f64),
     ) {
         let nd = self.ndim;
         if n.log2 < 0 {
@@ -480,7 +447,7 @@ impl Tree {
             return;
         }
         if n.log2 == 0 {
-            f(self.values[n.start as usize], cmin, csiz);
+            f(n.start as usize, cmin, csiz);
             return;
         }
         let res = 1usize << n.log2;
@@ -496,7 +463,6 @@ impl Tree {
                 hi[i] = res;
             }
         }
-        let g = self.grid(n);
         let mut c = lo;
         loop {
             let mut idx = 0;
@@ -505,7 +471,7 @@ impl Tree {
                 idx = (idx << n.log2) + c[i];
                 corner[i] = cmin[i] + w * c[i] as f64;
             }
-            f(g[idx], &corner, w);
+            f(n.start as usize + idx, &corner, w);
             let mut i = nd;
             loop {
                 if i == 0 {
@@ -758,7 +724,9 @@ impl TreeBsdf {
         // (entry index, width in 1/2^16 units, value) per exiting cell
         let mut cells: Vec<(u32, u32, f32)> = Vec::new();
         let (mut wmin, mut wmax) = (1u32 << IW_BITS, 0u32);
-        self.tree.traverse(&pos, cmask, &mut |val, cmin, csiz| {
+        let values = &self.tree.values;
+        self.tree.traverse(&pos, cmask, &mut |k, cmin, csiz| {
+            let val = values[k];
             let (x, y) = if reverse {
                 (1.0 - cmin[0] - csiz, 1.0 - cmin[1] - csiz)
             } else {

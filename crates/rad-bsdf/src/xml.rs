@@ -228,6 +228,24 @@ fn channel(wld: Node, colour: [&str; 2]) -> Option<u8> {
     }
 }
 
+/// The data blocks of a layer that 6.0a reads: each WavelengthDataBlock of a
+/// WavelengthData whose channel it knows (Visible or one of the two `colour` channels),
+/// with a direction it knows, as (channel, component, block).
+fn data_blocks<'a, 'i: 'a>(
+    layer: Node<'a, 'i>,
+    colour: [&'a str; 2],
+) -> impl Iterator<Item = (u8, Which, Node<'a, 'i>)> + 'a {
+    children(layer, "WavelengthData").flat_map(move |wld| {
+        let ch = channel(wld, colour);
+        children(wld, "WavelengthDataBlock").filter_map(move |wdb| {
+            let which = text(child(wdb, "WavelengthDataDirection"))
+                .as_deref()
+                .and_then(direction)?;
+            Some((ch?, which, wdb))
+        })
+    })
+}
+
 fn note_negatives(sd: &mut Bsdf, n: usize) {
     if n > 0 {
         sd.warnings.push(format!(
@@ -255,52 +273,41 @@ fn load_tree(sd: &mut Bsdf, layer: Node) -> Result<(), BsdfError> {
     };
     // per component (rf, rb, tf, tb): the Y, u' and v' trees
     let mut trees: [[Option<Tree>; 3]; 4] = Default::default();
-    for wld in children(layer, "WavelengthData") {
-        let Some(ch) = channel(wld, ["CIE-u", "CIE-v"]) else {
-            continue;
-        };
-        for wdb in children(wld, "WavelengthDataBlock") {
-            let Some(which) = text(child(wdb, "WavelengthDataDirection"))
-                .as_deref()
-                .and_then(direction)
-            else {
-                continue;
-            };
-            match text(child(wdb, "AngleBasis")) {
-                None => {
-                    return Err(BsdfError::format(format!(
-                        "Missing angle basis for BSDF '{}'",
-                        sd.name
-                    )))
-                }
-                Some(b) if !b.eq_ignore_ascii_case("LBNL/Shirley-Chiu") => {
-                    return Err(BsdfError::new(
-                        ErrorKind::Support,
-                        format!("Unsupported angle basis for BSDF '{}'", sd.name),
-                    ))
-                }
-                _ => {}
-            }
-            let data = text(child(wdb, "ScatteringData")).unwrap_or_default();
-            if data.trim().is_empty() {
+    for (ch, which, wdb) in data_blocks(layer, ["CIE-u", "CIE-v"]) {
+        match text(child(wdb, "AngleBasis")) {
+            None => {
                 return Err(BsdfError::format(format!(
-                    "Missing BSDF ScatteringData in '{}'",
+                    "Missing angle basis for BSDF '{}'",
                     sd.name
-                )));
+                )))
             }
-            let mut neg = 0;
-            let tree = Tree::parse(&data, ndim, &mut neg).map_err(|e| {
-                if e.starts_with("Extra characters") {
-                    BsdfError::format(format!("{e} in '{}'", sd.name))
-                } else {
-                    BsdfError::format(e)
-                }
-            })?;
-            if ch == 0 {
-                note_negatives(sd, neg);
+            Some(b) if !b.eq_ignore_ascii_case("LBNL/Shirley-Chiu") => {
+                return Err(BsdfError::new(
+                    ErrorKind::Support,
+                    format!("Unsupported angle basis for BSDF '{}'", sd.name),
+                ))
             }
-            trees[which as usize][ch as usize] = Some(tree);
+            _ => {}
         }
+        let data = text(child(wdb, "ScatteringData")).unwrap_or_default();
+        if data.trim().is_empty() {
+            return Err(BsdfError::format(format!(
+                "Missing BSDF ScatteringData in '{}'",
+                sd.name
+            )));
+        }
+        let mut neg = 0;
+        let tree = Tree::parse(&data, ndim, &mut neg).map_err(|e| {
+            if e.starts_with("Extra characters") {
+                BsdfError::format(format!("{e} in '{}'", sd.name))
+            } else {
+                BsdfError::format(e)
+            }
+        })?;
+        if ch == 0 {
+            note_negatives(sd, neg);
+        }
+        trees[which as usize][ch as usize] = Some(tree);
     }
     // a component is coloured where it has both a u' and a v' tree (bsdf_t.c
     // extract_diffuse), grey otherwise
@@ -437,86 +444,75 @@ fn load_matrix(sd: &mut Bsdf, layer: Node) -> Result<(), BsdfError> {
     // the CIE-X and CIE-Z matrices of each component
     let mut xs: [Option<Matrix>; 4] = [None, None, None, None];
     let mut zs: [Option<Matrix>; 4] = [None, None, None, None];
-    for wld in children(layer, "WavelengthData") {
-        let Some(ch) = channel(wld, ["CIE-X", "CIE-Z"]) else {
-            continue;
-        };
-        for wdb in children(wld, "WavelengthDataBlock") {
-            let Some(which) = text(child(wdb, "WavelengthDataDirection"))
-                .as_deref()
-                .and_then(direction)
-            else {
-                continue;
-            };
-            let basis = |tag: &str, what: &str| -> Result<Basis, BsdfError> {
-                match text(child(wdb, tag)) {
-                    Some(t) if !t.is_empty() => {
-                        find(&t).ok_or_else(|| BsdfError::format(format!("Undefined {tag} '{t}'")))
-                    }
-                    _ => Err(BsdfError::format(format!(
-                        "Missing {what} basis for BSDF '{}'",
-                        sd.name
-                    ))),
+    for (ch, which, wdb) in data_blocks(layer, ["CIE-X", "CIE-Z"]) {
+        let basis = |tag: &str, what: &str| -> Result<Basis, BsdfError> {
+            match text(child(wdb, tag)) {
+                Some(t) if !t.is_empty() => {
+                    find(&t).ok_or_else(|| BsdfError::format(format!("Undefined {tag} '{t}'")))
                 }
-            };
-            let inb = basis("ColumnAngleBasis", "column")?;
-            let outb = basis("RowAngleBasis", "row")?;
-            if inb.is_empty() || outb.is_empty() {
-                return Err(BsdfError::new(
-                    ErrorKind::Memory,
-                    "Empty BSDF matrix request",
-                ));
+                _ => Err(BsdfError::format(format!(
+                    "Missing {what} basis for BSDF '{}'",
+                    sd.name
+                ))),
             }
-            let (in_side, out_side) = match which {
-                Which::Tf => (Side::FrontIn, Side::BackOut),
-                Which::Tb => (Side::BackIn, Side::FrontOut),
-                Which::Rf => (Side::FrontIn, Side::FrontOut),
-                Which::Rb => (Side::BackIn, Side::BackOut),
-            };
-            let mut m = Matrix::new(inb, outb, in_side, out_side);
-            let data = text(child(wdb, "ScatteringData")).unwrap_or_default();
-            if data.is_empty() {
+        };
+        let inb = basis("ColumnAngleBasis", "column")?;
+        let outb = basis("RowAngleBasis", "row")?;
+        if inb.is_empty() || outb.is_empty() {
+            return Err(BsdfError::new(
+                ErrorKind::Memory,
+                "Empty BSDF matrix request",
+            ));
+        }
+        let (in_side, out_side) = match which {
+            Which::Tf => (Side::FrontIn, Side::BackOut),
+            Which::Tb => (Side::BackIn, Side::FrontOut),
+            Which::Rf => (Side::FrontIn, Side::FrontOut),
+            Which::Rb => (Side::BackIn, Side::BackOut),
+        };
+        let mut m = Matrix::new(inb, outb, in_side, out_side);
+        let data = text(child(wdb, "ScatteringData")).unwrap_or_default();
+        if data.is_empty() {
+            return Err(BsdfError::format(format!(
+                "Missing BSDF ScatteringData in '{}'",
+                sd.name
+            )));
+        }
+        let (ni, no) = (m.ninc(), m.nout());
+        let mut tok = Tokens {
+            s: data.as_bytes(),
+            pos: 0,
+            depth: 0,
+        };
+        let mut neg = 0;
+        for k in 0..ni * no {
+            let Some(v) = tok.real() else {
                 return Err(BsdfError::format(format!(
-                    "Missing BSDF ScatteringData in '{}'",
+                    "Bad/missing BSDF ScatteringData in '{}'",
                     sd.name
                 )));
-            }
-            let (ni, no) = (m.ninc(), m.nout());
-            let mut tok = Tokens {
-                s: data.as_bytes(),
-                pos: 0,
-                depth: 0,
             };
-            let mut neg = 0;
-            for k in 0..ni * no {
-                let Some(v) = tok.real() else {
-                    return Err(BsdfError::format(format!(
-                        "Bad/missing BSDF ScatteringData in '{}'",
-                        sd.name
-                    )));
-                };
-                tok.eat(b',');
-                let v = if v < 0.0 {
-                    neg += 1;
-                    0.0
-                } else {
-                    v as f32
-                };
-                if rows_incident {
-                    let (r, c) = (k / no, k % no);
-                    m.values[c * ni + r] = v;
-                } else {
-                    m.values[k] = v;
-                }
+            tok.eat(b',');
+            let v = if v < 0.0 {
+                neg += 1;
+                0.0
+            } else {
+                v as f32
+            };
+            if rows_incident {
+                let (r, c) = (k / no, k % no);
+                m.values[c * ni + r] = v;
+            } else {
+                m.values[k] = v;
             }
-            match ch {
-                0 => {
-                    note_negatives(sd, neg);
-                    mats[which as usize] = Some(m);
-                }
-                1 => xs[which as usize] = Some(m),
-                _ => zs[which as usize] = Some(m),
+        }
+        match ch {
+            0 => {
+                note_negatives(sd, neg);
+                mats[which as usize] = Some(m);
             }
+            1 => xs[which as usize] = Some(m),
+            _ => zs[which as usize] = Some(m),
         }
     }
     let mut grey = false;
