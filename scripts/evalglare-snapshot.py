@@ -6,14 +6,14 @@ dropped). For behaviour-preserving changes: run it with the old and the new bina
 copied to the same path (the pictures' headers record argv[0]), and compare the two files.
 
 usage: scripts/evalglare-snapshot.py BIN REPO OUTFILE   (runs in a scratch copy of fixtures/
-under /tmp/egs/w, with ../shared linked to /work/shared for the measured photograph)
+under /tmp/egs/w, with ../shared linked to REPO/../shared for the measured photograph)
 """
-import os, sys, subprocess, shutil, glob, hashlib, tempfile
+import os, sys, subprocess, shutil, glob, hashlib
 bin_, repo, outfile = sys.argv[1:4]
 work = '/tmp/egs/w'; shutil.rmtree(work, ignore_errors=True); os.makedirs(work)
 root = os.path.join(work, 'root'); os.makedirs(root)
 shutil.copytree(os.path.join(repo, 'fixtures'), os.path.join(root, 'fixtures'))
-os.symlink('/work/shared', os.path.join(work, 'shared'))
+os.symlink(os.path.abspath(os.path.join(repo, '..', 'shared')), os.path.join(work, 'shared'))
 cases = []
 for d in ['evalglare-rs', 'evalglare-centres', 'evalglare-vth']:
     for c in sorted(glob.glob(os.path.join(root, 'fixtures/golden', d, '*.cmd'))):
