@@ -10,74 +10,62 @@
 /// sin of both lanes, as `_ZGVbN2v_sin` computes it.
 #[inline]
 pub fn sin2(x: [f64; 2]) -> [f64; 2] {
-    #[cfg(libmvec)]
-    {
-        // SAFETY: the symbol is glibc's, taking and returning two doubles in xmm0 and
-        // clobbering only what the C calling convention allows (x86_64 vector function ABI).
-        unsafe { linked::call(x, linked::Fn::Sin) }
-    }
-    #[cfg(not(libmvec))]
-    {
-        [x[0].sin(), x[1].sin()]
-    }
+    lanes(x, Lanes::Sin)
 }
 
 /// cos of both lanes, as `_ZGVbN2v_cos` computes it.
 #[inline]
 pub fn cos2(x: [f64; 2]) -> [f64; 2] {
-    #[cfg(libmvec)]
-    {
-        // SAFETY: as in sin2.
-        unsafe { linked::call(x, linked::Fn::Cos) }
-    }
-    #[cfg(not(libmvec))]
-    {
-        [x[0].cos(), x[1].cos()]
-    }
+    lanes(x, Lanes::Cos)
 }
 
 /// Whether the calls go to libmvec (false: the scalar stand-ins).
 pub const LINKED: bool = cfg!(libmvec);
 
+#[derive(Clone, Copy)]
+enum Lanes {
+    Sin,
+    Cos,
+}
+
 #[cfg(libmvec)]
-mod linked {
+fn lanes(x: [f64; 2], f: Lanes) -> [f64; 2] {
     use std::arch::asm;
     use std::arch::x86_64::{__m128d, _mm_loadu_pd, _mm_storeu_pd};
 
     // Declared without a signature: Rust cannot pass SIMD types through `extern "C"` on
-    // stable (simd_ffi), so the calls below are made in inline assembly.
+    // stable (simd_ffi), so the call is made in inline assembly.
     extern "C" {
         fn _ZGVbN2v_sin();
         fn _ZGVbN2v_cos();
     }
-
-    pub enum Fn {
-        Sin,
-        Cos,
-    }
-
-    pub unsafe fn call(x: [f64; 2], f: Fn) -> [f64; 2] {
+    let target: unsafe extern "C" fn() = match f {
+        Lanes::Sin => _ZGVbN2v_sin,
+        Lanes::Cos => _ZGVbN2v_cos,
+    };
+    let mut out = [0.0; 2];
+    // SAFETY: both are glibc's x86_64 vector-ABI functions of two doubles in xmm0, returned
+    // in xmm0, clobbering only what the C convention allows (clobber_abi("C")). Rust gives
+    // an asm block without `nostack` a call-aligned stack.
+    unsafe {
         let v = _mm_loadu_pd(x.as_ptr());
         let r: __m128d;
-        // Rust guarantees a call-aligned stack on entry to an asm block (no `nostack`);
-        // clobber_abi("C") marks every caller-saved register as clobbered.
-        match f {
-            Fn::Sin => asm!(
-                "call {f}@PLT",
-                f = sym _ZGVbN2v_sin,
-                inout("xmm0") v => r,
-                clobber_abi("C"),
-            ),
-            Fn::Cos => asm!(
-                "call {f}@PLT",
-                f = sym _ZGVbN2v_cos,
-                inout("xmm0") v => r,
-                clobber_abi("C"),
-            ),
-        }
-        let mut out = [0.0; 2];
+        asm!(
+            "call {target}",
+            target = in(reg) target,
+            inout("xmm0") v => r,
+            clobber_abi("C"),
+        );
         _mm_storeu_pd(out.as_mut_ptr(), r);
-        out
+    }
+    out
+}
+
+#[cfg(not(libmvec))]
+fn lanes(x: [f64; 2], f: Lanes) -> [f64; 2] {
+    match f {
+        Lanes::Sin => [x[0].sin(), x[1].sin()],
+        Lanes::Cos => [x[0].cos(), x[1].cos()],
     }
 }
 

@@ -95,6 +95,13 @@ pub(super) fn merge_sources(f: &mut Frame, near_thr: f64, igs: i32) {
     }
 }
 
+/// A new source for split-off peak pixels (evalglare starts its minimum at 1e14).
+fn new_split_source(f: &mut Frame, igs: &mut i32) -> i32 {
+    *igs = f.new_source();
+    f.src[*igs as usize].lum_min = 99999999999999.999;
+    *igs
+}
+
 /// Peak extraction (-y, -Y): the pixels of each source over the limit split off into new
 /// sources of their own, merged among themselves within half the search radius.
 pub(super) fn extract_peaks(
@@ -120,16 +127,12 @@ pub(super) fn extract_peaks(
                     if f.usable(k) && f.lum(k) >= limit && f.gsn[k] == i {
                         let mut i_split;
                         if split_start == *igs + 1 {
-                            *igs = f.new_source();
-                            f.src[*igs as usize].lum_min = 99999999999999.999;
-                            i_split = *igs;
+                            i_split = new_split_source(f, igs);
                         } else {
                             i_split = f.find_split(x, y, split_thr, split_start, *igs);
                         }
                         if i_split == 0 {
-                            *igs = f.new_source();
-                            f.src[*igs as usize].lum_min = 99999999999999.999;
-                            i_split = *igs;
+                            i_split = new_split_source(f, igs);
                         }
                         f.split_pixel(x, y, i_split);
                     }
@@ -171,6 +174,20 @@ pub(super) fn direct_illuminance(f: &mut Frame, opts: &Options) -> f64 {
     e_v_dir
 }
 
+/// evalglare's smoothing window along one axis: int truncation of c -/+ r, clipped (the
+/// upper clip to size - 2 is evalglare's).
+fn smoothing_window(c: usize, r: f32, size: usize) -> (i64, i64) {
+    let mut lo = (c as f32 - r) as i64;
+    if lo < 0 {
+        lo = 0;
+    }
+    let mut hi = (c as f32 + r) as i64;
+    if hi > size as i64 - 1 {
+        hi = size as i64 - 2;
+    }
+    (lo, hi)
+}
+
 /// evalglare's smoothing (`add_secondary_gs` over all sources): a pixel not in a source
 /// joins source i when i's primary pixels cover more than 20 % of the solid angle of the
 /// pixel disc of radius `r` around it. A pixel can join several sources in turn (as in
@@ -202,24 +219,8 @@ pub(super) fn smooth(f: &mut Frame, r: f32, i_max: i32) {
             if !(f.usable(i) && f.gsn[i] == 0) {
                 continue;
             }
-            // evalglare's window: int truncation of x -/+ r, clipped (the upper clip to
-            // size-2 is evalglare's).
-            let mut x_min = (x as f32 - r) as i64;
-            if x_min < 0 {
-                x_min = 0;
-            }
-            let mut x_max = (x as f32 + r) as i64;
-            if x_max > nx as i64 - 1 {
-                x_max = nx as i64 - 2;
-            }
-            let mut y_min = (y as f32 - r) as i64;
-            if y_min < 0 {
-                y_min = 0;
-            }
-            let mut y_max = (y as f32 + r) as i64;
-            if y_max > ny as i64 - 1 {
-                y_max = ny as i64 - 2;
-            }
+            let (x_min, x_max) = smoothing_window(x, r, nx);
+            let (y_min, y_max) = smoothing_window(y, r, ny);
             for g in 1..=i_max {
                 let s = g as usize;
                 if f.src[s].npix <= 0.0 {

@@ -23,6 +23,15 @@ impl ZoneStats {
             n: 0,
         }
     }
+
+    /// Count pixel `i` of luminance `lum` in the zone.
+    fn add(&mut self, f: &Frame, i: usize, lum: f64) {
+        self.n += 1;
+        self.samples.add(lum);
+        self.omega += f.omega[i];
+        self.lum_av += f.omega[i] * lum;
+        self.e += dot(&f.view.vdir, &f.dir[i]) * f.omega[i] * lum;
+    }
 }
 
 /// -B: luminance statistics of the horizontal band of the given angle around the middle
@@ -191,11 +200,7 @@ pub(super) fn zones(run: &mut Run, igs: &mut i32) {
             let act_gsn = f.gsn[i];
             let in1 = within(d, thr1);
             if in1 {
-                z1.n += 1;
-                z1.samples.add(lum_actual);
-                z1.omega += f.omega[i];
-                z1.lum_av += f.omega[i] * lum_actual;
-                z1.e += dot(&f.view.vdir, &f.dir[i]) * f.omega[i] * lum_actual;
+                z1.add(f, i, lum_actual);
                 set_glare_colour(&mut f.color[i], 1, Some([0.66, 0.01, 0.33]));
                 if act_gsn > 0 {
                     zone_split(f, x, y, act_gsn, 1, igs);
@@ -204,11 +209,7 @@ pub(super) fn zones(run: &mut Run, igs: &mut i32) {
             // evalglare tests "r > angle_z1 && r <= angle_z2"; a NaN angle fails both.
             let r_gt_z1 = !in1 && d <= 1.0;
             if r_gt_z1 && within(d, thr2) {
-                z2.n += 1;
-                z2.samples.add(lum_actual);
-                z2.omega += f.omega[i];
-                z2.lum_av += f.omega[i] * lum_actual;
-                z2.e += dot(&f.view.vdir, &f.dir[i]) * f.omega[i] * lum_actual;
+                z2.add(f, i, lum_actual);
                 set_glare_colour(&mut f.color[i], 1, Some([0.65, 0.33, 0.02]));
                 if act_gsn > 0 {
                     zone_split(f, x, y, act_gsn, 2, igs);
