@@ -41,6 +41,8 @@ const T_F: u32 = 0o400;
 const T_D: u32 = 0o1000;
 const T_I: u32 = 0o2000;
 const T_E: u32 = 0o4000;
+/// Radiance 6.0a initotypes.c's T_OPAQUE (a reliable shadow blocker, srcobstr.c).
+const T_O: u32 = 0o10000;
 
 object_types! {
     Polygon = "polygon", T_S;
@@ -55,35 +57,35 @@ object_types! {
     Tube = "tube", T_S;
     Mesh = "mesh", T_V;
     Alias = "alias", 0;
-    Plastic = "plastic", T_M;
-    Metal = "metal", T_M;
+    Plastic = "plastic", T_M | T_O;
+    Metal = "metal", T_M | T_O;
     Glass = "glass", T_M;
     Trans = "trans", T_M;
     Dielectric = "dielectric", T_M;
-    Plastic2 = "plastic2", T_M | T_F;
-    Metal2 = "metal2", T_M | T_F;
+    Plastic2 = "plastic2", T_M | T_F | T_O;
+    Metal2 = "metal2", T_M | T_F | T_O;
     Trans2 = "trans2", T_M | T_F;
     Interface = "interface", T_M;
-    Plasfunc = "plasfunc", T_M | T_F;
-    Metfunc = "metfunc", T_M | T_F;
+    Plasfunc = "plasfunc", T_M | T_F | T_O;
+    Metfunc = "metfunc", T_M | T_F | T_O;
     Brightfunc = "brightfunc", T_P | T_F;
     Brightdata = "brightdata", T_P | T_D;
     Brighttext = "brighttext", T_P | T_E;
     Colorpict = "colorpict", T_P | T_I;
     Glow = "glow", T_M | T_L;
     Source = "source", T_S;
-    Light = "light", T_M | T_L;
+    Light = "light", T_M | T_L | T_O;
     Illum = "illum", T_M | T_L;
-    Spotlight = "spotlight", T_M | T_L;
+    Spotlight = "spotlight", T_M | T_L | T_O;
     Mist = "mist", T_M;
     Mirror = "mirror", T_M | T_LV;
-    Transfunc = "transfunc", T_M | T_F;
+    Transfunc = "transfunc", T_M | T_F | T_O;
     BrtdFunc = "BRTDfunc", T_M | T_F;
     Bsdf = "BSDF", T_M | T_D;
     ABsdf = "aBSDF", T_M | T_D;
-    Plasdata = "plasdata", T_M | T_D;
-    Metdata = "metdata", T_M | T_D;
-    Transdata = "transdata", T_M | T_D;
+    Plasdata = "plasdata", T_M | T_D | T_O;
+    Metdata = "metdata", T_M | T_D | T_O;
+    Transdata = "transdata", T_M | T_D | T_O;
     Colorfunc = "colorfunc", T_P | T_F;
     Antimatter = "antimatter", T_M;
     Colordata = "colordata", T_P | T_D;
@@ -95,7 +97,7 @@ object_types! {
     Mixpict = "mixpict", T_X | T_I;
     Prism1 = "prism1", T_M | T_F | T_LV;
     Prism2 = "prism2", T_M | T_F | T_LV;
-    Ashik2 = "ashik2", T_M | T_F;
+    Ashik2 = "ashik2", T_M | T_F | T_O;
 }
 
 impl ObjType {
@@ -143,6 +145,18 @@ impl ObjType {
     pub fn has_text(self) -> bool {
         self.flags() & T_E != 0
     }
+    /// Materials 6.0a counts on to block light wherever they are hit (initotypes.c
+    /// T_OPAQUE: the shadow cache of srcobstr.c keeps only these as obstructors).
+    pub fn is_opaque(self) -> bool {
+        self.flags() & T_O != 0
+    }
+    /// Types whose hit is evaluated through the transform of the void-modifier instances
+    /// it was placed by (Radiance's r->rox): the function, data and picture types take it
+    /// into their function space (func.c setfunc(), t_func.c, t_data.c, m_direct.c,
+    /// m_bsdf.c), text into its coordinates (text.c do_text()).
+    pub fn sees_instance_transform(self) -> bool {
+        self.has_function() || self.has_text()
+    }
 }
 
 impl fmt::Display for ObjType {
@@ -173,5 +187,59 @@ mod tests {
         assert!(ObjType::Mirror.is_virtual_light() && ObjType::Mirror.is_material());
         assert!(ObjType::Colorpict.has_data() && ObjType::Colorpict.has_function());
         assert!(ObjType::Mixtext.has_text() && ObjType::Mixtext.is_mixture());
+    }
+
+    #[test]
+    fn opaque_types_are_those_of_initotypes() {
+        // the 13 types 6.0a's initotypes.c marks T_OPAQUE, by name
+        let opaque: Vec<&str> = ObjType::ALL
+            .iter()
+            .filter(|t| t.is_opaque())
+            .map(|t| t.name())
+            .collect();
+        assert_eq!(
+            opaque,
+            [
+                "plastic",
+                "metal",
+                "plastic2",
+                "metal2",
+                "plasfunc",
+                "metfunc",
+                "light",
+                "spotlight",
+                "transfunc",
+                "plasdata",
+                "metdata",
+                "transdata",
+                "ashik2"
+            ]
+        );
+    }
+
+    #[test]
+    fn instance_transform_reaches_function_data_and_text_types() {
+        // the 23 getfunc() users, BSDF and aBSDF (m_bsdf.c), and the three text types
+        let seeing = ObjType::ALL
+            .iter()
+            .filter(|t| t.sees_instance_transform())
+            .count();
+        assert_eq!(seeing, 28);
+        for t in [
+            ObjType::Texfunc,
+            ObjType::Bsdf,
+            ObjType::Mixtext,
+            ObjType::Prism2,
+        ] {
+            assert!(t.sees_instance_transform(), "{t}");
+        }
+        for t in [
+            ObjType::Plastic,
+            ObjType::Mist,
+            ObjType::Mirror,
+            ObjType::Alias,
+        ] {
+            assert!(!t.sees_instance_transform(), "{t}");
+        }
     }
 }

@@ -9,7 +9,7 @@
 use crate::datafile::DataArray;
 use crate::geometry::FTINY;
 use crate::material::{is_flat_hit, modifier_of, texture_facing, Modifier};
-use crate::patterns::{build_ctx, FuncCtx, FuncEnv};
+use crate::patterns::{build_ctx, FuncCtx, FuncEnv, FuncXf};
 use crate::ray::{bright, rtype, Color, Ray};
 use crate::renderer::Tracer;
 use crate::scene_input::Primitive;
@@ -195,7 +195,7 @@ impl BrdfDat {
 #[allow(clippy::too_many_arguments)]
 fn dirbrdf(
     nd: &BrdfDat,
-    ctx: &FuncCtx,
+    fxf: &FuncXf,
     ev: &RefCell<Evaluator>,
     ldir: DVec3,
     omega: f64,
@@ -210,7 +210,7 @@ fn dirbrdf(
     if !spec {
         return cval;
     }
-    let l = ctx.xf.dir(ldir);
+    let l = fxf.dir(ldir);
     let Some(mut ctmp) = brdf(&mut ev.borrow_mut(), &[l.x, l.y, l.z, omega]) else {
         return cval;
     };
@@ -357,11 +357,10 @@ impl Modifier for BrtdFunc {
             r.rcol += ctmp;
         }
         if hasrefl || hastrans || self.brtd_direct {
+            let fxf = self.ctx.func_xf_at(t, r);
             self.ctx.with_spare_context(t, r, brdf, |t, r, ev| {
                 t.direct(r, &|l, om| {
-                    dirbrdf(&nd, &self.ctx, ev, l, om, false, false, |e, a| {
-                        self.brtd(e, a)
-                    })
+                    dirbrdf(&nd, &fxf, ev, l, om, false, false, |e, a| self.brtd(e, a))
                 });
             });
         }
@@ -427,11 +426,12 @@ impl Modifier for FuncMat {
             t.mult_ambient(&mut ctmp, r, -pnorm);
             r.rcol += ctmp;
         }
+        let fxf = self.ctx.func_xf_at(t, r);
         self.ctx
             .with_spare_context(t, r, Some((pnorm, pdot, mcolor)), |t, r, ev| {
                 t.direct(r, &|l, om| {
                     let (cr, ct) = (self.kind == FuncKind::Metal, self.kind == FuncKind::Trans);
-                    dirbrdf(&nd, &self.ctx, ev, l, om, cr, ct, |e, a| self.brdf(e, a))
+                    dirbrdf(&nd, &fxf, ev, l, om, cr, ct, |e, a| self.brdf(e, a))
                 });
             });
         true

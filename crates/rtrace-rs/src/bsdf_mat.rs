@@ -541,11 +541,17 @@ impl Modifier for BsdfMat {
         rdiff *= r.pcol;
         tdiff *= r.pcol;
         let off = usize::from(hasthick);
-        let up = self
-            .ctx
-            .fwd
-            .vector(DVec3::new(ev[off], ev[off + 1], ev[off + 2]));
-        thick *= self.ctx.fwd.sca;
+        // m_bsdf.c: the up vector and thickness to world coordinates through the
+        // modifier's forward transform, then the instance's
+        let mut up = DVec3::new(ev[off], ev[off + 1], ev[off + 2]);
+        if self.ctx.own_xf {
+            up = self.ctx.fwd.vector(up);
+            thick *= self.ctx.fwd.sca;
+        }
+        if let Some(x) = crate::patterns::hit_xf(t, r) {
+            up = x.fwd().vector(up);
+            thick *= x.fwd().scale;
+        }
         let (pnorm, _) = r.perturbed_normal();
         // the frame (bsdf.c SDcompXform): z the normal, x = up x z, y = z x x
         let z = pnorm.normalize_or_zero();

@@ -219,7 +219,8 @@ impl Modifier for TexData {
             Some(disp)
         });
         if let Some(Some(disp)) = d {
-            r.pert += self.ctx.displacement(DVec3::from_array(disp));
+            let rox = crate::patterns::hit_xf(t, r);
+            r.pert += self.ctx.displacement(DVec3::from_array(disp), rox.as_ref());
         }
         false
     }

@@ -82,6 +82,36 @@ impl InstanceXf {
     }
 }
 
+/// The instance transform of a hit (Radiance's r->rox, a FULLXF): the transform of the
+/// one void-modifier instance it was placed by, or the composition of nested ones.
+// (a value on the stack for one evaluation: boxing the nested case would allocate)
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone)]
+pub enum RoxXf<'a> {
+    Placed(&'a InstanceXf),
+    Nested { fwd: Transform, bwd: Transform },
+}
+
+impl RoxXf<'_> {
+    /// Object to world (r->rox->f).
+    #[inline]
+    pub fn fwd(&self) -> &Transform {
+        match self {
+            RoxXf::Placed(x) => &x.fwd,
+            RoxXf::Nested { fwd, .. } => fwd,
+        }
+    }
+
+    /// World to object (r->rox->b).
+    #[inline]
+    pub fn bwd(&self) -> &Transform {
+        match self {
+            RoxXf::Placed(x) => &x.bwd,
+            RoxXf::Nested { bwd, .. } => bwd,
+        }
+    }
+}
+
 /// Radiance normalize() (fvect.c), including its first-order shortcut near unit length;
 /// returns the vector and its old length.
 #[inline]

@@ -7,6 +7,7 @@
 //! variable `RTRACE_RS_NO_NATIVE_SKY=1` turns that off (for comparisons).
 
 use crate::datafile::DataArray;
+use crate::instance::RoxXf;
 use crate::material::Modifier;
 use crate::ray::{Color, Ray};
 use crate::renderer::Tracer;
@@ -398,13 +399,51 @@ pub struct FuncCtx {
     pub xf: FuncXf,
     /// From function space (Radiance's fxp), for texture displacements.
     pub fwd: FuncXf,
+    /// Whether the modifier has transform arguments (getfunc()'s bxp != &unitxf).
+    pub own_xf: bool,
     pub rargs: Vec<f64>,
 }
 
+/// The instance transform of the hit of `r` (Radiance's r->rox), if any.
+#[inline]
+pub fn hit_xf<'r>(t: &Tracer<'r>, r: &Ray) -> Option<RoxXf<'r>> {
+    if r.rox == 0 {
+        return None;
+    }
+    t.ren.scene.ray_xf(r.rox)
+}
+
 impl FuncCtx {
-    /// Set the ray context of `r` (func.c setfunc/chanvalue) in `ev`.
-    pub fn set_ray(&self, ev: &mut Evaluator, slots: &[Slot], r: &Ray) {
-        let xf = &self.xf;
+    /// Radiance setfunc()'s funcxf for a hit placed with instance transform `rox`: the
+    /// instance's backward transform, then the modifier's own.
+    #[inline]
+    pub fn func_xf(&self, rox: Option<&RoxXf>) -> FuncXf {
+        let Some(x) = rox else {
+            return self.xf;
+        };
+        let b = x.bwd();
+        if self.own_xf {
+            FuncXf {
+                mat: rad_parse::transform::mult_mat4(&b.mat, &self.xf.mat),
+                sca: b.scale * self.xf.sca,
+            }
+        } else {
+            FuncXf {
+                mat: b.mat,
+                sca: b.scale,
+            }
+        }
+    }
+
+    /// [`FuncCtx::func_xf`] for the hit of `r`.
+    #[inline]
+    pub fn func_xf_at(&self, t: &Tracer, r: &Ray) -> FuncXf {
+        self.func_xf(hit_xf(t, r).as_ref())
+    }
+
+    /// Set the ray context of `r` (func.c setfunc/chanvalue) in `ev`, in the function
+    /// space of `xf` (from [`FuncCtx::func_xf`]).
+    pub fn set_ray(&self, ev: &mut Evaluator, slots: &[Slot], r: &Ray, xf: &FuncXf) {
         let d = xf.dir(r.dir);
         let n = xf.dir(r.ron);
         let p = if r.rot >= crate::geometry::FHUGE * 0.99 {
@@ -452,14 +491,12 @@ impl FuncCtx {
     /// Set m_brdf.c's setbrdfunc() variables: the perturbed normal, its dot product and
     /// the material colour.
     pub fn set_brdf_vars(
-        &self,
         ev: &mut Evaluator,
         slots: &[Slot],
-        pnorm: DVec3,
-        pdot: f64,
-        mcolor: Color,
+        xf: &FuncXf,
+        (pnorm, pdot, mcolor): (DVec3, f64, Color),
     ) {
-        let n = self.xf.dir(pnorm);
+        let n = xf.dir(pnorm);
         let vals = [
             n.x,
             n.y,
@@ -478,10 +515,11 @@ impl FuncCtx {
     /// evaluation error (Radiance's "compute error" warning: the modifier does nothing).
     pub fn eval_all(&self, t: &mut Tracer, r: &Ray, out: &mut [f64]) -> bool {
         let (slots, _) = t.expr.slots();
+        let xf = self.func_xf_at(t, r);
         let Some(ev) = t.expr.ev.as_mut() else {
             return false;
         };
-        self.set_ray(ev, slots, r);
+        self.set_ray(ev, slots, r, &xf);
         for (o, &e) in out.iter_mut().zip(&self.exprs) {
             match ev.eval_expr(e) {
                 Ok(v) => *o = v,
@@ -501,10 +539,11 @@ impl FuncCtx {
         f: impl FnOnce(&mut Evaluator) -> R,
     ) -> Option<R> {
         let (slots, bslots) = t.expr.slots();
+        let xf = self.func_xf_at(t, r);
         let ev = t.expr.ev.as_mut()?;
-        self.set_ray(ev, slots, r);
-        if let Some((n, d, c)) = brdf {
-            self.set_brdf_vars(ev, bslots, n, d, c);
+        self.set_ray(ev, slots, r, &xf);
+        if let Some(b) = brdf {
+            Self::set_brdf_vars(ev, bslots, &xf, b);
         }
         Some(f(ev))
     }
@@ -519,10 +558,11 @@ impl FuncCtx {
         f: impl FnOnce(&mut Tracer<'r>, &mut Ray, &std::cell::RefCell<Evaluator<'r>>) -> R,
     ) -> Option<R> {
         let (slots, bslots) = t.expr.slots();
+        let xf = self.func_xf_at(t, r);
         let mut ev = t.expr.take_spare()?;
-        self.set_ray(&mut ev, slots, r);
-        if let Some((n, d, c)) = brdf {
-            self.set_brdf_vars(&mut ev, bslots, n, d, c);
+        self.set_ray(&mut ev, slots, r, &xf);
+        if let Some(b) = brdf {
+            Self::set_brdf_vars(&mut ev, bslots, &xf, b);
         }
         let cell = std::cell::RefCell::new(ev);
         let out = f(t, r, &cell);
@@ -531,9 +571,21 @@ impl FuncCtx {
     }
 
     /// The displacement `disp` (function space) as a world-space normal perturbation
-    /// (t_func.c: the forward transform, divided by its scale).
-    pub fn displacement(&self, disp: DVec3) -> DVec3 {
-        self.fwd.vector(disp) / self.fwd.sca
+    /// (t_func.c, t_data.c: the modifier's forward transform, then the instance's, times
+    /// the inverse of their scales).
+    pub fn displacement(&self, disp: DVec3, rox: Option<&RoxXf>) -> DVec3 {
+        let d = if self.own_xf {
+            self.fwd.vector(disp)
+        } else {
+            disp
+        };
+        match rox {
+            Some(x) => {
+                let f = x.fwd();
+                f.vector(d) * (1.0 / (self.fwd.sca * f.scale))
+            }
+            None => d * (1.0 / self.fwd.sca),
+        }
     }
 }
 
@@ -587,6 +639,7 @@ pub fn build_ctx(
         funcs: fids,
         xf,
         fwd,
+        own_xf: !xargs.is_empty(),
         rargs: p.rargs.clone(),
     })
 }
@@ -623,8 +676,8 @@ struct BrightFunc(FuncCtx);
 /// missing or broken skybright.cal fails as in Radiance.
 struct NativeSkyFunc {
     sky: SkyFunction,
-    /// The modifier's inverse transform (Dx Dy Dz of the .cal path).
-    xf: FuncXf,
+    /// The modifier's context, for its transform (Dx Dy Dz of the .cal path).
+    ctx: FuncCtx,
 }
 /// colorfunc: multiplies the pattern colour by three expressions.
 struct ColorFunc(FuncCtx);
@@ -654,7 +707,7 @@ pub fn build(
                 .and_then(|s| SkyFunction::for_brightfunc(s, &p.rargs))
                 .and_then(Result::ok);
             match native {
-                Some(sky) => Box::new(NativeSkyFunc { sky, xf: f.xf }) as Box<dyn Modifier>,
+                Some(sky) => Box::new(NativeSkyFunc { sky, ctx: f }) as Box<dyn Modifier>,
                 None => Box::new(BrightFunc(f)) as Box<dyn Modifier>,
             }
         }),
@@ -699,8 +752,8 @@ impl Modifier for BrightFunc {
 }
 
 impl Modifier for NativeSkyFunc {
-    fn shade(&self, _t: &mut Tracer, _this: i32, r: &mut Ray) -> bool {
-        r.pcol *= self.sky.brightness(self.xf.dir(r.dir));
+    fn shade(&self, t: &mut Tracer, _this: i32, r: &mut Ray) -> bool {
+        r.pcol *= self.sky.brightness(self.ctx.func_xf_at(t, r).dir(r.dir));
         false
     }
     fn is_material(&self) -> bool {
@@ -725,7 +778,9 @@ impl Modifier for TexFunc {
     fn shade(&self, t: &mut Tracer, _this: i32, r: &mut Ray) -> bool {
         let mut c = [0.0; 3];
         if self.0.eval_all(t, r, &mut c) {
-            r.pert += self.0.displacement(DVec3::from_array(c));
+            r.pert += self
+                .0
+                .displacement(DVec3::from_array(c), hit_xf(t, r).as_ref());
         }
         false
     }

@@ -63,10 +63,15 @@ impl Director {
             }
             Some(v)
         })??;
-        Some((
-            out[0],
-            self.ctx.fwd.vector(DVec3::new(out[1], out[2], out[3])),
-        ))
+        // m_direct.c: the modifier's forward transform, then the instance's
+        let mut dir = DVec3::new(out[1], out[2], out[3]);
+        if self.ctx.own_xf {
+            dir = self.ctx.fwd.vector(dir);
+        }
+        if let Some(x) = crate::patterns::hit_xf(t, r) {
+            dir = x.fwd().vector(dir);
+        }
+        Some((out[0], dir))
     }
 
     /// Radiance redirect(): the `n`th redirection of `r` as a transmitted child ray.
@@ -81,7 +86,7 @@ impl Director {
             } else {
                 (sp.sloc - r.rop).normalize_or_zero()
             };
-            self.ctx.xf.dir(d)
+            self.ctx.func_xf_at(t, r).dir(d)
         } else {
             DVec3::ZERO
         };
@@ -92,7 +97,6 @@ impl Director {
         let Ok(mut nr) = t.spawn(r, rtype::TRANS, Some(Color::splat(coef))) else {
             return;
         };
-        // instances are not transformed here (Radiance's r->rox), see the report
         let len = dir.length();
         if len == 0.0 || !len.is_finite() {
             return;

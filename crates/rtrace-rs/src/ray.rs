@@ -185,6 +185,10 @@ pub struct Ray {
     /// Returned unmirrored ray length.
     pub rxt: f64,
     pub ro: HitObj,
+    /// The instance transform the hit was placed with (Radiance's r->rox): a placement
+    /// number of [`crate::scene::Scene::ray_xf`], 0 for none. Set by the intersection,
+    /// read by the patterns, textures and materials that see it.
+    pub rox: u32,
     /// Source aimed for (-1 none).
     pub rsrc: i32,
     pub rweight: f64,
@@ -224,10 +228,12 @@ pub struct Ray {
 
 impl Ray {
     /// Record a surface hit: object, distance, point, normal and the cosine term `rod`,
-    /// the five fields Radiance's intersection routines set together.
+    /// the five fields Radiance's intersection routines set together, and no instance
+    /// transform (o_face, o_sphere and o_cone clear r->rox; instances set theirs after).
     #[inline]
     pub fn record_hit(&mut self, obj: u32, t: f64, point: DVec3, normal: DVec3, rod: f64) {
         self.ro = HitObj::Obj(obj);
+        self.rox = 0;
         self.rot = t;
         self.rop = point;
         self.ron = normal;
@@ -256,6 +262,7 @@ impl Ray {
             rmt: FHUGE,
             rxt: FHUGE,
             ro: HitObj::None,
+            rox: 0,
             rsrc: -1,
             rweight: 1.0,
             rcoef: Color::ONE,
@@ -287,6 +294,7 @@ impl Ray {
     pub fn clear(&mut self) {
         self.newcset = self.clipset;
         self.ro = HitObj::None;
+        self.rox = 0;
         self.rot = FHUGE;
         self.rmt = FHUGE;
         self.rxt = FHUGE;
@@ -339,6 +347,7 @@ impl Ray {
             rmt: _,
             rxt: _,
             ro: _,
+            rox: _,
             rsrc,
             rweight,
             rcoef: _,

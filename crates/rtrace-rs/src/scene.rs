@@ -3,9 +3,14 @@
 //! surfaces, one per `instance` octree and one per `mesh` file, entered through the
 //! instance's transform (Radiance o_instance/o_mesh). `Scene::intersect` is Radiance's
 //! localhit(), including rayreject()'s rule for coincident surfaces.
+//!
+//! An octree or mesh file is loaded once, its objects and modifiers shared by every
+//! placement, as in Radiance: a hit through void-modifier instances carries their
+//! transform (r->rox) as a placement number ([`Ray::rox`]), which the patterns, textures
+//! and materials that see it turn back into the transform ([`Scene::ray_xf`]).
 
 use crate::geometry::{Cone, ConeKind, ConeProblem, Face, FaceWarning, Sphere, FHUGE, FTINY};
-use crate::instance::{padded_aabb, rad_normalize, InstanceXf, MeshGeom};
+use crate::instance::{padded_aabb, rad_normalize, InstanceXf, MeshGeom, RoxXf};
 use crate::material::{self, Modifier};
 use crate::ray::{HitObj, Ray};
 use crate::scene_input::{Location, Primitive};
@@ -116,6 +121,11 @@ pub struct Instance {
     pub obj: u32,
     pub xf: InstanceXf,
     pub target: InstTarget,
+    /// The first placement number of hits through this instance in the numbering of the
+    /// group it belongs to (see [`Group`]); 0 where its hits carry no
+    /// transform: an instance with a modifier of its own (o_instance clears r->rox), or
+    /// one whose target has nothing that sees a transform.
+    pub rox_base: u32,
 }
 
 /// A loaded mesh file: geometry (shared, possibly from a cache) and the objects made for it.
@@ -124,9 +134,18 @@ pub struct MeshEntry {
     /// Object index of the mesh's first material and of its first pseudo object.
     pub mat0: i32,
     pub pseudo0: i32,
+    /// Whether one of its materials sees the instance transform.
+    sees_rox: bool,
 }
 
 /// A set of surfaces under one BVH: the scene, or an instanced octree's scene.
+///
+/// Placement numbers: a hit inside the group carries 0 (no transform) or the number of
+/// the chain of void-modifier instances, innermost first, it was placed through. The
+/// group's own instances whose targets see a transform each take a run of numbers: the
+/// first for a hit of the target itself, the next ones for the target's own placement
+/// numbers, shifted. A hit found through an instance thus only adds the instance's base
+/// (o_instance composing r->rox with its own transform, done as a sum of integers).
 #[derive(Default)]
 pub struct Group {
     /// BVH primitive codes in leaf order: object index, or `INST_BIT | instance index`.
@@ -134,6 +153,19 @@ pub struct Group {
     bvh: CwBvh,
     pub lo: DVec3,
     pub hi: DVec3,
+    rox: Placements,
+}
+
+/// The placement numbers of a group's hits (see [`Group`]).
+#[derive(Default)]
+struct Placements {
+    /// (base, instance) of the instances that pass a transform, by increasing base.
+    table: Vec<(u32, u32)>,
+    /// Numbers in use, 0 included.
+    count: u32,
+    /// Whether a hit inside may see a transform: a modifier of the group's own sees one,
+    /// or an instance in it passes one.
+    sees_rox: bool,
 }
 
 /// Code of a BVH primitive that is an instance.
@@ -187,34 +219,6 @@ pub fn load_mesh_file(file: &str) -> Result<Arc<MeshGeom>, String> {
     Ok(Arc::new(MeshGeom::from_rtm(file, m)))
 }
 
-/// Modifier types whose string arguments end with a transform of their function context
-/// (Radiance getfunc() users), which an instance's transform extends.
-const TAKES_TRANSFORM: &[&str] = &[
-    "texfunc",
-    "texdata",
-    "brightfunc",
-    "colorfunc",
-    "brightdata",
-    "colordata",
-    "colorpict",
-    "mixfunc",
-    "mixdata",
-    "mixpict",
-    "plastic2",
-    "metal2",
-    "trans2",
-    "ashik2",
-    "BRTDfunc",
-    "plasfunc",
-    "metfunc",
-    "transfunc",
-    "plasdata",
-    "metdata",
-    "transdata",
-    "prism1",
-    "prism2",
-];
-
 struct Builder<'a> {
     objects: Vec<Object>,
     warnings: Vec<String>,
@@ -226,60 +230,18 @@ struct Builder<'a> {
     mesh_ids: HashMap<String, u32>,
     groups: Vec<Group>,
     group_ids: HashMap<String, u32>,
-    /// Octree files with modifiers that take a transform.
-    group_needs_xf: std::collections::HashSet<String>,
     /// Octree files being loaded (instance recursion check).
     loading: Vec<String>,
-    /// The transform the modifiers being added see their objects through (Radiance
-    /// r->rox): the composed transform of every void-modifier instance level above them,
-    /// innermost first, as transform arguments (empty at the top level).
-    mod_xf: Vec<String>,
     load_mesh: &'a MeshLoader<'a>,
-    /// Octree files read so far, parsed once however often they are placed.
-    parsed: HashMap<String, Arc<Vec<Arc<Primitive>>>>,
-    /// The first load of each octree file: (its first object, its object count, its
-    /// group), so that a second load for another transform, whose objects are the same
-    /// in the same order, reuses the BVH with the object numbers shifted.
-    first_load: HashMap<String, (usize, usize, u32)>,
 }
 
-/// Text patterns: no transform arguments of their own, but Radiance's do_text() takes the
-/// point through the instance transform (r->rox) all the same.
-const TEXT_KINDS: &[&str] = &["brighttext", "colortext", "mixtext"];
+/// How deep octree instances may nest (Radiance has no limit but its stack; a file
+/// that places itself is caught by name first).
+const MAX_OCTREE_NESTING: usize = 17;
 
-/// Whether a modifier type sees its object through an instance transform.
+/// Whether a modifier type sees the transform of the instances its object was placed by.
 fn sees_instance_xf(kind: &str) -> bool {
-    TAKES_TRANSFORM.contains(&kind) || TEXT_KINDS.contains(&kind)
-}
-
-/// Append transform `then` (arguments) to transform arguments `args`, so that `args` is
-/// applied first. `-i 1` between them closes any `-i` group of `args` (Radiance xf()
-/// repeats the steps since the last `-i`), so the two compose as written.
-fn then_xf(args: &mut Vec<String>, then: &[String]) {
-    if then.is_empty() {
-        return;
-    }
-    if !args.is_empty() {
-        args.extend(["-i".to_string(), "1".to_string()]);
-    }
-    args.extend(then.iter().cloned());
-}
-
-/// Build a modifier; `mod_xf` is the instance transform of [`Builder::mod_xf`], which
-/// the caller has already appended to the arguments of the TAKES_TRANSFORM types and
-/// which the text patterns get here.
-fn build_modifier(
-    p: &Primitive,
-    lookup: &dyn Fn(&str) -> Option<i32>,
-    funcs: &mut crate::patterns::FuncEnv,
-    mod_xf: &[String],
-) -> Result<Box<dyn Modifier>, String> {
-    if !mod_xf.is_empty() {
-        if let Some(m) = crate::text::build_placed(p, lookup, mod_xf) {
-            return m;
-        }
-    }
-    material::build(p, lookup, funcs)
+    rad_parse::ObjType::from_name(kind).is_some_and(|t| t.sees_instance_transform())
 }
 
 impl Builder<'_> {
@@ -334,13 +296,8 @@ impl Builder<'_> {
                 let mut np = tp.clone();
                 np.name = p.name.clone();
                 let kind = ObjKind::Modifier(
-                    build_modifier(
-                        &np,
-                        &|n: &str| last_mod.get(n).copied(),
-                        &mut self.funcs,
-                        &self.mod_xf,
-                    )
-                    .map_err(|e| prim_err(p, &e))?,
+                    material::build(&np, &|n: &str| last_mod.get(n).copied(), &mut self.funcs)
+                        .map_err(|e| prim_err(p, &e))?,
                 );
                 self.objects.push(Object {
                     name: p.name.clone(),
@@ -465,6 +422,7 @@ impl Builder<'_> {
                         obj: idx as u32,
                         xf,
                         target: InstTarget::Mesh(u32::MAX),
+                        rox_base: 0,
                     });
                     self.pending
                         .push((inst, file.clone(), p.kind == "mesh", p.loc.clone()));
@@ -494,7 +452,7 @@ impl Builder<'_> {
                 }
                 None => {
                     let lookup = |n: &str| last_mod.get(n).copied();
-                    let m = build_modifier(p, &lookup, &mut self.funcs, &self.mod_xf)
+                    let m = material::build(p, &lookup, &mut self.funcs)
                         .map_err(|e| prim_err(p, &e))?;
                     self.objects.push(Object {
                         name: p.name.clone(),
@@ -544,74 +502,79 @@ impl Builder<'_> {
     }
 
     /// Load the targets of the instances queued since `from` (recursively for octrees).
-    /// Returns whether a void-modifier instance among them places something whose
-    /// modifiers see its transform (so the enclosing octree's scene depends on the
-    /// transform it is placed with).
-    fn load_pending(&mut self, from: usize) -> Result<bool, SceneError> {
+    fn load_pending(&mut self, from: usize) -> Result<(), SceneError> {
         let queued: Vec<_> = self.pending.drain(from..).collect();
-        let mut depends = false;
         for (inst, file, is_mesh, loc) in queued {
-            let err = |e: String| SceneError(format!("{loc}: {e}"));
-            // Radiance hands the placed modifiers the instance transform (o_mesh and
-            // o_instance set r->rox when the object's modifier is void), composed with the
-            // transforms of the instances this one sits in (o_instance multiplies
-            // rcont.rox by its own): here they get copies with the transforms appended to
-            // their own, innermost first
-            let ins = &self.instances[inst as usize];
-            let own = self.objects[ins.obj as usize].modifier == OVOID;
-            let mut args = Vec::new();
-            if own {
-                if !ins.xf.identity {
-                    args.extend(ins.xf.args.iter().cloned());
-                }
-                then_xf(&mut args, &self.mod_xf);
-            }
             // mesh file errors name the file (Radiance readmesh: "(file): what")
             let target = if is_mesh {
-                let id = self.mesh(&file, &args)?;
-                depends |= own
-                    && self.meshes[id as usize]
-                        .geom
-                        .materials
-                        .iter()
-                        .any(|m| sees_instance_xf(&m.kind));
-                InstTarget::Mesh(id)
+                InstTarget::Mesh(self.mesh(&file)?)
             } else {
-                let id = self.octree(&file, &args).map_err(|e| err(e.0))?;
-                depends |= own && self.group_needs_xf.contains(&file);
+                let id = self
+                    .octree(&file)
+                    .map_err(|e| SceneError(format!("{loc}: {}", e.0)))?;
                 InstTarget::Octree(id)
             };
             self.instances[inst as usize].target = target;
         }
-        Ok(depends)
+        Ok(())
+    }
+
+    /// Number the placements of the instances `insts` (those of one group, whose
+    /// targets are loaded) and say whether a hit in the group may see a transform, its
+    /// own objects being `objs`.
+    fn place_instances(
+        &mut self,
+        insts: std::ops::Range<usize>,
+        objs: std::ops::Range<usize>,
+    ) -> Result<Placements, SceneError> {
+        let mut placements = Vec::new();
+        let mut next: u32 = 1;
+        for i in insts {
+            let ins = &self.instances[i];
+            if self.objects[ins.obj as usize].modifier != OVOID {
+                continue;
+            }
+            let run = match ins.target {
+                InstTarget::Mesh(m) => self.meshes[m as usize].sees_rox.then_some(1),
+                InstTarget::Octree(g) => {
+                    let g = &self.groups[g as usize].rox;
+                    g.sees_rox.then_some(g.count)
+                }
+            };
+            let Some(run) = run else {
+                continue;
+            };
+            placements.push((next, i as u32));
+            self.instances[i].rox_base = next;
+            next = next.checked_add(run).ok_or_else(|| {
+                SceneError(format!(
+                    "{}: more than {} placements of patterned objects through instances",
+                    self.objects[self.instances[i].obj as usize].loc,
+                    u32::MAX
+                ))
+            })?;
+        }
+        let sees_rox = !placements.is_empty()
+            || self.objects[objs]
+                .iter()
+                .any(|o| matches!(o.kind, ObjKind::Modifier(_)) && sees_instance_xf(&o.otype));
+        Ok(Placements {
+            table: placements,
+            count: next,
+            sees_rox,
+        })
     }
 
     /// The mesh entry of a file, loaded (materials and pseudo objects appended) once.
-    fn mesh(&mut self, file: &str, xf_args: &[String]) -> Result<u32, SceneError> {
-        let key = format!("{file}\0{}", xf_args.join(" "));
-        if let Some(&id) = self.mesh_ids.get(&key) {
+    fn mesh(&mut self, file: &str) -> Result<u32, SceneError> {
+        if let Some(&id) = self.mesh_ids.get(file) {
             return Ok(id);
         }
-        let geom = match self.meshes.iter().find(|m| m.geom.file == file) {
-            Some(m) => m.geom.clone(),
-            None => (self.load_mesh)(file).map_err(SceneError)?,
-        };
-        let mut materials = geom.materials.clone();
-        if !xf_args.is_empty() {
-            for m in &mut materials {
-                if TAKES_TRANSFORM.contains(&m.kind.as_str()) {
-                    m.sargs.extend(["-i".to_string(), "1".to_string()]);
-                    m.sargs.extend(xf_args.iter().cloned());
-                }
-            }
-        }
+        let geom = (self.load_mesh)(file).map_err(SceneError)?;
         let mat0 = self.objects.len() as i32;
         let mut names = HashMap::new();
-        let outer = std::mem::replace(&mut self.mod_xf, xf_args.to_vec());
-        let materials: Vec<&Primitive> = materials.iter().collect();
-        let listed = self.add_prims(&materials, &mut names);
-        self.mod_xf = outer;
-        let listed = listed?;
+        let materials: Vec<&Primitive> = geom.materials.iter().collect();
+        let listed = self.add_prims(&materials, &mut names)?;
         if let Some(&s) = listed.first() {
             let o = &self.objects[s as usize];
             return Err(SceneError(format!(
@@ -620,6 +583,9 @@ impl Builder<'_> {
             )));
         }
         let nmats = self.objects.len() as i32 - mat0;
+        let sees_rox = self.objects[mat0 as usize..]
+            .iter()
+            .any(|o| sees_instance_xf(&o.otype));
         let pseudo0 = self.objects.len() as i32;
         for k in 0..nmats {
             self.objects.push(Object {
@@ -641,114 +607,50 @@ impl Builder<'_> {
             geom,
             mat0,
             pseudo0,
+            sees_rox,
         });
-        self.mesh_ids.insert(key, id);
+        self.mesh_ids.insert(file.to_string(), id);
         Ok(id)
     }
 
-    /// The group of an octree file (ours, or the reference oconv's), loaded once.
-    /// `xf_args`: the transform of a void-modifier instance (composed with those of the
-    /// void instances it sits in), which Radiance hands the octree's modifiers for their
-    /// patterns (o_instance sets r->rox); the octree's scene is loaded once more for such
-    /// a transform only if its modifiers, or those of what it places in turn, see one.
-    fn octree(&mut self, file: &str, xf_args: &[String]) -> Result<u32, SceneError> {
-        let key = format!("{file}\0{}", xf_args.join(" "));
-        if let Some(&id) = self.group_ids.get(&key).or_else(|| {
-            self.group_ids
-                .get(&format!("{file}\0"))
-                .filter(|_| !self.group_needs_xf.contains(file))
-        }) {
+    /// The group of an octree file (ours, or the reference oconv's), loaded once however
+    /// often and with whatever transforms it is placed (Radiance getinstance()).
+    fn octree(&mut self, file: &str) -> Result<u32, SceneError> {
+        if let Some(&id) = self.group_ids.get(file) {
             return Ok(id);
         }
-        if self.loading.iter().any(|f| f == file) || self.loading.len() > 16 {
+        if self.loading.iter().any(|f| f == file) || self.loading.len() >= MAX_OCTREE_NESTING {
             return Err(SceneError(format!("{file}: instance recursion")));
         }
-        let parsed = match self.parsed.get(file) {
-            Some(p) => p.clone(),
-            None => {
-                let path = find_scene_file(file)
-                    .ok_or_else(|| SceneError(format!("cannot find octree file \"{file}\"")))?;
-                let (prims, _) = crate::scene_input::load_scene_arg(&path)
-                    .map_err(|e| SceneError(e.to_string()))?;
-                let prims = Arc::new(prims.into_iter().map(Arc::new).collect::<Vec<_>>());
-                self.parsed.insert(file.to_string(), prims.clone());
-                prims
-            }
-        };
-        let takes = parsed.iter().any(|p| sees_instance_xf(&p.kind));
-        let placed: Vec<Arc<Primitive>>;
-        let prims: &[Arc<Primitive>] = if xf_args.is_empty() {
-            &parsed
-        } else {
-            // copies of the modifiers that take the transform; the rest shared
-            placed = parsed
-                .iter()
-                .map(|p| {
-                    if TAKES_TRANSFORM.contains(&p.kind.as_str()) {
-                        let mut c = Primitive::clone(p);
-                        c.sargs.extend(["-i".to_string(), "1".to_string()]);
-                        c.sargs.extend(xf_args.iter().cloned());
-                        Arc::new(c)
-                    } else {
-                        p.clone()
-                    }
-                })
-                .collect();
-            &placed
-        };
+        let path = find_scene_file(file)
+            .ok_or_else(|| SceneError(format!("cannot find octree file \"{file}\"")))?;
+        let (prims, _) =
+            crate::scene_input::load_scene_arg(&path).map_err(|e| SceneError(e.to_string()))?;
         self.loading.push(file.to_string());
         let first = self.objects.len();
+        let ninst = self.instances.len();
         let npend = self.pending.len();
         let mut names = HashMap::new();
-        let outer = std::mem::replace(&mut self.mod_xf, xf_args.to_vec());
         self.objects.reserve(prims.len());
-        let loaded = self
-            .add_prims(prims, &mut names)
-            .and_then(|s| self.resolve_materials(first).map(|_| s))
-            .and_then(|s| self.load_pending(npend).map(|nested| (s, nested)));
-        self.mod_xf = outer;
-        let (surfaces, nested) = loaded?;
+        // shared, not copied, by the modifiers that keep their primitive
+        let prims: Vec<Arc<Primitive>> = prims.into_iter().map(Arc::new).collect();
+        let surfaces = self.add_prims(&prims, &mut names)?;
+        self.resolve_materials(first)?;
+        let (own_objs, own_insts) = (first..self.objects.len(), ninst..self.instances.len());
+        self.load_pending(npend)?;
         self.loading.pop();
-        let depends = takes || nested;
-        if depends {
-            self.group_needs_xf.insert(file.to_string());
-        }
-        let count = self.objects.len() - first;
-        let g = match self.first_load.get(file) {
-            // The same file placed again for another transform: the same surfaces in the
-            // same order (no instances among them, whose targets could differ), so the
-            // same tree over object numbers shifted by the distance between the loads.
-            Some(&(first0, count0, gid))
-                if count == count0
-                    && self.groups[gid as usize]
-                        .prims
-                        .iter()
-                        .all(|&c| c & INST_BIT == 0) =>
-            {
-                let g0 = &self.groups[gid as usize];
-                let shift = (first - first0) as u32;
-                Group {
-                    prims: g0.prims.iter().map(|&c| c + shift).collect(),
-                    bvh: g0.bvh.clone(),
-                    lo: g0.lo,
-                    hi: g0.hi,
-                }
-            }
-            _ => build_group(
-                &self.objects,
-                &self.instances,
-                &self.meshes,
-                &self.groups,
-                &surfaces,
-            ),
-        };
+        let rox = self.place_instances(own_insts, own_objs)?;
+        let mut g = build_group(
+            &self.objects,
+            &self.instances,
+            &self.meshes,
+            &self.groups,
+            &surfaces,
+        );
+        g.rox = rox;
         let id = self.groups.len() as u32;
-        self.first_load
-            .entry(file.to_string())
-            .or_insert((first, count, id));
         self.groups.push(g);
-        let key = if depends { key } else { format!("{file}\0") };
-        self.group_ids.insert(key, id);
+        self.group_ids.insert(file.to_string(), id);
         Ok(id)
     }
 }
@@ -833,7 +735,13 @@ fn build_group(
         .iter()
         .map(|&i| codes[i as usize])
         .collect();
-    Group { prims, bvh, lo, hi }
+    Group {
+        prims,
+        bvh,
+        lo,
+        hi,
+        ..Group::default()
+    }
 }
 
 impl Scene {
@@ -857,12 +765,8 @@ impl Scene {
             mesh_ids: HashMap::new(),
             groups: Vec::new(),
             group_ids: HashMap::new(),
-            group_needs_xf: std::collections::HashSet::new(),
             loading: Vec::new(),
-            mod_xf: Vec::new(),
             load_mesh,
-            parsed: HashMap::new(),
-            first_load: HashMap::new(),
         };
         let mut names = HashMap::new();
         let prims: Vec<&Primitive> = prims.iter().collect();
@@ -872,8 +776,11 @@ impl Scene {
         // objects numbered after it (and never light sources: marksources() only looks at
         // the scene's own objects)
         let nscene = b.objects.len();
+        let ninst = b.instances.len();
         b.load_pending(0)?;
-        let top = build_group(&b.objects, &b.instances, &b.meshes, &b.groups, &surfaces);
+        let rox = b.place_instances(0..ninst, 0..nscene)?;
+        let mut top = build_group(&b.objects, &b.instances, &b.meshes, &b.groups, &surfaces);
+        top.rox = rox;
         let bbox = if top.prims.is_empty() {
             (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY))
         } else {
@@ -891,12 +798,47 @@ impl Scene {
             bbox,
             funcs: b.funcs,
         };
-        let loaded = scene.objects.split_off(nscene);
-        let sources = source::mark_sources(&scene);
-        scene.objects.extend(loaded);
-        scene.sources = sources?;
+        scene.sources = source::mark_sources(&scene)?;
         Ok(scene)
     }
+    /// The instance transform of a hit with placement number `rox` (Radiance's r->rox),
+    /// None for none: one instance's own, or for instances inside instanced octrees the
+    /// composition o_instance makes, the innermost first, in the same order of products.
+    pub fn ray_xf(&self, rox: u32) -> Option<RoxXf<'_>> {
+        if rox == 0 {
+            return None;
+        }
+        let mut path = [0u32; MAX_OCTREE_NESTING + 1];
+        let mut n = 0;
+        let (mut g, mut k) = (&self.top, rox);
+        loop {
+            let table = &g.rox.table;
+            let j = table.partition_point(|&(b, _)| b <= k).checked_sub(1)?;
+            let (base, inst) = table[j];
+            *path.get_mut(n)? = inst;
+            n += 1;
+            k -= base;
+            if k == 0 {
+                break;
+            }
+            match self.instances[inst as usize].target {
+                InstTarget::Octree(h) => g = &self.groups[h as usize],
+                InstTarget::Mesh(_) => return None,
+            }
+        }
+        let xf = |i: u32| &self.instances[i as usize].xf;
+        if n == 1 {
+            return Some(RoxXf::Placed(xf(path[0])));
+        }
+        let inner = xf(path[n - 1]);
+        let (mut fwd, mut bwd) = (inner.fwd, inner.bwd);
+        for &i in path[..n - 1].iter().rev() {
+            fwd = fwd.then(&xf(i).fwd);
+            bwd = xf(i).bwd.then(&bwd);
+        }
+        Some(RoxXf::Nested { fwd, bwd })
+    }
+
     /// The modifier of object `o` as a trait object, if it is one.
     pub fn modifier(&self, o: i32) -> Option<&dyn Modifier> {
         if o < 0 {
@@ -1065,12 +1007,17 @@ impl Scene {
                 let (nrm, vn, uv) = g.hit_attributes(h.tri as usize, lrop);
                 let (ron, _) = rad_normalize(ins.xf.vector(nrm));
                 let tm = g.tri_mat[h.tri as usize];
-                let obj = if self.objects[ins.obj as usize].modifier == OVOID && tm >= 0 {
+                let own = self.objects[ins.obj as usize].modifier == OVOID && tm >= 0;
+                let obj = if own {
                     (me.pseudo0 + tm as i32) as u32
                 } else {
                     ins.obj
                 };
+                // o_mesh sets r->rox for a hit on the mesh's own material and otherwise
+                // leaves it as an earlier hit of the same ray had set it
+                let rox = if own { ins.rox_base } else { r.rox };
                 r.record_hit(obj, t, ins.xf.point(lrop), ron, -r.dir.dot(ron));
+                r.rox = rox;
                 r.pert = match vn {
                     Some(n) => {
                         let (p, len) = rad_normalize(ins.xf.vector(n));
@@ -1100,11 +1047,8 @@ impl Scene {
                 let HitObj::Obj(inner) = rc.ro else {
                     return false;
                 };
-                let obj = if self.objects[ins.obj as usize].modifier != OVOID {
-                    ins.obj
-                } else {
-                    inner
-                };
+                let own = self.objects[ins.obj as usize].modifier == OVOID;
+                let obj = if own { inner } else { ins.obj };
                 let d = 1.0 / fsca;
                 r.record_hit(
                     obj,
@@ -1113,6 +1057,11 @@ impl Scene {
                     ins.xf.vector(rc.ron) * d,
                     rc.rod,
                 );
+                // o_instance: the inner hit's transform followed by this instance's (a
+                // modifier of its own clears it)
+                if own && ins.rox_base != 0 {
+                    r.rox = ins.rox_base + rc.rox;
+                }
                 r.pert = ins.xf.vector(rc.pert) * d;
                 r.uv = rc.uv;
                 true
@@ -1195,33 +1144,76 @@ mod tests {
         s.split_whitespace().map(String::from).collect()
     }
 
+    /// The scene of `top` with the files `files` (name, text) in a fresh directory, whose
+    /// path replaces `DIR` in all of them.
+    fn scene_in_dir(tag: &str, files: &[(&str, &str)], top: &str) -> Scene {
+        let dir =
+            std::env::temp_dir().join(format!("rtrace-rs-scene-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let d = dir.to_str().unwrap();
+        for (name, text) in files {
+            std::fs::write(dir.join(name), text.replace("DIR", d)).unwrap();
+        }
+        let top = top.replace("DIR", d);
+        let prims = rad_parse::parse_str(&top, "top.rad").unwrap();
+        let scene = Scene::build(&prims).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        scene
+    }
+
     #[test]
-    fn appended_transforms_compose_as_instance_levels_do() {
-        // an inner transform ending in an -i group, then an outer one: the arguments
-        // joined by then_xf must give Radiance's multmat4(inner, outer) (o_instance)
-        let (inner, outer) = (words("-t 1 0 0 -i 3 -rz 30"), words("-s 2 -t 0 5 0"));
-        let mut joined = inner.clone();
-        then_xf(&mut joined, &outer);
-        let j = FullTransform::from_args(&joined).unwrap();
-        let (a, b) = (
+    fn nested_void_instances_share_objects_and_compose_their_transforms() {
+        // a textured square in c.rad, placed by b.rad twice (void modifier, rotated and
+        // scaled; and with a modifier of its own), b.rad placed by the scene once
+        let c = "void plastic grey 0 0 5 .5 .5 .5 0 0\n\
+                 grey texfunc wave 4 0 0 0 .\n0\n0\n\
+                 wave polygon square 0 0 12 -1 -1 0 1 -1 0 1 1 0 -1 1 0\n";
+        let b = "void instance c1 5 DIR/c.rad -rz 30 -s 2\n0\n0\n\
+                 void plastic own 0 0 5 .2 .2 .2 0 0\n\
+                 own instance c2 5 DIR/c.rad -t 0 0 -5\n0\n0\n";
+        let top = "void instance b1 7 DIR/b.rad -t 1 0 0 -rx 10\n0\n0\n";
+        let scene = scene_in_dir("nest", &[("c.rad", c), ("b.rad", b)], top);
+        // one copy of c.rad's objects for both placements: the scene's instance, b's two
+        // objects and two instances, c's three
+        assert_eq!(scene.objects.len(), 1 + 3 + 3);
+        assert_eq!(scene.groups.len(), 2);
+        // a ray down onto the square through c1 inside b1
+        let (inner, outer) = (words("-rz 30 -s 2"), words("-t 1 0 0 -rx 10"));
+        let (fi, fo) = (
             FullTransform::from_args(&inner).unwrap(),
             FullTransform::from_args(&outer).unwrap(),
         );
-        let fwd = a.forward.then(&b.forward);
-        let bwd = b.backward.then(&a.backward);
-        let p = DVec3::new(0.3, -1.2, 0.7);
-        // by hand: (0.3,-1.2,0.7) + x 1, turned 90 degrees (3 x 30), doubled, up 5 in y
-        let by_hand = DVec3::new(2.4, 7.6, 1.4);
-        for t in [&j.forward, &fwd] {
-            assert!((t.point(p) - by_hand).length() < 1e-12, "{}", t.point(p));
-        }
-        // the same scale, and the backward transforms agree (to rounding, 1e-12)
-        assert_eq!(j.forward.scale, fwd.scale);
-        assert!((j.backward.point(by_hand) - bwd.point(by_hand)).length() < 1e-12);
-        assert!((j.backward.point(by_hand) - p).length() < 1e-12);
-        // an empty side adds nothing (no -i 1 either)
-        let mut only = Vec::new();
-        then_xf(&mut only, &outer);
-        assert_eq!(only, outer);
+        let local = DVec3::new(0.3, -0.4, 0.0);
+        let world = fo.forward.point(fi.forward.point(local));
+        let dir = fo.forward.vector(fi.forward.vector(-DVec3::Z)).normalize();
+        let mut r = Ray::primary(world - dir, dir, 0.0, DVec3::ZERO, DVec3::ZERO, 0.0);
+        assert!(scene.intersect(&mut r));
+        assert_ne!(r.rox, 0);
+        let xf = scene.ray_xf(r.rox).expect("a nested placement");
+        assert!(matches!(xf, RoxXf::Nested { .. }));
+        // o_instance's product: inner forward then outer; backward the other way round
+        let (fwd, bwd) = (fi.forward.then(&fo.forward), fo.backward.then(&fi.backward));
+        assert_eq!(xf.fwd().mat, fwd.mat);
+        assert_eq!(xf.bwd().mat, bwd.mat);
+        assert_eq!(xf.fwd().scale, 2.0);
+        // the hit maps back to the square's own point (to rounding, 1e-12)
+        assert!(
+            (xf.bwd().point(r.rop) - local).length() < 1e-12,
+            "{}",
+            r.rop
+        );
+        // through c2, which has a modifier of its own: c2 passes no transform, so the
+        // hit carries b1's alone (o_instance: rcont.rox NULL, r->rox = &ins->x)
+        let below = fo.forward.point(DVec3::new(0.3, -0.4, -4.0));
+        let down = fo.forward.vector(-DVec3::Z).normalize();
+        let mut r2 = Ray::primary(below, down, 0.0, DVec3::ZERO, DVec3::ZERO, 0.0);
+        assert!(scene.intersect(&mut r2));
+        let HitObj::Obj(o) = r2.ro else {
+            panic!("no hit")
+        };
+        assert_eq!(scene.objects[o as usize].name, "c2");
+        let xf = scene.ray_xf(r2.rox).expect("b1's placement");
+        assert!(matches!(xf, RoxXf::Placed(_)));
+        assert_eq!(xf.fwd().mat, fo.forward.mat);
     }
 }

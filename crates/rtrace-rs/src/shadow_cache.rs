@@ -24,23 +24,6 @@ const SHADCACHE: usize = 20;
 const MAX2SHADE: usize = 200;
 const FTINY: f64 = 1e-6;
 
-/// Material types 6.0a counts as reliable blockers (initotypes.c T_OPAQUE).
-const OPAQUE: &[&str] = &[
-    "light",
-    "spotlight",
-    "plastic",
-    "metal",
-    "plastic2",
-    "metal2",
-    "ashik2",
-    "plasfunc",
-    "metfunc",
-    "transfunc",
-    "plasdata",
-    "metdata",
-    "transdata",
-];
-
 #[derive(Debug, Clone)]
 enum Grid {
     /// A distant source: cells on the scene cube's face the source looks at, `ax` its
@@ -277,8 +260,9 @@ impl Renderer {
                 return false;
             }
         }
+        // only materials 6.0a counts as reliable blockers (initotypes.c T_OPAQUE)
         let mat = &scene.objects[obj.material as usize].otype;
-        if !OPAQUE.contains(&mat.as_str()) {
+        if !rad_parse::ObjType::from_name(mat).is_some_and(|t| t.is_opaque()) {
             return false;
         }
         match c.cell(&scene.sources[sn], org, dir) {

@@ -110,7 +110,9 @@ fn make_spot(angle: f64, aim: DVec3) -> Result<Spot, String> {
 /// Radiance marksources(): every surface whose material is a light source, in object order.
 pub fn mark_sources(scene: &Scene) -> Result<Vec<SrcRec>, SceneError> {
     let mut out = Vec::new();
-    for (i, o) in scene.objects.iter().enumerate() {
+    // only the scene's own objects: those of meshes and instanced octrees never are
+    // sources (marksources() runs before preload)
+    for (i, o) in scene.objects[..scene.scene_objects].iter().enumerate() {
         let ObjKind::Surface(shape) = &o.kind else {
             continue;
         };

@@ -9,7 +9,6 @@ use crate::renderer::Tracer;
 use crate::scene_input::Primitive;
 use glam::DVec3;
 use rad_font::{Font, Glyph};
-use rad_parse::transform::{FullTransform, Transform};
 use std::sync::Arc;
 
 /// Read font file `name` along RAYPATH (Radiance getfont()); errors name file and line.
@@ -75,9 +74,6 @@ pub struct Text {
     spacing: Option<f64>,
     font: Arc<Font>,
     lines: Vec<TextLine>,
-    /// World to text coordinates for text placed by instances (Radiance do_text() takes
-    /// the hit point through r->rox's backward transform).
-    placement: Option<Transform>,
 }
 
 /// Build a text modifier, or None if `p` is not one.
@@ -85,30 +81,12 @@ pub fn build(
     p: &Primitive,
     lookup: &dyn Fn(&str) -> Option<i32>,
 ) -> Option<Result<Box<dyn Modifier>, String>> {
-    build_with(p, lookup, None)
-}
-
-/// [`build`] for text placed by instances: `xf_args` is the transform (as arguments) that
-/// takes the text's coordinates to the world's.
-pub fn build_placed(
-    p: &Primitive,
-    lookup: &dyn Fn(&str) -> Option<i32>,
-    xf_args: &[String],
-) -> Option<Result<Box<dyn Modifier>, String>> {
-    if !matches!(p.kind.as_str(), "brighttext" | "colortext" | "mixtext") {
-        return None;
-    }
-    let placement = match FullTransform::from_args(xf_args) {
-        Ok(x) => x.backward,
-        Err(_) => return Some(Err("bad instance transform".into())),
-    };
-    build_with(p, lookup, Some(placement))
+    build_with(p, lookup)
 }
 
 fn build_with(
     p: &Primitive,
     lookup: &dyn Fn(&str) -> Option<i32>,
-    placement: Option<Transform>,
 ) -> Option<Result<Box<dyn Modifier>, String>> {
     let (fndx, tndx, sndx) = match p.kind.as_str() {
         "brighttext" => (0, 1, 11),
@@ -205,7 +183,6 @@ fn build_with(
             spacing,
             font,
             lines,
-            placement,
         }))
     })())
 }
@@ -249,8 +226,9 @@ impl Text {
 
 impl Modifier for Text {
     fn shade(&self, t: &mut Tracer, _this: i32, r: &mut Ray) -> bool {
-        let p = match &self.placement {
-            Some(b) => b.point(r.rop),
+        // do_text(): the hit point through the instance's backward transform (r->rox)
+        let p = match crate::patterns::hit_xf(t, r) {
+            Some(x) => x.bwd().point(r.rop),
             None => r.rop,
         };
         let fg = self.in_text(p);
