@@ -24,6 +24,13 @@ g round-two-segments-inward file - genbox m b 1 2 3 -r .1 -i -n 2
 g round-eight-segments file - genbox m b 0.3 0.7 1.1 -r 0.05 -n 8
 g round-tiny-inward file - genbox m b 1e-3 2e-3 3e-3 -r 1e-4 -i
 g round-then-bevel-segments file - genbox m b 1 2 3 -r .1 -b .3 -n 5
+# smoothed rounded boxes made of polygons (-s: Phong texfunc triangles, tmesh.cal)
+g smooth-segments file - genbox m b 1 2 3 -r .2 -n 4 -s
+g smooth-inward hash - genbox m b 1 2 3 -r .2 -i -s
+g smooth-three-inward file - genbox m b 1 2 3 -r .2 -n 3 -s -i
+g smooth-half file - genbox m b 1 1 1 -r .5 -n 4 -s
+g smooth-tiny hash - genbox m b 1e-3 2e-3 3e-3 -r 1e-4 -i -s
+g smooth-eight hash - genbox wood box1 5 8 3 -r .5 -n 8 -s
 # .OBJ output (-o; 32 segments an edge by default, the corners joined to the edges)
 g obj-plain file - genbox m b 1 2 3 -o
 g obj-inward file - genbox wood box 1 2 3 -o -i

@@ -6,8 +6,8 @@
 //! .OBJ scene library (objutil, convertobj): quadrilaterals around the edges, the corners'
 //! octants subdivided into triangles, written last face first. -o writes that scene (or
 //! the box's flat faces) as Wavefront .OBJ ([`objscene`]: vertices joined across the
-//! rounded edges and corners, normals kept with -s). The smoothed polygon form (-r -s with
-//! -i or -n and no -o: texfunc normals on triangles) is not made.
+//! rounded edges and corners, normals kept with -s); without -o, -s writes the rounded
+//! faces as triangles under a `Phong` texfunc of their normals.
 
 mod objscene;
 
@@ -84,20 +84,17 @@ const MAJOR_FACES: [[usize; 4]; 6] = [
     [6, 4, 5, 7],
 ];
 
-/// Why genbox cannot make the box: its usage line, or a form it leaves to .OBJ code.
+/// Why genbox cannot make the box: its usage line.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum GenboxError {
     /// genbox's own usage message (printed as is, exit status 1).
     Usage(String),
-    /// A rounded box as polygons (-r with -i, -n or -o): not made by this genbox.
-    Unsupported(String),
 }
 
 impl std::fmt::Display for GenboxError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             GenboxError::Usage(u) => f.write_str(u),
-            GenboxError::Unsupported(w) => write!(f, "{w}"),
         }
     }
 }
@@ -179,11 +176,6 @@ pub fn genbox(argv: &[String]) -> Result<String, GenboxError> {
         }
     }
     let polygons = levels > 1;
-    if !objout && polygons && smooth {
-        return Err(GenboxError::Unsupported(format!(
-            "{argv0}: smoothed rounded polygons (-r -s with -i or -n, without -o) are not supported by this genbox"
-        )));
-    }
     let mut g = Genbox {
         material: &argv[1],
         name: &argv[2],
@@ -213,7 +205,10 @@ pub fn genbox(argv: &[String]) -> Result<String, GenboxError> {
             }
             mesh.scene.write_obj(&mut g.out, g.name, g.material);
         } else {
-            g.write_polygons(&mesh.scene);
+            let number = g.number;
+            let write = move |out: &mut String, x: f64| number.write(out, x);
+            mesh.scene
+                .write_radiance(&mut g.out, g.material, g.name, &write);
         }
     } else {
         g.faces(rounded);
@@ -335,31 +330,6 @@ impl Genbox<'_> {
         if self.bevel == 0.0 {
             for f in MAJOR_FACES {
                 side(self, mesh, f);
-            }
-        }
-    }
-
-    /// The scene's faces as genbox's convertobj writes them to Radiance (radface):
-    /// `mat polygon name.N`, N counting the faces written, last added first.
-    fn write_polygons(&mut self, scene: &ObjScene) {
-        for (n, f) in scene.polygons().enumerate() {
-            let _ = write!(
-                self.out,
-                "\n{} polygon {}.{}\n0\n0\n{}\n",
-                self.material,
-                self.name,
-                n + 1,
-                3 * f.len()
-            );
-            for p in f {
-                self.out.push('\t');
-                for (k, x) in p.iter().enumerate() {
-                    if k > 0 {
-                        self.out.push(' ');
-                    }
-                    self.number.write(&mut self.out, *x);
-                }
-                self.out.push('\n');
             }
         }
     }
@@ -531,11 +501,16 @@ mod tests {
     }
 
     #[test]
-    fn smoothed_polygons_without_obj_output_are_refused_with_a_message() {
-        match genbox(&args("genbox m b 1 2 3 -r .2 -i -s")) {
-            Err(GenboxError::Unsupported(m)) => assert!(m.starts_with("genbox: "), "{m}"),
-            other => panic!("{other:?}"),
-        }
+    fn smoothed_polygons_are_phong_triangles_and_flat_sides() {
+        // -n 4: 12 edges of 4 quads, 2 triangles each, and 8 corners of 4^2 triangles
+        // smoothed; the 6 sides flat (6.0a writes 224 texfuncs and 230 polygons)
+        let text = genbox(&args("genbox m b 1 2 3 -r .2 -n 4 -s")).unwrap();
+        assert_eq!(
+            text.matches("\nm texfunc Phong\n").count(),
+            12 * 4 * 2 + 8 * 16
+        );
+        assert_eq!(text.matches("\nm polygon b.").count(), 6);
+        assert!(text.contains("\nm polygon b.230\n"));
         // one segment: cylinders and spheres, smoothing is no matter
         assert!(genbox(&args("genbox m b 1 2 3 -r .2 -s")).is_ok());
     }

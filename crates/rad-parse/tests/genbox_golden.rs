@@ -9,5 +9,5 @@ fn genbox_matches_reference_goldens() {
     let n = golden::check_goldens("genbox", &|_| env!("CARGO_BIN_EXE_genbox"), &|_| {
         golden::Stderr::Exact
     });
-    assert!(n >= 39, "only {n} genbox goldens");
+    assert!(n >= 45, "only {n} genbox goldens");
 }

@@ -335,8 +335,8 @@ fn test_suite_scenes_with_commands_match_reference_getbbox() {
     assert!(compared >= 5, "{compared}");
 }
 
-/// genbox's rounded boxes made of polygons (-r with -i or -n), random sizes, radii,
-/// segment counts and directions: our genbox and the reference's, byte for byte (the
+/// genbox's rounded boxes made of polygons (-r with -i or -n, a quarter smoothed with
+/// -s), random sizes, radii, segment counts and directions: our genbox and the reference's, byte for byte (the
 /// comment line aside, which names each program as it was called).
 #[test]
 fn random_rounded_polygon_boxes_match_reference_genbox() {
@@ -359,6 +359,9 @@ fn random_rounded_polygon_boxes_match_reference_genbox() {
         }
         if case % 2 == 0 {
             args.push("-i".into());
+        }
+        if case % 4 == 1 {
+            args.push("-s".into());
         }
         let run = |exe: &Path| {
             let o = Command::new(exe).args(&args).output().unwrap();

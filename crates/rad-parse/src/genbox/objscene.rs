@@ -3,7 +3,10 @@
 //! the head of the face list with each vertex's list of faces (addFace), degenerate
 //! faces flagged, vertices joined when they print the same to 6 digits (coalesceVertices
 //! and its replace_vertex, normals consolidated within the tolerance), unreferenced
-//! vertices and normals dropped (deleteUnreferenced), and the Wavefront text (toOBJ).
+//! vertices and normals dropped (deleteUnreferenced), and the Wavefront text (toOBJ);
+//! or Radiance text (convertobj.c's toRadiance): faces whose normals bend are split into
+//! triangles (objtriangulate.c, triangulate.c's ear clipping) and written with a
+//! `Phong texfunc` of barycentric normals (tmesh.c), the flat ones as polygons.
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -20,6 +23,159 @@ struct VertEnt {
     vid: usize,
     nid: i32,
     fnext: Option<usize>,
+}
+
+/// tmesh.c's BARYCCM: the major axis and the two rows of the barycentric transform.
+struct Barycentric {
+    ax: usize,
+    tm: [[f64; 3]; 2],
+}
+
+impl Barycentric {
+    /// comp_baryc: None for a triangle too thin to give the transform.
+    fn new(v1: [f64; 3], v2: [f64; 3], v3: [f64; 3]) -> Option<Barycentric> {
+        let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+        let (vab, vcb) = (sub(v1, v2), sub(v3, v2));
+        let va = [
+            vab[1] * vcb[2] - vab[2] * vcb[1],
+            vab[2] * vcb[0] - vab[0] * vcb[2],
+            vab[0] * vcb[1] - vab[1] * vcb[0],
+        ];
+        let mut ax = usize::from(va[1] * va[1] > va[0] * va[0]);
+        if va[2] * va[2] > va[ax] * va[ax] {
+            ax = 2;
+        }
+        let (ax0, ax1) = ((ax + 1) % 3, (ax + 2) % 3);
+        let mut tm = [[0.0; 3]; 2];
+        let (mut v1, mut v2, mut v3) = (v1, v2, v3);
+        for row in &mut tm {
+            let vab = [v1[ax0] - v2[ax0], v1[ax1] - v2[ax1]];
+            let vcb = [v3[ax0] - v2[ax0], v3[ax1] - v2[ax1]];
+            let d = vcb[0] * vcb[0] + vcb[1] * vcb[1];
+            if d <= FTINY * FTINY {
+                return None;
+            }
+            let d = (vcb[0] * vab[0] + vcb[1] * vab[1]) / d;
+            let mut va = [vab[0] - vcb[0] * d, vab[1] - vcb[1] * d];
+            let d = va[0] * va[0] + va[1] * va[1];
+            if d <= FTINY * FTINY {
+                return None;
+            }
+            let d = 1.0 / d;
+            va[0] *= d;
+            va[1] *= d;
+            *row = [va[0], va[1], -(v2[ax0] * va[0] + v2[ax1] * va[1])];
+            (v1, v2, v3) = (v2, v3, v1);
+        }
+        Some(Barycentric { ax, tm })
+    }
+
+    /// fput_baryc of three rows of values at the vertices (`%14.8f`).
+    fn write(&self, out: &mut String, com: &[[f64; 3]; 3]) {
+        let _ = writeln!(out, "10\t{}", self.ax);
+        let tm = &self.tm;
+        for c in com {
+            let (a, b) = (c[0] - c[2], c[1] - c[2]);
+            let vals = [
+                tm[0][0] * a + tm[1][0] * b,
+                tm[0][1] * a + tm[1][1] * b,
+                tm[0][2] * a + tm[1][2] * b + c[2],
+            ];
+            let _ = writeln!(
+                out,
+                "{:>14} {:>14} {:>14}",
+                fmt_f(vals[0], 8),
+                fmt_f(vals[1], 8),
+                fmt_f(vals[2], 8)
+            );
+        }
+    }
+}
+
+/// triangulate.c's polyArea: positive for a counter-clockwise contour.
+fn poly_area(p: &[(f64, f64)]) -> f64 {
+    let mut a = 0.0;
+    let mut q0 = p.len() - 1;
+    for q in 0..p.len() {
+        a += p[q0].0 * p[q].1 - p[q].0 * p[q0].1;
+        q0 = q;
+    }
+    a * 0.5
+}
+
+/// triangulate.c's insideTriangle.
+#[allow(clippy::too_many_arguments)]
+fn inside_triangle(ax: f64, ay: f64, bx: f64, by: f64, cx: f64, cy: f64, px: f64, py: f64) -> bool {
+    let (ex, ey) = (cx - bx, cy - by);
+    let (fx, fy) = (ax - cx, ay - cy);
+    let (gx, gy) = (bx - ax, by - ay);
+    let (apx, apy) = (px - ax, py - ay);
+    let (bpx, bpy) = (px - bx, py - by);
+    let (cpx, cpy) = (px - cx, py - cy);
+    let a_bp = ex * bpy - ey * bpx;
+    let c_ap = gx * apy - gy * apx;
+    let b_cp = fx * cpy - fy * cpx;
+    a_bp >= 0.0 && b_cp >= 0.0 && c_ap >= 0.0
+}
+
+/// triangulate.c's polySnip: 1 for an ear, 0 for none, -1 for three points in a line.
+fn snip(p: &[(f64, f64)], u: usize, v: usize, w: usize, n: usize, idx: &[usize]) -> i32 {
+    const EPSILON: f64 = 0.0000000001;
+    let (ax, ay) = p[idx[u]];
+    let (bx, by) = p[idx[v]];
+    let (cx, cy) = p[idx[w]];
+    let cross = ((bx - ax) * (cy - ay)) - ((by - ay) * (cx - ax));
+    if cross < EPSILON {
+        return if cross > -EPSILON { -1 } else { 0 };
+    }
+    for (q, &k) in idx.iter().enumerate().take(n) {
+        if q == u || q == v || q == w {
+            continue;
+        }
+        let (px, py) = p[k];
+        if (px == ax && py == ay) || (px == bx && py == by) || (px == cx && py == cy) {
+            continue;
+        }
+        if inside_triangle(ax, ay, bx, by, cx, cy, px, py) {
+            return 0;
+        }
+    }
+    1
+}
+
+/// triangulate.c's polyTriangulate: ears clipped from the counter-clockwise contour,
+/// each passed to `tri` as three indices of `p`; false for a contour it cannot finish.
+fn ear_clip(p: &[(f64, f64)], tri: &mut dyn FnMut(usize, usize, usize)) -> bool {
+    if p.len() < 3 {
+        return false;
+    }
+    let mut idx: Vec<usize> = if poly_area(p) > 0.0 {
+        (0..p.len()).collect()
+    } else {
+        (0..p.len()).rev().collect()
+    };
+    let mut nv = p.len();
+    let mut count = 2 * nv as i64;
+    let mut v = nv - 1;
+    while nv > 2 {
+        if count <= 0 {
+            return false;
+        }
+        count -= 1;
+        let u = if nv > v { v } else { 0 };
+        v = if nv > u + 1 { u + 1 } else { 0 };
+        let w = if nv > v + 1 { v + 1 } else { 0 };
+        let result = snip(p, u, v, w, nv, &idx);
+        if result > 0 {
+            tri(idx[u], idx[v], idx[w]);
+        }
+        if result != 0 {
+            idx.remove(v);
+            nv -= 1;
+            count = 2 * nv as i64;
+        }
+    }
+    true
 }
 
 #[derive(Debug, Clone)]
@@ -139,14 +295,171 @@ impl ObjScene {
         0.5 * normalize(&mut n)
     }
 
-    /// The faces as Radiance polygons' vertices, in the face list's order (last added
-    /// first), without the degenerate ones (toRadiance of faces without normals).
-    pub fn polygons(&self) -> impl Iterator<Item = Vec<[f64; 3]>> + '_ {
-        self.faces
+    /// toRadiance: the smoothed faces as `Phong` texfunc triangles first, then the flat
+    /// faces as polygons, `material polygon group.N` with N counting every face written;
+    /// `number` writes a coordinate (`%18.12g`).
+    pub fn write_radiance(
+        &mut self,
+        out: &mut String,
+        material: &str,
+        group: &str,
+        number: &dyn Fn(&mut String, f64),
+    ) {
+        let mut count = 0;
+        let vertex_line = |out: &mut String, p: [f64; 3]| {
+            out.push('\t');
+            number(out, p[0]);
+            out.push(' ');
+            number(out, p[1]);
+            out.push(' ');
+            number(out, p[2]);
+            out.push('\n');
+        };
+        // checksmooth over the face list (last added first), degenerate faces left out
+        let mut smooth = vec![false; self.faces.len()];
+        for fi in (0..self.faces.len()).rev() {
+            if !self.faces[fi].degenerate {
+                smooth[fi] = self.check_smooth(fi);
+            }
+        }
+        if smooth.iter().any(|&b| b) {
+            // dupScene reverses the list (the first added first), triangulateScene puts
+            // each new triangle at the head and drops the faces it split
+            let mut tris: Vec<Vec<VertEnt>> = Vec::new();
+            let mut kept: Vec<Vec<VertEnt>> = Vec::new();
+            for fi in (0..self.faces.len()).filter(|&i| smooth[i]) {
+                let f = &self.faces[fi];
+                if f.v.len() <= 3 {
+                    kept.push(f.v.clone());
+                    continue;
+                }
+                match self.triangulate(&f.v) {
+                    Some(t) if !t.is_empty() => tris.extend(t),
+                    // no triangle (or no area): the face stays and is not written
+                    _ => kept.push(f.v.clone()),
+                }
+            }
+            for v in tris.iter().rev().chain(kept.iter()) {
+                if v.len() != 3 {
+                    continue;
+                }
+                let p = [0, 1, 2].map(|k| self.verts[v[k].vid].p);
+                let Some(bcm) = Barycentric::new(p[0], p[1], p[2]) else {
+                    continue;
+                };
+                let mut com = [[0.0f64; 3]; 3];
+                for (i, e) in v.iter().enumerate() {
+                    let n = self.norms[e.nid as usize];
+                    for c in 0..3 {
+                        com[c][i] = n[c] as f64;
+                    }
+                }
+                let _ = write!(out, "\n{material} texfunc Phong\n4 dx dy dz tmesh.cal\n0\n");
+                bcm.write(out, &com);
+                count += 1;
+                let _ = write!(out, "\nPhong polygon {group}.{count}\n0\n0\n9\n");
+                for q in p {
+                    vertex_line(out, q);
+                }
+            }
+        }
+        for (fi, f) in self.faces.iter().enumerate().rev() {
+            if f.degenerate || smooth[fi] {
+                continue;
+            }
+            count += 1;
+            let _ = write!(
+                out,
+                "\n{material} polygon {group}.{count}\n0\n0\n{}\n",
+                3 * f.v.len()
+            );
+            for e in &f.v {
+                vertex_line(out, self.verts[e.vid].p);
+            }
+        }
+    }
+
+    /// faceArea's normal as float (objutil's Normal), or None for no area.
+    fn face_normal(&self, v: &[VertEnt]) -> Option<[f32; 3]> {
+        let p0 = self.verts[v[0].vid].p;
+        let sub = |a: [f64; 3]| [a[0] - p0[0], a[1] - p0[1], a[2] - p0[2]];
+        let mut v1 = sub(self.verts[v[1].vid].p);
+        let mut n = [0.0; 3];
+        for e in &v[2..] {
+            let v2 = sub(self.verts[e.vid].p);
+            let c = [
+                v1[1] * v2[2] - v1[2] * v2[1],
+                v1[2] * v2[0] - v1[0] * v2[2],
+                v1[0] * v2[1] - v1[1] * v2[0],
+            ];
+            for k in 0..3 {
+                n[k] += c[k];
+            }
+            v1 = v2;
+        }
+        let area = 0.5 * normalize(&mut n);
+        (area != 0.0).then(|| n.map(|x| x as f32))
+    }
+
+    /// convertobj's checksmooth: a face to smooth has a normal at every corner and one
+    /// that bends away from the face's; a face whose normals all point against it is
+    /// turned around instead.
+    fn check_smooth(&mut self, fi: usize) -> bool {
+        let f = &self.faces[fi];
+        if f.v.iter().any(|e| e.nid < 0) {
+            return false;
+        }
+        let Some(fnrm) = self.face_normal(&f.v) else {
+            return false;
+        };
+        const COSTOL: f64 = 0.999995;
+        let mut reversed = 0;
+        let mut bends = false;
+        for e in f.v.iter().rev() {
+            let t = self.norms[e.nid as usize];
+            let dprod = (t[0] * fnrm[0] + t[1] * fnrm[1] + t[2] * fnrm[2]) as f64;
+            if dprod >= COSTOL {
+                continue;
+            }
+            if dprod > -COSTOL {
+                bends = true;
+                break;
+            }
+            reversed += 1;
+        }
+        if !bends && reversed == 0 {
+            return false;
+        }
+        if reversed == f.v.len() {
+            self.faces[fi].v.reverse();
+            return false;
+        }
+        true
+    }
+
+    /// objtriangulate's mktriangles: the face projected on the plane of its normal's
+    /// two lesser axes, ear-clipped (triangulate.c), each triangle turned to the face's
+    /// winding. None when the face has no area.
+    fn triangulate(&self, v: &[VertEnt]) -> Option<Vec<Vec<VertEnt>>> {
+        let nrm = self.face_normal(v)?;
+        let mut i = usize::from(nrm[1] * nrm[1] > nrm[0] * nrm[0]);
+        if nrm[2] * nrm[2] > nrm[i] * nrm[i] {
+            i = 2;
+        }
+        let (ax, ay) = ((i + 1) % 3, (i + 2) % 3);
+        let pts: Vec<(f64, f64)> = v
             .iter()
-            .rev()
-            .filter(|f| !f.degenerate)
-            .map(|f| f.v.iter().map(|e| self.verts[e.vid].p).collect())
+            .map(|e| (self.verts[e.vid].p[ax], self.verts[e.vid].p[ay]))
+            .collect();
+        let rev = poly_area(&pts) < 0.0;
+        let mut out = Vec::new();
+        if !ear_clip(&pts, &mut |a, b, c| {
+            let (a, c) = if rev { (c, a) } else { (a, c) };
+            out.push(vec![v[a], v[b], v[c]]);
+        }) {
+            return Some(Vec::new());
+        }
+        Some(out)
     }
 
     /// removeNormals.
