@@ -22,6 +22,14 @@ pub fn cos2(x: [f64; 2]) -> [f64; 2] {
 /// Whether the calls go to libmvec (false: the scalar stand-ins).
 pub const LINKED: bool = cfg!(libmvec);
 
+/// Whether these calls give libmvec's SSE4.1 results, those of the machine the goldens of
+/// 3.06 were made on. glibc picks the implementation when the program starts: on a CPU
+/// without SSE4.1 its `_ZGVbN2v_sin` calls scalar sin per lane (and so would 3.06 there),
+/// as do the stand-ins; sin(pi/2) tells them apart (1 there, 1 - 2^-53 here).
+pub fn vector_results() -> bool {
+    sin2([std::f64::consts::FRAC_PI_2; 2])[0] != 1.0
+}
+
 #[derive(Clone, Copy)]
 enum Lanes {
     Sin,
@@ -78,9 +86,9 @@ mod tests {
         let q = [std::f64::consts::FRAC_PI_2, 45f64.to_radians()];
         let s = sin2(q);
         let c = cos2(q);
-        if LINKED {
-            // libmvec's result (Debian 12 glibc, as the reference binary runs): one ulp below 1 at pi/2,
-            // where scalar sin is exactly 1.
+        if vector_results() {
+            // libmvec's SSE4.1 result (Debian 12 glibc, where the reference binary runs):
+            // one ulp below 1 at pi/2, where scalar sin is exactly 1.
             assert_eq!(s[0], 0.9999999999999999);
         } else {
             assert_eq!(s[0], 1.0);

@@ -6,8 +6,9 @@
 //!    -vta, -vtv and -vtc views: bit for bit (one FNV-1a hash per picture column);
 //!  * evalglare's output on -vth renders: stdout and stderr byte for byte.
 //!
-//! Both need libmvec.so.1 at build time (build.rs); without it the crate uses scalar sine
-//! and these goldens are skipped with a notice (the tolerance-based goldens still run).
+//! Both need libmvec.so.1 at build time (build.rs) and a CPU with SSE4.1 (where glibc's
+//! vector sine is its own, not scalar sine per lane, as on the machine the goldens were made
+//! on); otherwise they are skipped with a notice (the tolerance-based goldens still run).
 
 use evalglare_rs::frame::Frame;
 use evalglare_rs::io::read_input_bytes;
@@ -58,8 +59,10 @@ fn column_hashes(f: &Frame) -> Vec<u64> {
 
 #[test]
 fn pixel_directions_and_solid_angles_are_3_06s_bit_for_bit() {
-    if !evalglare_rs::mvec::LINKED {
-        eprintln!("notice: built without libmvec (see build.rs): -vth caches not compared");
+    if !evalglare_rs::mvec::vector_results() {
+        eprintln!(
+            "notice: no libmvec SSE4.1 sine here (see src/mvec.rs): -vth caches not compared"
+        );
         return;
     }
     let dir = golden_dir().join("caches");
@@ -99,8 +102,10 @@ fn pixel_directions_and_solid_angles_are_3_06s_bit_for_bit() {
 
 #[test]
 fn vth_outputs_are_3_06s_byte_for_byte() {
-    if !evalglare_rs::mvec::LINKED {
-        eprintln!("notice: built without libmvec (see build.rs): -vth outputs not compared");
+    if !evalglare_rs::mvec::vector_results() {
+        eprintln!(
+            "notice: no libmvec SSE4.1 sine here (see src/mvec.rs): -vth outputs not compared"
+        );
         return;
     }
     let dir = golden_dir();
