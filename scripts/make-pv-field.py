@@ -8,7 +8,10 @@ checkerboard of blocks, a plastic ground: the benchmark case of issue 18
 Options make other fields of the same kind (issue 17, fixtures/ambient-error): --rows,
 --cols, --tilt (degrees), --pitch (row spacing in plan, m), --z0 (height of a panel's lower
 edge, m), --ground HALF (the ground square's half
-size, m: with -ar it sets the cache's minimum spacing), --building X Y W D H (a concrete box on the ground, corner X Y, genbox W D H)."""
+size, m: with -ar it sets the cache's minimum spacing), --building X Y W D H (a concrete box
+on the ground, corner X Y, genbox W D H), --beam (a grey support wall under each row, from
+the ground to the panels' underside at mid-depth: a concave corner with the ground, as the
+beams of fixtures/scenes-rpict/pv_array.rad)."""
 import argparse, math, sys
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -19,6 +22,7 @@ ap.add_argument("--pitch", type=float, default=0.9)
 ap.add_argument("--z0", type=float, default=0.5)
 ap.add_argument("--ground", type=float, default=500.0)
 ap.add_argument("--building", type=float, nargs=5, metavar=("X", "Y", "W", "D", "H"))
+ap.add_argument("--beam", action="store_true")
 a = ap.parse_args()
 
 tilt = math.radians(a.tilt)
@@ -30,6 +34,8 @@ out.write("void ashik2 pv_a 4 1 0 0 . 0 8 .0867 .0867 .0867 .0558 .0558 .0558 35
 out.write("void ashik2 pv_b 4 1 0 0 . 0 8 .05 .05 .06 .04 .04 .04 1200 400\n")
 out.write("void plastic ground 0 0 5 .15 .15 .12 0 0\n")
 g = a.ground
+if a.beam:
+    out.write("void plastic frame_grey 0 0 5 .3 .3 .3 0 0\n")
 out.write(f"ground polygon ground_plane 0 0 12 {-g:g} {-g:g} 0 {g:g} {-g:g} 0 {g:g} {g:g} 0 {-g:g} {g:g} 0\n")
 for r in range(a.rows):
     y0 = -15.0 + r * a.pitch
@@ -40,6 +46,10 @@ for r in range(a.rows):
         pts = [(x0, y0, z0), (x0 + 2.0, y0, z0), (x0 + 2.0, y0 + dy, z0 + dz), (x0, y0 + dy, z0 + dz)]
         coords = " ".join(f"{px:.4f} {py:.4f} {pz:.4f}" for px, py, pz in pts)
         out.write(f"{mat} polygon p_{r}_{c} 0 0 12 {coords}\n")
+    if a.beam:
+        yb, zb = y0 + dy / 2, a.z0 + dz / 2
+        x1 = a.cols * 2.0
+        out.write(f"frame_grey polygon beam_{r} 0 0 12 0 {yb:.4f} 0 {x1:g} {yb:.4f} 0 {x1:g} {yb:.4f} {zb:.4f} 0 {yb:.4f} {zb:.4f}\n")
 if a.building:
     x, y, w, d, h = a.building
     out.write("void plastic concrete 0 0 5 .45 .43 .4 0 0\n")

@@ -10,7 +10,7 @@
 # (crates/rtrace-rs/examples/ambient_error.rs). Prints: view, ours %, 6.0a %, ratio.
 # PNGs of every picture and of the reduced differences (red: brighter than converged,
 # blue: darker, full colour at 10 %) are written beside the pictures in OUT.
-# Usage: [OUT=dir] [VIEWS="name ..."] [AMB="-ab 1 ..."] [CONV_AD=512] [JOBS=2]
+# Usage: [OUT=dir] [VIEWS_FILE=views.txt] [VIEWS="name ..."] [AMB="-ab 1 ..."] [CONV_AD=512] [JOBS=2]
 #        [OURS=path/to/rpict] scripts/rpict-ambient-error.sh
 # (OURS: another build of ours to judge, e.g. a copy of an earlier one, for before/after)
 # Converged pictures already in OUT (made with the same options) are reused: they are
@@ -36,7 +36,7 @@ CONV_AD=${CONV_AD:-512}
 CONV=$(echo "$AMB" | sed -E 's/-aa [^ ]+/-aa 0/; s/-ad [^ ]+/-ad '"$CONV_AD"'/; s/-as [^ ]+/-as 0/')
 JOBS=${JOBS:-2}
 cd fixtures/ambient-error
-mapfile -t lines < <(grep -v '^#' views.txt | grep -v '^ *$')
+mapfile -t lines < <(grep -v '^#' "${VIEWS_FILE:-views.txt}" | grep -v '^ *$')
 names=()
 for l in "${lines[@]}"; do
   n=$(echo "$l" | cut -d'|' -f1 | xargs)
