@@ -6,7 +6,7 @@
 //! `OnceLock` per cell: later lookups and samples never allocate or lock).
 
 use crate::error::BsdfError;
-use crate::geom::{disk_to_square, multi_sample, spin, square_to_disk};
+use crate::geom::{disk_to_square, spin, square_to_disk};
 use glam::DVec3;
 use std::f64::consts::PI;
 use std::sync::OnceLock;
@@ -43,14 +43,20 @@ pub struct Tree {
     values: Vec<f32>,
 }
 
-/// One exiting cell of a distribution: its corner and width in the square, and the
-/// cumulative sum of value x area up to and including it.
+/// Widths and corners of exiting cells in bsdf_t.c's integer units: 2^16 per side of the
+/// unit square (its iwbits, half the bits of an unsigned).
+const IW_BITS: u32 = 16;
+const IW_MAX: f64 = (1u64 << IW_BITS) as f64;
+/// The cumulative sums run in unsigned 32-bit steps (bsdf_t.c cumlmax).
+const CUML_MAX: u32 = u32::MAX;
+
+/// One entry of a distribution: the Hilbert index (16-bit curve) of the corner where the
+/// curve enters an exiting cell, and the cumulative value of the cells before it, scaled
+/// to [0, 2^32) (bsdf_t.c's carr entries, sorted by index).
 #[derive(Debug, Clone, Copy)]
-struct Cell {
-    x: f64,
-    y: f64,
-    w: f64,
-    cum: f64,
+struct Entry {
+    hndx: u32,
+    cuml: u32,
 }
 
 /// The cumulative distribution of exiting directions for one input cell.
@@ -64,7 +70,9 @@ pub struct TreeCdf {
     /// The scattering the samples are of (the reversed side under reciprocity).
     side: TreeSide,
     isotropic: bool,
-    cells: Vec<Cell>,
+    /// The cells along the Hilbert curve, then a closing entry (index and sum at their
+    /// maxima) that bounds the last one.
+    entries: Vec<Entry>,
 }
 
 /// A tree with its side and its distribution cache.
@@ -72,6 +80,8 @@ pub struct TreeCdf {
 pub struct TreeBsdf {
     pub side: TreeSide,
     pub tree: Tree,
+    /// The colour of a coloured file (bsdf_t.c stc[tt_u], stc[tt_v]); None for grey.
+    pub colour: Option<crate::tree_colour::TreeColour>,
     /// Input-cell size of the distribution cache (bsdf_t.c's quantum).
     quantum: f64,
     nbins: usize,
@@ -289,6 +299,59 @@ impl Tree {
             shift += n.log2 as usize;
         }
         (self.values[n.start as usize + idx], width / res)
+    }
+
+    /// Every leaf: its index in the value array, corner and width (SDtraverseTre over
+    /// the whole tree).
+    pub(crate) fn leaves(&self, f: &mut dyn FnMut(usize, &[f64; 4], f64)) {
+        self.leaves_of(self.nodes[0], &[0.0; 4], 1.0, f);
+    }
+
+    fn leaves_of(
+        &self,
+        n: Node,
+        cmin: &[f64; 4],
+        csiz: f64,
+        f: &mut dyn FnMut(usize, &[f64; 4], f64),
+    ) {
+        let nd = self.ndim;
+        if n.log2 < 0 {
+            let half = csiz * 0.5;
+            for k in 0..1usize << nd {
+                let mut b = *cmin;
+                for (i, x) in b.iter_mut().enumerate().take(nd) {
+                    if k & (1 << i) != 0 {
+                        *x += half;
+                    }
+                }
+                self.leaves_of(self.nodes[n.start as usize + k], &b, half, f);
+            }
+            return;
+        }
+        let res = 1usize << n.log2;
+        let w = csiz / res as f64;
+        for idx in 0..1usize << (nd * n.log2 as usize) {
+            // dimension 0 the most significant digit of the grid index
+            let mut corner = *cmin;
+            for (i, x) in corner.iter_mut().enumerate().take(nd) {
+                let c = (idx >> (n.log2 as usize * (nd - 1 - i))) & (res - 1);
+                *x += w * c as f64;
+            }
+            f(n.start as usize + idx, &corner, w);
+        }
+    }
+
+    /// The average over the box [bmin, bmax) of the unit hypercube (SDavgTreBox).
+    pub(crate) fn avg(&self, bmin: &[f64; 4], bmax: &[f64; 4]) -> f64 {
+        self.avg_box(self.nodes[0], bmin, bmax)
+    }
+
+    pub(crate) fn value_at(&self, k: usize) -> f32 {
+        self.values[k]
+    }
+
+    pub(crate) fn values_mut(&mut self) -> &mut [f32] {
+        &mut self.values
     }
 
     /// Width of the smallest leaf (SDsmallestLeaf).
@@ -559,6 +622,7 @@ impl TreeBsdf {
         let cells = |n: usize| (0..n).map(|_| OnceLock::new()).collect::<Vec<_>>();
         TreeBsdf {
             side,
+            colour: None,
             quantum,
             nbins: nb,
             fwd: cells(nbins),
@@ -632,6 +696,19 @@ impl TreeBsdf {
         Some((v, PI * w * w))
     }
 
+    /// The chromaticity of the value for a pair of directions; None for a grey tree or
+    /// where the tree has nothing for the pair.
+    pub fn lookup_chroma(&self, inv: DVec3, outv: DVec3) -> Option<crate::Xy> {
+        let g = self.grid_pos(inv, outv)?;
+        match self.colour.as_ref()? {
+            crate::tree_colour::TreeColour::Uv(uv) => Some(crate::tree_colour::uv_chroma(
+                uv.u.lookup(&g).0 as f64,
+                uv.v.lookup(&g).0 as f64,
+            )),
+            crate::tree_colour::TreeColour::Fixed(xy) => Some(*xy),
+        }
+    }
+
     /// The distribution of exiting directions for incident `v` (SDgetTreCDist); None
     /// where the tree has nothing on that side, Some(None) for reciprocity an isotropic
     /// tree does not handle (6.0a's empty distribution).
@@ -669,34 +746,57 @@ impl TreeBsdf {
         ))
     }
 
-    /// Build the distribution for input coordinates `c` (bsdf_t.c make_cdist).
+    /// Build the distribution for input coordinates `c` (bsdf_t.c make_cdist): every
+    /// exiting cell of the slice through `c`, ordered along the Hilbert curve by the
+    /// corner where the curve enters it, with the cumulative sum of value x area.
     fn make_cdist(&self, c: &[f64; 2], reverse: bool) -> TreeCdf {
         let nic = self.tree.ndim - 2;
         let mut pos = [0.0; 4];
         let off = if reverse { 2 } else { 0 };
         pos[off..off + nic].copy_from_slice(&c[..nic]);
         let cmask = ((1u32 << nic) - 1) << off;
-        let mut cells = Vec::new();
-        let (mut wmin, mut wmax) = (1.0f64, 0.0f64);
-        let mut sum = 0.0;
+        // (entry index, width in 1/2^16 units, value) per exiting cell
+        let mut cells: Vec<(u32, u32, f32)> = Vec::new();
+        let (mut wmin, mut wmax) = (1u32 << IW_BITS, 0u32);
         self.tree.traverse(&pos, cmask, &mut |val, cmin, csiz| {
             let (x, y) = if reverse {
                 (1.0 - cmin[0] - csiz, 1.0 - cmin[1] - csiz)
             } else {
                 (cmin[nic], cmin[nic + 1])
             };
-            wmin = wmin.min(csiz);
-            wmax = wmax.max(csiz);
-            sum += val as f64 * csiz * csiz;
-            cells.push(Cell {
-                x,
-                y,
-                w: csiz,
-                cum: sum,
-            });
+            let wid = (csiz * IW_MAX + 0.5) as u32;
+            wmin = wmin.min(wid);
+            wmax = wmax.max(wid);
+            let (bx, by) = ((x * IW_MAX + 0.5) as u64, (y * IW_MAX + 0.5) as u64);
+            let h = crate::hilbert::cell_to_index(IW_BITS, bx, by);
+            // an aligned square of side 2^k is one run of 4^k indices along the curve:
+            // the curve enters it at the run's start (hilbert_box_vtx's vertex). A cell
+            // below the integer resolution (width 0, weight 0) keeps its corner's index.
+            let run = u64::from(wid) * u64::from(wid);
+            let hent = if run > 0 { h - h % run } else { h };
+            cells.push((hent as u32, wid, val));
         });
+        cells.sort_unstable_by_key(|c| c.0);
+        let weight = |c: &(u32, u32, f32)| c.2 as f64 * c.1 as f64 * c.1 as f64;
+        // summed from 6.0a's 1e-20 in the curve's order, as make_cdist sums
+        let total = cells.iter().fold(1e-20, |acc, c| acc + weight(c));
+        let scale = CUML_MAX as f64 / total;
+        let mut entries = Vec::with_capacity(cells.len() + 1);
+        let mut cursum = 0.0;
+        for c in &cells {
+            entries.push(Entry {
+                hndx: c.0,
+                cuml: (scale * cursum + 0.5) as u32,
+            });
+            cursum += weight(c);
+        }
+        entries.push(Entry {
+            hndx: u32::MAX,
+            cuml: CUML_MAX,
+        });
+        let (wmin, wmax) = (wmin as f64 / IW_MAX, wmax as f64 / IW_MAX);
         TreeCdf {
-            total: PI * (sum + 1e-20 / (65536.0 * 65536.0)),
+            total: total * (PI / IW_MAX / IW_MAX),
             psa_min: PI * wmin * wmin,
             psa_max: PI * wmax * wmax,
             side: if reverse {
@@ -705,7 +805,7 @@ impl TreeBsdf {
                 self.side
             },
             isotropic: nic == 1,
-            cells,
+            entries,
         }
     }
 }
@@ -730,24 +830,35 @@ impl TreeCdf {
                 "tensor tree sampled from the wrong side",
             ));
         }
-        let Some(last) = self.cells.last() else {
+        if self.entries.len() < 2 {
             return Ok(DVec3::ZERO);
-        };
-        let target = randx * last.cum;
-        let k = self
-            .cells
-            .partition_point(|c| c.cum <= target)
-            .min(self.cells.len() - 1);
-        let c = self.cells[k];
-        let before = if k > 0 { self.cells[k - 1].cum } else { 0.0 };
-        let span = c.cum - before;
-        let frac = if span > 0.0 {
-            (target - before) / span
-        } else {
-            0.5
-        };
-        let p = multi_sample(frac, jitter);
-        let (dx, dy) = square_to_disk(c.x + c.w * p[0], c.y + c.w * p[1]);
+        }
+        // the entry whose span of the cumulative sum holds the target (a binary search
+        // as SDsampTreCDist's, landing on the last of entries with equal sums)
+        let scaled = randx * CUML_MAX as f64;
+        let target = scaled as u32;
+        let (mut lo, mut hi) = (0usize, self.entries.len() - 1);
+        loop {
+            let mid = (lo + hi) / 2;
+            if mid == lo {
+                break;
+            }
+            if target >= self.entries[mid].cuml {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let (a, b) = (self.entries[lo], self.entries[hi]);
+        // the position within the span, carried to the same fraction of the cell's run
+        // of the curve, read on a curve of 2^32 x 2^32 cells
+        let t = (scaled - a.cuml as f64) / (b.cuml as f64 - a.cuml as f64);
+        let h = (t * b.hndx as f64 + (1.0 - t) * a.hndx as f64) * (1u64 << 32) as f64;
+        let (hx, hy) = crate::hilbert::index_to_cell(32, h as u64);
+        let fine = (1u64 << 32) as f64;
+        let gy = (hy as f64 + jitter()) / fine;
+        let gx = (hx as f64 + jitter()) / fine;
+        let (dx, dy) = square_to_disk(gx, gy);
         let z2 = 1.0 - dx * dx - dy * dy;
         let mut z = if z2 > 0.0 { z2.sqrt() } else { 0.0 };
         if matches!(self.side, TreeSide::BackRefl | TreeSide::FrontTrans) {
