@@ -15,18 +15,9 @@
 # (OURS: another build of ours to judge, e.g. a copy of an earlier one, for before/after)
 # Converged pictures already in OUT (made with the same options) are reused: they are
 # the slow part (about 1 min of the reference's CPU each at 384 px, CONV_AD=512).
-set -euo pipefail
-cd "$(dirname "$0")/.."
-ROOT=$PWD
-eval "$(../shared/tools/radiance-ref)"
-R=$RADIANCE_REF_BIN
-export PATH=$R:$PATH
-export RAYPATH=.:$RADIANCE_REF_LIB
-export RADIANCE_RS_LIB=$ROOT/lib
-export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
-cargo build -q --release -p rtrace-rs --bin rpict --example ambient_error
+# shellcheck source=scripts/lib/ambient-error-env.sh
+source "$(dirname "$0")/lib/ambient-error-env.sh" rpict
 O=${OURS:-$CARGO_TARGET_DIR/release/rpict}
-E=$CARGO_TARGET_DIR/release/examples/ambient_error
 OUT=${OUT:-$(mktemp -d)}
 mkdir -p "$OUT"
 OUT=$(cd "$OUT" && pwd)

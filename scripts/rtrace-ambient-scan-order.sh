@@ -5,17 +5,9 @@
 # scripts/rpict-ambient-error.sh), judged against that script's converged pictures in OUT
 # (run it first with the same OUT and VIEWS_FILE). Prints: view, ours %, 6.0a %, ratio.
 # Usage: OUT=dir [VIEWS_FILE=views.txt] [VIEWS="name ..."] scripts/rtrace-ambient-scan-order.sh
-set -euo pipefail
-cd "$(dirname "$0")/.."
-ROOT=$PWD
-eval "$(../shared/tools/radiance-ref)"
-R=$RADIANCE_REF_BIN
-export PATH=$R:$PATH
-export RAYPATH=.:$RADIANCE_REF_LIB
-export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
-cargo build -q --release -p rtrace-rs --bin rtrace --example ambient_error
+# shellcheck source=scripts/lib/ambient-error-env.sh
+source "$(dirname "$0")/lib/ambient-error-env.sh" rtrace
 O=$CARGO_TARGET_DIR/release/rtrace
-E=$CARGO_TARGET_DIR/release/examples/ambient_error
 OUT=$(cd "${OUT:?OUT: the output directory of scripts/rpict-ambient-error.sh}" && pwd)
 AMB=${AMB:-"-ab 1 -ad 1024 -as 256 -aa .1 -ar 128 -ds .2"}
 opts="-u- -dt .05 -dc .5 -dj 0 -st .15 -lr 7 -lw 2e-3 $AMB"
