@@ -183,6 +183,13 @@ impl<'a> Tokens<'a> {
     }
 }
 
+/// Whether a value of a file fits the f32 the data are kept in: 6.0a stores a larger one
+/// (or atof's infinity for "1e502") as an infinite float and then sums infinities, so a
+/// file with one is refused here.
+pub(crate) fn in_value_range(v: f64) -> bool {
+    v.abs() <= f32::MAX as f64
+}
+
 impl Tree {
     /// Parse ScatteringData text (`{ ... }`) of an `ndim`-dimensional tree; negative
     /// values become 0 as in 6.0a (`negatives` counts them).
@@ -243,6 +250,9 @@ impl Tree {
                 let Some(v) = tok.real() else {
                     return Err("Real format error in tensor tree".into());
                 };
+                if !in_value_range(v) {
+                    return Err(format!("value {v:e} out of range in tensor tree"));
+                }
                 tok.eat(b',');
                 let v = if v < 0.0 {
                     *negatives += 1;
@@ -875,5 +885,8 @@ mod tests {
         }
         let deep = "{".repeat(100);
         assert!(Tree::parse(&deep, 3, &mut 0).is_err());
+        // a value beyond f32 (cargo fuzz bsdf: "2.567e502" made an infinite total)
+        let e = Tree::parse("{2.567e502}", 3, &mut 0).unwrap_err();
+        assert!(e.contains("out of range"), "{e}");
     }
 }

@@ -492,6 +492,12 @@ fn load_matrix(sd: &mut Bsdf, layer: Node) -> Result<(), BsdfError> {
                     sd.name
                 )));
             };
+            if !crate::tree::in_value_range(v) {
+                return Err(BsdfError::format(format!(
+                    "BSDF value {v:e} out of range in '{}'",
+                    sd.name
+                )));
+            }
             tok.eat(b',');
             let v = if v < 0.0 {
                 neg += 1;
@@ -567,6 +573,21 @@ mod tests {
         assert_eq!(atof(" 2.54cm"), 2.54);
         assert_eq!(atof(""), 0.0);
         assert_eq!(atof("1e-3"), 0.001);
+    }
+
+    #[test]
+    fn klems_value_beyond_f32_is_refused() {
+        // cargo fuzz bsdf: one entry of lobed_klemsq.xml made 2.567e502 gave an infinite
+        // directional hemispherical value
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/bsdf/lobed_klemsq.xml"
+        );
+        let text = std::fs::read_to_string(path).unwrap();
+        let bad = text.replacen("1.552e+00", "2.567e502", 1);
+        assert_ne!(bad, text);
+        let e = crate::Bsdf::parse(&bad, "lobed_klemsq.xml").unwrap_err();
+        assert!(e.to_string().contains("out of range"), "{e}");
     }
 
     #[test]
