@@ -295,7 +295,7 @@ fn material_bound(ren: &Renderer, rec: &annual::HitRecord) -> Option<Bound> {
         return None;
     }
     let maxc = |c: &[f64]| c.iter().cloned().fold(0.0f64, f64::max);
-    match m.otype.as_str() {
+    match m.otype {
         "plastic" | "metal" => {
             if a.len() != 5 || a[..4].iter().any(|&c| c < 0.0) || a[4] < 0.0 {
                 return None;
@@ -405,7 +405,7 @@ fn scene_materials_ok(ren: &Renderer) -> bool {
         "mixtext",
     ];
     ren.scene.objects.iter().all(|o| {
-        let t = o.otype.as_str();
+        let t = o.otype;
         if !MATERIALS.contains(&t) {
             return true; // a surface, pattern or texture
         }

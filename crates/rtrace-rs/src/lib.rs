@@ -29,6 +29,7 @@
 
 #![allow(clippy::result_large_err, clippy::needless_range_loop)]
 
+pub mod alloc_tuning;
 pub mod ambient;
 pub mod annual;
 pub mod brdf;

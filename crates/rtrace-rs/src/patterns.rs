@@ -58,6 +58,12 @@ pub struct FuncEnv {
     /// Transform arguments of modifiers parsed so far: (inverse, forward).
     transforms: HashMap<Vec<String>, (FuncXf, FuncXf)>,
     key: String,
+    /// Function contexts built since the last function file was loaded, by the argument
+    /// positions and string arguments they were built from (cleared with `compiled`):
+    /// the texfuncs of a smoothed mesh converted to polygons differ in their real
+    /// arguments only.
+    shapes: HashMap<String, Arc<FuncShape>>,
+    shape_key: String,
 }
 
 impl FuncEnv {
@@ -101,6 +107,8 @@ impl FuncEnv {
             compiled: HashMap::new(),
             transforms: HashMap::new(),
             key: String::new(),
+            shapes: HashMap::new(),
+            shape_key: String::new(),
         }
     }
 
@@ -128,6 +136,7 @@ impl FuncEnv {
             r?;
             self.loaded.insert(file.to_string());
             self.compiled.clear();
+            self.shapes.clear();
         }
         Ok(())
     }
@@ -390,9 +399,9 @@ fn bad_transform(args: &[String], n: usize) -> String {
     )
 }
 
-/// A modifier's compiled expressions and functions, transform and real arguments: its
-/// function context (Radiance MFUNC with the object's arguments).
-pub struct FuncCtx {
+/// A modifier's compiled expressions and functions and its transform (Radiance MFUNC),
+/// shared by the modifiers written with the same string arguments.
+pub struct FuncShape {
     pub exprs: Vec<ExprId>,
     pub funcs: Vec<FuncId>,
     /// To function space (Radiance's bxp).
@@ -401,7 +410,20 @@ pub struct FuncCtx {
     pub fwd: FuncXf,
     /// Whether the modifier has transform arguments (getfunc()'s bxp != &unitxf).
     pub own_xf: bool,
+}
+
+/// A modifier's function context: its [`FuncShape`] and real arguments.
+pub struct FuncCtx {
+    shape: Arc<FuncShape>,
     pub rargs: Vec<f64>,
+}
+
+impl std::ops::Deref for FuncCtx {
+    type Target = FuncShape;
+    #[inline]
+    fn deref(&self) -> &FuncShape {
+        &self.shape
+    }
 }
 
 /// The instance transform of the hit of `r` (Radiance's r->rox), if any.
@@ -623,6 +645,39 @@ pub fn build_ctx(
             need + 1
         ));
     }
+    use std::fmt::Write as _;
+    let mut key = std::mem::take(&mut env.shape_key);
+    key.clear();
+    for &i in std::iter::once(&file).chain(exprs).chain(funcs) {
+        let _ = write!(key, "{i},");
+    }
+    for s in &p.sargs {
+        key.push('\0');
+        key.push_str(s);
+    }
+    let shape = match env.shapes.get(&key) {
+        Some(s) => s.clone(),
+        None => {
+            let s = Arc::new(build_shape(p, env, file, exprs, funcs)?);
+            env.shapes.insert(key.clone(), s.clone());
+            s
+        }
+    };
+    env.shape_key = key;
+    Ok(FuncCtx {
+        shape,
+        rargs: p.rargs.clone(),
+    })
+}
+
+/// Compile the [`FuncShape`] of [`build_ctx`].
+fn build_shape(
+    p: &Primitive,
+    env: &mut FuncEnv,
+    file: usize,
+    exprs: &[usize],
+    funcs: &[usize],
+) -> Result<FuncShape, String> {
     let fname = p.sargs[file].as_str();
     let texts: Vec<&str> = exprs.iter().map(|&i| p.sargs[i].as_str()).collect();
     let origin = || format!("{} \"{}\"", p.kind, p.name);
@@ -634,13 +689,12 @@ pub fn build_ctx(
         exprs.iter().copied().max().unwrap_or(0).max(file) + 1,
     );
     let (xf, fwd) = env.transform_pair(xargs)?;
-    Ok(FuncCtx {
+    Ok(FuncShape {
         exprs: ids,
         funcs: fids,
         xf,
         fwd,
         own_xf: !xargs.is_empty(),
-        rargs: p.rargs.clone(),
     })
 }
 

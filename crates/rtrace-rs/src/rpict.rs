@@ -196,7 +196,13 @@ pub fn run(o: RpictOptions) -> Result<(), RpictError> {
         ));
     };
     let (prims, oct_header) = scene_input::load_scene_arg(&oct).map_err(|e| err(e.0))?;
-    let scene = Scene::build(&prims).map_err(|e| err(e.0))?;
+    // the shadow cache's cube comes from the primitives, which the scene then takes over
+    let cube = if o.render.shadow_cache {
+        Some(crate::shadow_cache::octree_cube(&oct, &prims).map_err(err)?)
+    } else {
+        None
+    };
+    let scene = Scene::build_owned(prims).map_err(|e| err(e.0))?;
     for w in &scene.warnings {
         crate::rtrace::diagnostics::warning(w);
     }
@@ -225,8 +231,8 @@ pub fn run(o: RpictOptions) -> Result<(), RpictError> {
         }
         None => Renderer::with_ambient(scene, ropts.clone(), inner),
     };
-    if ren.opts.shadow_cache {
-        ren.enable_shadow_cache(crate::shadow_cache::octree_cube(&oct, &prims).map_err(err)?);
+    if let Some(cube) = cube {
+        ren.enable_shadow_cache(cube);
     }
     let mut header_base = String::from("#?RADIANCE\n");
     for l in &oct_header {

@@ -117,8 +117,10 @@ impl<'a> Reader<'a> {
             return Ok(0.0);
         }
         let d = (l as f64 + 0.5 - (l < 0) as i64 as f64) * (1.0 / 0x7fffffff as f64);
+        // ldexp: the power of two from its bits (e is -128..127, a normal double), the
+        // same value as 2^e by multiplication
         let e = self.int(1)?;
-        Ok(d * 2f64.powi(e as i32))
+        Ok(d * f64::from_bits(((e + 1023) as u64) << 52))
     }
     /// Radiance getstr(): a NUL-terminated string.
     fn str(&mut self) -> Result<&'a str, String> {
@@ -506,7 +508,9 @@ pub fn parse_octree(data: &[u8], file: &str) -> Result<OctreeScene, String> {
         file,
     };
     skip_tree(&mut rd, objsize).map_err(|e| e.replace("mesh ", ""))?;
-    let mut prims = Vec::new();
+    // room for an object per 64 bytes (the porsche's 20,000 take 126 each): growing the
+    // vector would copy it, and capacity never written costs no memory
+    let mut prims = Vec::with_capacity((data.len() - rd.pos) / 64);
     read_binary_scene(&mut rd, objsize, &mut prims).map_err(trunc)?;
     Ok(OctreeScene::Frozen(prims))
 }

@@ -690,7 +690,13 @@ pub fn main(argv: &[String]) -> Result<(), String> {
     } else {
         scene_input::load_scene_arg(&octname).map_err(|e| e.to_string())?
     };
-    let scene = Scene::build(&prims).map_err(|e| e.to_string())?;
+    // the shadow cache's cube comes from the primitives, which the scene then takes over
+    let cube = if ro.shadow_cache {
+        Some(crate::shadow_cache::octree_cube(&octname, &prims)?)
+    } else {
+        None
+    };
+    let scene = Scene::build_owned(prims).map_err(|e| e.to_string())?;
     if st.warnings {
         for w in &scene.warnings {
             crate::rtrace::diagnostics::warning(w);
@@ -722,8 +728,8 @@ pub fn main(argv: &[String]) -> Result<(), String> {
         }
         None => Renderer::with_ambient(scene, ro, inner),
     };
-    if ren.opts.shadow_cache {
-        ren.enable_shadow_cache(crate::shadow_cache::octree_cube(&octname, &prims)?);
+    if let Some(cube) = cube {
+        ren.enable_shadow_cache(cube);
     }
     let stdout = std::io::stdout();
     let mut out = BufWriter::with_capacity(1 << 16, stdout.lock());

@@ -43,7 +43,8 @@ impl std::error::Error for SceneError {}
 pub enum Shape {
     Face(Face),
     Sphere(Sphere),
-    Cone(Cone),
+    /// Boxed: the largest shape, which would make every object as large.
+    Cone(Box<Cone>),
     /// Distant source: unit direction, full angle in degrees.
     Source {
         dir: DVec3,
@@ -76,7 +77,8 @@ pub enum ObjKind {
 /// One scene object.
 pub struct Object {
     pub name: String,
-    pub otype: String,
+    /// The type's name (`polygon`, `plastic` ...).
+    pub otype: &'static str,
     pub modifier: i32,
     pub loc: Location,
     pub kind: ObjKind,
@@ -88,21 +90,29 @@ pub struct Object {
 }
 
 /// A primitive as [`Builder::add_prims`] takes it: borrowed from the caller's scene, or
-/// shared with an instanced octree's parsed scene (no copy per object or per placement).
-trait ScenePrimitive: std::ops::Deref<Target = Primitive> {
+/// owned (an octree's or mesh's scene read for the purpose), which a modifier then keeps
+/// as its `src` without a copy.
+trait ScenePrimitive {
+    fn prim(&self) -> &Primitive;
     /// The primitive to keep as a modifier's `src`.
-    fn shared(&self) -> Arc<Primitive>;
+    fn into_shared(self) -> Arc<Primitive>;
 }
 
 impl ScenePrimitive for &Primitive {
-    fn shared(&self) -> Arc<Primitive> {
+    fn prim(&self) -> &Primitive {
+        self
+    }
+    fn into_shared(self) -> Arc<Primitive> {
         Arc::new(Primitive::clone(self))
     }
 }
 
-impl ScenePrimitive for Arc<Primitive> {
-    fn shared(&self) -> Arc<Primitive> {
-        self.clone()
+impl ScenePrimitive for Primitive {
+    fn prim(&self) -> &Primitive {
+        self
+    }
+    fn into_shared(self) -> Arc<Primitive> {
+        Arc::new(self)
     }
 }
 
@@ -239,6 +249,12 @@ struct Builder<'a> {
 /// that places itself is caught by name first).
 const MAX_OCTREE_NESTING: usize = 17;
 
+/// The name of an object type the scene accepted (each is one of [`rad_parse::ObjType`]'s:
+/// surfaces are matched by name, and building a modifier of another type fails).
+fn type_name(kind: &str) -> &'static str {
+    rad_parse::ObjType::from_name(kind).map_or("unknown", |t| t.name())
+}
+
 /// Whether a modifier type sees the transform of the instances its object was placed by.
 fn sees_instance_xf(kind: &str) -> bool {
     rad_parse::ObjType::from_name(kind).is_some_and(|t| t.sees_instance_transform())
@@ -249,12 +265,12 @@ impl Builder<'_> {
     /// that go into the BVH of this set.
     fn add_prims<P: ScenePrimitive>(
         &mut self,
-        prims: &[P],
+        prims: impl IntoIterator<Item = P>,
         last_mod: &mut HashMap<String, i32>,
     ) -> Result<Vec<u32>, SceneError> {
         let mut surfaces = Vec::new();
         for sp in prims {
-            let p: &Primitive = sp;
+            let p: &Primitive = sp.prim();
             let modifier = if p.modifier == "void" {
                 OVOID
             } else if p.kind == "alias" && p.modifier == "inherit" {
@@ -301,7 +317,7 @@ impl Builder<'_> {
                 );
                 self.objects.push(Object {
                     name: p.name.clone(),
-                    otype: np.kind.clone(),
+                    otype: type_name(&np.kind),
                     modifier,
                     loc: p.loc.clone(),
                     kind,
@@ -374,7 +390,7 @@ impl Builder<'_> {
                                     p.loc, p.kind, p.name
                                 ));
                             }
-                            Some(Shape::Cone(c))
+                            Some(Shape::Cone(Box::new(c)))
                         }
                         Err(ConeProblem::BadArgCount) => {
                             return Err(prim_err(p, "bad # arguments"))
@@ -442,7 +458,7 @@ impl Builder<'_> {
                     }
                     self.objects.push(Object {
                         name: p.name.clone(),
-                        otype: p.kind.clone(),
+                        otype: type_name(&p.kind),
                         modifier,
                         loc: p.loc.clone(),
                         kind: ObjKind::Surface(s),
@@ -454,16 +470,24 @@ impl Builder<'_> {
                     let lookup = |n: &str| last_mod.get(n).copied();
                     let m = material::build(p, &lookup, &mut self.funcs)
                         .map_err(|e| prim_err(p, &e))?;
+                    let (name, otype, loc) = (p.name.clone(), type_name(&p.kind), p.loc.clone());
+                    // a name used again (every texfunc of a converted mesh is "M-nor")
+                    // keeps its key
+                    match last_mod.get_mut(p.name.as_str()) {
+                        Some(m) => *m = idx,
+                        None => {
+                            last_mod.insert(p.name.clone(), idx);
+                        }
+                    }
                     self.objects.push(Object {
-                        name: p.name.clone(),
-                        otype: p.kind.clone(),
+                        name,
+                        otype,
                         modifier,
-                        loc: p.loc.clone(),
+                        loc,
                         kind: ObjKind::Modifier(m),
                         material: OVOID,
-                        src: Some(sp.shared()),
+                        src: Some(sp.into_shared()),
                     });
-                    last_mod.insert(p.name.clone(), idx);
                 }
             }
         }
@@ -573,8 +597,7 @@ impl Builder<'_> {
         let geom = (self.load_mesh)(file).map_err(SceneError)?;
         let mat0 = self.objects.len() as i32;
         let mut names = HashMap::new();
-        let materials: Vec<&Primitive> = geom.materials.iter().collect();
-        let listed = self.add_prims(&materials, &mut names)?;
+        let listed = self.add_prims(geom.materials.iter(), &mut names)?;
         if let Some(&s) = listed.first() {
             let o = &self.objects[s as usize];
             return Err(SceneError(format!(
@@ -590,7 +613,7 @@ impl Builder<'_> {
         for k in 0..nmats {
             self.objects.push(Object {
                 name: "M-Tri".to_string(),
-                otype: "polygon".to_string(),
+                otype: "polygon",
                 modifier: mat0 + k,
                 loc: Location {
                     file: Arc::from(file),
@@ -632,9 +655,7 @@ impl Builder<'_> {
         let npend = self.pending.len();
         let mut names = HashMap::new();
         self.objects.reserve(prims.len());
-        // shared, not copied, by the modifiers that keep their primitive
-        let prims: Vec<Arc<Primitive>> = prims.into_iter().map(Arc::new).collect();
-        let surfaces = self.add_prims(&prims, &mut names)?;
+        let surfaces = self.add_prims(prims, &mut names)?;
         self.resolve_materials(first)?;
         let (own_objs, own_insts) = (first..self.objects.len(), ninst..self.instances.len());
         self.load_pending(npend)?;
@@ -753,10 +774,25 @@ impl Scene {
         Scene::build_with(prims, &load_mesh_file)
     }
 
+    /// [`Scene::build`] of primitives the caller gives up: the modifiers keep theirs
+    /// without a copy (an octree of 10,000 texfuncs loads in noticeably less time).
+    pub fn build_owned(prims: Vec<Primitive>) -> Result<Scene, SceneError> {
+        let n = prims.len();
+        Scene::build_from(prims, n, &load_mesh_file)
+    }
+
     /// [`Scene::build`] with the mesh geometry supplied by `load_mesh` (e.g. prebuilt).
     pub fn build_with(prims: &[Primitive], load_mesh: &MeshLoader) -> Result<Scene, SceneError> {
+        Scene::build_from(prims, prims.len(), load_mesh)
+    }
+
+    fn build_from<P: ScenePrimitive>(
+        prims: impl IntoIterator<Item = P>,
+        count: usize,
+        load_mesh: &MeshLoader,
+    ) -> Result<Scene, SceneError> {
         let mut b = Builder {
-            objects: Vec::with_capacity(prims.len()),
+            objects: Vec::with_capacity(count),
             warnings: Vec::new(),
             funcs: crate::patterns::FuncEnv::new(),
             instances: Vec::new(),
@@ -769,8 +805,7 @@ impl Scene {
             load_mesh,
         };
         let mut names = HashMap::new();
-        let prims: Vec<&Primitive> = prims.iter().collect();
-        let surfaces = b.add_prims(&prims, &mut names)?;
+        let surfaces = b.add_prims(prims, &mut names)?;
         b.resolve_materials(0)?;
         // Radiance preload_objs(): meshes and instanced octrees load after the scene, their
         // objects numbered after it (and never light sources: marksources() only looks at

@@ -118,7 +118,7 @@ fn is_vlight_surface(scene: &Scene, o: usize) -> bool {
         return false;
     }
     matches!(
-        scene.objects[ob.material as usize].otype.as_str(),
+        scene.objects[ob.material as usize].otype,
         "mirror" | "prism1" | "prism2"
     )
 }

@@ -3,6 +3,7 @@
 use rtrace_rs::rpict::{parse_args, run, Command};
 
 fn main() -> std::process::ExitCode {
+    rtrace_rs::alloc_tuning::keep_freed_memory();
     rad_cli::run(|| {
         let argv: Vec<String> = std::env::args().skip(1).collect();
         match parse_args(&argv)? {
