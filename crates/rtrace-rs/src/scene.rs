@@ -581,7 +581,7 @@ impl Builder<'_> {
         let sees_rox = !placements.is_empty()
             || self.objects[objs]
                 .iter()
-                .any(|o| matches!(o.kind, ObjKind::Modifier(_)) && sees_instance_xf(&o.otype));
+                .any(|o| matches!(o.kind, ObjKind::Modifier(_)) && sees_instance_xf(o.otype));
         Ok(Placements {
             table: placements,
             count: next,
@@ -608,7 +608,7 @@ impl Builder<'_> {
         let nmats = self.objects.len() as i32 - mat0;
         let sees_rox = self.objects[mat0 as usize..]
             .iter()
-            .any(|o| sees_instance_xf(&o.otype));
+            .any(|o| sees_instance_xf(o.otype));
         let pseudo0 = self.objects.len() as i32;
         for k in 0..nmats {
             self.objects.push(Object {
