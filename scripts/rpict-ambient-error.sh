@@ -10,23 +10,14 @@
 # (crates/rtrace-rs/examples/ambient_error.rs). Prints: view, ours %, 6.0a %, ratio.
 # PNGs of every picture and of the reduced differences (red: brighter than converged,
 # blue: darker, full colour at 10 %) are written beside the pictures in OUT.
-# Usage: [OUT=dir] [VIEWS="name ..."] [AMB="-ab 1 ..."] [CONV_AD=512] [JOBS=2]
+# Usage: [OUT=dir] [VIEWS_FILE=views.txt] [VIEWS="name ..."] [AMB="-ab 1 ..."] [CONV_AD=512] [JOBS=2]
 #        [OURS=path/to/rpict] scripts/rpict-ambient-error.sh
 # (OURS: another build of ours to judge, e.g. a copy of an earlier one, for before/after)
 # Converged pictures already in OUT (made with the same options) are reused: they are
 # the slow part (about 1 min of the reference's CPU each at 384 px, CONV_AD=512).
-set -euo pipefail
-cd "$(dirname "$0")/.."
-ROOT=$PWD
-eval "$(../shared/tools/radiance-ref)"
-R=$RADIANCE_REF_BIN
-export PATH=$R:$PATH
-export RAYPATH=.:$RADIANCE_REF_LIB
-export RADIANCE_RS_LIB=$ROOT/lib
-export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
-cargo build -q --release -p rtrace-rs --bin rpict --example ambient_error
+# shellcheck source=scripts/lib/ambient-error-env.sh
+source "$(dirname "$0")/lib/ambient-error-env.sh" rpict
 O=${OURS:-$CARGO_TARGET_DIR/release/rpict}
-E=$CARGO_TARGET_DIR/release/examples/ambient_error
 OUT=${OUT:-$(mktemp -d)}
 mkdir -p "$OUT"
 OUT=$(cd "$OUT" && pwd)
@@ -36,7 +27,7 @@ CONV_AD=${CONV_AD:-512}
 CONV=$(echo "$AMB" | sed -E 's/-aa [^ ]+/-aa 0/; s/-ad [^ ]+/-ad '"$CONV_AD"'/; s/-as [^ ]+/-as 0/')
 JOBS=${JOBS:-2}
 cd fixtures/ambient-error
-mapfile -t lines < <(grep -v '^#' views.txt | grep -v '^ *$')
+mapfile -t lines < <(grep -v '^#' "${VIEWS_FILE:-views.txt}" | grep -v '^ *$')
 names=()
 for l in "${lines[@]}"; do
   n=$(echo "$l" | cut -d'|' -f1 | xargs)
