@@ -46,6 +46,23 @@ g aperture-fore-parallel file - vwrays -pd .2 -vo 1 -x 4 -y 3 -vtl -vh 4 -vv 3
 g aperture-fore-repeat-jitter file - vwrays -c 2 -pj 1 -pd .05 -vo .3 -x 4 -y 3 -vts -vh 180 -vv 180
 g aperture-fore-float hash - vwrays -ff -pd .1 -vo 2 -c 2 -x 6 -y 4 -vtv -vh 50 -vv 40
 # bad input
+# double output (-fd), the order of 6.0a's compiled viewray followed (src/view.rs);
+# not here: most hemispherical views (the reference's setview takes 2 sin(h/2) from
+# libmvec's vector sin, which is 1 ulp off glibc's sin for -vh 90, 100, 120, 150, 180
+# on this machine; 170 and the default 45 agree) and planispheric ones (vector sin and
+# cos)
+g double-perspective hash - vwrays -fd -x 40 -y 30 -vtv -vp 1.1 2.3 .7 -vh 60 -vv 45
+g double-hemi hash - vwrays -fd -x 40 -y 30 -vth -vh 170 -vv 170 -vd .3 .8 -.2 -vu 0 0 1
+g double-hemi-fore hash - vwrays -fd -x 40 -y 30 -vth -vh 170 -vv 170 -vo .3
+g double-cylinder hash - vwrays -fd -x 40 -y 30 -vtc -vh 200 -vv 80 -vd .3 .7 .2
+g double-cylinder-360 hash - vwrays -fd -x 40 -y 30 -vtc -vh 360 -vv 60 -vp 1.1 2.3 .7
+g double-jitter hash - vwrays -fd -x 40 -y 30 -pj .7 -vtv
+g double-jitter-cylinder hash - vwrays -fd -x 40 -y 30 -pj 1 -vtc -vh 90 -vv 40
+g double-shift hash - vwrays -fd -x 40 -y 30 -vth -vs .3 -vl -.2 -pj .5
+g double-shift-perspective hash - vwrays -fd -x 40 -y 30 -vtv -vs .2 -vl .1
+g double-fore-aft hash - vwrays -fd -x 40 -y 30 -vtv -vh 30 -vv 20 -vo 1 -va 5
+g double-angular hash - vwrays -fd -x 40 -y 30 -vta -vh 180 -vv 180 -pj 1
+g double-aperture hash - vwrays -fd -c 3 -pj 1 -pd .05 -x 12 -y 9 -vtv -vh 50 -vv 40
 g bad-noview file - vwrays -vf fixtures/pictures/nonexistent.vf -x 4
 g bad-x file - vwrays -x 0
 g bad-y file - vwrays -y -3

@@ -117,7 +117,8 @@ impl Default for View {
 /// Radiance's `normalize()`, including its first-order shortcut for vectors already
 /// within FTINY of unit length (so results match Radiance to the last bit).
 pub fn normalize(v: &mut DVec3) -> f64 {
-    let d = v.dot(*v);
+    // 6.0a's -ffast-math fvect.c sums the squares as x^2 + (z^2 + y^2)
+    let d = v.x * v.x + (v.z * v.z + v.y * v.y);
     if d == 0.0 {
         return 0.0;
     }
@@ -434,13 +435,23 @@ impl View {
     /// None where the position lies outside a fisheye's image circle.
     #[inline]
     pub fn ray_with_limit(&self, x: f64, y: f64) -> Option<(DVec3, DVec3, f64)> {
-        let mut x = x + self.hoff - 0.5;
-        let mut y = y + self.voff - 0.5;
+        // the order of 6.0a's compiled viewray (image.c, -ffast-math): the offsets added
+        // after the 0.5; the view direction's term added last but for the cylinder's;
+        // the parallel view's origin as (fore vdir + vp) + (x hvec + y vvec)
+        let mut x = (x - 0.5) + self.hoff;
+        let mut y = (y - 0.5) + self.voff;
         let comb = |z: f64, x: f64, y: f64| {
             DVec3::new(
                 z * self.vd.x + x * self.hvec.x + y * self.vvec.x,
                 z * self.vd.y + x * self.hvec.y + y * self.vvec.y,
                 z * self.vd.z + x * self.hvec.z + y * self.vvec.z,
+            )
+        };
+        let comb_last = |z: f64, x: f64, y: f64| {
+            DVec3::new(
+                (x * self.hvec.x + y * self.vvec.x) + z * self.vd.x,
+                (x * self.hvec.y + y * self.vvec.y) + z * self.vd.y,
+                (x * self.hvec.z + y * self.vvec.z) + z * self.vd.z,
             )
         };
         let along = |dir: DVec3| {
@@ -460,28 +471,33 @@ impl View {
         match self.vtype {
             ViewType::Parallel => {
                 let o = DVec3::new(
-                    self.vp.x + self.fore * self.vd.x + x * self.hvec.x + y * self.vvec.x,
-                    self.vp.y + self.fore * self.vd.y + x * self.hvec.y + y * self.vvec.y,
-                    self.vp.z + self.fore * self.vd.z + x * self.hvec.z + y * self.vvec.z,
+                    (self.fore * self.vd.x + self.vp.x) + (x * self.hvec.x + y * self.vvec.x),
+                    (self.fore * self.vd.y + self.vp.y) + (x * self.hvec.y + y * self.vvec.y),
+                    (self.fore * self.vd.z + self.vp.z) + (x * self.hvec.z + y * self.vvec.z),
                 );
                 Some((o, self.vd, aft(1.0)))
             }
             ViewType::Perspective => {
-                let mut d = comb(1.0, x, y);
+                let mut d = DVec3::new(
+                    (x * self.hvec.x + y * self.vvec.x) + self.vd.x,
+                    (x * self.hvec.y + y * self.vvec.y) + self.vd.y,
+                    (x * self.hvec.z + y * self.vvec.z) + self.vd.z,
+                );
                 let o = along(d);
                 let len = normalize(&mut d);
                 Some((o, d, aft(len)))
             }
             ViewType::Hemispherical => {
-                let z = 1.0 - x * x * self.hn2 - y * y * self.vn2;
-                if z < 0.0 {
+                // 6.0a: 1 - (x^2 hn2 + y^2 vn2), refused when the sum is over 1
+                let s = x * x * self.hn2 + y * y * self.vn2;
+                if s > 1.0 {
                     return None;
                 }
-                let d = comb(z.sqrt(), x, y);
+                let d = comb_last((1.0 - s).sqrt(), x, y);
                 Some((along(d), d, aft(1.0)))
             }
             ViewType::Cylindrical => {
-                let a = x * self.horiz * (PI / 180.0);
+                let a = ((PI / 180.0) * self.horiz) * x;
                 let mut d = comb(a.cos(), a.sin(), y);
                 let o = along(d);
                 let len = normalize(&mut d);
@@ -501,7 +517,7 @@ impl View {
                 } else {
                     (1.0 - z * z).sqrt() / d
                 };
-                let dir = comb(z, x * d, y * d);
+                let dir = comb_last(z, x * d, y * d);
                 Some((along(dir), dir, aft(1.0)))
             }
             ViewType::Planisphere => {
@@ -509,7 +525,7 @@ impl View {
                 y *= self.vn2.sqrt();
                 let d = x * x + y * y;
                 let z = (1. - d) / (1. + d);
-                let dir = comb(z, x * (1. + z), y * (1. + z));
+                let dir = comb_last(z, x * (1. + z), y * (1. + z));
                 Some((along(dir), dir, aft(1.0)))
             }
         }
@@ -960,6 +976,13 @@ mod tests {
             for j in 1..20 {
                 for i in 1..20 {
                     let (x, y) = (i as f64 / 20.0, j as f64 / 20.0);
+                    // the grid's 3-4-5 points lie on the rim of the 180 degree hemisphere,
+                    // where z = sqrt(1 - s) turns a round-off of 1e-16 into 1e-8 and the
+                    // point may fall either side (6.0a's viewray as much as ours)
+                    let rim = ((x - 0.5).powi(2) + (y - 0.5).powi(2)).sqrt() - 0.5;
+                    if v.vtype == ViewType::Hemispherical && rim.abs() < 1e-9 {
+                        continue;
+                    }
                     let Some((orig, dir)) = v.ray(x, y) else {
                         continue;
                     };

@@ -276,11 +276,17 @@ impl ObjScene {
         if f.degenerate {
             return 0.0;
         }
-        let p0 = self.verts[f.v[0].vid].p;
+        self.fan_normal(&f.v).1
+    }
+
+    /// faceArea's sum of the fan's cross products from the first corner, normalised, and
+    /// the area (half its length).
+    fn fan_normal(&self, v: &[VertEnt]) -> ([f64; 3], f64) {
+        let p0 = self.verts[v[0].vid].p;
         let sub = |a: [f64; 3]| [a[0] - p0[0], a[1] - p0[1], a[2] - p0[2]];
-        let mut v1 = sub(self.verts[f.v[1].vid].p);
+        let mut v1 = sub(self.verts[v[1].vid].p);
         let mut n = [0.0; 3];
-        for e in &f.v[2..] {
+        for e in &v[2..] {
             let v2 = sub(self.verts[e.vid].p);
             let c = [
                 v1[1] * v2[2] - v1[2] * v2[1],
@@ -292,7 +298,8 @@ impl ObjScene {
             }
             v1 = v2;
         }
-        0.5 * normalize(&mut n)
+        let area = 0.5 * normalize(&mut n);
+        (n, area)
     }
 
     /// toRadiance: the smoothed faces as `Phong` texfunc triangles first, then the flat
@@ -381,23 +388,7 @@ impl ObjScene {
 
     /// faceArea's normal as float (objutil's Normal), or None for no area.
     fn face_normal(&self, v: &[VertEnt]) -> Option<[f32; 3]> {
-        let p0 = self.verts[v[0].vid].p;
-        let sub = |a: [f64; 3]| [a[0] - p0[0], a[1] - p0[1], a[2] - p0[2]];
-        let mut v1 = sub(self.verts[v[1].vid].p);
-        let mut n = [0.0; 3];
-        for e in &v[2..] {
-            let v2 = sub(self.verts[e.vid].p);
-            let c = [
-                v1[1] * v2[2] - v1[2] * v2[1],
-                v1[2] * v2[0] - v1[0] * v2[2],
-                v1[0] * v2[1] - v1[1] * v2[0],
-            ];
-            for k in 0..3 {
-                n[k] += c[k];
-            }
-            v1 = v2;
-        }
-        let area = 0.5 * normalize(&mut n);
+        let (n, area) = self.fan_normal(v);
         (area != 0.0).then(|| n.map(|x| x as f32))
     }
 
