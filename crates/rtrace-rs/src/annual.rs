@@ -94,6 +94,10 @@ pub struct HitRecord {
     /// Modifier and material (findmaterial) of the hit object (-1 none).
     pub modifier: i32,
     pub material: i32,
+    /// The instance placement the hit was found through (the ray's `rox`, 0 for none):
+    /// patterns and textures of an instanced octree or a mesh are evaluated in its
+    /// coordinates when the record is shaded, as when the ray is traced.
+    pub rox: u32,
 }
 
 /// The records of one view.
@@ -182,6 +186,7 @@ pub fn trace_record(
             uv: [0.0; 2],
             modifier: -1,
             material: -1,
+            rox: 0,
         },
         Some((o, d)) => {
             let mut r = ren.primary_ray(o, d, 0.0);
@@ -207,6 +212,7 @@ pub fn trace_record(
                 uv: r.uv,
                 modifier,
                 material,
+                rox: r.rox,
             }
         }
     }
@@ -300,6 +306,7 @@ pub fn shade_record(t: &mut crate::renderer::Tracer, rec: &HitRecord) -> Color {
     }
     r.record_hit(rec.obj, rec.rot, rec.rop, rec.ron, rec.rod);
     r.uv = rec.uv;
+    r.rox = rec.rox;
     let _ = rtype::PRIMARY;
     t.raycont(&mut r);
     r.rcol

@@ -111,3 +111,57 @@ fn reshading_records_for_a_sun_equals_full_tracing() {
     let dark = annual::shade(&annual_ren, &rec, &behind);
     assert_eq!(annual::solid_angle_above(&rec, &dark, 30_000.0), 0.0);
 }
+
+/// The records of hits inside instances keep the placement they were found through, so a
+/// pattern of an instanced octree is evaluated in the instance's coordinates when the
+/// record is shaded, as when the ray is traced (patsub.oct placed three times, rotated,
+/// scaled and moved; its pattern varies with position).
+#[test]
+fn reshading_records_of_instanced_patterns_equals_full_tracing() {
+    // instance_pat.rad names its octree relative to the repository
+    std::env::set_current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")).unwrap();
+    let scene = scene_input::load_files(&["fixtures/scenes-mesh/instance_pat.rad".into()]).unwrap();
+    let sky = scene_input::load_files(&[fixture("gensky_0621_1030.rad")]).unwrap();
+    let sun_prims = &sky[..2];
+    let dir = DVec3::new(
+        sun_prims[1].rargs[0],
+        sun_prims[1].rargs[1],
+        sun_prims[1].rargs[2],
+    );
+    let mut full_prims = scene.clone();
+    full_prims.extend_from_slice(sun_prims);
+    let full = Renderer::new(Scene::build(&full_prims).unwrap(), opts());
+    let annual_ren = Renderer::new(annual::scene_with_sun(&scene).unwrap(), opts());
+    let mut view = rad_picture::View::default();
+    let words: Vec<String> = "-vtv -vp 0 0 14 -vd 0 0 -1 -vu 0 1 0 -vh 36 -vv 36"
+        .split_whitespace()
+        .map(String::from)
+        .collect();
+    let mut i = 0;
+    while i < words.len() {
+        i += view.parse_option(&words[i..]).unwrap().unwrap();
+    }
+    view.setup().unwrap();
+    let (w, h, ns) = (48, 48, 1);
+    let rec = annual::trace_view(&annual_ren, &view, w, h, ns);
+    let placed = rec.records.iter().filter(|r| r.rox != 0).count();
+    assert!(placed > 150, "only {placed} records hit an instance");
+    let sunsky = SunSky {
+        sun_dir: dir,
+        sun_radiance: DVec3::splat(sun_prims[0].rargs[0]),
+        sun_angle: sun_prims[1].rargs[3],
+        sky: None,
+        ambient: None,
+    };
+    let shaded = annual::shade(&annual_ren, &rec, &sunsky);
+    let mut t = full.tracer(1);
+    let mut worst = 0.0f64;
+    for (p, r) in rec.records.iter().enumerate() {
+        let mut ray = full.primary_ray(r.org, r.dir, 0.0);
+        let full_px = t.trace_primary(&mut ray);
+        let d = (full_px - shaded[p]).abs().max_element() / full_px.abs().max_element().max(1e-30);
+        worst = worst.max(d);
+    }
+    // the same arithmetic in the same order: equal to rounding (1e-9 relative)
+    assert!(worst <= 1e-9, "worst relative difference {worst}");
+}
