@@ -41,6 +41,7 @@ pub mod otype;
 pub mod quote;
 pub mod scan;
 pub mod scene;
+pub mod tmesh;
 pub mod transform;
 pub mod typed;
 pub mod xform;

@@ -191,44 +191,8 @@ impl TriF {
 /// Radiance comp_baryc() + eval_baryc() (tmesh.c): barycentric weights of `p` in the
 /// triangle, projected on the plane of its two minor axes; None for a degenerate one.
 pub fn baryc_weights(p: DVec3, v: [DVec3; 3]) -> Option<[f64; 3]> {
-    let vab = v[0] - v[1];
-    let vcb = v[2] - v[1];
-    let va = vab.cross(vcb);
-    let mut ax = (va.y * va.y > va.x * va.x) as usize;
-    if va.z * va.z > va[ax] * va[ax] {
-        ax = 2;
-    }
-    let ax0 = (ax + 1) % 3;
-    let ax1 = (ax + 2) % 3;
-    let mut tm = [[0.0; 3]; 2];
-    let (mut v1, mut v2, mut v3) = (v[0], v[1], v[2]);
-    for row in &mut tm {
-        let vab = [v1[ax0] - v2[ax0], v1[ax1] - v2[ax1]];
-        let vcb = [v3[ax0] - v2[ax0], v3[ax1] - v2[ax1]];
-        let d = vcb[0] * vcb[0] + vcb[1] * vcb[1];
-        if d <= FTINY * FTINY {
-            return None;
-        }
-        let d = (vcb[0] * vab[0] + vcb[1] * vab[1]) / d;
-        let mut a = [vab[0] - vcb[0] * d, vab[1] - vcb[1] * d];
-        let d = a[0] * a[0] + a[1] * a[1];
-        if d <= FTINY * FTINY {
-            return None;
-        }
-        let d = 1.0 / d;
-        a[0] *= d;
-        a[1] *= d;
-        *row = [a[0], a[1], -(v2[ax0] * a[0] + v2[ax1] * a[1])];
-        let t = v1;
-        v1 = v2;
-        v2 = v3;
-        v3 = t;
-    }
-    let u = p[ax0];
-    let w = p[ax1];
-    let w0 = u * tm[0][0] + w * tm[0][1] + tm[0][2];
-    let w1 = u * tm[1][0] + w * tm[1][1] + tm[1][2];
-    Some([w0, w1, 1.0 - w1 - w0])
+    rad_parse::tmesh::Barycentric::new(v[0].to_array(), v[1].to_array(), v[2].to_array())
+        .map(|b| b.weights(p.to_array()))
 }
 
 /// One mesh file in its own coordinates, triangles in BVH leaf order.
